@@ -1,0 +1,18 @@
+"""textmotion: turn a sentence into a whole-body motion for a 14-joint humanoid, offline.
+
+``textmotion.generate("wave goodbye")`` returns a list of :class:`Motion`. Heavy parts (torch,
+the text encoder) load on first use, so ``import textmotion`` stays fast.
+"""
+
+from .motion import Motion, project
+from .robot import JOINT_NAMES
+
+__all__ = ["Motion", "project", "JOINT_NAMES", "generate", "load_model"]
+
+
+def __getattr__(name: str):
+    if name in ("generate", "load_model"):
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'textmotion' has no attribute {name!r}")

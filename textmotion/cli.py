@@ -1,0 +1,162 @@
+"""The ``textmotion`` command. Each subcommand parses its options, calls the Python API and
+turns known errors into a one-line message and exit code 2 (1 for a failed --strict check)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+class UsageError(ValueError):
+    """Bad input from the command line; the message says what is wrong."""
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
+    return value
+
+
+def _out_path(text: str) -> Path:
+    from .motion import FORMATS
+
+    path = Path(text)
+    if path.suffix.lower() not in FORMATS:
+        raise argparse.ArgumentTypeError(f"{text}: use a .npz, .csv or .json file name")
+    return path
+
+
+# -- foundation commands ------------------------------------------------------------------------
+
+def cmd_data_synth(args: argparse.Namespace) -> int:
+    from .synth import write_dataset
+
+    out = write_dataset(args.out, args.num, seed=args.seed, workers=args.workers)
+    print(f"wrote {args.num} clips to {out} (manifest: {out / 'manifest.jsonl'})")
+    return 0
+
+
+def cmd_data_check(args: argparse.Namespace) -> int:
+    from .dataset import check_dataset
+
+    report = check_dataset(args.dir)
+    for line in report.errors:
+        print(f"error: {line}")
+    for line in report.out_of_limits:
+        print(f"{'error' if args.strict else 'warning'}: {line}")
+    print(f"{report.clips} clips, {report.frames} frames; {len(report.errors)} errors, "
+          f"{len(report.out_of_limits)} clips with values outside the limits")
+    return 0 if report.ok(args.strict) else 1
+
+
+def cmd_script(args: argparse.Namespace) -> int:
+    from . import script
+
+    motion, report = script.render(script.load(args.file), fps=args.fps, text=args.text or "")
+    motion.save(args.out)
+    print(f"wrote {args.out}: {motion.num_frames} frames at {motion.fps:g} fps ({motion.duration:.2f} s)")
+    print(report.summary())
+    _after_motion(args, [motion])
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from .motion import Motion
+    from .viz.plot import plot_motion
+
+    motion = Motion.load(args.file)
+    out = args.out or Path(args.file).with_suffix(".png")
+    plot_motion(motion, out)
+    print(f"wrote {out}")
+    return 0
+
+
+def _after_motion(args: argparse.Namespace, motions: list, validation: list | None = None) -> None:
+    """Shared tail of every command that produces motion: optional validation and Rerun log."""
+    if getattr(args, "validate", False) and validation is None:
+        from .sim.validate import format_report, validate
+
+        validation = [validate(m) for m in motions]
+        for i, report in enumerate(validation):
+            print(format_report(report, title=f"sample {i}" if len(motions) > 1 else None))
+    if getattr(args, "rerun", None) or getattr(args, "rerun_spawn", False):
+        from .viz.rerun import log_motions
+
+        log_motions(motions, path=args.rerun, spawn=args.rerun_spawn, validation=validation)
+        if args.rerun:
+            print(f"wrote recording {args.rerun}")
+
+
+def _add_viz(p: argparse.ArgumentParser, validate: bool = True) -> None:
+    if validate:
+        p.add_argument("--validate", action="store_true", help="check the result in PyBullet")
+    p.add_argument("--rerun", type=Path, metavar="OUT.rrd", help="save a Rerun recording")
+    p.add_argument("--rerun-spawn", action="store_true", help="open a Rerun viewer (needs a display)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="textmotion", description="Offline text-to-motion for a 14-joint humanoid.")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    data = sub.add_parser("data", help="make, import and check datasets").add_subparsers(dest="data_command", required=True, metavar="ACTION")
+    p = data.add_parser("synth", help="write a scripted-synthetic dataset")
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--num", type=_count, default=20000)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--workers", type=_count, default=None, help="processes (default: all cores)")
+    p.set_defaults(func=cmd_data_synth)
+    p = data.add_parser("check", help="read a dataset folder and report every problem")
+    p.add_argument("dir", type=Path)
+    p.add_argument("--strict", action="store_true", help="values outside the limits are errors")
+    p.set_defaults(func=cmd_data_check)
+
+    p = sub.add_parser("script", help="render an action script (JSON) into a motion")
+    p.add_argument("file", type=Path)
+    p.add_argument("--out", type=_out_path, required=True)
+    p.add_argument("--fps", type=_positive, default=50.0)
+    p.add_argument("--text", help="text stored with the motion")
+    _add_viz(p)
+    p.set_defaults(func=cmd_script)
+
+    p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")
+    p.add_argument("file", type=Path)
+    p.add_argument("--out", type=Path)
+    p.set_defaults(func=cmd_plot)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .dataset import DatasetError
+    from .motion import MotionError
+    from .script import ScriptError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    known = (UsageError, MotionError, ScriptError, DatasetError, FileNotFoundError)
+    try:
+        return args.func(args)
+    except known as e:
+        print(f"textmotion {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,277 @@
+"""``Motion``: a joint-angle trajectory in the robot's joint order, its file formats,
+resampling, and the joint-limit projection that every generated motion passes through."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import atomic
+from .robot import JOINT_NAMES, LOWER, NUM_JOINTS, UPPER, VELOCITY_LIMIT
+
+FORMATS = (".npz", ".csv", ".json")
+
+
+class MotionError(ValueError):
+    """A motion file or array that cannot be a valid 14-joint motion; the message says why."""
+
+
+@dataclass
+class Motion:
+    """Joint positions ``[T, 14]`` (float32, radians, robot joint order) sampled at ``fps``."""
+
+    positions: np.ndarray
+    fps: float
+    text: str = ""
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.positions = np.asarray(self.positions, dtype=np.float32)
+        if self.positions.ndim != 2 or self.positions.shape[1] != NUM_JOINTS:
+            raise MotionError(f"positions must have shape [T, {NUM_JOINTS}], got {list(self.positions.shape)}")
+        if self.positions.shape[0] < 2:
+            raise MotionError(f"a motion needs at least 2 frames, got {self.positions.shape[0]}")
+        if not np.isfinite(self.positions).all():
+            bad = np.argwhere(~np.isfinite(self.positions))[0]
+            raise MotionError(f"non-finite value at frame {bad[0]}, joint {JOINT_NAMES[bad[1]]}")
+        if not (isinstance(self.fps, (int, float)) and math.isfinite(self.fps) and self.fps > 0):
+            raise MotionError(f"fps must be a positive number, got {self.fps!r}")
+        self.fps = float(self.fps)
+
+    @property
+    def num_frames(self) -> int:
+        return self.positions.shape[0]
+
+    @property
+    def duration(self) -> float:
+        """Seconds covered: frame i is at i / fps, and each frame lasts 1 / fps."""
+        return self.num_frames / self.fps
+
+    @property
+    def times(self) -> np.ndarray:
+        return np.arange(self.num_frames) / self.fps
+
+    def joint(self, name: str) -> np.ndarray:
+        return self.positions[:, JOINT_NAMES.index(name)]
+
+    def velocities(self) -> np.ndarray:
+        """Finite-difference joint velocities [T, 14] in rad/s (first frame repeats the second)."""
+        v = np.diff(self.positions, axis=0) * self.fps
+        return np.concatenate([v[:1], v], axis=0)
+
+    def resample(self, fps: float) -> Motion:
+        """The same motion at another frame rate, by cubic spline through the frames."""
+        from scipy.interpolate import CubicSpline
+
+        if fps == self.fps:
+            return Motion(self.positions.copy(), self.fps, self.text, dict(self.metadata))
+        n = max(2, int(round(self.num_frames * fps / self.fps)))
+        t_new = np.minimum(np.arange(n) / fps, self.times[-1])
+        spline = CubicSpline(self.times, self.positions.astype(np.float64), axis=0, bc_type="natural")
+        return Motion(spline(t_new), fps, self.text, dict(self.metadata))
+
+    # -- files -------------------------------------------------------------------------------
+
+    def save(self, path: str | Path) -> Path:
+        """Write atomically; the format follows the suffix (.npz, .csv or .json)."""
+        path = Path(path)
+        suffix = path.suffix.lower()
+        if suffix not in FORMATS:
+            raise MotionError(f"{path}: unknown motion format {suffix!r}; use one of {', '.join(FORMATS)}")
+        if suffix == ".npz":
+            def write(tmp: Path) -> None:
+                with open(tmp, "wb") as f:
+                    np.savez(f, positions=self.positions, fps=np.float64(self.fps),
+                             joint_names=np.array(JOINT_NAMES), text=np.array(self.text),
+                             metadata=np.array(json.dumps(self.metadata)))
+            atomic.write_with(path, write)
+        elif suffix == ".csv":
+            atomic.write_text(path, self._to_csv())
+        else:
+            atomic.write_text(path, json.dumps({
+                "fps": self.fps, "text": self.text, "joint_names": list(JOINT_NAMES),
+                "metadata": self.metadata, "positions": self.positions.tolist(),
+            }))
+        return path
+
+    def _to_csv(self) -> str:
+        out = io.StringIO()
+        # Comment lines carry what a CSV row cannot; the first non-comment line is the header.
+        out.write(f"# fps: {self.fps!r}\n# text: {json.dumps(self.text)}\n")
+        if self.metadata:
+            out.write(f"# metadata: {json.dumps(self.metadata)}\n")
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(("time",) + JOINT_NAMES)
+        for t, row in zip(self.times, self.positions):
+            # float32 -> repr of the float is exact, so the round trip is lossless
+            writer.writerow([repr(float(t))] + [repr(float(v)) for v in row])
+        return out.getvalue()
+
+    @classmethod
+    def load(cls, path: str | Path, joint_map: dict[str, str] | None = None) -> Motion:
+        """Read a motion file. ``joint_map`` renames the file's joints to the robot's
+        (source name -> robot name); unmapped extra columns are ignored."""
+        path = Path(path)
+        suffix = path.suffix.lower()
+        if suffix not in FORMATS:
+            raise MotionError(f"{path}: unknown motion format {suffix!r}; use one of {', '.join(FORMATS)}")
+        try:
+            if suffix == ".npz":
+                with np.load(path, allow_pickle=False) as z:
+                    names = [str(n) for n in z["joint_names"]] if "joint_names" in z else list(JOINT_NAMES)
+                    if "fps" not in z:
+                        raise MotionError(f"{path}: missing key 'fps'")
+                    positions, fps = z["positions"], float(z["fps"])
+                    text = str(z["text"]) if "text" in z else ""
+                    metadata = json.loads(str(z["metadata"])) if "metadata" in z else {}
+            elif suffix == ".json":
+                d = json.loads(path.read_text(encoding="utf-8"))
+                names = d.get("joint_names", list(JOINT_NAMES))
+                positions, fps = np.asarray(d["positions"], dtype=np.float64), d["fps"]
+                text, metadata = d.get("text", ""), d.get("metadata", {})
+            else:
+                positions, fps, names, text, metadata = _read_csv(path)
+        except MotionError:
+            raise
+        except (OSError, KeyError, ValueError, json.JSONDecodeError) as e:
+            raise MotionError(f"{path}: cannot read motion: {e}") from e
+        positions = _reorder(np.asarray(positions, dtype=np.float64), names, joint_map, path)
+        try:
+            return cls(positions, fps, text, metadata)
+        except MotionError as e:
+            raise MotionError(f"{path}: {e}") from None
+
+
+def _read_csv(path: Path) -> tuple[np.ndarray, float | None, list[str], str, dict]:
+    comments: dict[str, str] = {}
+    rows = []
+    with open(path, newline="", encoding="utf-8") as f:
+        lines = [line for line in f if line.strip()]
+    body = []
+    for line in lines:
+        if line.startswith("#"):
+            key, _, value = line[1:].partition(":")
+            comments[key.strip()] = value.strip()
+        else:
+            body.append(line)
+    reader = csv.reader(body)
+    header = next(reader, None)
+    if not header or header[0].strip() != "time":
+        raise MotionError(f"{path}: the header must start with 'time', got {header[:1] if header else 'nothing'}")
+    for lineno, row in enumerate(reader, start=2):
+        if len(row) != len(header):
+            raise MotionError(f"{path}: data row {lineno} has {len(row)} columns, the header {len(header)}")
+        rows.append([float(v) for v in row])
+    if len(rows) < 2:
+        raise MotionError(f"{path}: a motion needs at least 2 frames, got {len(rows)}")
+    data = np.asarray(rows)
+    if "fps" in comments:
+        fps = float(comments["fps"])
+    else:  # plain CSV from elsewhere: the frame rate follows from the time column
+        dt = np.diff(data[:, 0])
+        if not (dt > 0).all():
+            raise MotionError(f"{path}: the time column must increase")
+        fps = 1.0 / float(np.median(dt))
+    text = json.loads(comments["text"]) if "text" in comments else ""
+    metadata = json.loads(comments["metadata"]) if "metadata" in comments else {}
+    return data[:, 1:], fps, [h.strip() for h in header[1:]], text, metadata
+
+
+def _reorder(positions: np.ndarray, names: list[str], joint_map: dict[str, str] | None, path: Path) -> np.ndarray:
+    if positions.ndim != 2 or positions.shape[1] != len(names):
+        raise MotionError(f"{path}: positions have shape {list(positions.shape)} but {len(names)} joint names")
+    if joint_map:
+        names = [joint_map.get(n, n) for n in names]
+    if list(names) == list(JOINT_NAMES):
+        return positions
+    missing = [n for n in JOINT_NAMES if n not in names]
+    if missing:
+        unknown = [n for n in names if n not in JOINT_NAMES]
+        raise MotionError(f"{path}: missing joints {missing}" + (f"; unknown joints {unknown} (map them with a joint map)" if unknown else ""))
+    return positions[:, [names.index(n) for n in JOINT_NAMES]]
+
+
+# -- joint-limit projection ---------------------------------------------------------------------
+
+@dataclass
+class ProjectionReport:
+    """What :func:`project` changed."""
+
+    frames_changed: int
+    num_frames: int
+    max_change: float  # rad, over all joints and frames
+    position_clipped: int  # joint-frames outside the position limits
+    velocity_clipped: int  # joint-frames faster than the velocity limits
+    per_joint_max_change: dict[str, float]
+
+    @property
+    def share_changed(self) -> float:
+        return self.frames_changed / max(1, self.num_frames)
+
+    def summary(self) -> str:
+        if self.frames_changed == 0:
+            return "projection: no change (already within limits)"
+        worst = max(self.per_joint_max_change, key=self.per_joint_max_change.get)
+        return (f"projection: changed {self.frames_changed}/{self.num_frames} frames "
+                f"({100 * self.share_changed:.1f}%), max {self.max_change:.3f} rad ({worst}); "
+                f"{self.position_clipped} position and {self.velocity_clipped} velocity clips")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"frames_changed": self.frames_changed, "num_frames": self.num_frames,
+                "share_changed": self.share_changed, "max_change_rad": self.max_change,
+                "position_clipped": self.position_clipped, "velocity_clipped": self.velocity_clipped,
+                "per_joint_max_change_rad": self.per_joint_max_change}
+
+
+# Relative slack on the velocity bound: a step that was clipped to the bound in float64 and then
+# stored as float32 must not count as a violation the next time (idempotence).
+_VELOCITY_SLACK = 1e-4
+
+
+def project(motion: Motion, velocity_scale: float = 1.0) -> tuple[Motion, ProjectionReport]:
+    """Clamp positions to the joint limits and per-frame steps to the velocity limits.
+
+    A single forward pass: each frame is first moved at most ``v_max / fps`` from the previous
+    (projected) frame, then into the position limits. Both sets contain the previous frame, so
+    the result satisfies both bounds, never jumps, is a no-op on a valid motion and idempotent.
+    """
+    q = motion.positions.astype(np.float64)
+    out = np.empty_like(q)
+    step = VELOCITY_LIMIT.astype(np.float64) * velocity_scale / motion.fps
+    lo, hi = LOWER.astype(np.float64), UPPER.astype(np.float64)
+    pos_clip = (q < lo) | (q > hi)
+    vel_clip = np.zeros_like(pos_clip)
+    out[0] = np.clip(q[0], lo, hi)
+    for t in range(1, len(q)):
+        delta = q[t] - out[t - 1]
+        fast = np.abs(delta) > step * (1 + _VELOCITY_SLACK)
+        vel_clip[t] = fast
+        target = np.where(fast, out[t - 1] + np.sign(delta) * step, q[t])
+        out[t] = np.clip(target, lo, hi)
+    changed = out != q
+    out32 = out.astype(np.float32)
+    # Keep untouched values bit-exact (no float64 round trip noise on a valid motion).
+    out32[~changed] = motion.positions[~changed]
+    diff = np.abs(out - q)
+    report = ProjectionReport(
+        frames_changed=int(changed.any(axis=1).sum()),
+        num_frames=len(q),
+        max_change=float(diff.max()),
+        position_clipped=int(pos_clip.sum()),
+        velocity_clipped=int(vel_clip.sum()),
+        per_joint_max_change={n: float(diff[:, i].max()) for i, n in enumerate(JOINT_NAMES)},
+    )
+    return Motion(out32, motion.fps, motion.text, dict(motion.metadata)), report
+
+
+def within_limits(motion: Motion) -> bool:
+    """True when positions and per-frame velocities are inside the robot's limits."""
+    _, report = project(motion)
+    return report.frames_changed == 0

@@ -1,0 +1,1 @@
+"""Looking at motions: matplotlib plots (``plot``) and Rerun recordings (``rerun``)."""
