@@ -8,10 +8,6 @@ import sys
 from pathlib import Path
 
 
-class UsageError(ValueError):
-    """Bad input from the command line; the message says what is wrong."""
-
-
 def _positive(text: str) -> float:
     try:
         value = float(text)
@@ -86,6 +82,71 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_validate(args: argparse.Namespace) -> int:
+    from .motion import Motion
+    from .sim.validate import format_report, validate, write_json
+
+    motions = [Motion.load(f) for f in args.files]
+    standing = {"auto": None, "on": True, "off": False}[args.standing]
+    reports = []
+    for path, motion in zip(args.files, motions):
+        report = validate(motion, standing=standing)
+        reports.append(report)
+        print(format_report(report, title=str(path)))
+    if args.json:
+        write_json(reports, args.json)
+        print(f"wrote {args.json}")
+    if args.gui:
+        from .sim.validate import replay_gui
+
+        for motion in motions:
+            replay_gui(motion)
+    _after_motion(args, motions, validation=reports)
+    return 1 if args.strict and not all(r.passed for r in reports) else 0
+
+
+def _slug(text: str) -> str:
+    words = "".join(c if c.isalnum() else " " for c in text.lower()).split()
+    return "_".join(words[:6]) or "motion"
+
+
+def cmd_sample(args: argparse.Namespace) -> int:
+    from .api import TextMotionModel
+
+    model = TextMotionModel(args.model, args.text_encoder)
+    motions = model.generate(args.text, duration=args.duration, num_samples=args.num_samples, seed=args.seed,
+                             guidance=args.guidance, steps=args.steps, fps=args.fps, sampler=args.sampler)
+    out = args.out or Path(f"{_slug(args.text)}.npz")
+    paths = [out] if len(motions) == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(len(motions))]
+    for i, (m, path) in enumerate(zip(motions, paths)):
+        m.save(path)
+        proj = m.metadata["projection"]
+        change = ("no change" if proj["frames_changed"] == 0 else
+                  f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad")
+        print(f"{path}: \"{m.text}\" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}")
+    _after_motion(args, motions)
+    return 0
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from .training import TrainConfig, train
+
+    config = TrainConfig.from_toml(args.config) if args.config else TrainConfig()
+    if args.steps:
+        config.steps = args.steps
+    if args.seed is not None:
+        config.seed = args.seed
+    init = None
+    if args.init:
+        from .api import default_model_path
+
+        init = default_model_path() if args.init == "default" else Path(args.init)
+    out = train(args.data, args.out, config, resume=args.resume, init=init, text_encoder=args.text_encoder,
+                device=args.device)
+    print(f"model written to {out / 'model.safetensors'} (config: {out / 'config.json'})")
+    return 0
+
+
 def _after_motion(args: argparse.Namespace, motions: list, validation: list | None = None) -> None:
     """Shared tail of every command that produces motion: optional validation and Rerun log."""
     if getattr(args, "validate", False) and validation is None:
@@ -125,6 +186,43 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--strict", action="store_true", help="values outside the limits are errors")
     p.set_defaults(func=cmd_data_check)
 
+    p = sub.add_parser("sample", help="generate motions from text")
+    p.add_argument("text")
+    p.add_argument("--duration", type=_positive, default=4.0, help="seconds, 1 to 10 (default 4)")
+    p.add_argument("--num-samples", type=_count, default=1)
+    p.add_argument("--seed", type=int)
+    p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 2.5)")
+    p.add_argument("--steps", type=_count, help="sampler steps (default 10)")
+    p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
+    p.add_argument("--fps", type=_positive, default=50.0)
+    p.add_argument("--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1")
+    p.add_argument("--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model")
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    _add_viz(p)
+    p.set_defaults(func=cmd_sample)
+
+    p = sub.add_parser("validate", help="check motions in PyBullet: limits, self-collision, ground, torque, balance")
+    p.add_argument("files", type=Path, nargs="+")
+    p.add_argument("--json", type=Path, help="write the machine-readable report here")
+    p.add_argument("--strict", action="store_true", help="exit 1 when any check fails")
+    p.add_argument("--standing", choices=["auto", "on", "off"], default="auto",
+                   help="floating-base balance check (auto: skipped for locomotion)")
+    p.add_argument("--gui", action="store_true", help="replay in the PyBullet GUI (needs a display)")
+    _add_viz(p, validate=False)
+    p.set_defaults(func=cmd_validate)
+
+    p = sub.add_parser("train", help="train (or fine-tune) the diffusion model on datasets")
+    p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")
+    p.add_argument("--out", type=Path, required=True, help="run folder, e.g. runs/NAME")
+    p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
+    p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
+    p.add_argument("--init", help="start from a model: 'default' (the shipped one) or a checkpoint path")
+    p.add_argument("--steps", type=_count, help="override the recipe's number of steps")
+    p.add_argument("--seed", type=int)
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    p.add_argument("--device", help="cuda, cpu, ... (default: cuda when present)")
+    p.set_defaults(func=cmd_train)
+
     p = sub.add_parser("script", help="render an action script (JSON) into a motion")
     p.add_argument("file", type=Path)
     p.add_argument("--out", type=_out_path, required=True)
@@ -141,13 +239,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .dataset import DatasetError
-    from .motion import MotionError
-    from .script import ScriptError
+    from .errors import TextMotionError
 
     parser = build_parser()
     args = parser.parse_args(argv)
-    known = (UsageError, MotionError, ScriptError, DatasetError, FileNotFoundError)
+    known = (TextMotionError, FileNotFoundError)
     try:
         return args.func(args)
     except known as e:

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import TextMotionError
 from .motion import Motion, MotionError
 from .robot import JOINT_NAMES, LOWER, UPPER
 
@@ -26,7 +27,7 @@ MIN_FRAMES = 10
 MIN_DURATION = 0.5  # seconds
 
 
-class DatasetError(ValueError):
+class DatasetError(TextMotionError):
     pass
 
 

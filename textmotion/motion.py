@@ -14,12 +14,13 @@ from typing import Any
 import numpy as np
 
 from . import atomic
+from .errors import TextMotionError
 from .robot import JOINT_NAMES, LOWER, NUM_JOINTS, UPPER, VELOCITY_LIMIT
 
 FORMATS = (".npz", ".csv", ".json")
 
 
-class MotionError(ValueError):
+class MotionError(TextMotionError):
     """A motion file or array that cannot be a valid 14-joint motion; the message says why."""
 
 

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from .errors import TextMotionError
 from .motion import Motion, ProjectionReport, project
 from .robot import JOINT_NAMES, NUM_JOINTS
 from .synth.timeline import Timeline
@@ -25,7 +26,7 @@ from .synth.timeline import Timeline
 ACTIONS = ("MoveJoint", "MoveMultipleJoints")
 
 
-class ScriptError(ValueError):
+class ScriptError(TextMotionError):
     pass
 
 

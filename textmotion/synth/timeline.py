@@ -90,10 +90,13 @@ class Timeline:
 
 
 def rest_pose(rng: np.random.Generator, jitter: float = 0.04) -> np.ndarray:
-    """A relaxed standing pose: zeros plus small random offsets, elbows slightly bent."""
+    """A relaxed standing pose: zeros plus small random offsets, elbows and knees slightly bent,
+    feet flat on the ground (foot pitch hip - knee + ankle = 0)."""
     pose = rng.uniform(-jitter, jitter, NUM_JOINTS)
     for name in ("l_knee_pitch", "r_knee_pitch", "l_elbow_pitch", "r_elbow_pitch"):
         pose[JOINT_INDEX[name]] = abs(pose[JOINT_INDEX[name]]) + 0.05
+    for s in "lr":
+        pose[JOINT_INDEX[f"{s}_ankle_pitch"]] = pose[JOINT_INDEX[f"{s}_knee_pitch"]] - pose[JOINT_INDEX[f"{s}_hip_pitch"]]
     return np.clip(pose, LOWER, UPPER)
 
 

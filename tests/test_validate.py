@@ -1,0 +1,72 @@
+import json
+
+import numpy as np
+import pytest
+
+from textmotion.cli import main
+from textmotion.motion import Motion
+from textmotion.robot import JOINT_INDEX
+from textmotion.sim.validate import validate
+from textmotion.synth import sample_clip
+
+
+def ramp(seconds=2.0, fps=50, **angles):
+    """Move from zeros to ``angles`` over the first half, then hold."""
+    n = int(seconds * fps)
+    q = np.zeros((n, 14))
+    for name, value in angles.items():
+        q[:, JOINT_INDEX[name]] = np.minimum(np.arange(n) / (n / 2), 1.0) * value
+    return Motion(q, fps, "planted")
+
+
+def test_a_valid_motion_passes_everything():
+    clip = sample_clip(np.random.default_rng(0), kind="wave")
+    report = validate(clip.motion)
+    assert report.passed, [c.summary for c in report.checks]
+    assert [c.name for c in report.checks] == ["limits", "kinematic", "dynamic", "standing"]
+
+
+def test_arm_through_the_torso_is_a_self_collision():
+    report = validate(ramp(l_elbow_pitch=1.6, l_shoulder_yaw=-1.5), standing=False)
+    kin = report.check("kinematic")
+    assert not kin.passed
+    assert any("l_forearm" in pair and "torso" in pair for pair in kin.details["self_collisions"])
+
+
+def test_clapping_forearms_are_allowed():
+    clip = sample_clip(np.random.default_rng(0), kind="clap")
+    assert validate(clip.motion, standing=False).check("kinematic").passed
+
+
+def test_a_foot_pushed_below_the_ground_is_caught():
+    kin = validate(ramp(l_ankle_pitch=-0.8), standing=False).check("kinematic")
+    assert not kin.passed and "l_foot" in kin.details["below_ground"]
+
+
+def test_beyond_the_limits_is_caught():
+    q = np.zeros((100, 14)); q[40:, JOINT_INDEX["r_knee_pitch"]] = 2.6
+    lim = validate(Motion(q, 50, "x"), standing=False).check("limits")
+    assert not lim.passed
+    assert lim.details["position_violations"] == 60 and lim.details["velocity_violations"] >= 1
+    assert "r_knee_pitch" in lim.details["joints"]
+
+
+def test_a_deep_forward_bend_tips_the_floating_base():
+    standing = validate(ramp(l_hip_pitch=1.2, r_hip_pitch=1.2), standing=True).check("standing")
+    assert not standing.passed and standing.details["fell"]
+
+
+def test_cli_validate_json_strict_and_bad_input(tmp_path, capsys):
+    good = sample_clip(np.random.default_rng(0), kind="nod").motion.save(tmp_path / "good.npz")
+    bad = ramp(l_ankle_pitch=-0.8).save(tmp_path / "bad.npz")
+    assert main(["validate", str(good), "--json", str(tmp_path / "r.json"), "--strict"]) == 0
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert data["passed"] and {c["name"] for c in data["checks"]} >= {"limits", "kinematic", "dynamic"}
+    assert main(["validate", str(bad), "--strict"]) == 1
+    assert main(["validate", str(bad)]) == 0
+    np.savez(tmp_path / "nan.npz", positions=np.full((20, 14), np.nan, np.float32), fps=50.0)
+    assert main(["validate", str(tmp_path / "nan.npz")]) == 2
+    assert "non-finite" in capsys.readouterr().err
+    np.savez(tmp_path / "j13.npz", positions=np.zeros((20, 13), np.float32), fps=50.0)
+    assert main(["validate", str(tmp_path / "j13.npz")]) == 2
+    assert main(["validate", str(tmp_path / "missing.npz")]) == 2

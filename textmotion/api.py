@@ -1,0 +1,110 @@
+"""The Python API: ``generate(text)`` on the shipped default model, ``load_model(path)`` for others.
+
+text -> encoder (or its cache) -> diffusion sampler at the model's frame rate -> spline resampling
+to the requested fps -> joint-limit projection -> ``Motion``.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .errors import TextMotionError
+from .motion import Motion, project
+
+DEFAULT_STEPS = 10
+DEFAULT_GUIDANCE = 2.5
+DEFAULT_SAMPLER = "dpmpp"
+MIN_DURATION, MAX_DURATION = 1.0, 10.0
+
+
+class GenerationError(TextMotionError):
+    """Bad arguments to generate(); the message says which and why."""
+
+
+def default_model_path() -> Path:
+    return Path(str(resources.files("textmotion") / "assets" / "default_model" / "model.safetensors"))
+
+
+class TextMotionModel:
+    """A loaded diffusion checkpoint together with the text encoder it was trained with."""
+
+    def __init__(self, path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu"):
+        from .diffusion.model import MotionDiffusion
+        from .text import TextEncoder, check_compatible
+
+        self.path = Path(path) if path else default_model_path()
+        self.model, self.config = MotionDiffusion.load(self.path, device=device)
+        self.encoder = TextEncoder(text_encoder)
+        check_compatible(self.config.get("encoder", {}), self.encoder.info)
+        self.device = device
+
+    def _text_batch(self, texts: list[str]):
+        import torch
+
+        embs = self.encoder.encode(texts)
+        n = min(self.model.config.max_tokens, max(len(e.tokens) for e in embs))
+        tokens = torch.zeros(len(embs), n, embs[0].tokens.shape[1])
+        pad = torch.ones(len(embs), n, dtype=torch.bool)
+        for i, e in enumerate(embs):
+            k = min(n, len(e.tokens))
+            tokens[i, :k] = torch.from_numpy(e.tokens[:k])
+            pad[i, :k] = False
+        pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
+        return pooled.to(self.device), tokens.to(self.device), pad.to(self.device)
+
+    def generate(self, text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
+                 guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
+                 sampler: str = DEFAULT_SAMPLER) -> list[Motion]:
+        """``num_samples`` motions of ``duration`` seconds for ``text``, projected onto the limits."""
+        import torch
+
+        text = (text or "").strip()
+        if not text:
+            raise GenerationError("text is empty: say what the robot should do, e.g. \"wave goodbye\"")
+        if not MIN_DURATION <= duration <= MAX_DURATION:
+            raise GenerationError(f"duration must be between {MIN_DURATION:g} and {MAX_DURATION:g} s, got {duration:g}")
+        if num_samples < 1:
+            raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
+        steps = DEFAULT_STEPS if steps is None else steps
+        if not 1 <= steps <= self.model.config.num_train_steps:
+            raise GenerationError(f"steps must be in 1..{self.model.config.num_train_steps}, got {steps}")
+        guidance = DEFAULT_GUIDANCE if guidance is None else guidance
+        if not 0 <= guidance <= 20:
+            raise GenerationError(f"guidance must be in 0..20, got {guidance:g}")
+        if not fps > 0:
+            raise GenerationError(f"fps must be positive, got {fps:g}")
+        generator = torch.Generator(self.device)
+        generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
+        pooled, tokens, pad = self._text_batch([text])
+        b = num_samples
+        frames = max(2, int(round(duration * self.model.config.fps)))
+        raw = self.model.sample(pooled.expand(b, -1), tokens.expand(b, -1, -1), pad.expand(b, -1), frames,
+                                steps=steps, guidance=guidance, sampler=sampler, generator=generator)
+        out = []
+        for i in range(b):
+            m = Motion(raw[i].cpu().numpy(), self.model.config.fps, text).resample(fps)
+            projected, report = project(m)
+            projected.metadata = {"model": str(self.path), "seed": seed, "sample": i, "steps": steps,
+                                  "guidance": guidance, "sampler": sampler, "projection": report.to_dict()}
+            out.append(projected)
+        return out
+
+
+_DEFAULT: TextMotionModel | None = None
+
+
+def load_model(path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu") -> TextMotionModel:
+    """Load a checkpoint (a run folder or its model.safetensors); the default model when ``path`` is None."""
+    return TextMotionModel(path, text_encoder, device)
+
+
+def generate(text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
+             guidance: float | None = None, steps: int | None = None) -> list[Motion]:
+    """Motions for ``text`` from the shipped default model (loaded once, then kept)."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = TextMotionModel()
+    return _DEFAULT.generate(text, duration, num_samples, seed, guidance, steps)

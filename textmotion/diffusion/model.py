@@ -1,0 +1,188 @@
+"""``MotionDiffusion``: the UNet plus everything a checkpoint must carry to be used alone —
+per-joint normalisation, the model frame rate, the text encoder it was trained with, the learned
+"no text" embedding for classifier-free guidance — and the training loss and sampler loop.
+
+Prediction target: x0 (the clean motion). With x0 the loss is directly on joint angles, so the
+padding mask and a velocity term apply where they mean something (as in MDM), and the few-step
+deterministic samplers use the prediction as it is. Epsilon prediction is poorly conditioned at
+the high-noise end that a 10-step sampler starts from; x0 is not.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from ..errors import TextMotionError
+from ..robot import NUM_JOINTS
+from .schedule import SAMPLERS, Schedule
+from .unet import MotionUNet
+
+
+class CheckpointError(TextMotionError):
+    pass
+
+
+@dataclass
+class ModelConfig:
+    dims: tuple[int, ...] = (32, 64, 128)
+    cond_dim: int = 128
+    kernel: int = 5
+    attention_levels: int = 2
+    fps: float = 25.0  # the model's own frame rate; outputs are resampled to what the user asks
+    text_dim: int = 384
+    max_tokens: int = 32
+    num_train_steps: int = 1000
+    velocity_weight: float = 5.0  # joint steps are small next to angles: weigh them up
+    encoder: dict = field(default_factory=dict)  # name, sha256, dim of the text encoder
+
+    @classmethod
+    def from_dict(cls, d: dict) -> ModelConfig:
+        known = {k: v for k, v in d.items() if k in cls.__dataclass_fields__}
+        if "dims" in known:
+            known["dims"] = tuple(known["dims"])
+        return cls(**known)
+
+
+class MotionDiffusion(nn.Module):
+    def __init__(self, config: ModelConfig):
+        super().__init__()
+        self.config = config
+        self.unet = MotionUNet(NUM_JOINTS, config.text_dim, config.dims, config.cond_dim, config.kernel, config.attention_levels)
+        self.schedule = Schedule(config.num_train_steps)
+        self.register_buffer("mean", torch.zeros(NUM_JOINTS))
+        self.register_buffer("std", torch.ones(NUM_JOINTS))
+        # "no text": a learned pooled vector and a single learned token (classifier-free guidance)
+        self.null_pooled = nn.Parameter(torch.zeros(config.text_dim))
+        self.null_token = nn.Parameter(torch.zeros(1, config.text_dim))
+
+    @property
+    def frame_multiple(self) -> int:
+        return self.unet.downsample
+
+    def normalize(self, x: torch.Tensor) -> torch.Tensor:
+        return (x - self.mean) / self.std
+
+    def denormalize(self, x: torch.Tensor) -> torch.Tensor:
+        return x * self.std + self.mean
+
+    def _text(self, pooled, tokens, pad, drop):
+        """Replace the text of the rows in ``drop`` by the learned null text."""
+        if drop is None or not drop.any():
+            return pooled, tokens, pad
+        pooled = torch.where(drop[:, None], self.null_pooled.expand_as(pooled), pooled)
+        null_tokens = torch.zeros_like(tokens)
+        null_tokens[:, :1] = self.null_token
+        tokens = torch.where(drop[:, None, None], null_tokens, tokens)
+        null_pad = torch.ones_like(pad)
+        null_pad[:, 0] = False
+        pad = torch.where(drop[:, None], null_pad, pad)
+        return pooled, tokens, pad
+
+    def denoise(self, x_t, t, pooled, tokens, pad, drop=None):
+        """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J]."""
+        pooled, tokens, pad = self._text(pooled, tokens, pad, drop)
+        return self.unet(x_t.transpose(1, 2), t, pooled, tokens, pad).transpose(1, 2)
+
+    def loss(self, motion, mask, pooled, tokens, pad, cond_drop: float = 0.1, generator=None) -> torch.Tensor:
+        """Masked x0 loss (plus a velocity term) on a batch of radians [B, T, J], ``mask`` [B, T]."""
+        x0 = self.normalize(motion)
+        b = x0.shape[0]
+        t = torch.randint(0, self.config.num_train_steps, (b,), device=x0.device, generator=generator)
+        noise = torch.randn(x0.shape, device=x0.device, generator=generator)
+        x_t = self.schedule.add_noise(x0, noise, t)
+        drop = torch.rand(b, device=x0.device, generator=generator) < cond_drop
+        pred = self.denoise(x_t, t, pooled, tokens, pad, drop)
+        m = mask[..., None].float()
+        loss = (F.mse_loss(pred, x0, reduction="none") * m).sum() / (m.sum() * x0.shape[-1])
+        if self.config.velocity_weight:
+            mv = m[:, 1:] * m[:, :-1]
+            dv = F.mse_loss(pred[:, 1:] - pred[:, :-1], x0[:, 1:] - x0[:, :-1], reduction="none")
+            loss = loss + self.config.velocity_weight * (dv * mv).sum() / (mv.sum() * x0.shape[-1])
+        return loss
+
+    @torch.inference_mode()
+    def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 2.5,
+               sampler: str = "dpmpp", generator: torch.Generator | None = None,
+               known: torch.Tensor | None = None, known_mask: torch.Tensor | None = None) -> torch.Tensor:
+        """Motions [B, frames, J] in radians. ``frames`` is padded up to the UNet's multiple and the
+        padding cut off. ``known``/``known_mask`` ([B, frames, J], radians and bool) fix parts of
+        the motion (inpainting): after each step the known entries are put back at that noise level."""
+        if sampler not in SAMPLERS:
+            raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
+        b = pooled.shape[0]
+        n = -(-frames // self.frame_multiple) * self.frame_multiple
+        device = pooled.device
+        x = torch.randn((b, n, NUM_JOINTS), device=device, generator=generator)
+        if known is not None:
+            known_n = self.normalize(F.pad(known, (0, 0, 0, n - frames), mode="replicate") if n > frames else known)
+            kmask = F.pad(known_mask.float(), (0, 0, 0, n - frames)).bool() if n > frames else known_mask
+        s = SAMPLERS[sampler](self.schedule)
+        s.set_timesteps(steps)
+        guided = guidance != 1.0
+        for i, t in enumerate(s.timesteps):
+            tt = torch.full((b,), int(t), device=device, dtype=torch.long)
+            if guided:  # one batched pass for the conditional and unconditional predictions
+                drop = torch.cat([torch.zeros(b, dtype=torch.bool), torch.ones(b, dtype=torch.bool)]).to(device)
+                both = self.denoise(torch.cat([x, x]), torch.cat([tt, tt]), torch.cat([pooled, pooled]),
+                                    torch.cat([tokens, tokens]), torch.cat([pad, pad]), drop)
+                cond, uncond = both.chunk(2)
+                x0 = uncond + guidance * (cond - uncond)
+            else:
+                x0 = self.denoise(x, tt, pooled, tokens, pad)
+            if known is not None:
+                x0 = torch.where(kmask, known_n, x0)
+            x = s.step(x0, i, x)
+            if known is not None and i + 1 < len(s.timesteps):
+                noisy_known = self.schedule.add_noise(known_n, torch.randn(x.shape, device=device, generator=generator),
+                                                      s.timesteps[i + 1].repeat(b))
+                x = torch.where(kmask, noisy_known, x)
+        return self.denormalize(x)[:, :frames]
+
+    # -- checkpoints ---------------------------------------------------------------------------
+
+    def save(self, folder: str | Path, extra: dict | None = None) -> Path:
+        """Write ``model.safetensors`` and ``config.json`` into ``folder``, each atomically."""
+        from safetensors.torch import save_file
+
+        from .. import atomic
+
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        config = {**asdict(self.config), **(extra or {})}
+        state = {k: v.detach().contiguous().cpu() for k, v in self.state_dict().items()}
+        # the JSON config travels inside the weights file too, so a lone .safetensors is usable
+        atomic.write_with(folder / "model.safetensors", lambda tmp: save_file(state, str(tmp), metadata={"config": json.dumps(config)}))
+        atomic.write_text(folder / "config.json", json.dumps(config, indent=2))
+        return folder / "model.safetensors"
+
+    @classmethod
+    def load(cls, path: str | Path, device: str = "cpu") -> tuple[MotionDiffusion, dict]:
+        """Load from a checkpoint folder or its ``model.safetensors`` (never a pickle)."""
+        from safetensors import safe_open
+        from safetensors.torch import load_file
+
+        path = Path(path)
+        weights = path / "model.safetensors" if path.is_dir() else path
+        if not weights.exists():
+            raise CheckpointError(f"{weights}: no such checkpoint")
+        try:
+            with safe_open(str(weights), "pt") as f:
+                meta = f.metadata() or {}
+            config = json.loads(meta["config"])
+            state = load_file(str(weights), device=device)
+        except (KeyError, json.JSONDecodeError) as e:
+            raise CheckpointError(f"{weights}: not a textmotion checkpoint (no config in its metadata)") from e
+        except Exception as e:  # safetensors raises its own error types for a corrupt header
+            raise CheckpointError(f"{weights}: cannot read checkpoint: {e}") from e
+        model = cls(ModelConfig.from_dict(config))
+        missing, unexpected = model.load_state_dict(state, strict=False)
+        if missing or unexpected:
+            raise CheckpointError(f"{weights}: weights do not match the model config "
+                                  f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
+        return model.to(device).eval(), config

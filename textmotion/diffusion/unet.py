@@ -1,0 +1,122 @@
+"""A 1D temporal UNet over joint trajectories [B, 14, T], conditioned by FiLM and cross-attention.
+
+After Diffusion Policy's ConditionalUnet1D: residual blocks of Conv1d-GroupNorm-Mish whose
+features are scaled and shifted (FiLM) by a vector made of the diffusion-time embedding and the
+pooled sentence embedding. Pooled MiniLM embeddings of "left" and "right" variants of a caption
+have cosine ~0.98, so the coarse levels also cross-attend to the caption's token embeddings,
+where the side and count words keep their own vectors.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+
+def timestep_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
+    half = dim // 2
+    freqs = torch.exp(-math.log(10000.0) * torch.arange(half, device=t.device) / half)
+    args = t.float()[:, None] * freqs[None]
+    return torch.cat([args.sin(), args.cos()], dim=-1)
+
+
+def _groups(channels: int) -> int:
+    return 8 if channels % 8 == 0 else 1
+
+
+class ConvBlock(nn.Sequential):
+    def __init__(self, c_in: int, c_out: int, kernel: int):
+        super().__init__(nn.Conv1d(c_in, c_out, kernel, padding=kernel // 2), nn.GroupNorm(_groups(c_out), c_out), nn.Mish())
+
+
+class ResBlock(nn.Module):
+    """Two conv blocks; the condition scales and shifts the features between them (FiLM)."""
+
+    def __init__(self, c_in: int, c_out: int, cond_dim: int, kernel: int = 5):
+        super().__init__()
+        self.block1 = ConvBlock(c_in, c_out, kernel)
+        self.block2 = ConvBlock(c_out, c_out, kernel)
+        self.film = nn.Sequential(nn.Mish(), nn.Linear(cond_dim, 2 * c_out))
+        self.skip = nn.Conv1d(c_in, c_out, 1) if c_in != c_out else nn.Identity()
+
+    def forward(self, x: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:
+        h = self.block1(x)
+        scale, shift = self.film(cond)[..., None].chunk(2, dim=1)
+        h = h * (1 + scale) + shift
+        return self.block2(h) + self.skip(x)
+
+
+class CrossAttention(nn.Module):
+    """Motion features (queries) attend to the caption's token embeddings (keys, values)."""
+
+    def __init__(self, channels: int, text_dim: int, heads: int = 4):
+        super().__init__()
+        self.norm = nn.GroupNorm(_groups(channels), channels)
+        self.attn = nn.MultiheadAttention(channels, heads, kdim=text_dim, vdim=text_dim, batch_first=True)
+
+    def forward(self, x: torch.Tensor, tokens: torch.Tensor, pad: torch.Tensor) -> torch.Tensor:
+        q = self.norm(x).transpose(1, 2)
+        out, _ = self.attn(q, tokens, tokens, key_padding_mask=pad, need_weights=False)
+        return x + out.transpose(1, 2)
+
+
+class MotionUNet(nn.Module):
+    """Predicts clean motion x0 [B, J, T] from noisy motion, diffusion time and text.
+
+    ``T`` must be a multiple of 2 ** (len(dims) - 1).
+    """
+
+    def __init__(self, joints: int = 14, text_dim: int = 384, dims: tuple[int, ...] = (32, 64, 128),
+                 cond_dim: int = 128, kernel: int = 5, attention_levels: int = 2):
+        super().__init__()
+        self.downsample = 2 ** (len(dims) - 1)
+        self.time_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim * 2), nn.Mish(), nn.Linear(cond_dim * 2, cond_dim))
+        self.text_mlp = nn.Sequential(nn.Linear(text_dim, cond_dim), nn.Mish(), nn.Linear(cond_dim, cond_dim))
+        self.cond_dim = cond_dim
+        full = 2 * cond_dim
+        self.down = nn.ModuleList()
+        c_prev = joints
+        n = len(dims)
+        for i, c in enumerate(dims):
+            attend = i >= n - attention_levels
+            self.down.append(nn.ModuleList([
+                ResBlock(c_prev, c, full, kernel), ResBlock(c, c, full, kernel),
+                CrossAttention(c, text_dim) if attend else nn.Identity(),
+                nn.Conv1d(c, c, 3, stride=2, padding=1) if i < n - 1 else nn.Identity(),
+            ]))
+            c_prev = c
+        self.mid = nn.ModuleList([ResBlock(dims[-1], dims[-1], full, kernel), CrossAttention(dims[-1], text_dim),
+                                  ResBlock(dims[-1], dims[-1], full, kernel)])
+        self.up = nn.ModuleList()
+        for i in reversed(range(n - 1)):
+            attend = i >= n - attention_levels
+            self.up.append(nn.ModuleList([
+                nn.ConvTranspose1d(dims[i + 1], dims[i + 1], 4, stride=2, padding=1),
+                ResBlock(dims[i + 1] + dims[i], dims[i], full, kernel), ResBlock(dims[i], dims[i], full, kernel),
+                CrossAttention(dims[i], text_dim) if attend else nn.Identity(),
+            ]))
+        self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel), nn.Conv1d(dims[0], joints, 1))
+
+    def forward(self, x: torch.Tensor, t: torch.Tensor, pooled: torch.Tensor, tokens: torch.Tensor,
+                token_pad: torch.Tensor) -> torch.Tensor:
+        cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)), self.text_mlp(pooled)], dim=-1)
+        skips = []
+        h = x
+        for res1, res2, attn, down in self.down:
+            h = res2(res1(h, cond), cond)
+            if isinstance(attn, CrossAttention):
+                h = attn(h, tokens, token_pad)
+            skips.append(h)
+            h = down(h)
+        res1, attn, res2 = self.mid
+        h = res2(attn(res1(h, cond), tokens, token_pad), cond)
+        skips.pop()  # the deepest level's features are already h
+        for up, res1, res2, attn in self.up:
+            h = up(h)
+            h = res2(res1(torch.cat([h, skips.pop()], dim=1), cond), cond)
+            if isinstance(attn, CrossAttention):
+                h = attn(h, tokens, token_pad)
+        return self.final(h)

@@ -1,0 +1,1 @@
+"""Physics: motion checks in PyBullet (``validate``)."""

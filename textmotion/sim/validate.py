@@ -1,0 +1,339 @@
+"""Physics checks of a motion in PyBullet before it goes near a robot.
+
+1. limits      positions and velocities against the robot's limits;
+2. kinematic   joints set frame by frame, pelvis fixed at standing height: self-collisions between
+               links that are not neighbours (minus an allow-list of intended contacts, e.g. the
+               forearms in a clap), links below the ground (feet: beyond a tolerance);
+3. dynamic     pelvis fixed, PD torques in N m/rad within the URDF's effort limits: tracking RMSE,
+               peak torque and share of time each motor saturates;
+4. standing    floating base on the ground, same controller: does the pelvis stay up and level,
+               and is the centre of mass over the feet's support polygon frame by frame
+               (skipped for locomotion, which is meant to leave static balance).
+
+Physics runs at 240 Hz (PyBullet's default, stable for these gains); the kinematic checks run at
+the motion's own frame rate. Thresholds are in ``THRESHOLDS``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..motion import Motion, MotionError
+from ..robot import (EFFORT_LIMIT, FOOT_SIZE, FOOT_SOLE_CENTER, JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER,
+                     VELOCITY_LIMIT, forward_kinematics, load_robot, urdf_path)
+
+THRESHOLDS = {
+    "velocity_slack": 1.02,  # velocity limit violations beyond 2% (finite differences are noisy)
+    # with the pelvis held at standing height a bent stance leg tips its toes into the floor a few
+    # centimetres (a real robot would lower its pelvis): only deeper is a planted foot
+    "foot_penetration_m": 0.06,
+    "tracking_rmse_rad": 0.15,  # per joint, dynamic replay
+    "saturation_share": 0.2,  # share of time a motor may sit at its effort limit
+    "fall_pelvis_height_m": 0.55,  # below this the robot has fallen
+    "fall_tilt_rad": 0.6,  # pelvis tilt beyond this is a fall
+    "com_outside_share": 0.1,  # share of frames the CoM may be outside the support polygon
+}
+# Contact meant by the motion: the forearms meet in a clap.
+ALLOWED_CONTACTS = {frozenset(("l_forearm", "r_forearm"))}
+LOCOMOTION_WORDS = ("walk", "march", "jump", "hop", "step", "run", "kick", "stride", "leap")
+LOCOMOTION_KINDS = {"walk", "march", "jump", "step", "kick", "balance", "squat", "dance"}
+PHYSICS_HZ = 240
+# PyBullet's position motors (an implicit PD, stable even on the arms' tiny roll inertia, where an
+# explicit PD at 240 Hz is not), capped at the URDF's effort limits. Gains are PyBullet's
+# dimensionless error-reduction factors.
+POSITION_GAIN = 0.3
+VELOCITY_GAIN = 1.0
+
+
+@dataclass
+class CheckResult:
+    name: str
+    passed: bool
+    summary: str
+    details: dict = field(default_factory=dict)
+
+
+@dataclass
+class ValidationReport:
+    text: str
+    duration_s: float
+    checks: list[CheckResult]
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+    def check(self, name: str) -> CheckResult:
+        return next(c for c in self.checks if c.name == name)
+
+    def to_dict(self) -> dict:
+        return {"text": self.text, "duration_s": self.duration_s, "passed": self.passed,
+                "thresholds": THRESHOLDS, "checks": [asdict(c) for c in self.checks]}
+
+
+class _Sim:
+    """A PyBullet DIRECT world with the robot and a ground plane; joints mapped by name."""
+
+    def __init__(self, fixed: bool, floor: bool = True):
+        import pybullet as pb
+
+        self.pb = pb
+        self.client = pb.connect(pb.DIRECT)
+        c = self.client
+        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        pb.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=c)
+        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        self.plane = pb.createMultiBody(0, plane, physicsClientId=c)
+        flags = pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        self.body = pb.loadURDF(str(urdf_path()), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=fixed, flags=flags,
+                                physicsClientId=c)
+        n = pb.getNumJoints(self.body, physicsClientId=c)
+        names = [pb.getJointInfo(self.body, i, physicsClientId=c)[1].decode() for i in range(n)]
+        self.links = {i: pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(n)}
+        self.links[-1] = pb.getBodyInfo(self.body, physicsClientId=c)[0].decode()
+        self.index = [names.index(j) for j in JOINT_NAMES]
+        if not floor:  # the pelvis hangs at standing height: legs swing freely through the floor
+            for link in range(-1, n):
+                pb.setCollisionFilterPair(self.body, self.plane, link, -1, 0, physicsClientId=c)
+
+    def set_pose(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
+        for k, j in enumerate(self.index):
+            self.pb.resetJointState(self.body, j, float(q[k]), float(qd[k]) if qd is not None else 0.0,
+                                    physicsClientId=self.client)
+
+    def close(self) -> None:
+        self.pb.disconnect(self.client)
+
+
+def _neighbours() -> set[frozenset[str]]:
+    """Pairs of links joined directly or through links without collision geometry (the shoulders)."""
+    robot = load_robot()
+    parent = {j.child: j.parent for j in robot.joints}
+    hollow = {"l_shoulder", "r_shoulder"}
+    pairs = set()
+    for child, p in parent.items():
+        while p in hollow:
+            p = parent[p]
+        pairs.add(frozenset((child, p)))
+    return pairs
+
+
+def check_limits(motion: Motion) -> CheckResult:
+    q = motion.positions
+    below, above = q < LOWER - 1e-6, q > UPPER + 1e-6
+    v = np.abs(np.diff(q, axis=0)) * motion.fps
+    fast = v > VELOCITY_LIMIT * THRESHOLDS["velocity_slack"]
+    joints = sorted({JOINT_NAMES[j] for j in np.flatnonzero((below | above).any(0) | np.pad(fast, ((0, 1), (0, 0))).any(0))})
+    details = {"position_violations": int((below | above).sum()), "velocity_violations": int(fast.sum()),
+               "max_velocity_ratio": float((v / VELOCITY_LIMIT).max()) if len(v) else 0.0, "joints": joints}
+    projection = motion.metadata.get("projection")
+    if projection:  # the file came out of the projection: say what it changed on the way
+        details["projection"] = projection
+    ok = not details["position_violations"] and not details["velocity_violations"]
+    summary = "within limits" if ok else (f"{details['position_violations']} position and {details['velocity_violations']} "
+                                          f"velocity violations ({', '.join(joints)})")
+    return CheckResult("limits", ok, summary, details)
+
+
+def check_kinematic(motion: Motion, allowed: set[frozenset[str]] = ALLOWED_CONTACTS) -> CheckResult:
+    sim = _Sim(fixed=True)
+    pb, c = sim.pb, sim.client
+    neighbours = _neighbours()
+    feet = {"l_foot", "r_foot"}
+    collisions: dict[str, list[int]] = {}
+    ground: dict[str, list[int]] = {}
+    try:
+        for t, q in enumerate(motion.positions):
+            sim.set_pose(q)
+            pb.performCollisionDetection(physicsClientId=c)
+            for cp in pb.getContactPoints(sim.body, sim.body, physicsClientId=c):
+                a, b = sim.links[cp[3]], sim.links[cp[4]]
+                pair = frozenset((a, b))
+                if a == b or pair in neighbours or pair in allowed or cp[8] > 0:
+                    continue
+                collisions.setdefault("-".join(sorted(pair)), []).append(t)
+            for cp in pb.getContactPoints(sim.body, sim.plane, physicsClientId=c):
+                link = sim.links[cp[3]]
+                depth = -cp[8]
+                if (link in feet and depth > THRESHOLDS["foot_penetration_m"]) or (link not in feet and depth > 0):
+                    ground.setdefault(link, []).append(t)
+    finally:
+        sim.close()
+    frames = lambda d: {k: sorted(set(v))[:20] for k, v in d.items()}  # first frames of each, for the report
+    ok = not collisions and not ground
+    parts = []
+    if collisions:
+        parts.append("self-collision " + ", ".join(f"{k} ({len(set(v))} frames)" for k, v in collisions.items()))
+    if ground:
+        parts.append("below ground " + ", ".join(f"{k} ({len(set(v))} frames)" for k, v in ground.items()))
+    return CheckResult("kinematic", ok, "; ".join(parts) or "no self-collision, nothing below the ground",
+                       {"self_collisions": frames(collisions), "below_ground": frames(ground)})
+
+
+def _targets(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
+    """Joint targets and target velocities at the physics rate (linear between frames)."""
+    n = int(round(motion.duration * PHYSICS_HZ))
+    t = np.arange(n) / PHYSICS_HZ
+    q = np.stack([np.interp(t, motion.times, motion.positions[:, j]) for j in range(14)], axis=1)
+    qd = np.stack([np.interp(t, motion.times, motion.velocities()[:, j]) for j in range(14)], axis=1)
+    return q, qd
+
+
+def _pd_replay(motion: Motion, fixed: bool):
+    """Track the motion with the position motors; yields per physics step (sim, q_target, q, torque)."""
+    sim = _Sim(fixed=fixed, floor=not fixed)
+    pb, c = sim.pb, sim.client
+    q_ref, qd_ref = _targets(motion)
+    sim.set_pose(q_ref[0], qd_ref[0])
+    if not fixed:  # put the soles on the ground for the starting pose
+        fk = forward_kinematics(q_ref[0])
+        lowest = min(fk["l_foot"][0, 2], fk["r_foot"][0, 2])
+        pb.resetBasePositionAndOrientation(sim.body, [0, 0, STANDING_PELVIS_HEIGHT - lowest + 0.002], [0, 0, 0, 1],
+                                           physicsClientId=c)
+    try:
+        for k in range(len(q_ref)):
+            pb.setJointMotorControlArray(sim.body, sim.index, pb.POSITION_CONTROL, targetPositions=q_ref[k].tolist(),
+                                         targetVelocities=qd_ref[k].tolist(), forces=EFFORT_LIMIT.tolist(),
+                                         positionGains=[POSITION_GAIN] * 14, velocityGains=[VELOCITY_GAIN] * 14,
+                                         physicsClientId=c)
+            pb.stepSimulation(physicsClientId=c)
+            states = pb.getJointStates(sim.body, sim.index, physicsClientId=c)
+            yield sim, q_ref[k], np.array([s[0] for s in states]), np.array([s[3] for s in states])
+    finally:
+        sim.close()
+
+
+def check_dynamic(motion: Motion) -> CheckResult:
+    err, torque = [], []
+    for _, target, q, tau in _pd_replay(motion, fixed=True):
+        err.append(target - q)
+        torque.append(tau)
+    err, torque = np.array(err), np.array(torque)
+    rmse = np.sqrt((err**2).mean(0))
+    peak = np.abs(torque).max(0)
+    saturated = (np.abs(torque) >= EFFORT_LIMIT * 0.999).mean(0)
+    bad = [JOINT_NAMES[j] for j in range(14)
+           if rmse[j] > THRESHOLDS["tracking_rmse_rad"] or saturated[j] > THRESHOLDS["saturation_share"]]
+    worst = int(np.argmax(rmse))
+    summary = (f"tracking RMSE max {rmse[worst]:.3f} rad ({JOINT_NAMES[worst]}), peak torque "
+               f"{(peak / EFFORT_LIMIT).max() * 100:.0f}% of limit" + (f"; poor tracking: {', '.join(bad)}" if bad else ""))
+    return CheckResult("dynamic", not bad, summary, {
+        "tracking_rmse_rad": dict(zip(JOINT_NAMES, rmse.round(4).tolist())),
+        "peak_torque_nm": dict(zip(JOINT_NAMES, peak.round(2).tolist())),
+        "saturation_share": dict(zip(JOINT_NAMES, saturated.round(4).tolist()))})
+
+
+def _inside(point: np.ndarray, polygon: np.ndarray) -> bool:
+    """Point in a convex polygon (vertices counter-clockwise)."""
+    edges = np.roll(polygon, -1, axis=0) - polygon
+    rel = point[None] - polygon
+    return bool((edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0] >= -1e-9).all())
+
+
+def _hull(points: np.ndarray) -> np.ndarray:
+    from scipy.spatial import ConvexHull
+
+    return points[ConvexHull(points).vertices]
+
+
+def is_locomotion(motion: Motion) -> bool:
+    kind = motion.metadata.get("tags", {}).get("kind")
+    if kind:
+        return kind in LOCOMOTION_KINDS
+    text = motion.text.lower()
+    return any(w in text for w in LOCOMOTION_WORDS)
+
+
+def check_standing(motion: Motion) -> CheckResult:
+    import pybullet as pb
+
+    heights, tilts, outside, fell_at = [], [], 0, None
+    corners = np.array([[sx * FOOT_SIZE[0] / 2, sy * FOOT_SIZE[1] / 2] for sx in (-1, 1) for sy in (-1, 1)])
+    samples = 0
+    every = max(1, PHYSICS_HZ // 50)
+    for k, (sim, _, _, _) in enumerate(_pd_replay(motion, fixed=False)):
+        if k % every:
+            continue
+        pos, orn = pb.getBasePositionAndOrientation(sim.body, physicsClientId=sim.client)
+        up = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)[:, 2]
+        tilt = float(np.arccos(np.clip(up[2], -1, 1)))
+        heights.append(pos[2])
+        tilts.append(tilt)
+        if fell_at is None and (pos[2] < THRESHOLDS["fall_pelvis_height_m"] or tilt > THRESHOLDS["fall_tilt_rad"]):
+            fell_at = k / PHYSICS_HZ
+        # support polygon: sole corners of the feet touching the ground
+        support, com, mass = [], np.zeros(3), 0.0
+        for j, link in sim.links.items():
+            dyn = pb.getDynamicsInfo(sim.body, j, physicsClientId=sim.client)
+            if j == -1:
+                p, _ = pb.getBasePositionAndOrientation(sim.body, physicsClientId=sim.client)
+                inertial = pb.multiplyTransforms(p, orn, dyn[3], dyn[4])[0]
+            else:
+                inertial = pb.getLinkState(sim.body, j, physicsClientId=sim.client)[0]
+            com += dyn[0] * np.array(inertial)
+            mass += dyn[0]
+            if link in ("l_foot", "r_foot") and pb.getContactPoints(sim.body, sim.plane, j, -1, physicsClientId=sim.client):
+                state = pb.getLinkState(sim.body, j, physicsClientId=sim.client)
+                for cx, cy in corners:
+                    local = (FOOT_SOLE_CENTER[0] + cx, FOOT_SOLE_CENTER[1] + cy, FOOT_SOLE_CENTER[2])
+                    support.append(pb.multiplyTransforms(state[4], state[5], local, [0, 0, 0, 1])[0][:2])
+        samples += 1
+        com = com / mass
+        if len(support) < 3 or not _inside(com[:2], _hull(np.array(support))):
+            outside += 1
+    share = outside / max(1, samples)
+    fell = fell_at is not None
+    ok = not fell and share <= THRESHOLDS["com_outside_share"]
+    summary = (f"fell at {fell_at:.2f} s" if fell else "stayed upright") + \
+        f"; min pelvis height {min(heights):.2f} m, max tilt {max(tilts):.2f} rad; CoM outside support {100 * share:.0f}% of frames"
+    return CheckResult("standing", ok, summary, {"fell": fell, "fell_at_s": fell_at, "min_pelvis_height_m": float(min(heights)),
+                                                  "max_tilt_rad": float(max(tilts)), "com_outside_share": share})
+
+
+def validate(motion: Motion, standing: bool | None = None) -> ValidationReport:
+    """All checks; ``standing`` forces the floating-base check on or off (default: off for locomotion)."""
+    checks = [check_limits(motion), check_kinematic(motion), check_dynamic(motion)]
+    if standing if standing is not None else not is_locomotion(motion):
+        checks.append(check_standing(motion))
+    return ValidationReport(motion.text, motion.duration, checks)
+
+
+def replay_gui(motion: Motion) -> None:
+    """Show the motion on the robot in PyBullet's GUI (real time, pelvis fixed). Needs a display."""
+    import os
+    import time
+
+    import pybullet as pb
+
+    if not os.environ.get("DISPLAY"):
+        raise MotionError("--gui needs a display (DISPLAY is not set)")
+    client = pb.connect(pb.GUI)
+    try:
+        body = pb.loadURDF(str(urdf_path()), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=True, physicsClientId=client)
+        names = [pb.getJointInfo(body, i, physicsClientId=client)[1].decode() for i in range(14)]
+        index = [names.index(j) for j in JOINT_NAMES]
+        for q in motion.positions:
+            for k, j in enumerate(index):
+                pb.resetJointState(body, j, float(q[k]), physicsClientId=client)
+            time.sleep(1.0 / motion.fps)
+    finally:
+        pb.disconnect(client)
+
+
+def format_report(report: ValidationReport, title: str | None = None) -> str:
+    head = f"{title}: " if title else ""
+    lines = [f"{head}\"{report.text}\" ({report.duration_s:.2f} s): {'PASS' if report.passed else 'FAIL'}"]
+    for c in report.checks:
+        lines.append(f"  {c.name:<10} {'ok  ' if c.passed else 'FAIL'}  {c.summary}")
+    return "\n".join(lines)
+
+
+def write_json(reports: list[ValidationReport], path: str | Path) -> None:
+    from .. import atomic
+
+    data = reports[0].to_dict() if len(reports) == 1 else {"motions": [r.to_dict() for r in reports]}
+    atomic.write_text(path, json.dumps(data, indent=2))

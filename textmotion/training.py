@@ -1,0 +1,218 @@
+"""The diffusion trainer: dataset -> text embeddings -> length-bucketed batches -> AdamW + EMA,
+with atomic, resumable checkpoints (safetensors and JSON only) and a progress bar.
+
+A run folder holds ``model.safetensors`` + ``config.json`` (the EMA weights, what sampling
+uses) and ``train_state.safetensors`` (raw weights, optimiser moments, step and RNG state, all
+in one file so that a kill between writes can never pair mismatched halves).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+import tomllib
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from . import atomic
+from .dataset import load_dataset
+from .diffusion.model import ModelConfig, MotionDiffusion
+from .text import TextEncoder, check_compatible
+
+
+@dataclass
+class TrainConfig:
+    steps: int = 12000
+    batch_size: int = 64
+    lr: float = 1e-3
+    warmup: int = 300
+    weight_decay: float = 0.0
+    ema_decay: float = 0.999
+    cond_drop: float = 0.1
+    grad_clip: float = 1.0
+    checkpoint_every: int = 500
+    seed: int = 0
+    model: ModelConfig = field(default_factory=ModelConfig)
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> TrainConfig:
+        with open(path, "rb") as f:
+            d = tomllib.load(f)
+        model = ModelConfig.from_dict(d.pop("model", {}))
+        unknown = set(d) - set(cls.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"{path}: unknown settings {sorted(unknown)}")
+        return cls(**d, model=model)
+
+
+class ClipBank:
+    """Training clips at the model's frame rate with their caption embeddings, batched by length."""
+
+    def __init__(self, clips: list, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int,
+                 progress: bool = True):
+        self.motions = [m.resample(fps).positions for m, _, _ in clips]
+        self.captions = [texts for _, texts, _ in clips]
+        unique = sorted({t for texts in self.captions for t in texts})
+        index = {t: i for i, t in enumerate(unique)}
+        self.caption_ids = [[index[t] for t in texts] for texts in self.captions]
+        if progress:
+            print(f"encoding {len(unique)} captions (cached after the first run)", flush=True)
+        embs = encoder.encode(unique)
+        self.pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
+        length = min(max_tokens, max(len(e.tokens) for e in embs))
+        self.tokens = torch.zeros(len(embs), length, embs[0].tokens.shape[1], dtype=torch.float16)
+        self.pad = torch.ones(len(embs), length, dtype=torch.bool)
+        for i, e in enumerate(embs):
+            n = min(length, len(e.tokens))
+            self.tokens[i, :n] = torch.from_numpy(e.tokens[:n]).half()
+            self.pad[i, :n] = False
+        lengths = np.array([len(m) for m in self.motions])
+        self.multiple = frame_multiple
+        bucket = (lengths + 15) // 16  # similar lengths batch together: little padding
+        self.buckets = [np.flatnonzero(bucket == b) for b in np.unique(bucket)]
+        self.bucket_p = np.array([len(b) for b in self.buckets], dtype=np.float64)
+        self.bucket_p /= self.bucket_p.sum()
+
+    def stats(self) -> tuple[torch.Tensor, torch.Tensor]:
+        allq = np.concatenate(self.motions)
+        return torch.from_numpy(allq.mean(0)), torch.from_numpy(allq.std(0).clip(min=0.02))
+
+    def batch(self, rng: np.random.Generator, size: int):
+        bucket = self.buckets[rng.choice(len(self.buckets), p=self.bucket_p)]
+        idx = rng.choice(bucket, size=size, replace=len(bucket) < size)
+        n = max(len(self.motions[i]) for i in idx)
+        n = -(-n // self.multiple) * self.multiple
+        x = np.empty((size, n, self.motions[idx[0]].shape[1]), dtype=np.float32)
+        mask = np.zeros((size, n), dtype=bool)
+        caps = []
+        for k, i in enumerate(idx):
+            m = self.motions[i]
+            x[k, :len(m)] = m
+            x[k, len(m):] = m[-1]  # pad by holding the last pose: natural content, masked out of the loss
+            mask[k, :len(m)] = True
+            caps.append(self.caption_ids[i][rng.integers(len(self.caption_ids[i]))])
+        caps = torch.tensor(caps)
+        return (torch.from_numpy(x), torch.from_numpy(mask), self.pooled[caps], self.tokens[caps].float(), self.pad[caps])
+
+
+def _device(name: str | None) -> torch.device:
+    if name:
+        return torch.device(name)
+    return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+
+
+def _lr(cfg: TrainConfig, step: int) -> float:
+    if step < cfg.warmup:
+        return cfg.lr * (step + 1) / cfg.warmup
+    progress = (step - cfg.warmup) / max(1, cfg.steps - cfg.warmup)
+    return cfg.lr * (0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * min(1.0, progress))))
+
+
+def _save_state(path: Path, model, ema, opt, step: int, rng: np.random.Generator, cfg: TrainConfig, extra: dict) -> None:
+    from safetensors.torch import save_file
+
+    tensors = {f"model.{k}": v.detach().cpu().contiguous() for k, v in model.state_dict().items()}
+    tensors.update({f"ema.{k}": v.detach().cpu().contiguous() for k, v in ema.state_dict().items()})
+    names = {id(p): n for n, p in model.named_parameters()}
+    for group in opt.param_groups:
+        for p in group["params"]:
+            for key, value in opt.state.get(p, {}).items():
+                if torch.is_tensor(value):
+                    tensors[f"opt.{names[id(p)]}.{key}"] = value.detach().cpu().contiguous().reshape(value.shape)
+    meta = {"step": str(step), "rng": json.dumps(rng.bit_generator.state), "train_config": json.dumps(asdict(cfg)),
+            "extra": json.dumps(extra)}
+    atomic.write_with(path, lambda tmp: save_file(tensors, str(tmp), metadata=meta))
+
+
+def _load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
+    from safetensors import safe_open
+
+    with safe_open(str(path), "pt", device=str(device)) as f:
+        meta = f.metadata()
+        tensors = {k: f.get_tensor(k) for k in f.keys()}
+    model.load_state_dict({k[6:]: v for k, v in tensors.items() if k.startswith("model.")})
+    ema.load_state_dict({k[4:]: v for k, v in tensors.items() if k.startswith("ema.")})
+    params = dict(model.named_parameters())
+    for key, value in tensors.items():
+        if key.startswith("opt."):
+            name, _, slot = key[4:].rpartition(".")
+            opt.state[params[name]][slot] = value
+    return int(meta["step"]), json.loads(meta["rng"])
+
+
+def train(data: str | Path | list[str | Path], out: str | Path, config: TrainConfig | None = None, resume: bool = False,
+          init: str | Path | None = None, text_encoder: str | Path | None = None, device: str | None = None,
+          progress: bool = True) -> Path:
+    """Train (or fine-tune from ``init``) on one or more datasets; returns the run folder."""
+    from tqdm import tqdm
+
+    cfg = config or TrainConfig()
+    out = Path(out)
+    dev = _device(device)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    encoder = TextEncoder(text_encoder)
+    sources = [data] if isinstance(data, (str, Path)) else list(data)
+    clips = [c for d in sources for c in load_dataset(d, split="train")]
+
+    if init is not None:
+        model, init_config = MotionDiffusion.load(init)
+        check_compatible(init_config["encoder"], encoder.info)
+        cfg.model = model.config
+    else:
+        cfg.model.encoder = encoder.info.to_dict()
+        cfg.model.text_dim = encoder.info.dim
+        model = MotionDiffusion(cfg.model)
+    bank = ClipBank(clips, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, progress)
+    if init is None:
+        model.mean, model.std = bank.stats()
+    model.to(dev).train()
+    ema = MotionDiffusion(cfg.model).to(dev)
+    ema.load_state_dict(model.state_dict())
+    ema.requires_grad_(False)
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    state_path = out / "train_state.safetensors"
+    step = 0
+    if resume and state_path.exists():
+        step, rng_state = _load_state(state_path, model, ema, opt, dev)
+        rng.bit_generator.state = rng_state
+        torch.manual_seed(cfg.seed + step)
+    extra = {"data": [str(d) for d in sources], "clips": len(clips), "train_config": asdict(cfg) | {"model": None}}
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "log.jsonl").touch()
+    started, smoothed = time.time(), None
+    bar = tqdm(total=cfg.steps, initial=step, desc="train", unit="step", disable=not progress, dynamic_ncols=True)
+    try:
+        while step < cfg.steps:
+            for group in opt.param_groups:
+                group["lr"] = _lr(cfg, step)
+            x, mask, pooled, tokens, pad = (t.to(dev) for t in bank.batch(rng, cfg.batch_size))
+            loss = model.loss(x, mask, pooled, tokens, pad, cfg.cond_drop)
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
+            opt.step()
+            with torch.no_grad():
+                decay = min(cfg.ema_decay, (1 + step) / (10 + step))
+                for e, p in zip(ema.parameters(), model.parameters()):
+                    e.lerp_(p, 1 - decay)
+                for e, b in zip(ema.buffers(), model.buffers()):
+                    e.copy_(b)
+            step += 1
+            value = loss.item()
+            smoothed = value if smoothed is None else 0.98 * smoothed + 0.02 * value
+            bar.set_postfix(loss=f"{smoothed:.4f}", lr=f"{_lr(cfg, step):.1e}")
+            bar.update(1)
+            if step % 50 == 0:
+                with open(out / "log.jsonl", "a") as f:
+                    f.write(json.dumps({"step": step, "loss": smoothed, "time_s": round(time.time() - started, 1)}) + "\n")
+            if step % cfg.checkpoint_every == 0 or step == cfg.steps:
+                ema.save(out, extra | {"step": step})
+                _save_state(state_path, model, ema, opt, step, rng, cfg, extra)
+    finally:
+        bar.close()
+    return out
