@@ -82,6 +82,16 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_eval(args: argparse.Namespace) -> int:
+    from .evaluation import evaluate, to_markdown
+
+    result = evaluate(args.model, args.data, args.out, per_kind=args.per_kind, seed=args.seed, steps=args.steps,
+                      guidance=args.guidance, sampler=args.sampler, evaluator_path=args.evaluator)
+    print(to_markdown(result))
+    print(f"wrote {args.out / 'results.md'} and {args.out / 'results.json'}")
+    return 0
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     from .motion import Motion
     from .sim.validate import format_report, validate, write_json
@@ -103,6 +113,13 @@ def cmd_validate(args: argparse.Namespace) -> int:
             replay_gui(motion)
     _after_motion(args, motions, validation=reports)
     return 1 if args.strict and not all(r.passed for r in reports) else 0
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    from .viz.rerun import view
+
+    view(args.file)
+    return 0
 
 
 def _slug(text: str) -> str:
@@ -211,6 +228,18 @@ def build_parser() -> argparse.ArgumentParser:
     _add_viz(p, validate=False)
     p.set_defaults(func=cmd_validate)
 
+    p = sub.add_parser("eval", help="score a model on a dataset's held-out captions")
+    p.add_argument("--model", type=Path, help="checkpoint (default: the shipped model)")
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--out", type=Path, default=Path("eval/results"))
+    p.add_argument("--per-kind", type=_count, default=20)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--steps", type=_count)
+    p.add_argument("--guidance", type=float)
+    p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
+    p.add_argument("--evaluator", type=Path, help="a trained evaluator to reuse (default: train one into --out)")
+    p.set_defaults(func=cmd_eval)
+
     p = sub.add_parser("train", help="train (or fine-tune) the diffusion model on datasets")
     p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")
     p.add_argument("--out", type=Path, required=True, help="run folder, e.g. runs/NAME")
@@ -230,6 +259,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--text", help="text stored with the motion")
     _add_viz(p)
     p.set_defaults(func=cmd_script)
+
+    p = sub.add_parser("view", help="open a motion file or .rrd recording in the Rerun viewer")
+    p.add_argument("file", type=Path)
+    p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")
     p.add_argument("file", type=Path)

@@ -123,6 +123,7 @@ def _save_state(path: Path, model, ema, opt, step: int, rng: np.random.Generator
             for key, value in opt.state.get(p, {}).items():
                 if torch.is_tensor(value):
                     tensors[f"opt.{names[id(p)]}.{key}"] = value.detach().cpu().contiguous().reshape(value.shape)
+    tensors["torch_rng"] = torch.get_rng_state()
     meta = {"step": str(step), "rng": json.dumps(rng.bit_generator.state), "train_config": json.dumps(asdict(cfg)),
             "extra": json.dumps(extra)}
     atomic.write_with(path, lambda tmp: save_file(tensors, str(tmp), metadata=meta))
@@ -134,6 +135,7 @@ def _load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
     with safe_open(str(path), "pt", device=str(device)) as f:
         meta = f.metadata()
         tensors = {k: f.get_tensor(k) for k in f.keys()}
+    torch.set_rng_state(tensors.pop("torch_rng").cpu())
     model.load_state_dict({k[6:]: v for k, v in tensors.items() if k.startswith("model.")})
     ema.load_state_dict({k[4:]: v for k, v in tensors.items() if k.startswith("ema.")})
     params = dict(model.named_parameters())
@@ -180,7 +182,6 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     if resume and state_path.exists():
         step, rng_state = _load_state(state_path, model, ema, opt, dev)
         rng.bit_generator.state = rng_state
-        torch.manual_seed(cfg.seed + step)
     extra = {"data": [str(d) for d in sources], "clips": len(clips), "train_config": asdict(cfg) | {"model": None}}
     out.mkdir(parents=True, exist_ok=True)
     (out / "log.jsonl").touch()

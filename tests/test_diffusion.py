@@ -1,0 +1,150 @@
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from textmotion.api import GenerationError, load_model
+from textmotion.cli import main
+from textmotion.diffusion.model import CheckpointError, MotionDiffusion
+from textmotion.diffusion.schedule import SAMPLERS, Schedule
+from textmotion.motion import Motion, project
+from textmotion.synth import write_dataset
+from textmotion.training import TrainConfig, train
+
+TINY = Path(__file__).parent.parent / "train" / "tiny.toml"
+
+
+@pytest.mark.parametrize("name", sorted(SAMPLERS))
+@pytest.mark.parametrize("steps, tolerance", [(200, 0.02), (20, 0.12)])
+def test_samplers_recover_a_gaussian_with_the_exact_denoiser(name, steps, tolerance):
+    """For data ~ N(mu, s^2) the ideal x0 predictor is known in closed form; a correct sampler
+    driven by it must reproduce the data distribution, ever closer with more steps."""
+    schedule = Schedule()
+    mu, s = 0.7, 0.5
+    sampler = SAMPLERS[name](schedule)
+    sampler.set_timesteps(steps)
+    gen = torch.Generator().manual_seed(0)
+    x = torch.randn(20000, generator=gen)
+    for i, t in enumerate(sampler.timesteps):
+        ab = schedule.alphas_cumprod[t]
+        # E[x0 | x_t] for a Gaussian prior
+        x0 = mu + ab.sqrt() * s**2 / (ab * s**2 + 1 - ab) * (x - ab.sqrt() * mu)
+        x = sampler.step(x0, i, x)
+    assert float(x.mean()) == pytest.approx(mu, abs=0.02)
+    assert float(x.std()) == pytest.approx(s, rel=tolerance)
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("tiny")
+    data = write_dataset(root / "data", 48, seed=1, workers=1, progress=False)
+    cfg = TrainConfig.from_toml(TINY)
+    out = train(data, root / "run", cfg, progress=False)
+    return data, out, cfg
+
+
+def test_training_lowers_the_loss_and_writes_a_safetensors_checkpoint(tiny_run):
+    _, out, cfg = tiny_run
+    log = [json.loads(l) for l in (out / "log.jsonl").read_text().splitlines()]
+    assert (out / "model.safetensors").exists() and (out / "config.json").exists()
+    config = json.loads((out / "config.json").read_text())
+    assert config["encoder"]["name"] == "all-MiniLM-L6-v2" and config["step"] == cfg.steps
+    model, _ = MotionDiffusion.load(out)
+    assert float(model.std.min()) > 0  # per-joint normalisation travels with the model
+    assert not list(out.glob(".*")), "temporary files left behind"
+
+
+def test_loss_falls(tmp_path):
+    data = write_dataset(tmp_path / "d", 16, seed=2, workers=1, progress=False)
+    cfg = TrainConfig.from_toml(TINY)
+    cfg.steps, cfg.checkpoint_every, cfg.warmup = 300, 300, 20
+    out = train(data, tmp_path / "run", cfg, progress=False)
+    log = [json.loads(l)["loss"] for l in (out / "log.jsonl").read_text().splitlines()]
+    assert log[-1] < 0.7 * log[0]
+
+
+def test_training_is_reproducible(tiny_run, tmp_path):
+    data, out, cfg = tiny_run
+    again = train(data, tmp_path / "again", TrainConfig.from_toml(TINY), progress=False)
+    a, b = MotionDiffusion.load(out)[0].state_dict(), MotionDiffusion.load(again)[0].state_dict()
+    assert all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_killed_training_resumes_to_the_same_weights(tiny_run, tmp_path):
+    """SIGKILL a run after its first checkpoint, resume it, and land where an uninterrupted run does."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    data, _, _ = tiny_run
+    config = tmp_path / "cfg.toml"
+    config.write_text(TINY.read_text().replace("steps = 30", "steps = 400"))
+    cmd = [sys.executable, "-m", "textmotion", "train", "--data", str(data), "--config", str(config)]
+    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    state = tmp_path / "killed" / "train_state.safetensors"
+    deadline = time.time() + 120
+    while not state.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert state.exists()
+    MotionDiffusion.load(tmp_path / "killed")  # whatever was on disk at the kill is a whole checkpoint
+    cfg = TrainConfig.from_toml(config)
+    train(data, tmp_path / "killed", cfg, resume=True, progress=False)
+    train(data, tmp_path / "straight", TrainConfig.from_toml(config), progress=False)
+    a = MotionDiffusion.load(tmp_path / "killed")[0].state_dict()
+    b = MotionDiffusion.load(tmp_path / "straight")[0].state_dict()
+    assert all(torch.allclose(a[k], b[k], atol=1e-6) for k in a)
+
+
+def test_generate_from_a_checkpoint(tiny_run):
+    _, out, _ = tiny_run
+    model = load_model(out)
+    motions = model.generate("wave goodbye", duration=2.0, num_samples=3, seed=0)
+    assert len(motions) == 3
+    for m in motions:
+        assert m.positions.shape == (100, 14) and m.fps == 50.0 and m.text == "wave goodbye"
+        assert project(m)[1].frames_changed == 0  # already projected
+    same = model.generate("wave goodbye", duration=2.0, num_samples=3, seed=0)
+    np.testing.assert_array_equal(motions[0].positions, same[0].positions)
+    for bad, match in [(dict(text=""), "empty"), (dict(text="x", duration=11), "between 1 and 10"),
+                       (dict(text="x", duration=0.5), "between"), (dict(text="x", steps=0), "steps"),
+                       (dict(text="x", guidance=-1), "guidance")]:
+        with pytest.raises(GenerationError, match=match):
+            model.generate(**bad)
+
+
+def test_cli_sample_and_its_errors(tiny_run, tmp_path, capsys):
+    _, out, _ = tiny_run
+    target = tmp_path / "wave.npz"
+    assert main(["sample", "wave goodbye", "--model", str(out), "--num-samples", "2", "--seed", "1",
+                 "--duration", "2", "--out", str(target)]) == 0
+    printed = capsys.readouterr().out
+    assert "projection" in printed
+    assert Motion.load(tmp_path / "wave_0.npz").num_frames == 100 and (tmp_path / "wave_1.npz").exists()
+    assert main(["sample", "  ", "--model", str(out), "--out", str(target)]) == 2
+    assert main(["sample", "wave", "--model", str(out), "--duration", "12", "--out", str(target)]) == 2
+    assert main(["sample", "wave", "--model", str(tmp_path / "nope"), "--out", str(target)]) == 2
+    assert "no such checkpoint" in capsys.readouterr().err
+    (tmp_path / "junk.safetensors").write_bytes(b"junk")
+    assert main(["sample", "wave", "--model", str(tmp_path / "junk.safetensors"), "--out", str(target)]) == 2
+    with pytest.raises(SystemExit):
+        main(["sample", "wave", "--sampler", "euler"])
+
+
+def test_a_checkpoint_refuses_a_different_text_encoder(tiny_run, tmp_path):
+    import shutil
+
+    from textmotion.text import TextEncoderError, default_encoder_dir
+
+    _, out, _ = tiny_run
+    other = tmp_path / "other-encoder"
+    shutil.copytree(default_encoder_dir(), other)
+    with open(other / "model.safetensors", "r+b") as f:
+        f.seek(-4, 2); f.write(b"\0\0\0\1")
+    with pytest.raises(TextEncoderError, match="trained with text encoder"):
+        load_model(out, text_encoder=other)

@@ -1,0 +1,69 @@
+import numpy as np
+import pytest
+from rerun.chunk import RrdReader
+
+from textmotion.cli import main
+from textmotion.robot import JOINT_NAMES
+from textmotion.sim.validate import validate
+from textmotion.synth import sample_clip
+from textmotion.viz.rerun import log_motions
+
+
+def _chunks(path):
+    out = {}
+    for c in RrdReader(str(path)).stream():
+        out.setdefault(str(c.entity_path), []).append(c.to_record_batch())
+    return out
+
+
+def _column(batches, name):
+    return np.concatenate([np.asarray(b.column(name).to_pylist(), dtype=object) for b in batches if name in b.schema.names])
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory):
+    path = tmp_path_factory.mktemp("rrd") / "wave.rrd"
+    motions = [sample_clip(np.random.default_rng(i), kind="wave").motion for i in range(2)]
+    log_motions(motions, path=path, validation=[validate(m, standing=False) for m in motions])
+    return path, motions, _chunks(path)
+
+
+def test_recording_has_robot_joint_series_prompt_and_checks(recording):
+    _, motions, chunks = recording
+    assert "/prompt" in chunks and "/validation" in chunks
+    for i in range(2):
+        assert any(p.startswith(f"/sample_{i}/humanoid14/visual_geometries") for p in chunks), "URDF geometry"
+        assert f"/sample_{i}/com" in chunks
+        for name in JOINT_NAMES:
+            assert f"/sample_{i}/joints/{name}" in chunks
+            assert f"/sample_{i}/joints/limits/{name}_lower" in chunks
+
+
+def test_joint_series_have_one_value_per_frame_over_the_motion(recording):
+    _, motions, chunks = recording
+    for i, m in enumerate(motions):
+        batches = [b for b in chunks[f"/sample_{i}/joints/l_shoulder_pitch"] if "time" in b.schema.names]
+        values = np.concatenate([np.concatenate(b.column("Scalars:scalars").to_pylist()) for b in batches])
+        times = np.concatenate([np.asarray(b.column("time").cast("int64").to_pylist()) for b in batches]) / 1e9
+        assert len(values) == m.num_frames
+        np.testing.assert_allclose(values, m.joint("l_shoulder_pitch"), atol=1e-6)
+        assert times.min() == pytest.approx(0.0) and times.max() == pytest.approx(m.times[-1], abs=1e-6)
+
+
+def test_robot_transforms_change_over_time(recording):
+    _, motions, chunks = recording
+    moving = JOINT_NAMES[int(np.ptp(motions[0].positions, axis=0).argmax())]
+    batches = chunks[f"/sample_0/transforms/{moving}"]
+    quats = [q for b in batches for q in b.column([n for n in b.schema.names if "quaternion" in n.lower()][0]).to_pylist()]
+    assert len(quats) == motions[0].num_frames
+    assert len({tuple(np.round(np.ravel(q), 4)) for q in quats}) > 10
+
+
+def test_cli_records_and_never_spawns_without_a_display(tmp_path, monkeypatch, capsys):
+    clip = sample_clip(np.random.default_rng(0), kind="nod").motion.save(tmp_path / "nod.npz")
+    assert main(["validate", str(clip), "--rerun", str(tmp_path / "v.rrd")]) == 0
+    assert (tmp_path / "v.rrd").stat().st_size > 0
+    monkeypatch.delenv("DISPLAY", raising=False)
+    assert main(["validate", str(clip), "--rerun-spawn"]) == 2
+    assert "display" in capsys.readouterr().err
+    assert main(["view", str(clip)]) == 2

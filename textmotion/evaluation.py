@@ -1,0 +1,137 @@
+"""``textmotion eval``: score a model on a dataset's held-out captions.
+
+* semantic accuracy per kind, by the rule checks of ``semantics`` (side included), with side
+  errors (the motion fits the other side) and count accuracy where the caption names a count;
+* R-precision (top-1/top-3), FID, diversity and multimodality from the contrastive evaluator,
+  with the same figures for the real held-out data beside them;
+* physical figures: share of frames the projection changed, velocity-limit violations before
+  projection, jerk against the data's.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from . import atomic, evaluator, semantics
+from .dataset import load_dataset
+from .motion import Motion
+
+
+def _jerk(m: Motion) -> float:
+    return float(np.abs(np.diff(m.positions, n=3, axis=0)).mean() * m.fps**3)
+
+
+def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, per_kind: int = 20, seed: int = 0,
+             steps: int | None = None, guidance: float | None = None, sampler: str = "dpmpp",
+             evaluator_path: str | Path | None = None, progress: bool = True) -> dict:
+    from tqdm import tqdm
+
+    from .api import TextMotionModel
+
+    out = Path(out)
+    model = TextMotionModel(model_path)
+    heldout = load_dataset(data, split="heldout")
+    by_kind: dict[str, list] = defaultdict(list)
+    for clip in heldout:
+        kind = clip[2].get("kind")
+        if kind in semantics.CHECKS and len(by_kind[kind]) < per_kind:
+            by_kind[kind].append(clip)
+    cases = [c for k in sorted(by_kind) for c in by_kind[k]]
+
+    rows, generated, reals, captions = [], [], [], []
+    for i, (real, texts, tags) in enumerate(tqdm(cases, desc="eval", disable=not progress)):
+        duration = float(np.clip(real.duration, 1.0, 10.0))
+        gen = model.generate(texts[0], duration=duration, seed=seed + i, steps=steps, guidance=guidance,
+                             fps=real.fps, sampler=sampler)[0]
+        kind, side = tags["kind"], tags.get("side")
+        failed = semantics.check(gen, kind, side)
+        other = semantics.opposite_side(kind, side)
+        side_error = bool(failed) and other is not None and not semantics.check(gen, kind, other)
+        row = {"kind": kind, "side": side, "text": texts[0], "passed": not failed, "failed": failed,
+               "side_error": side_error, "real_passed": not semantics.check(real, kind, side),
+               "projection_share": gen.metadata["projection"]["share_changed"],
+               "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
+               "jerk": _jerk(gen), "real_jerk": _jerk(real)}
+        if tags.get("count_named") and kind in semantics.COUNTERS:
+            row["count"], row["count_found"] = tags["count"], semantics.count(gen, kind, side)
+        rows.append(row)
+        generated.append(gen)
+        reals.append(real)
+        captions.append(texts[0])
+
+    # the contrastive evaluator: trained on the training split, scored on held-out captions
+    emb = [e.pooled for e in model.encoder.encode(captions)]
+    if evaluator_path and Path(evaluator_path).exists():
+        enc = evaluator.load_evaluator(evaluator_path)
+    else:
+        train = load_dataset(data, split="train")
+        train_texts = [t[0] for _, t, _ in train]
+        train_pooled = np.stack([e.pooled for e in model.encoder.encode(train_texts)])
+        enc = evaluator.train_evaluator([m.resample(evaluator.FPS).positions for m, _, _ in train], train_pooled,
+                                        [t.get("kind", "") for _, _, t in train], progress=progress)
+        evaluator_path = evaluator_path or out / "evaluator.safetensors"
+        evaluator.save_evaluator(enc, evaluator_path)
+    real_f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in reals])
+    gen_f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in generated])
+    pooled = np.stack(emb)
+    multi_cases = [by_kind[k][0] for k in sorted(by_kind)][:10]
+    groups = []
+    for j, (real, texts, _) in enumerate(multi_cases):
+        ms = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), num_samples=5, seed=10_000 + j,
+                            steps=steps, guidance=guidance, sampler=sampler)
+        groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
+    half = len(real_f) // 2
+    summary = {
+        "model": str(model.path), "data": str(data), "cases": len(rows), "steps": steps, "guidance": guidance,
+        "sampler": sampler,
+        "semantic_accuracy": float(np.mean([r["passed"] for r in rows])),
+        "real_semantic_accuracy": float(np.mean([r["real_passed"] for r in rows])),
+        "side_error_rate": float(np.mean([r["side_error"] for r in rows if r["side"] is not None] or [0.0])),
+        "count_accuracy": float(np.mean([r["count"] == r["count_found"] for r in rows if "count" in r] or [float("nan")])),
+        "r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, gen_f, pooled))),
+        "real_r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, real_f, pooled))),
+        "fid": evaluator.fid(real_f, gen_f),
+        "real_fid_half_vs_half": evaluator.fid(real_f[:half], real_f[half:]),
+        "diversity": evaluator.diversity(gen_f), "real_diversity": evaluator.diversity(real_f),
+        "multimodality": evaluator.multimodality(groups),
+        "projection_share_changed": float(np.mean([r["projection_share"] for r in rows])),
+        "velocity_violations_per_clip": float(np.mean([r["velocity_clips"] for r in rows])),
+        "jerk": float(np.mean([r["jerk"] for r in rows])), "real_jerk": float(np.mean([r["real_jerk"] for r in rows])),
+    }
+    kinds = {}
+    for k in sorted(by_kind):
+        rs = [r for r in rows if r["kind"] == k]
+        kinds[k] = {"n": len(rs), "accuracy": float(np.mean([r["passed"] for r in rs])),
+                    "side_errors": int(sum(r["side_error"] for r in rs)),
+                    "real_accuracy": float(np.mean([r["real_passed"] for r in rs]))}
+    result = {"summary": summary, "kinds": kinds, "rows": rows}
+    out.mkdir(parents=True, exist_ok=True)
+    atomic.write_text(out / "results.json", json.dumps(result, indent=2))
+    atomic.write_text(out / "results.md", to_markdown(result))
+    return result
+
+
+def to_markdown(result: dict) -> str:
+    s = result["summary"]
+    lines = ["| kind | n | semantic accuracy | side errors | real data |", "|---|---|---|---|---|"]
+    for k, v in result["kinds"].items():
+        lines.append(f"| {k} | {v['n']} | {100 * v['accuracy']:.0f}% | {v['side_errors']} | {100 * v['real_accuracy']:.0f}% |")
+    lines += ["", "| metric | generated | real held-out |", "|---|---|---|",
+              f"| semantic accuracy | {100 * s['semantic_accuracy']:.1f}% | {100 * s['real_semantic_accuracy']:.1f}% |",
+              f"| side errors | {100 * s['side_error_rate']:.1f}% | |",
+              f"| count accuracy (captions naming a count) | {100 * s['count_accuracy']:.1f}% | |",
+              f"| R-precision top-1 / top-3 | {s['r_precision']['top1']:.3f} / {s['r_precision']['top3']:.3f} | "
+              f"{s['real_r_precision']['top1']:.3f} / {s['real_r_precision']['top3']:.3f} |",
+              f"| FID (vs real held-out) | {s['fid']:.3f} | {s['real_fid_half_vs_half']:.3f} (half vs half) |",
+              f"| diversity | {s['diversity']:.3f} | {s['real_diversity']:.3f} |",
+              f"| multimodality | {s['multimodality']:.3f} | |",
+              f"| frames changed by the projection | {100 * s['projection_share_changed']:.2f}% | |",
+              f"| velocity-limit violations before projection (per clip) | {s['velocity_violations_per_clip']:.2f} | |",
+              f"| mean jerk (rad/s^3) | {s['jerk']:.1f} | {s['real_jerk']:.1f} |",
+              "", f"{s['cases']} held-out captions; sampler {s['sampler']}, steps {s['steps'] or 'default'}, "
+              f"guidance {s['guidance'] or 'default'}."]
+    return "\n".join(lines) + "\n"
