@@ -15,7 +15,7 @@ from .errors import TextMotionError
 from .motion import Motion, project
 
 DEFAULT_STEPS = 10
-DEFAULT_GUIDANCE = 2.5
+DEFAULT_GUIDANCE = 1.5
 DEFAULT_SAMPLER = "dpmpp"
 MIN_DURATION, MAX_DURATION = 1.0, 10.0
 

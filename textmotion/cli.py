@@ -60,6 +60,34 @@ def cmd_data_check(args: argparse.Namespace) -> int:
     return 0 if report.ok(args.strict) else 1
 
 
+def _print_import(out: Path, reports: list[dict]) -> None:
+    for r in reports:
+        clipped = {k: v["max_rad"] if isinstance(v, dict) else v for k, v in r["clipped"].items()}
+        worst = {k: round(v, 3) for k, v in clipped.items() if v > 1e-3}
+        print(f"{r['file']}: {r['frames']} frames ({r['seconds']:.2f} s); clipped by the limits (max rad): "
+              + (", ".join(f"{k} {v}" for k, v in worst.items()) or "nothing"))
+    print(f"wrote {len(reports)} clips to {out} (manifest: {out / 'manifest.jsonl'})")
+
+
+def cmd_import_deepmimic(args: argparse.Namespace) -> int:
+    from .mocap import import_deepmimic
+
+    out, reports = import_deepmimic(args.files, args.out, text=args.text, fps=args.fps)
+    _print_import(out, reports)
+    return 0
+
+
+def cmd_import_csv(args: argparse.Namespace) -> int:
+    import json
+
+    from .mocap import import_csv
+
+    joint_map = json.loads(args.joint_map.read_text()) if args.joint_map else None
+    out, reports = import_csv(args.files, args.out, joint_map, args.text, fps=args.fps)
+    _print_import(out, reports)
+    return 0
+
+
 def cmd_script(args: argparse.Namespace) -> int:
     from . import script
 
@@ -119,6 +147,63 @@ def cmd_view(args: argparse.Namespace) -> int:
     from .viz.rerun import view
 
     view(args.file)
+    return 0
+
+
+def _reference(path: Path | None):
+    from .motion import Motion
+
+    return Motion.load(path) if path else None
+
+
+def cmd_walk_train(args: argparse.Namespace) -> int:
+    from .sim.walk_ppo import train_walk
+
+    out = train_walk(args.out, timesteps=args.timesteps, n_envs=args.n_envs, reference=_reference(args.reference),
+                     randomize=not args.no_randomize, seed=args.seed)
+    print(f"policy written to {out / 'policy.zip'} (normalisation: {out / 'vecnormalize.json'}; TensorBoard: {out / 'tb'})")
+    return 0
+
+
+def _print_walk(result: dict) -> None:
+    print(f"episodes {result['episodes']}: falls {result['falls']} ({100 * result['fall_rate']:.0f}%), "
+          f"distance {result['mean_distance_m']:.2f} m, speed {result['mean_speed_mps']:.2f} m/s, "
+          f"tracking RMSE {result['tracking_rmse_rad']:.3f} rad")
+
+
+def cmd_walk_run(args: argparse.Namespace) -> int:
+    from .sim.walk_env import WalkTrackEnv
+    from .sim.walk_ppo import load_policy, rollout
+
+    policy = load_policy(args.policy)
+    env = WalkTrackEnv(_reference(args.reference), episode_seconds=args.seconds, render_mode="human" if args.gui else None)
+    try:
+        run = rollout(policy, env, args.seconds, seed=args.seed)
+    finally:
+        env.close()
+    print(f"walked {run['distance_m']:.2f} m in {run['seconds']:.1f} s ({run['speed_mps']:.2f} m/s), "
+          f"{'fell' if run['fell'] else 'no fall'}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad")
+    if args.out:
+        run["motion"].save(args.out)
+        print(f"wrote the executed joint angles to {args.out}")
+    _after_motion(args, [run["motion"]])
+    return 0
+
+
+def cmd_walk_eval(args: argparse.Namespace) -> int:
+    from . import atomic
+    from .sim.walk_ppo import evaluate_walk, load_policy
+
+    faults = dict(f.split("=") for f in args.motor_strength or [])
+    result = evaluate_walk(load_policy(args.policy), episodes=args.episodes, seconds=args.seconds, randomize=args.randomize,
+                           reference=_reference(args.reference), obs_noise=args.obs_noise,
+                           motor_strength={k: float(v) for k, v in faults.items()}, seed=args.seed)
+    _print_walk(result)
+    if args.json:
+        import json
+
+        atomic.write_text(args.json, json.dumps(result, indent=2))
+        print(f"wrote {args.json}")
     return 0
 
 
@@ -208,7 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=_positive, default=4.0, help="seconds, 1 to 10 (default 4)")
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=int)
-    p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 2.5)")
+    p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.5)")
     p.add_argument("--steps", type=_count, help="sampler steps (default 10)")
     p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
     p.add_argument("--fps", type=_positive, default=50.0)
@@ -251,6 +336,49 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     p.add_argument("--device", help="cuda, cpu, ... (default: cuda when present)")
     p.set_defaults(func=cmd_train)
+
+    walk = sub.add_parser("walk", help="the PPO walking policy: train, run, evaluate").add_subparsers(
+        dest="walk_command", required=True, metavar="ACTION")
+    p = walk.add_parser("train", help="train a tracking policy with PPO")
+    p.add_argument("--timesteps", type=_count, default=2_000_000)
+    p.add_argument("--n-envs", type=_count, default=2)
+    p.add_argument("--out", type=Path, default=Path("runs/walk"))
+    p.add_argument("--reference", type=Path, help="a walking motion file (default: a synthetic walk)")
+    p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
+    p.add_argument("--seed", type=int, default=0)
+    p.set_defaults(func=cmd_walk_train)
+    for name, helptext in (("run", "run the policy once and report"), ("eval", "evaluate the policy over episodes")):
+        p = walk.add_parser(name, help=helptext)
+        p.add_argument("--policy", type=Path, help="policy.zip or its folder (default: the shipped policy)")
+        p.add_argument("--reference", type=Path, help="a walking motion file to track")
+        p.add_argument("--seconds", type=_positive, default=20.0)
+        p.add_argument("--seed", type=int, default=0)
+        if name == "run":
+            p.add_argument("--gui", action="store_true", help="show PyBullet's GUI (needs a display)")
+            p.add_argument("--out", type=_out_path, help="save the executed joint angles")
+            _add_viz(p, validate=False)
+            p.set_defaults(func=cmd_walk_run)
+        else:
+            p.add_argument("--episodes", type=_count, default=20)
+            p.add_argument("--randomize", action="store_true", help="domain randomisation on")
+            p.add_argument("--obs-noise", type=float, default=0.0, help="observation noise (std)")
+            p.add_argument("--motor-strength", nargs="*", metavar="JOINT=SCALE", help="weaken motors, e.g. l_knee_pitch=0.5")
+            p.add_argument("--json", type=Path)
+            p.set_defaults(func=cmd_walk_eval)
+
+    p = data.add_parser("import-deepmimic", help="retarget DeepMimic motion files into a dataset")
+    p.add_argument("files", type=Path, nargs="+")
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--text", help="caption for every clip (default: from the file name, e.g. 'walk like a person')")
+    p.add_argument("--fps", type=_positive, default=50.0)
+    p.set_defaults(func=cmd_import_deepmimic)
+    p = data.add_parser("import-csv", help="import CSV clips (time column + joints) into a dataset")
+    p.add_argument("files", type=Path, nargs="+")
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--text", required=True, help="caption for the clips")
+    p.add_argument("--joint-map", type=Path, help="JSON object: their joint name -> ours")
+    p.add_argument("--fps", type=_positive, default=50.0)
+    p.set_defaults(func=cmd_import_csv)
 
     p = sub.add_parser("script", help="render an action script (JSON) into a motion")
     p.add_argument("file", type=Path)

@@ -107,7 +107,7 @@ class MotionDiffusion(nn.Module):
         return loss
 
     @torch.inference_mode()
-    def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 2.5,
+    def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 1.5,
                sampler: str = "dpmpp", generator: torch.Generator | None = None,
                known: torch.Tensor | None = None, known_mask: torch.Tensor | None = None) -> torch.Tensor:
         """Motions [B, frames, J] in radians. ``frames`` is padded up to the UNet's multiple and the

@@ -87,8 +87,10 @@ def sample_clip(rng: np.random.Generator, kind: str | None = None, split: str = 
     side = modifiers.get("side", rng.choice(k.sides) if k.sides != (None,) else None)
     side = None if side is None else str(side)
     count_named = "count" in modifiers or (bool(k.counts) and rng.random() < 0.45)
-    count = int(modifiers.get("count", rng.choice(k.counts) if count_named else
-                              rng.integers(k.default_count[0], k.default_count[1] + 1)))
+    if "count" in modifiers:
+        count = int(modifiers["count"])
+    else:
+        count = int(rng.choice(k.counts) if count_named else rng.integers(k.default_count[0], k.default_count[1] + 1))
     speed = modifiers.get("speed", rng.choice(k.speeds) if k.speeds and rng.random() < 0.3 else None)
     size = modifiers.get("size", rng.choice(sorted(k.sizes)) if k.sizes and rng.random() < 0.3 else None)
     speed = None if speed is None else str(speed)

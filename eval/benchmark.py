@@ -1,0 +1,88 @@
+"""Sampling speed and quality of a model on this machine (a benchmark, not a test).
+
+    python eval/benchmark.py --data data/synthetic [--model M] [--out eval/results/benchmark.md]
+
+Prints, per number of sampler steps: ms per 4-second clip at batch 1, clips/s at batch 64, and the
+semantic accuracy on held-out captions; then the cold `textmotion sample` wall time, with the
+prompt's embedding uncached and cached. CPU timings unless a GPU is present.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from textmotion import atomic, semantics
+from textmotion.api import TextMotionModel
+from textmotion.dataset import load_dataset
+
+
+def time_generate(model: TextMotionModel, batch: int, steps: int, repeats: int) -> float:
+    model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=0, steps=steps)  # warm up
+    started = time.perf_counter()
+    for i in range(repeats):
+        model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=i, steps=steps)
+    return (time.perf_counter() - started) / repeats
+
+
+def accuracy(model: TextMotionModel, cases: list, steps: int) -> float:
+    ok = []
+    for i, (real, texts, tags) in enumerate(cases):
+        m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i, steps=steps)[0]
+        ok.append(not semantics.check(m, tags["kind"], tags.get("side")))
+    return float(np.mean(ok))
+
+
+def cold_sample(env: dict) -> float:
+    started = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "textmotion", "sample", "wave goodbye", "--out",
+                    str(Path(tempfile.mkdtemp()) / "w.npz")], check=True, env=env, capture_output=True)
+    return time.perf_counter() - started
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--model", type=Path)
+    p.add_argument("--per-kind", type=int, default=5)
+    p.add_argument("--steps", type=int, nargs="+", default=[10, 20, 50, 1000])
+    p.add_argument("--out", type=Path, default=Path("eval/results/benchmark.md"))
+    args = p.parse_args()
+
+    model = TextMotionModel(args.model)
+    by_kind: dict[str, list] = {}
+    for clip in load_dataset(args.data, split="heldout"):
+        by_kind.setdefault(clip[2]["kind"], [])
+        if len(by_kind[clip[2]["kind"]]) < args.per_kind:
+            by_kind[clip[2]["kind"]].append(clip)
+    cases = [c for k in sorted(by_kind) for c in by_kind[k]]
+    device = "GPU" if torch.cuda.is_available() else f"CPU ({torch.get_num_threads()} threads)"
+    lines = [f"Device: {device}. Model: {model.path}. Accuracy on {len(cases)} held-out captions ({args.per_kind} per kind).", "",
+             "| steps | ms per 4 s clip (batch 1) | clips/s (batch 64) | semantic accuracy |", "|---|---|---|---|"]
+    for steps in args.steps:
+        one = time_generate(model, 1, steps, repeats=20 if steps <= 50 else 2)
+        many = time_generate(model, 64, steps, repeats=2 if steps <= 50 else 1)
+        acc = accuracy(model, cases if steps <= 50 else cases[:: max(1, len(cases) // 22)], steps)
+        lines.append(f"| {steps} | {1000 * one:.1f} | {64 / many:.1f} | {100 * acc:.1f}% |")
+        print(lines[-1], flush=True)
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, TEXTMOTION_CACHE=cache)
+        uncached = cold_sample(env)
+        cached = cold_sample(env)
+    lines += ["", f"Cold `textmotion sample \"wave goodbye\"` (new process): {uncached:.2f} s with the prompt's embedding "
+              f"uncached, {cached:.2f} s cached."]
+    print("\n".join(lines[-1:]))
+    atomic.write_text(args.out, "\n".join(lines) + "\n")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

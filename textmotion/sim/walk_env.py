@@ -1,0 +1,263 @@
+"""``textmotion/WalkTrack-v0``: a Gymnasium environment in which a policy tracks a walking
+reference in PyBullet (DeepMimic-style imitation).
+
+The legs have pitch joints only, so the body cannot balance sideways: the pelvis is held in the
+sagittal plane (x and z translation and pitch), as in Walker2D, by three joints between the world
+and the pelvis. The reference is one stride of a walking ``Motion`` looped by a phase variable;
+its forward speed follows from the legs (the stance foot does not slide).
+
+Observation: sin/cos of the phase, pelvis height, pitch and their rates, forward speed, joint
+positions and velocities, and the reference's next targets. Action: residuals (scaled by
+``ACTION_SCALE`` rad) added to the reference targets of PD position motors capped at the URDF's
+effort limits. Reward: DeepMimic's pose, velocity, end-effector and root terms, plus forward
+progress. Reference state initialisation, early termination on a fall, and switchable domain
+randomisation (friction, link masses, motor strength, action latency, pushes) and observation noise.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from ..motion import Motion
+from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, urdf_path
+from ..semantics import zigzag
+
+CONTROL_HZ = 50
+SUBSTEPS = 4  # physics at 200 Hz
+ACTION_SCALE = 0.3
+FALL_HEIGHT = 0.55
+FALL_PITCH = 0.8
+_ENDS = ("l_hand", "r_hand", "l_foot", "r_foot")
+
+
+@lru_cache(maxsize=1)
+def planar_urdf() -> str:
+    """The robot's URDF with the pelvis hung on x/z sliders and a pitch hinge (written once)."""
+    root = ET.parse(urdf_path()).getroot()
+    def link(name: str) -> ET.Element:
+        el = ET.Element("link", name=name)
+        inertial = ET.SubElement(el, "inertial")
+        ET.SubElement(inertial, "mass", value="0.01")
+        ET.SubElement(inertial, "inertia", ixx="1e-5", iyy="1e-5", izz="1e-5", ixy="0", ixz="0", iyz="0")
+        return el
+    def joint(name: str, kind: str, parent: str, child: str, axis: str, lo: float, hi: float) -> ET.Element:
+        el = ET.Element("joint", name=name, type=kind)
+        ET.SubElement(el, "parent", link=parent)
+        ET.SubElement(el, "child", link=child)
+        ET.SubElement(el, "origin", xyz="0 0 0", rpy="0 0 0")
+        ET.SubElement(el, "axis", xyz=axis)
+        ET.SubElement(el, "limit", lower=str(lo), upper=str(hi), effort="0", velocity="100")
+        return el
+    extra = [link("world"), link("slide_x"), link("slide_z"),
+             joint("root_x", "prismatic", "world", "slide_x", "1 0 0", -1000, 1000),
+             joint("root_z", "prismatic", "slide_x", "slide_z", "0 0 1", -2, 3),
+             joint("root_pitch", "revolute", "slide_z", "pelvis", "0 1 0", -3.14, 3.14)]
+    for i, el in enumerate(extra):
+        root.insert(i, el)
+    out = Path(tempfile.gettempdir()) / "textmotion-planar-humanoid14.urdf"
+    ET.ElementTree(root).write(out)
+    return str(out)
+
+
+@dataclass
+class Reference:
+    """One looped stride: joint angles and velocities, pelvis height and forward speed, per frame."""
+
+    q: np.ndarray  # [N, 14]
+    qd: np.ndarray  # [N, 14]
+    height: np.ndarray  # [N] pelvis height that keeps the lower foot on the ground
+    speed: float  # m/s forward, from the stance foot
+    ends: np.ndarray  # [N, 4, 3] hands and feet relative to the pelvis
+    fps: float
+
+    @property
+    def period(self) -> float:
+        return len(self.q) / self.fps
+
+
+def stride(motion: Motion) -> Reference:
+    """Cut one stride (left hip peak to the next) out of a walking motion and derive its root motion."""
+    m = motion.resample(CONTROL_HZ)
+    hip = m.joint("l_hip_pitch").astype(np.float64)
+    peaks = [end for _, end, size in zigzag(hip, 0.2) if size > 0]
+    if len(peaks) < 2:
+        raise ValueError("the reference needs at least two strides of the left hip (is it a walk?)")
+    a, b = peaks[len(peaks) // 2 - 1], peaks[len(peaks) // 2]
+    q = m.positions[a:b].astype(np.float64)
+    qd = (np.roll(q, -1, axis=0) - q) * CONTROL_HZ
+    fk = forward_kinematics(q, root_position=np.zeros(3))
+    feet = np.stack([fk["l_foot"], fk["r_foot"]], axis=1)  # relative to the pelvis
+    stance = feet[:, :, 2].argmin(axis=1)
+    foot_x = feet[np.arange(len(q)), stance, 0]
+    # the stance foot stays put, so the pelvis moves forward as fast as that foot moves back
+    step = -(np.roll(foot_x, -1) - foot_x)
+    step[np.roll(stance, -1) != stance] = np.nan  # support switches: no single stance foot
+    speed = float(np.nanmean(step) * CONTROL_HZ)
+    height = -feet[:, :, 2].min(axis=1)
+    ends = np.stack([fk[e] for e in _ENDS], axis=1)
+    return Reference(q, qd, height, speed, ends, CONTROL_HZ)
+
+
+def default_reference() -> Motion:
+    """A synthetic walk at normal pace (fixed seed), long enough to cut a stride from."""
+    from ..synth import sample_clip
+
+    return sample_clip(np.random.default_rng(7), kind="walk", count=4, speed=None, size=None).motion
+
+
+@dataclass
+class Randomization:
+    friction: tuple[float, float] = (0.6, 1.2)
+    mass_scale: tuple[float, float] = (0.9, 1.1)
+    motor_strength: tuple[float, float] = (0.85, 1.0)
+    latency_steps: tuple[int, int] = (0, 1)  # actions applied this many control steps late
+    push_force: tuple[float, float] = (30.0, 80.0)  # N on the pelvis for 0.1 s, about every 3 s
+    enabled: dict = field(default_factory=lambda: {"friction": True, "mass": True, "motor": True,
+                                                   "latency": True, "push": True})
+
+
+class WalkTrackEnv(gym.Env):
+    metadata = {"render_modes": ["human"], "render_fps": CONTROL_HZ}
+
+    def __init__(self, reference: Motion | None = None, randomize: bool = False, obs_noise: float = 0.0,
+                 episode_seconds: float = 20.0, motor_strength: dict[str, float] | None = None,
+                 randomization: Randomization | None = None, render_mode: str | None = None):
+        import pybullet as pb
+
+        self.pb = pb
+        self.ref = stride(reference or default_reference())
+        self.randomize = randomize
+        self.rand = randomization or Randomization()
+        self.obs_noise = obs_noise
+        self.max_steps = int(episode_seconds * CONTROL_HZ)
+        self.fault = np.ones(14)
+        for name, scale in (motor_strength or {}).items():
+            self.fault[JOINT_INDEX[name]] = scale
+        self.render_mode = render_mode
+        self.client = pb.connect(pb.GUI if render_mode == "human" else pb.DIRECT)
+        c = self.client
+        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        pb.setTimeStep(1.0 / (CONTROL_HZ * SUBSTEPS), physicsClientId=c)
+        self.plane = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c), physicsClientId=c)
+        self.body = pb.loadURDF(planar_urdf(), useFixedBase=True, physicsClientId=c)
+        names = [pb.getJointInfo(self.body, i, physicsClientId=c)[1].decode() for i in range(pb.getNumJoints(self.body, physicsClientId=c))]
+        self.root = [names.index(n) for n in ("root_x", "root_z", "root_pitch")]
+        self.index = [names.index(n) for n in JOINT_NAMES]
+        self.links = [pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(len(names))]
+        self.base_mass = {i: pb.getDynamicsInfo(self.body, i, physicsClientId=c)[0] for i in range(len(names))}
+        pb.setJointMotorControlArray(self.body, self.root, pb.VELOCITY_CONTROL, forces=[0, 0, 0], physicsClientId=c)
+        obs_dim = 2 + 5 + 14 * 3
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (14,), np.float32)
+        self.strength = np.ones(14)
+        self.pending: list[np.ndarray] = []
+
+    # -- state ---------------------------------------------------------------------------------
+
+    def _root(self) -> tuple[np.ndarray, np.ndarray]:
+        s = self.pb.getJointStates(self.body, self.root, physicsClientId=self.client)
+        return np.array([x[0] for x in s]), np.array([x[1] for x in s])
+
+    def _joints(self) -> tuple[np.ndarray, np.ndarray]:
+        s = self.pb.getJointStates(self.body, self.index, physicsClientId=self.client)
+        return np.array([x[0] for x in s]), np.array([x[1] for x in s])
+
+    def _frame(self, offset: int = 0) -> int:
+        return (self.phase_frame + offset) % len(self.ref.q)
+
+    def _obs(self) -> np.ndarray:
+        (x, z, pitch), (vx, vz, vpitch) = self._root()
+        q, qd = self._joints()
+        phase = 2 * np.pi * self._frame() / len(self.ref.q)
+        obs = np.concatenate([[np.sin(phase), np.cos(phase), z - STANDING_PELVIS_HEIGHT, pitch, vx, vz, vpitch],
+                              q, 0.1 * qd, self.ref.q[self._frame(1)]]).astype(np.float32)
+        if self.obs_noise:
+            obs += self.np_random.normal(0, self.obs_noise, obs.shape).astype(np.float32)
+        return obs
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        pb, c = self.pb, self.client
+        rng = self.np_random
+        on = self.rand.enabled if self.randomize else {}
+        friction = rng.uniform(*self.rand.friction) if on.get("friction") else 0.9
+        pb.changeDynamics(self.plane, -1, lateralFriction=friction, physicsClientId=c)
+        for i, m in self.base_mass.items():
+            scale = rng.uniform(*self.rand.mass_scale) if on.get("mass") else 1.0
+            pb.changeDynamics(self.body, i, mass=m * scale, lateralFriction=friction, physicsClientId=c)
+        self.strength = (rng.uniform(*self.rand.motor_strength, 14) if on.get("motor") else np.ones(14)) * self.fault
+        self.latency = int(rng.integers(self.rand.latency_steps[0], self.rand.latency_steps[1] + 1)) if on.get("latency") else 0
+        self.push_every = int(3 * CONTROL_HZ) if on.get("push") else 0
+        # reference state initialisation: start anywhere in the stride, in the reference's state
+        self.phase_frame = int(rng.integers(len(self.ref.q))) if (options or {}).get("random_phase", True) else 0
+        k = self._frame()
+        pb.resetJointState(self.body, self.root[0], 0.0, self.ref.speed, physicsClientId=c)
+        pb.resetJointState(self.body, self.root[1], self.ref.height[k] - STANDING_PELVIS_HEIGHT + 0.005, 0.0, physicsClientId=c)
+        pb.resetJointState(self.body, self.root[2], 0.0, 0.0, physicsClientId=c)
+        for j, i in enumerate(self.index):
+            pb.resetJointState(self.body, i, self.ref.q[k, j], self.ref.qd[k, j], physicsClientId=c)
+        self.steps, self.pending = 0, []
+        self.push, self.push_left = 0.0, 0
+        self.tracking_sq = 0.0
+        return self._obs(), {}
+
+    def step(self, action: np.ndarray):
+        pb, c = self.pb, self.client
+        self.phase_frame += 1
+        k = self._frame()
+        action = np.clip(np.asarray(action, dtype=np.float64), -1, 1)
+        self.pending.append(action)
+        applied = self.pending.pop(0) if len(self.pending) > self.latency else np.zeros(14)
+        target = np.clip(self.ref.q[k] + ACTION_SCALE * applied, LOWER, UPPER)
+        pb.setJointMotorControlArray(self.body, self.index, pb.POSITION_CONTROL, targetPositions=target.tolist(),
+                                     targetVelocities=self.ref.qd[k].tolist(), forces=(EFFORT_LIMIT * self.strength).tolist(),
+                                     positionGains=[0.3] * 14, velocityGains=[1.0] * 14, physicsClientId=c)
+        if self.push_every and self.steps % self.push_every == self.push_every // 2:
+            self.push = self.np_random.uniform(*self.rand.push_force) * self.np_random.choice([-1.0, 1.0])
+            self.push_left = CONTROL_HZ // 10  # 0.1 s
+        for _ in range(SUBSTEPS):
+            if self.push_left:  # external forces last one physics step: apply it at each
+                pb.applyExternalForce(self.body, self.root[2], [self.push, 0, 0], [0, 0, 0], pb.WORLD_FRAME, physicsClientId=c)
+            pb.stepSimulation(physicsClientId=c)
+        self.push_left = max(0, self.push_left - 1)
+        self.steps += 1
+        obs = self._obs()
+        reward, info = self._reward(k)
+        (x, z, pitch), _ = self._root()
+        fallen = z + STANDING_PELVIS_HEIGHT < FALL_HEIGHT or abs(pitch) > FALL_PITCH
+        return obs, reward, bool(fallen), self.steps >= self.max_steps, info | {"x": x, "fallen": bool(fallen)}
+
+    def _reward(self, k: int) -> tuple[float, dict]:
+        q, qd = self._joints()
+        (x, z, pitch), (vx, _, _) = self._root()
+        pose = float(((q - self.ref.q[k]) ** 2).sum())
+        vel = float(((qd - self.ref.qd[k]) ** 2).sum())
+        fk = forward_kinematics(q, root_position=np.zeros(3))
+        ends = float(((np.stack([fk[e][0] for e in _ENDS]) - self.ref.ends[k]) ** 2).sum())
+        root = (z + STANDING_PELVIS_HEIGHT - self.ref.height[k]) ** 2 + pitch**2
+        progress = (vx - self.ref.speed) ** 2
+        self.tracking_sq += pose / 14
+        r = (0.45 * np.exp(-2 * pose) + 0.05 * np.exp(-0.1 * vel) + 0.15 * np.exp(-40 * ends)
+             + 0.15 * np.exp(-10 * root) + 0.2 * np.exp(-2 * progress))
+        return float(r), {"pose_error": pose, "vx": vx}
+
+    def render(self):
+        return None
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.pb.disconnect(self.client)
+            self.client = None
+
+
+def register() -> None:
+    if "textmotion/WalkTrack-v0" not in gym.registry:
+        gym.register("textmotion/WalkTrack-v0", entry_point="textmotion.sim.walk_env:WalkTrackEnv",
+                     max_episode_steps=None)

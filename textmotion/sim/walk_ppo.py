@@ -1,0 +1,149 @@
+"""PPO (Stable-Baselines3) for ``WalkTrack-v0``: training, the shipped policy, running and evaluating it.
+
+Observations are normalised by ``VecNormalize``; its statistics are stored beside the policy as
+JSON (not pickle). The policy itself is an SB3 ``.zip``: SB3's loader unpickles parts of it, so
+textmotion loads only the shipped policy and files the user names.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .. import atomic
+from ..motion import Motion
+from .walk_env import CONTROL_HZ, WalkTrackEnv
+
+PPO_DEFAULTS = dict(n_steps=1024, batch_size=512, n_epochs=10, learning_rate=3e-4, gamma=0.98, gae_lambda=0.95,
+                    clip_range=0.2, ent_coef=0.0, vf_coef=0.5, max_grad_norm=0.5,
+                    policy_kwargs={"net_arch": [256, 256], "log_std_init": -1.0})
+
+
+def default_policy_path() -> Path:
+    return Path(str(resources.files("textmotion") / "assets" / "walk_policy.zip"))
+
+
+def _make_env(reference: Motion | None, randomize: bool, seed: int, obs_noise: float):
+    def make():
+        from stable_baselines3.common.monitor import Monitor
+
+        env = Monitor(WalkTrackEnv(reference, randomize=randomize, obs_noise=obs_noise))
+        env.reset(seed=seed)
+        return env
+    return make
+
+
+def train_walk(out: str | Path, timesteps: int = 2_000_000, n_envs: int = 2, reference: Motion | None = None,
+               randomize: bool = True, obs_noise: float = 0.01, seed: int = 0, progress: bool = True) -> Path:
+    """Train a tracking policy; writes ``policy.zip``, ``vecnormalize.json``, checkpoints and TensorBoard logs."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import CheckpointCallback
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    import torch
+
+    torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    makers = [_make_env(reference, randomize, seed + i, obs_noise) for i in range(n_envs)]
+    venv = SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers)
+    venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=PPO_DEFAULTS["gamma"])
+    params = dict(PPO_DEFAULTS)
+    params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
+    model = PPO("MlpPolicy", venv, seed=seed, verbose=1, tensorboard_log=str(out / "tb"), device="cpu", **params)
+    started = time.time()
+    checkpoints = CheckpointCallback(save_freq=max(1, 100_000 // n_envs), save_path=str(out / "checkpoints"),
+                                     name_prefix="policy", save_vecnormalize=False)
+    model.learn(total_timesteps=timesteps, progress_bar=progress, callback=checkpoints)
+    elapsed = time.time() - started
+    save_policy(model, venv, out, {"timesteps": timesteps, "n_envs": n_envs, "train_seconds": elapsed,
+                                   "steps_per_second": timesteps / elapsed, "randomize": randomize, "seed": seed})
+    venv.close()
+    return out
+
+
+def save_policy(model, venv, out: Path, info: dict) -> None:
+    atomic.write_with(out / "policy.zip", lambda tmp: model.save(str(tmp)))
+    stats = {"mean": venv.obs_rms.mean.tolist(), "var": venv.obs_rms.var.tolist(), "clip_obs": venv.clip_obs,
+             "epsilon": venv.epsilon, "info": info}
+    atomic.write_text(out / "vecnormalize.json", json.dumps(stats))
+
+
+@dataclass
+class Policy:
+    """A trained policy with its observation normalisation, as a plain callable obs -> action."""
+
+    model: object
+    mean: np.ndarray
+    var: np.ndarray
+    clip: float
+    epsilon: float
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        norm = np.clip((obs - self.mean) / np.sqrt(self.var + self.epsilon), -self.clip, self.clip)
+        action, _ = self.model.predict(norm.astype(np.float32), deterministic=True)
+        return action
+
+
+def load_policy(path: str | Path | None = None) -> Policy:
+    """Load ``policy.zip`` (the shipped one by default) and the ``vecnormalize.json`` beside it."""
+    from stable_baselines3 import PPO
+
+    from ..errors import TextMotionError
+
+    path = Path(path) if path else default_policy_path()
+    if path.is_dir():
+        path = path / "policy.zip"
+    stats_path = path.with_name("vecnormalize.json") if path.name == "policy.zip" else path.with_suffix(".json")
+    if not path.exists() or not stats_path.exists():
+        raise TextMotionError(f"{path}: no policy there (need {path.name} and {stats_path.name})")
+    stats = json.loads(stats_path.read_text())
+    model = PPO.load(str(path), device="cpu")
+    return Policy(model, np.array(stats["mean"]), np.array(stats["var"]), stats["clip_obs"], stats["epsilon"])
+
+
+def rollout(policy: Policy, env: WalkTrackEnv, seconds: float, seed: int = 0) -> dict:
+    """Run one episode; distance, speed, fall and joint tracking RMSE, plus the executed joint angles."""
+    obs, _ = env.reset(seed=seed, options={"random_phase": False})
+    steps = int(seconds * CONTROL_HZ)
+    joints, root, sq = [], [], []
+    fell = False
+    for _ in range(steps):
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        q, _ = env._joints()
+        joints.append(q)
+        root.append(env._root()[0])
+        sq.append(info["pose_error"] / 14)
+        if terminated:
+            fell = True
+            break
+        if truncated:
+            break
+    t = len(joints) / CONTROL_HZ
+    distance = float(root[-1][0]) if root else 0.0
+    return {"fell": fell, "seconds": t, "distance_m": distance, "speed_mps": distance / max(t, 1e-9),
+            "tracking_rmse_rad": float(np.sqrt(np.mean(sq))) if sq else float("nan"),
+            "motion": Motion(np.array(joints), CONTROL_HZ, "walk (executed)", {"root": np.array(root).tolist()})}
+
+
+def evaluate_walk(policy: Policy, episodes: int = 20, seconds: float = 20.0, randomize: bool = False,
+                  reference: Motion | None = None, obs_noise: float = 0.0, motor_strength: dict | None = None,
+                  seed: int = 0) -> dict:
+    env = WalkTrackEnv(reference, randomize=randomize, obs_noise=obs_noise, episode_seconds=seconds,
+                       motor_strength=motor_strength)
+    try:
+        runs = [rollout(policy, env, seconds, seed=seed + i) for i in range(episodes)]
+    finally:
+        env.close()
+    falls = sum(r["fell"] for r in runs)
+    return {"episodes": episodes, "falls": falls, "fall_rate": falls / episodes,
+            "mean_distance_m": float(np.mean([r["distance_m"] for r in runs])),
+            "mean_speed_mps": float(np.mean([r["speed_mps"] for r in runs])),
+            "tracking_rmse_rad": float(np.mean([r["tracking_rmse_rad"] for r in runs])),
+            "randomize": randomize, "obs_noise": obs_noise, "motor_strength": motor_strength or {},
+            "seconds": seconds}
