@@ -35,7 +35,7 @@ def test_the_kick_is_a_left_kick():
     fail = semantics.check(m, "kick", "left")
     assert fail == ["right hip moves < 0.4"]
     assert left.max() >= 0.9 and (np.diff(left) * m.fps).max() >= 2.5
-    assert (np.diff(left) * m.fps).max() > 1.5 * (np.diff(right) * m.fps).max()
+    assert left.max() > right.max() + 0.3  # the left leg is the one kicking high
     assert "left hip reaches >= 0.9" not in fail and semantics.check(m, "kick", "right")[0] == "right hip reaches >= 0.9"
 
 

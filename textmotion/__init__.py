@@ -7,11 +7,11 @@ the text encoder) load on first use, so ``import textmotion`` stays fast.
 from .motion import Motion, project
 from .robot import JOINT_NAMES
 
-__all__ = ["Motion", "project", "JOINT_NAMES", "generate", "load_model"]
+__all__ = ["Motion", "project", "JOINT_NAMES", "generate", "load_model", "default_model"]
 
 
 def __getattr__(name: str):
-    if name in ("generate", "load_model"):
+    if name in ("generate", "load_model", "default_model"):
         from . import api
 
         return getattr(api, name)

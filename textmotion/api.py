@@ -55,42 +55,85 @@ class TextMotionModel:
         pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
         return pooled.to(self.device), tokens.to(self.device), pad.to(self.device)
 
-    def generate(self, text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
-                 guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
-                 sampler: str = DEFAULT_SAMPLER) -> list[Motion]:
-        """``num_samples`` motions of ``duration`` seconds for ``text``, projected onto the limits."""
-        import torch
-
+    def _check(self, text: str, duration: float, steps: int | None, guidance: float | None) -> tuple[str, int, float]:
         text = (text or "").strip()
         if not text:
             raise GenerationError("text is empty: say what the robot should do, e.g. \"wave goodbye\"")
         if not MIN_DURATION <= duration <= MAX_DURATION:
             raise GenerationError(f"duration must be between {MIN_DURATION:g} and {MAX_DURATION:g} s, got {duration:g}")
-        if num_samples < 1:
-            raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
         steps = DEFAULT_STEPS if steps is None else steps
         if not 1 <= steps <= self.model.config.num_train_steps:
             raise GenerationError(f"steps must be in 1..{self.model.config.num_train_steps}, got {steps}")
         guidance = DEFAULT_GUIDANCE if guidance is None else guidance
         if not 0 <= guidance <= 20:
             raise GenerationError(f"guidance must be in 0..20, got {guidance:g}")
-        if not fps > 0:
-            raise GenerationError(f"fps must be positive, got {fps:g}")
+        return text, steps, guidance
+
+    def _sample(self, text: str, frames: int, num_samples: int, seed: int | None, guidance: float, steps: int,
+                sampler: str, known: np.ndarray | None = None, known_mask: np.ndarray | None = None) -> np.ndarray:
+        """Raw samples [N, frames, 14] at the model's frame rate (not projected)."""
+        import torch
+
         generator = torch.Generator(self.device)
         generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
         pooled, tokens, pad = self._text_batch([text])
         b = num_samples
-        frames = max(2, int(round(duration * self.model.config.fps)))
+        k = km = None
+        if known is not None:
+            k = torch.as_tensor(np.asarray(known, dtype=np.float32), device=self.device)[None].expand(b, -1, -1)
+            km = torch.as_tensor(np.asarray(known_mask, dtype=bool), device=self.device)[None].expand(b, -1, -1)
         raw = self.model.sample(pooled.expand(b, -1), tokens.expand(b, -1, -1), pad.expand(b, -1), frames,
-                                steps=steps, guidance=guidance, sampler=sampler, generator=generator)
+                                steps=steps, guidance=guidance, sampler=sampler, generator=generator, known=k, known_mask=km)
+        return raw.cpu().numpy()
+
+    def sample_raw(self, text: str, frames: int, seed: int | None = None, guidance: float | None = None,
+                   steps: int | None = None, sampler: str = DEFAULT_SAMPLER, known: np.ndarray | None = None,
+                   known_mask: np.ndarray | None = None) -> np.ndarray:
+        """One raw sample [frames, 14] at the model's frame rate; ``known``/``known_mask`` inpaint."""
+        text, steps, guidance = self._check(text, max(MIN_DURATION, frames / self.model.config.fps), steps, guidance)
+        return self._sample(text, frames, 1, seed, guidance, steps, sampler, known, known_mask)[0]
+
+    def generate(self, text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
+                 guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
+                 sampler: str = DEFAULT_SAMPLER) -> list[Motion]:
+        """``num_samples`` motions of ``duration`` seconds for ``text``, projected onto the limits."""
+        text, steps, guidance = self._check(text, duration, steps, guidance)
+        if num_samples < 1:
+            raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
+        if not fps > 0:
+            raise GenerationError(f"fps must be positive, got {fps:g}")
+        frames = max(2, int(round(duration * self.model.config.fps)))
+        raw = self._sample(text, frames, num_samples, seed, guidance, steps, sampler)
         out = []
-        for i in range(b):
-            m = Motion(raw[i].cpu().numpy(), self.model.config.fps, text).resample(fps)
+        for i in range(num_samples):
+            m = Motion(raw[i], self.model.config.fps, text).resample(fps)
             projected, report = project(m)
             projected.metadata = {"model": str(self.path), "seed": seed, "sample": i, "steps": steps,
                                   "guidance": guidance, "sampler": sampler, "projection": report.to_dict()}
             out.append(projected)
         return out
+
+
+    def sequence(self, text: str, durations: list[float] | None = None, seed: int | None = None, fps: float = 50.0,
+                 **kwargs) -> Motion:
+        """A multi-part prompt ("raise your right arm, then step forward") as one motion."""
+        from .compose import sequence
+
+        return sequence(self, text, durations, seed=seed, fps=fps, **kwargs)
+
+    def edit(self, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None, **kwargs) -> Motion:
+        """Keep body parts of ``motion`` (arms, left_arm, right_arm, legs, waist, head, or joint names)
+        and generate the rest from ``text``."""
+        from .compose import edit
+
+        return edit(self, motion, text, keep=keep, seed=seed, **kwargs)
+
+    def inbetween(self, text: str, duration: float = 4.0, start=None, end=None, keys=None, seed: int | None = None,
+                  fps: float = 50.0, **kwargs) -> Motion:
+        """A motion for ``text`` through fixed poses ([14] arrays): start, end, and {time: pose} keys."""
+        from .compose import inbetween
+
+        return inbetween(self, text, duration, start=start, end=end, keys=keys, seed=seed, fps=fps, **kwargs)
 
 
 _DEFAULT: TextMotionModel | None = None
@@ -101,10 +144,15 @@ def load_model(path: str | Path | None = None, text_encoder: str | Path | None =
     return TextMotionModel(path, text_encoder, device)
 
 
-def generate(text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
-             guidance: float | None = None, steps: int | None = None) -> list[Motion]:
-    """Motions for ``text`` from the shipped default model (loaded once, then kept)."""
+def default_model() -> TextMotionModel:
+    """The shipped model, loaded once, then kept."""
     global _DEFAULT
     if _DEFAULT is None:
         _DEFAULT = TextMotionModel()
-    return _DEFAULT.generate(text, duration, num_samples, seed, guidance, steps)
+    return _DEFAULT
+
+
+def generate(text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
+             guidance: float | None = None, steps: int | None = None) -> list[Motion]:
+    """Motions for ``text`` from the shipped default model."""
+    return default_model().generate(text, duration, num_samples, seed, guidance, steps)

@@ -215,9 +215,18 @@ def _slug(text: str) -> str:
 def cmd_sample(args: argparse.Namespace) -> int:
     from .api import TextMotionModel
 
+    from .compose import split_prompt
+
     model = TextMotionModel(args.model, args.text_encoder)
-    motions = model.generate(args.text, duration=args.duration, num_samples=args.num_samples, seed=args.seed,
-                             guidance=args.guidance, steps=args.steps, fps=args.fps, sampler=args.sampler)
+    options = dict(guidance=args.guidance, steps=args.steps, sampler=args.sampler)
+    if len(split_prompt(args.text)) > 1 or args.durations:  # "raise your arm, then step forward"
+        seeds = [None] * args.num_samples if args.seed is None else [args.seed + i for i in range(args.num_samples)]
+        motions = [model.sequence(args.text, args.durations, seed=s, fps=args.fps, **options) for s in seeds]
+        for seg in motions[0].metadata["segments"]:
+            print(f"segment {seg['text']!r}: {seg['duration_s']:.1f} s (frames {seg['start_frame']}-{seg['end_frame']})")
+    else:
+        motions = model.generate(args.text, duration=args.duration, num_samples=args.num_samples, seed=args.seed,
+                                 fps=args.fps, **options)
     out = args.out or Path(f"{_slug(args.text)}.npz")
     paths = [out] if len(motions) == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(len(motions))]
     for i, (m, path) in enumerate(zip(motions, paths)):
@@ -227,6 +236,29 @@ def cmd_sample(args: argparse.Namespace) -> int:
                   f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad")
         print(f"{path}: \"{m.text}\" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}")
     _after_motion(args, motions)
+    return 0
+
+
+def cmd_edit(args: argparse.Namespace) -> int:
+    from .api import TextMotionModel
+    from .motion import Motion
+
+    model = TextMotionModel(args.model)
+    motion = Motion.load(args.file)
+    options = dict(guidance=args.guidance, steps=args.steps)
+    if args.keep:
+        out = model.edit(motion, args.text, keep=args.keep, seed=args.seed, **options)
+        print(f"kept {', '.join(args.keep)} of {args.file}; generated the rest for \"{args.text}\"")
+    else:  # in-betweening from the motion's last pose to the end pose
+        end = Motion.load(args.end).positions[0] if args.end else None
+        out = model.inbetween(args.text, args.duration, start=motion.positions[-1], end=end, seed=args.seed,
+                              fps=motion.fps, **options)
+        print(f"in-between from the last pose of {args.file}" + (f" to the first of {args.end}" if args.end else ""))
+    out.save(args.out)
+    proj = out.metadata["projection"]
+    print(f"wrote {args.out}: {out.num_frames} frames ({out.duration:.2f} s); projection changed "
+          f"{100 * proj['share_changed']:.1f}% of frames")
+    _after_motion(args, [out])
     return 0
 
 
@@ -291,6 +323,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sample", help="generate motions from text")
     p.add_argument("text")
     p.add_argument("--duration", type=_positive, default=4.0, help="seconds, 1 to 10 (default 4)")
+    p.add_argument("--durations", type=_positive, nargs="+", help="seconds per segment of a multi-part prompt")
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=int)
     p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.5)")
@@ -324,6 +357,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
     p.add_argument("--evaluator", type=Path, help="a trained evaluator to reuse (default: train one into --out)")
     p.set_defaults(func=cmd_eval)
+
+    p = sub.add_parser("edit", help="edit a motion: keep body parts (--keep) or continue it to an end pose")
+    p.add_argument("file", type=Path)
+    p.add_argument("text")
+    p.add_argument("--keep", nargs="+", help="body parts kept: arms, left_arm, right_arm, legs, waist, head, or joints")
+    p.add_argument("--end", type=Path, help="without --keep: in-between from FILE's last pose to this file's first")
+    p.add_argument("--duration", type=_positive, default=3.0, help="in-between length (s)")
+    p.add_argument("--out", type=_out_path, required=True)
+    p.add_argument("--seed", type=int)
+    p.add_argument("--guidance", type=float)
+    p.add_argument("--steps", type=_count)
+    p.add_argument("--model", type=Path)
+    _add_viz(p)
+    p.set_defaults(func=cmd_edit)
 
     p = sub.add_parser("train", help="train (or fine-tune) the diffusion model on datasets")
     p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")

@@ -146,7 +146,8 @@ class WalkTrackEnv(gym.Env):
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
         pb.setTimeStep(1.0 / (CONTROL_HZ * SUBSTEPS), physicsClientId=c)
         self.plane = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c), physicsClientId=c)
-        self.body = pb.loadURDF(planar_urdf(), useFixedBase=True, physicsClientId=c)
+        # the sliders' zero is the standing pelvis height: root_z is the height change from standing
+        self.body = pb.loadURDF(planar_urdf(), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=True, physicsClientId=c)
         names = [pb.getJointInfo(self.body, i, physicsClientId=c)[1].decode() for i in range(pb.getNumJoints(self.body, physicsClientId=c))]
         self.root = [names.index(n) for n in ("root_x", "root_z", "root_pitch")]
         self.index = [names.index(n) for n in JOINT_NAMES]

@@ -1,0 +1,75 @@
+import numpy as np
+import pytest
+
+from textmotion.cli import main
+from textmotion.compose import BODY_PARTS, ComposeError, moved_joints, predict_duration, resolve_pronouns, split_prompt
+from textmotion.motion import Motion
+from textmotion.robot import JOINT_NAMES, VELOCITY_LIMIT
+from textmotion.synth import sample_clip
+
+
+@pytest.fixture(scope="module")
+def model():
+    from textmotion.api import default_model
+
+    return default_model()
+
+
+def test_prompts_split_into_segments_and_pronouns_resolve():
+    assert split_prompt("raise your right arm, then step forward with the left foot, then lower it") == [
+        "raise your right arm", "step forward with the left foot", "lower it"]
+    assert split_prompt("wave; and then nod twice, after that squat finally bow") == ["wave", "nod twice", "squat", "bow"]
+    assert resolve_pronouns(["raise your right arm", "step forward with the left foot", "lower it"])[-1] == "lower your right arm"
+    with pytest.raises(ComposeError):
+        split_prompt(" , ; ")
+
+
+def test_duration_rule_and_body_parts():
+    assert predict_duration("wave slowly") > predict_duration("wave") > predict_duration("wave quickly")
+    assert predict_duration("nod three times") > predict_duration("nod")
+    assert set(BODY_PARTS["legs"]) <= moved_joints("step forward with the left foot")
+    assert not set(BODY_PARTS["arms"]) & moved_joints("step forward with the left foot")
+
+
+def test_sequence_joins_segments_without_jumps(model):
+    m = model.sequence("raise your right arm, then step forward with the left foot, then lower it", seed=0)
+    segs = m.metadata["segments"]
+    assert [s["text"] for s in segs] == ["raise your right arm", "step forward with the left foot", "lower your right arm"]
+    assert segs[0]["start_frame"] == 0 and segs[-1]["end_frame"] == m.num_frames
+    assert all(a["end_frame"] == b["start_frame"] for a, b in zip(segs, segs[1:]))
+    speed = np.abs(np.diff(m.positions, axis=0)) * m.fps
+    assert (speed <= VELOCITY_LIMIT * 1.001).all()
+    # the stepping segment is not about the arms: they hold the pose the first segment left
+    a, b = segs[1]["start_frame"], segs[1]["end_frame"]
+    arm = JOINT_NAMES.index("r_shoulder_pitch")
+    assert np.ptp(m.positions[a + 25:b - 15, arm]) < 0.05  # (the last frames blend into the next segment)
+    with pytest.raises(ComposeError, match="durations"):
+        model.sequence("wave, then nod", durations=[2.0])
+
+
+def test_edit_keeps_the_kept_joints_exactly(model):
+    walk = sample_clip(np.random.default_rng(0), kind="walk").motion
+    out = model.edit(walk, "wave with your right hand", keep="legs", seed=0)
+    legs = [JOINT_NAMES.index(j) for j in BODY_PARTS["legs"]]
+    np.testing.assert_array_equal(out.positions[:, legs], walk.positions[:out.num_frames, legs])
+    with pytest.raises(ComposeError, match="unknown body part"):
+        model.edit(walk, "wave", keep="tail")
+
+
+def test_inbetween_reaches_the_end_pose(model):
+    start = np.zeros(14)
+    end = np.zeros(14); end[JOINT_NAMES.index("l_shoulder_pitch")] = -1.5
+    out = model.inbetween("raise your left arm", duration=3.0, start=start, end=end, seed=0)
+    np.testing.assert_allclose(out.positions[0], start, atol=0.05)
+    np.testing.assert_allclose(out.positions[-1], end, atol=0.1)
+
+
+def test_cli_sequence_and_edit(tmp_path, capsys):
+    assert main(["sample", "wave with your left hand, then nod", "--durations", "3", "2", "--seed", "0",
+                 "--out", str(tmp_path / "s.npz")]) == 0
+    assert "segment 'nod'" in capsys.readouterr().out
+    assert Motion.load(tmp_path / "s.npz").duration == pytest.approx(5.0, abs=0.05)
+    assert main(["edit", str(tmp_path / "s.npz"), "kick with your right foot", "--keep", "arms", "head",
+                 "--out", str(tmp_path / "e.npz")]) == 0
+    assert main(["edit", str(tmp_path / "s.npz"), "walk", "--out", str(tmp_path / "i.npz")]) == 0
+    assert main(["edit", str(tmp_path / "s.npz"), "walk", "--keep", "wings", "--out", str(tmp_path / "x.npz")]) == 2

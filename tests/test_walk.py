@@ -1,0 +1,68 @@
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from textmotion.cli import main
+from textmotion.robot import JOINT_INDEX
+from textmotion.sim.walk_env import WalkTrackEnv, register, stride
+from textmotion.synth import sample_clip
+
+
+def test_env_passes_the_gymnasium_and_sb3_checkers():
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = WalkTrackEnv()
+    check_env(env, skip_render_check=True)
+    sb3_check_env(WalkTrackEnv(randomize=True, obs_noise=0.05))
+
+
+def test_registered_and_the_reference_walks_forward():
+    register()
+    env = gym.make("textmotion/WalkTrack-v0")
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == env.observation_space.shape
+    ref = env.unwrapped.ref
+    assert ref.speed >= 0.4 and 0.8 <= ref.period <= 1.6
+    env.close()
+
+
+def test_the_pelvis_stays_in_the_sagittal_plane_and_falls_end_episodes():
+    env = WalkTrackEnv()
+    env.reset(seed=0)
+    for _ in range(500):
+        _, reward, terminated, truncated, info = env.step(np.full(14, 1.0))  # push every joint to its extreme
+        assert 0.0 <= reward <= 1.0
+        if terminated:
+            break
+    assert terminated and info["fallen"]
+    # the only base motion is through root_x, root_z, root_pitch: no lateral drift is possible
+    assert len(env.root) == 3
+
+
+def test_a_reference_must_be_a_walk():
+    with pytest.raises(ValueError, match="two strides"):
+        stride(sample_clip(np.random.default_rng(0), kind="idle").motion)
+
+
+def test_faults_and_randomisation_run(tmp_path):
+    env = WalkTrackEnv(randomize=True, obs_noise=0.2, motor_strength={"l_knee_pitch": 0.5})
+    env.reset(seed=1)
+    assert env.strength[JOINT_INDEX["l_knee_pitch"]] <= 0.5  # the weakened knee
+    for _ in range(20):
+        obs, *_ = env.step(env.action_space.sample())
+        assert np.isfinite(obs).all()
+
+
+def test_walk_cli_train_run_eval(tmp_path, capsys):
+    assert main(["walk", "train", "--timesteps", "512", "--n-envs", "1", "--out", str(tmp_path / "w")]) == 0
+    assert (tmp_path / "w" / "policy.zip").exists() and (tmp_path / "w" / "vecnormalize.json").exists()
+    assert main(["walk", "run", "--policy", str(tmp_path / "w"), "--seconds", "2", "--out", str(tmp_path / "run.npz")]) == 0
+    assert "walked" in capsys.readouterr().out
+    assert main(["walk", "eval", "--policy", str(tmp_path / "w"), "--episodes", "2", "--seconds", "2", "--randomize",
+                 "--json", str(tmp_path / "e.json")]) == 0
+    result = json.loads((tmp_path / "e.json").read_text())
+    assert {"episodes", "falls", "fall_rate", "mean_distance_m", "mean_speed_mps", "tracking_rmse_rad"} <= set(result)
+    assert main(["walk", "run", "--policy", str(tmp_path / "nothing")]) == 2

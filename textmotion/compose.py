@@ -1,0 +1,192 @@
+"""Sequences and editing through diffusion inpainting (in the spirit of DoubleTake / PriorMDM).
+
+* ``sequence("raise your right arm, then step forward with the left foot, then lower it")``
+  splits the prompt into segments, gives each a duration, and generates them one after the other:
+  each segment's first ``SEAM`` seconds are inpainted from the end of the previous one, so it
+  starts where that one ended and blends smoothly; body parts a segment does not mention keep the
+  pose the previous segment left them in (an arm raised stays raised while the legs step).
+* ``edit(motion, text, keep="legs")`` keeps some joints of a motion and generates the others.
+* ``inbetween(text, start=pose, end=pose)`` generates a motion through fixed key poses.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from .errors import TextMotionError
+from .motion import Motion, project
+from .robot import JOINT_NAMES
+
+SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
+BODY_PARTS = {
+    "arms": [n for n in JOINT_NAMES if "shoulder" in n or "elbow" in n],
+    "left_arm": ["l_shoulder_pitch", "l_shoulder_yaw", "l_elbow_pitch"],
+    "right_arm": ["r_shoulder_pitch", "r_shoulder_yaw", "r_elbow_pitch"],
+    "legs": [n for n in JOINT_NAMES if "hip" in n or "knee" in n or "ankle" in n],
+    "waist": ["waist_yaw"],
+    "head": ["neck_pitch"],
+}
+_WORDS = {  # words that make a segment move a body part
+    "arms": r"\b(arms?|hands?|wave|waving|clap|applaud|punch|jab|point|reach|raise|lift|lower|box)\b",
+    "legs": r"\b(legs?|foot|feet|knees?|step|walk|march|kick|squat|jump|hop|balance|bow|crouch|dance)\b",
+    "waist": r"\b(turn|twist|rotate|torso|waist|swivel|dance)\b",
+    "head": r"\b(nod|head|look|glance|gaze|chin|bow)\b",
+}
+_SPLIT = re.compile(r"\s*(?:,?\s*\band then\b|,?\s*\bthen\b|,?\s*\bafter that\b|,?\s*\bfinally\b|;|,)\s*", re.I)
+
+
+class ComposeError(TextMotionError):
+    pass
+
+
+def split_prompt(text: str) -> list[str]:
+    """'raise your right arm, then step forward; finally lower it' -> three segments."""
+    parts = [p.strip(" .") for p in _SPLIT.split(text or "")]
+    parts = [p for p in parts if p]
+    if not parts:
+        raise ComposeError("the prompt is empty")
+    return parts
+
+
+def predict_duration(segment: str) -> float:
+    """A rule of thumb, in seconds: 3 s, longer for slow or repeated actions, shorter for quick ones."""
+    s = segment.lower()
+    d = 3.0
+    if re.search(r"\b(slow|slowly)\b", s):
+        d *= 1.5
+    if re.search(r"\b(quick|quickly|fast|rapidly)\b", s):
+        d *= 0.75
+    if re.search(r"\b(three times|thrice|four times|five times)\b", s):
+        d *= 1.4
+    if re.search(r"\b(walk|march|dance)\b", s):
+        d = max(d, 4.0)
+    return float(np.clip(d, 1.0, 10.0))
+
+
+def moved_joints(segment: str) -> set[str]:
+    """Joints a segment is about; pronoun-only segments ('lower it') move the arms."""
+    s = segment.lower()
+    joints: set[str] = set()
+    for part, pattern in _WORDS.items():
+        if re.search(pattern, s):
+            joints |= set(BODY_PARTS[part])
+    return joints or set(BODY_PARTS["arms"])
+
+
+def resolve_pronouns(segments: list[str]) -> list[str]:
+    """'lower it' after 'raise your right arm, then step forward with the left foot' becomes
+    'lower your right arm': arm verbs take the last arm named, others the last limb."""
+    limb = re.compile(r"\b((?:your|the) (?:left|right) (arm|hand|leg|foot)|both (arms|hands))\b", re.I)
+    arm_verbs = re.compile(r"\b(lower|raise|lift|drop|put|wave|point|hold)\b", re.I)
+    out, last, last_arm = [], None, None
+    for seg in segments:
+        found = list(limb.finditer(seg))
+        if found:
+            last = found[-1].group(1)
+            arms = [m.group(1) for m in found if (m.group(2) or "").lower() in ("arm", "hand") or m.group(3)]
+            last_arm = arms[-1] if arms else last_arm
+        elif re.search(r"\b(it|them)\b", seg, re.I):
+            ref = last_arm if arm_verbs.search(seg) and last_arm else last
+            if ref:
+                seg = re.sub(r"\b(it|them)\b", ref, seg, count=1, flags=re.I)
+        out.append(seg)
+    return out
+
+
+def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
+    m = np.zeros((frames, len(JOINT_NAMES)), dtype=bool)
+    for j in joints:
+        m[:, JOINT_NAMES.index(j)] = True
+    return m
+
+
+def sequence(model, text: str, durations: list[float] | None = None, seed: int | None = None, fps: float = 50.0,
+             **kwargs) -> Motion:
+    """One motion for a multi-part prompt, segment after segment, projected onto the limits."""
+    segments = resolve_pronouns(split_prompt(text))
+    if durations is None:
+        durations = [predict_duration(s) for s in segments]
+    if len(durations) != len(segments):
+        raise ComposeError(f"{len(durations)} durations for {len(segments)} segments: {segments}")
+    rng = np.random.default_rng(seed)
+    mfps = model.model.config.fps
+    seam = int(round(SEAM * mfps))
+    pieces, bounds = [], []
+    prev = None
+    total = 0
+    for seg, dur in zip(segments, durations):
+        if not 1.0 <= dur <= 10.0:
+            raise ComposeError(f"segment {seg!r}: duration must be in 1..10 s, got {dur:g}")
+        frames = int(round(dur * mfps))
+        known = mask = None
+        if prev is not None:
+            known = np.repeat(prev[-1:], frames + seam, axis=0)
+            known[:seam] = prev[-seam:]
+            mask = np.zeros_like(known, dtype=bool)
+            mask[:seam] = True  # start where the previous segment ended
+            rest = sorted(set(JOINT_NAMES) - moved_joints(seg))
+            mask |= _mask(frames + seam, rest)  # body parts this segment is not about keep their pose
+        raw = model.sample_raw(seg, frames + (seam if prev is not None else 0), seed=int(rng.integers(2**31)),
+                               known=known, known_mask=mask, **kwargs)
+        new = raw if prev is None else raw[seam:]
+        bounds.append((total, total + len(new)))
+        total += len(new)
+        pieces.append(new)
+        prev = raw
+    joined = Motion(np.concatenate(pieces), mfps, text).resample(fps)
+    out, report = project(joined)
+    scale = fps / mfps
+    out.metadata = {"segments": [{"text": s, "duration_s": d, "start_frame": int(round(a * scale)),
+                                  "end_frame": int(round(b * scale))} for s, d, (a, b) in zip(segments, durations, bounds)],
+                    "projection": report.to_dict()}
+    return out
+
+
+def edit(model, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None, **kwargs) -> Motion:
+    """Keep the ``keep`` body parts (or joints) of ``motion`` and generate the rest from ``text``."""
+    names = [keep] if isinstance(keep, str) else list(keep)
+    joints: list[str] = []
+    for n in names:
+        if n in BODY_PARTS:
+            joints += BODY_PARTS[n]
+        elif n in JOINT_NAMES:
+            joints.append(n)
+        else:
+            raise ComposeError(f"unknown body part or joint {n!r}; parts: {', '.join(BODY_PARTS)}")
+    mfps = model.model.config.fps
+    src = motion.resample(mfps)
+    if not 1.0 <= src.duration <= 10.0:
+        raise ComposeError(f"the motion lasts {src.duration:.2f} s; editing takes 1 to 10 s")
+    raw = model.sample_raw(text, src.num_frames, seed=seed, known=src.positions, known_mask=_mask(src.num_frames, joints),
+                           **kwargs)
+    out = Motion(raw, mfps, text).resample(motion.fps)
+    keep_idx = [JOINT_NAMES.index(j) for j in joints]
+    out.positions[:, keep_idx] = motion.positions[:out.num_frames, keep_idx]  # bit-exact, not resampled twice
+    projected, report = project(out)
+    projected.metadata = {"edited_from": motion.text, "kept": joints, "projection": report.to_dict()}
+    return projected
+
+
+def inbetween(model, text: str, duration: float = 4.0, start: np.ndarray | None = None, end: np.ndarray | None = None,
+              keys: dict[float, np.ndarray] | None = None, seed: int | None = None, fps: float = 50.0, **kwargs) -> Motion:
+    """A motion for ``text`` through fixed poses: ``start``/``end`` and ``keys`` {time s: pose [14]}."""
+    mfps = model.model.config.fps
+    frames = int(round(duration * mfps))
+    known = np.zeros((frames, len(JOINT_NAMES)), dtype=np.float32)
+    mask = np.zeros_like(known, dtype=bool)
+    poses = dict(keys or {})
+    if start is not None:
+        poses[0.0] = start
+    if end is not None:
+        poses[duration] = end
+    if not poses:
+        raise ComposeError("give a start pose, an end pose or key poses")
+    for t, pose in poses.items():
+        i = int(np.clip(round(t * mfps), 0, frames - 1))
+        known[i], mask[i] = np.asarray(pose, dtype=np.float32), True
+    raw = model.sample_raw(text, frames, seed=seed, known=known, known_mask=mask, **kwargs)
+    out, report = project(Motion(raw, mfps, text).resample(fps))
+    out.metadata = {"key_times_s": sorted(poses), "projection": report.to_dict()}
+    return out
