@@ -101,11 +101,14 @@ def cmd_script(args: argparse.Namespace) -> int:
 
 def cmd_plot(args: argparse.Namespace) -> int:
     from .motion import Motion
-    from .viz.plot import plot_motion
+    from .viz.plot import plot_filmstrip, plot_motion
 
     motion = Motion.load(args.file)
     out = args.out or Path(args.file).with_suffix(".png")
-    plot_motion(motion, out)
+    if args.filmstrip:
+        plot_filmstrip(motion, out)
+    else:
+        plot_motion(motion, out)
     print(f"wrote {out}")
     return 0
 
@@ -442,6 +445,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")
     p.add_argument("file", type=Path)
     p.add_argument("--out", type=Path)
+    p.add_argument("--filmstrip", action="store_true", help="draw the robot at six instants instead of joint curves")
     p.set_defaults(func=cmd_plot)
     return parser
 

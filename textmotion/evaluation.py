@@ -84,7 +84,9 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
         ms = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), num_samples=5, seed=10_000 + j,
                             steps=steps, guidance=guidance, sampler=sampler)
         groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
-    half = len(real_f) // 2
+    # the real data against itself, on a random halving (the cases are sorted by kind)
+    perm = np.random.default_rng(seed).permutation(len(real_f))
+    half_a, half_b = real_f[perm[: len(perm) // 2]], real_f[perm[len(perm) // 2:]]
     summary = {
         "model": str(model.path), "data": str(data), "cases": len(rows), "steps": steps, "guidance": guidance,
         "sampler": sampler,
@@ -95,7 +97,7 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
         "r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, gen_f, pooled))),
         "real_r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, real_f, pooled))),
         "fid": evaluator.fid(real_f, gen_f),
-        "real_fid_half_vs_half": evaluator.fid(real_f[:half], real_f[half:]),
+        "real_fid_half_vs_half": evaluator.fid(half_a, half_b),
         "diversity": evaluator.diversity(gen_f), "real_diversity": evaluator.diversity(real_f),
         "multimodality": evaluator.multimodality(groups),
         "projection_share_changed": float(np.mean([r["projection_share"] for r in rows])),

@@ -42,7 +42,6 @@ def train_walk(out: str | Path, timesteps: int = 2_000_000, n_envs: int = 2, ref
                randomize: bool = True, obs_noise: float = 0.01, seed: int = 0, progress: bool = True) -> Path:
     """Train a tracking policy; writes ``policy.zip``, ``vecnormalize.json``, checkpoints and TensorBoard logs."""
     from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import CheckpointCallback
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
     import torch
@@ -57,8 +56,7 @@ def train_walk(out: str | Path, timesteps: int = 2_000_000, n_envs: int = 2, ref
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
     model = PPO("MlpPolicy", venv, seed=seed, verbose=1, tensorboard_log=str(out / "tb"), device="cpu", **params)
     started = time.time()
-    checkpoints = CheckpointCallback(save_freq=max(1, 100_000 // n_envs), save_path=str(out / "checkpoints"),
-                                     name_prefix="policy", save_vecnormalize=False)
+    checkpoints = _Checkpoint(out / "checkpoints", every=100_000, venv=venv)
     model.learn(total_timesteps=timesteps, progress_bar=progress, callback=checkpoints)
     elapsed = time.time() - started
     save_policy(model, venv, out, {"timesteps": timesteps, "n_envs": n_envs, "train_seconds": elapsed,
@@ -67,7 +65,26 @@ def train_walk(out: str | Path, timesteps: int = 2_000_000, n_envs: int = 2, ref
     return out
 
 
+def _Checkpoint(folder: Path, every: int, venv):
+    """Every ``every`` environment steps, a usable policy: ``policy.zip`` and its JSON normalisation."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class Checkpoint(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.next = every
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps >= self.next:
+                self.next += every
+                save_policy(self.model, venv, folder / f"step_{self.num_timesteps}", {"timesteps": self.num_timesteps})
+            return True
+
+    return Checkpoint()
+
+
 def save_policy(model, venv, out: Path, info: dict) -> None:
+    out.mkdir(parents=True, exist_ok=True)
     atomic.write_with(out / "policy.zip", lambda tmp: model.save(str(tmp)))
     stats = {"mean": venv.obs_rms.mean.tolist(), "var": venv.obs_rms.var.tolist(), "clip_obs": venv.clip_obs,
              "epsilon": venv.epsilon, "info": info}
