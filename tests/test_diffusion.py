@@ -1,4 +1,5 @@
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -7,7 +8,7 @@ import torch
 
 from textmotion.api import GenerationError, load_model
 from textmotion.cli import main
-from textmotion.diffusion.model import CheckpointError, MotionDiffusion
+from textmotion.diffusion.model import MotionDiffusion
 from textmotion.diffusion.schedule import SAMPLERS, Schedule
 from textmotion.motion import Motion, project
 from textmotion.synth import write_dataset
@@ -45,9 +46,8 @@ def tiny_run(tmp_path_factory):
     return data, out, cfg
 
 
-def test_training_lowers_the_loss_and_writes_a_safetensors_checkpoint(tiny_run):
+def test_training_writes_a_safetensors_checkpoint_with_its_config(tiny_run):
     _, out, cfg = tiny_run
-    log = [json.loads(l) for l in (out / "log.jsonl").read_text().splitlines()]
     assert (out / "model.safetensors").exists() and (out / "config.json").exists()
     config = json.loads((out / "config.json").read_text())
     assert config["encoder"]["name"] == "all-MiniLM-L6-v2" and config["step"] == cfg.steps
@@ -74,7 +74,6 @@ def test_training_is_reproducible(tiny_run, tmp_path):
 
 def test_killed_training_resumes_to_the_same_weights(tiny_run, tmp_path):
     """SIGKILL a run after its first checkpoint, resume it, and land where an uninterrupted run does."""
-    import os
     import signal
     import subprocess
     import sys
@@ -84,7 +83,9 @@ def test_killed_training_resumes_to_the_same_weights(tiny_run, tmp_path):
     config = tmp_path / "cfg.toml"
     config.write_text(TINY.read_text().replace("steps = 30", "steps = 400"))
     cmd = [sys.executable, "-m", "textmotion", "train", "--data", str(data), "--config", str(config)]
-    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # one thread, as in this process: bit-identical weights need the same reduction order
+    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, "OMP_NUM_THREADS": "1"})
     state = tmp_path / "killed" / "train_state.safetensors"
     deadline = time.time() + 120
     while not state.exists() and time.time() < deadline and proc.poll() is None:
@@ -148,3 +149,29 @@ def test_a_checkpoint_refuses_a_different_text_encoder(tiny_run, tmp_path):
         f.seek(-4, 2); f.write(b"\0\0\0\1")
     with pytest.raises(TextEncoderError, match="trained with text encoder"):
         load_model(out, text_encoder=other)
+
+
+def test_two_process_torchrun_training(tiny_run, tmp_path):
+    """DDP over gloo: both ranks train, the loss falls, and rank 0's checkpoint loads in one
+    process with exactly the weights rank 0 ended with."""
+    import re
+    import subprocess
+    import sys
+
+    from textmotion.training import state_digest
+
+    data, _, _ = tiny_run
+    config = tmp_path / "cfg.toml"
+    config.write_text(TINY.read_text().replace("steps = 30", "steps = 150").replace("checkpoint_every = 10", "checkpoint_every = 50"))
+    out = tmp_path / "ddp"
+    proc = subprocess.run([sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_port", "29517",
+                           "-m", "textmotion", "train", "--data", str(data), "--config", str(config), "--out", str(out)],
+                          capture_output=True, text=True, timeout=600, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    ranks = dict(re.findall(r"rank (\d)/2: 150 steps, loss [\d.]+, weights ([0-9a-f]{64})", proc.stdout))
+    assert set(ranks) == {"0", "1"}, proc.stdout[-2000:]
+    assert ranks["0"] == ranks["1"]  # DDP kept the replicas identical
+    log = [json.loads(l)["loss"] for l in (out / "log.jsonl").read_text().splitlines()]
+    assert log[-1] < log[0]
+    assert state_digest(MotionDiffusion.load(out)[0]) == ranks["0"]
+    assert json.loads((out / "config.json").read_text())["world_size"] == 2

@@ -5,7 +5,6 @@ from pathlib import Path
 
 import numpy as np
 import pybullet_data
-import pytest
 
 from textmotion import semantics
 from textmotion.cli import main

@@ -1,7 +1,6 @@
 import json
 
 import numpy as np
-import pytest
 
 from textmotion.cli import main
 from textmotion.motion import Motion

@@ -8,8 +8,10 @@ in one file so that a kill between writes can never pair mismatched halves).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
+import os
 import time
 import tomllib
 from dataclasses import asdict, dataclass, field
@@ -35,6 +37,7 @@ class TrainConfig:
     cond_drop: float = 0.1
     grad_clip: float = 1.0
     checkpoint_every: int = 500
+    grad_accum: int = 1  # micro-batches per optimiser step (global batch = batch_size x grad_accum x ranks)
     seed: int = 0
     model: ModelConfig = field(default_factory=ModelConfig)
 
@@ -99,10 +102,33 @@ class ClipBank:
         return (torch.from_numpy(x), torch.from_numpy(mask), self.pooled[caps], self.tokens[caps].float(), self.pad[caps])
 
 
+def _distributed() -> tuple[int, int]:
+    """(rank, world size): under torchrun, join the process group (NCCL on GPUs, gloo on CPUs)."""
+    import torch.distributed as dist
+
+    world = int(os.environ.get("WORLD_SIZE", "1"))
+    if world == 1:
+        return 0, 1
+    if not dist.is_initialized():
+        dist.init_process_group("nccl" if torch.cuda.is_available() else "gloo")
+    return dist.get_rank(), world
+
+
 def _device(name: str | None) -> torch.device:
     if name:
         return torch.device(name)
-    return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    if torch.cuda.is_available():
+        return torch.device("cuda", int(os.environ.get("LOCAL_RANK", "0")))
+    return torch.device("cpu")
+
+
+def state_digest(model: torch.nn.Module) -> str:
+    """sha256 over a model's tensors, to compare weights across processes."""
+    h = hashlib.sha256()
+    for name, tensor in sorted(model.state_dict().items()):
+        h.update(name.encode())
+        h.update(tensor.detach().cpu().contiguous().numpy().tobytes())
+    return h.hexdigest()
 
 
 def _lr(cfg: TrainConfig, step: int) -> float:
@@ -152,11 +178,16 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     """Train (or fine-tune from ``init``) on one or more datasets; returns the run folder."""
     from tqdm import tqdm
 
+    import torch.distributed as dist
+    from torch.nn.parallel import DistributedDataParallel
+
     cfg = config or TrainConfig()
     out = Path(out)
+    rank, world = _distributed()
     dev = _device(device)
-    torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
+    torch.manual_seed(cfg.seed)  # the same initial weights on every rank
+    # one process keeps the seed's stream (so single-process runs resume exactly); ranks draw their own
+    rng = np.random.default_rng(cfg.seed if world == 1 else [cfg.seed, rank])
     encoder = TextEncoder(text_encoder)
     sources = [data] if isinstance(data, (str, Path)) else list(data)
     clips = [c for d in sources for c in load_dataset(d, split="train")]
@@ -169,6 +200,7 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
         cfg.model.encoder = encoder.info.to_dict()
         cfg.model.text_dim = encoder.info.dim
         model = MotionDiffusion(cfg.model)
+    progress = progress and rank == 0
     bank = ClipBank(clips, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, progress)
     if init is None:
         model.mean, model.std = bank.stats()
@@ -178,23 +210,41 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     ema.requires_grad_(False)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     state_path = out / "train_state.safetensors"
+    if world > 1:
+        torch.manual_seed(cfg.seed + rank)  # each rank its own diffusion noise
     step = 0
     if resume and state_path.exists():
         step, rng_state = _load_state(state_path, model, ema, opt, dev)
-        rng.bit_generator.state = rng_state
-    extra = {"data": [str(d) for d in sources], "clips": len(clips), "train_config": asdict(cfg) | {"model": None}}
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "log.jsonl").touch()
+        if world == 1:
+            rng.bit_generator.state = rng_state
+        else:  # any world size can resume: each rank starts a fresh stream from (seed, rank, step)
+            rng = np.random.default_rng([cfg.seed, rank, step])
+            torch.manual_seed(cfg.seed + rank + step)
+    extra = {"data": [str(d) for d in sources], "clips": len(clips), "world_size": world,
+             "train_config": asdict(cfg) | {"model": None}}
+    if rank == 0:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "log.jsonl").touch()
+    net = DistributedDataParallel(model) if world > 1 else model
+    amp = torch.autocast("cuda", dtype=torch.bfloat16) if dev.type == "cuda" else _no_autocast()
     started, smoothed = time.time(), None
     bar = tqdm(total=cfg.steps, initial=step, desc="train", unit="step", disable=not progress, dynamic_ncols=True)
     try:
         while step < cfg.steps:
             for group in opt.param_groups:
                 group["lr"] = _lr(cfg, step)
-            x, mask, pooled, tokens, pad = (t.to(dev) for t in bank.batch(rng, cfg.batch_size))
-            loss = model.loss(x, mask, pooled, tokens, pad, cfg.cond_drop)
             opt.zero_grad(set_to_none=True)
-            loss.backward()
+            value = 0.0
+            for micro in range(cfg.grad_accum):
+                x, mask, pooled, tokens, pad = (t.to(dev) for t in bank.batch(rng, cfg.batch_size))
+                last = micro == cfg.grad_accum - 1
+                # DDP averages gradients across ranks on the last micro-batch only
+                sync = net.no_sync() if world > 1 and not last else _no_autocast()
+                with sync:
+                    with amp:
+                        loss = net(x, mask, pooled, tokens, pad, cfg.cond_drop) / cfg.grad_accum
+                    loss.backward()
+                value += loss.item()
             torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
             opt.step()
             with torch.no_grad():
@@ -204,16 +254,31 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
                 for e, b in zip(ema.buffers(), model.buffers()):
                     e.copy_(b)
             step += 1
-            value = loss.item()
             smoothed = value if smoothed is None else 0.98 * smoothed + 0.02 * value
             bar.set_postfix(loss=f"{smoothed:.4f}", lr=f"{_lr(cfg, step):.1e}")
             bar.update(1)
-            if step % 50 == 0:
+            if rank == 0 and step % 50 == 0:
                 with open(out / "log.jsonl", "a") as f:
                     f.write(json.dumps({"step": step, "loss": smoothed, "time_s": round(time.time() - started, 1)}) + "\n")
             if step % cfg.checkpoint_every == 0 or step == cfg.steps:
-                ema.save(out, extra | {"step": step})
-                _save_state(state_path, model, ema, opt, step, rng, cfg, extra)
+                if rank == 0:  # one writer; the others wait for it
+                    ema.save(out, extra | {"step": step})
+                    _save_state(state_path, model, ema, opt, step, rng, cfg, extra)
+                if world > 1:
+                    dist.barrier()
     finally:
         bar.close()
+    if world > 1:
+        print(f"rank {rank}/{world}: {step} steps, loss {smoothed:.4f}, weights {state_digest(ema)}", flush=True)
+        dist.destroy_process_group()
     return out
+
+
+class _no_autocast:
+    """A do-nothing context (CPU training, or DDP micro-batches that must sync)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False

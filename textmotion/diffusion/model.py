@@ -72,8 +72,9 @@ class MotionDiffusion(nn.Module):
         return x * self.std + self.mean
 
     def _text(self, pooled, tokens, pad, drop):
-        """Replace the text of the rows in ``drop`` by the learned null text."""
-        if drop is None or not drop.any():
+        """Replace the text of the rows in ``drop`` by the learned null text. (Always through
+        torch.where, so the null text takes part in every training graph, as DDP requires.)"""
+        if drop is None:
             return pooled, tokens, pad
         pooled = torch.where(drop[:, None], self.null_pooled.expand_as(pooled), pooled)
         null_tokens = torch.zeros_like(tokens)
@@ -88,6 +89,10 @@ class MotionDiffusion(nn.Module):
         """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J]."""
         pooled, tokens, pad = self._text(pooled, tokens, pad, drop)
         return self.unet(x_t.transpose(1, 2), t, pooled, tokens, pad).transpose(1, 2)
+
+    def forward(self, *args, **kwargs) -> torch.Tensor:
+        """The training loss (DistributedDataParallel hooks into forward)."""
+        return self.loss(*args, **kwargs)
 
     def loss(self, motion, mask, pooled, tokens, pad, cond_drop: float = 0.1, generator=None) -> torch.Tensor:
         """Masked x0 loss (plus a velocity term) on a batch of radians [B, T, J], ``mask`` [B, T]."""

@@ -13,7 +13,6 @@ import math
 
 import torch
 from torch import nn
-from torch.nn import functional as F
 
 
 def timestep_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
