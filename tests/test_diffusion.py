@@ -175,3 +175,20 @@ def test_two_process_torchrun_training(tiny_run, tmp_path):
     assert log[-1] < log[0]
     assert state_digest(MotionDiffusion.load(out)[0]) == ranks["0"]
     assert json.loads((out / "config.json").read_text())["world_size"] == 2
+
+
+def test_fine_tune_from_a_checkpoint_on_imported_mocap(tiny_run, tmp_path):
+    import pybullet_data
+
+    from textmotion.mocap import import_deepmimic
+
+    data, out, _ = tiny_run
+    walk = Path(pybullet_data.getDataPath()) / "data" / "motions" / "humanoid3d_walk.txt"
+    mocap, _ = import_deepmimic([walk], tmp_path / "mocap")
+    cfg = TrainConfig.from_toml(TINY)
+    cfg.steps = 5
+    tuned = train([mocap, data], tmp_path / "tuned", cfg, init=out, progress=False)
+    base, tuned_model = MotionDiffusion.load(out)[0], MotionDiffusion.load(tuned)[0]
+    assert torch.equal(base.mean, tuned_model.mean)  # the normalisation of the model fine-tuned
+    assert not torch.equal(base.state_dict()["unet.final.1.weight"], tuned_model.state_dict()["unet.final.1.weight"])
+    assert load_model(tuned).generate("walk like a person", duration=2.0, seed=0)[0].positions.shape == (100, 14)

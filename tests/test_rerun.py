@@ -33,7 +33,7 @@ def test_recording_has_robot_joint_series_prompt_and_checks(recording):
     assert "/prompt" in chunks and "/validation" in chunks
     for i in range(2):
         assert any(p.startswith(f"/sample_{i}/humanoid14/visual_geometries") for p in chunks), "URDF geometry"
-        assert f"/sample_{i}/com" in chunks
+        assert f"/sample_{i}/com" in chunks and f"/sample_{i}/support" in chunks
         for name in JOINT_NAMES:
             assert f"/sample_{i}/joints/{name}" in chunks
             assert f"/sample_{i}/joints/limits/{name}_lower" in chunks

@@ -85,6 +85,11 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, offset: np
     rec.send_columns(f"{prefix}/com", indexes=[times],
                      columns=rr.Points3D.columns(positions=com).partition([1] * len(com)))
     rec.log(f"{prefix}/com", rr.Points3D.from_fields(radii=0.03, colors=[255, 200, 0]), static=True)
+    # the support polygon: both soles' outlines under the centre of mass, frame by frame
+    soles = _sole_outlines(motion) + offset - np.array([0, 0, STANDING_PELVIS_HEIGHT])
+    rec.send_columns(f"{prefix}/support", indexes=[times],
+                     columns=rr.LineStrips3D.columns(strips=soles.reshape(-1, 5, 3)).partition([2] * len(soles)))
+    rec.log(f"{prefix}/support", rr.LineStrips3D.from_fields(colors=[255, 200, 0], radii=0.005), static=True)
     kinematic = report.check("kinematic").details
     for pair, frames in kinematic.get("self_collisions", {}).items():
         for f in frames:
@@ -99,6 +104,18 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, offset: np
         if standing.get("fell"):
             rr.set_time(TIMELINE, duration=float(standing["fell_at_s"]), recording=rec)
             rec.log("validation", rr.TextLog(f"sample {i}: fell on the floating base", level=rr.TextLogLevel.ERROR))
+
+
+def _sole_outlines(motion: Motion) -> np.ndarray:
+    """Closed outlines [T, 2 feet, 5, 3] of the soles, pelvis at standing height."""
+    from ..robot import FOOT_SIZE, FOOT_SOLE_CENTER, link_transforms, load_robot
+
+    robot = load_robot()
+    rot, pos = link_transforms(motion.positions)
+    hx, hy = FOOT_SIZE[0] / 2, FOOT_SIZE[1] / 2
+    corners = np.array([[-hx, -hy, 0], [hx, -hy, 0], [hx, hy, 0], [-hx, hy, 0], [-hx, -hy, 0]]) + np.array(FOOT_SOLE_CENTER)
+    feet = [robot.link_index(f) for f in ("l_foot", "r_foot")]
+    return np.stack([pos[:, i, None] + np.einsum("tij,cj->tci", rot[:, i], corners) for i in feet], axis=1)
 
 
 def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bool = False, validation: list | None = None,
