@@ -25,6 +25,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+from .. import atomic
 from ..motion import Motion
 from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, urdf_path
 from ..semantics import zigzag
@@ -62,7 +63,8 @@ def planar_urdf() -> str:
     for i, el in enumerate(extra):
         root.insert(i, el)
     out = Path(tempfile.gettempdir()) / "textmotion-planar-humanoid14.urdf"
-    ET.ElementTree(root).write(out)
+    # parallel environments write the same file: atomically, so none reads a half-written one
+    atomic.write_with(out, lambda tmp: ET.ElementTree(root).write(tmp))
     return str(out)
 
 

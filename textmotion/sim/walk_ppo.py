@@ -56,7 +56,7 @@ def train_walk(out: str | Path, timesteps: int = 2_000_000, n_envs: int = 2, ref
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
     model = PPO("MlpPolicy", venv, seed=seed, verbose=1, tensorboard_log=str(out / "tb"), device="cpu", **params)
     started = time.time()
-    checkpoints = _Checkpoint(out / "checkpoints", every=100_000, venv=venv)
+    checkpoints = _checkpoint_callback(out / "checkpoints", every=100_000, venv=venv)
     model.learn(total_timesteps=timesteps, progress_bar=progress, callback=checkpoints)
     elapsed = time.time() - started
     save_policy(model, venv, out, {"timesteps": timesteps, "n_envs": n_envs, "train_seconds": elapsed,
@@ -65,7 +65,7 @@ def train_walk(out: str | Path, timesteps: int = 2_000_000, n_envs: int = 2, ref
     return out
 
 
-def _Checkpoint(folder: Path, every: int, venv):
+def _checkpoint_callback(folder: Path, every: int, venv):
     """Every ``every`` environment steps, a usable policy: ``policy.zip`` and its JSON normalisation."""
     from stable_baselines3.common.callbacks import BaseCallback
 
