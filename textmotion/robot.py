@@ -76,6 +76,9 @@ POINTS: dict[str, tuple[str, tuple[float, float, float]]] = {
 }
 FOOT_SIZE = (0.22, 0.10)  # sole length (x) and width (y), metres
 FOOT_SOLE_CENTER = (0.04, 0.0, -0.06)  # in the foot link frame
+# the sole's corners in the foot link frame, counter-clockwise seen from above
+SOLE_CORNERS = np.array([[sx * FOOT_SIZE[0] / 2, sy * FOOT_SIZE[1] / 2, 0.0]
+                         for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]) + np.array(FOOT_SOLE_CENTER)
 
 
 def urdf_path() -> Path:

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..motion import Motion, MotionError
-from ..robot import (EFFORT_LIMIT, FOOT_SIZE, FOOT_SOLE_CENTER, JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER,
+from ..robot import (EFFORT_LIMIT, JOINT_NAMES, SOLE_CORNERS, LOWER, STANDING_PELVIS_HEIGHT, UPPER,
                      VELOCITY_LIMIT, forward_kinematics, load_robot, urdf_path)
 
 THRESHOLDS = {
@@ -178,8 +178,9 @@ def _targets(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
     """Joint targets and target velocities at the physics rate (linear between frames)."""
     n = int(round(motion.duration * PHYSICS_HZ))
     t = np.arange(n) / PHYSICS_HZ
+    velocities = motion.velocities()
     q = np.stack([np.interp(t, motion.times, motion.positions[:, j]) for j in range(14)], axis=1)
-    qd = np.stack([np.interp(t, motion.times, motion.velocities()[:, j]) for j in range(14)], axis=1)
+    qd = np.stack([np.interp(t, motion.times, velocities[:, j]) for j in range(14)], axis=1)
     return q, qd
 
 
@@ -252,10 +253,13 @@ def check_standing(motion: Motion) -> CheckResult:
     import pybullet as pb
 
     heights, tilts, outside, fell_at = [], [], 0, None
-    corners = np.array([[sx * FOOT_SIZE[0] / 2, sy * FOOT_SIZE[1] / 2] for sx in (-1, 1) for sy in (-1, 1)])
     samples = 0
     every = max(1, PHYSICS_HZ // 50)
+    dynamics = None
     for k, (sim, _, _, _) in enumerate(_pd_replay(motion, fixed=False)):
+        if dynamics is None:  # masses and the base's inertial offset are constant: read them once
+            dynamics = {j: pb.getDynamicsInfo(sim.body, j, physicsClientId=sim.client) for j in sim.links}
+            masses = np.array([dynamics[j][0] for j in sim.links])
         if k % every:
             continue
         pos, orn = pb.getBasePositionAndOrientation(sim.body, physicsClientId=sim.client)
@@ -266,23 +270,18 @@ def check_standing(motion: Motion) -> CheckResult:
         if fell_at is None and (pos[2] < THRESHOLDS["fall_pelvis_height_m"] or tilt > THRESHOLDS["fall_tilt_rad"]):
             fell_at = k / PHYSICS_HZ
         # support polygon: sole corners of the feet touching the ground
-        support, com, mass = [], np.zeros(3), 0.0
+        support, inertials = [], []
         for j, link in sim.links.items():
-            dyn = pb.getDynamicsInfo(sim.body, j, physicsClientId=sim.client)
             if j == -1:
-                p, _ = pb.getBasePositionAndOrientation(sim.body, physicsClientId=sim.client)
-                inertial = pb.multiplyTransforms(p, orn, dyn[3], dyn[4])[0]
-            else:
-                inertial = pb.getLinkState(sim.body, j, physicsClientId=sim.client)[0]
-            com += dyn[0] * np.array(inertial)
-            mass += dyn[0]
+                inertials.append(pb.multiplyTransforms(pos, orn, dynamics[j][3], dynamics[j][4])[0])
+                continue
+            state = pb.getLinkState(sim.body, j, physicsClientId=sim.client)
+            inertials.append(state[0])
             if link in ("l_foot", "r_foot") and pb.getContactPoints(sim.body, sim.plane, j, -1, physicsClientId=sim.client):
-                state = pb.getLinkState(sim.body, j, physicsClientId=sim.client)
-                for cx, cy in corners:
-                    local = (FOOT_SOLE_CENTER[0] + cx, FOOT_SOLE_CENTER[1] + cy, FOOT_SOLE_CENTER[2])
-                    support.append(pb.multiplyTransforms(state[4], state[5], local, [0, 0, 0, 1])[0][:2])
+                for corner in SOLE_CORNERS:
+                    support.append(pb.multiplyTransforms(state[4], state[5], corner.tolist(), [0, 0, 0, 1])[0][:2])
+        com = masses @ np.array(inertials) / masses.sum()
         samples += 1
-        com = com / mass
         if len(support) < 3 or not _inside(com[:2], _hull(np.array(support))):
             outside += 1
     share = outside / max(1, samples)

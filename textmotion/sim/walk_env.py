@@ -208,7 +208,6 @@ class WalkTrackEnv(gym.Env):
             pb.resetJointState(self.body, i, self.ref.q[k, j], self.ref.qd[k, j], physicsClientId=c)
         self.steps, self.pending = 0, []
         self.push, self.push_left = 0.0, 0
-        self.tracking_sq = 0.0
         return self._obs(), {}
 
     def step(self, action: np.ndarray):
@@ -246,7 +245,6 @@ class WalkTrackEnv(gym.Env):
         ends = float(((np.stack([fk[e][0] for e in _ENDS]) - self.ref.ends[k]) ** 2).sum())
         root = (z + STANDING_PELVIS_HEIGHT - self.ref.height[k]) ** 2 + pitch**2
         progress = (vx - self.ref.speed) ** 2
-        self.tracking_sq += pose / 14
         r = (0.45 * np.exp(-2 * pose) + 0.05 * np.exp(-0.1 * vel) + 0.15 * np.exp(-40 * ends)
              + 0.15 * np.exp(-10 * root) + 0.2 * np.exp(-2 * progress))
         return float(r), {"pose_error": pose, "vx": vx}

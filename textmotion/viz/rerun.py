@@ -108,12 +108,11 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, offset: np
 
 def _sole_outlines(motion: Motion) -> np.ndarray:
     """Closed outlines [T, 2 feet, 5, 3] of the soles, pelvis at standing height."""
-    from ..robot import FOOT_SIZE, FOOT_SOLE_CENTER, link_transforms, load_robot
+    from ..robot import SOLE_CORNERS, link_transforms, load_robot
 
     robot = load_robot()
     rot, pos = link_transforms(motion.positions)
-    hx, hy = FOOT_SIZE[0] / 2, FOOT_SIZE[1] / 2
-    corners = np.array([[-hx, -hy, 0], [hx, -hy, 0], [hx, hy, 0], [-hx, hy, 0], [-hx, -hy, 0]]) + np.array(FOOT_SOLE_CENTER)
+    corners = np.concatenate([SOLE_CORNERS, SOLE_CORNERS[:1]])  # closed
     feet = [robot.link_index(f) for f in ("l_foot", "r_foot")]
     return np.stack([pos[:, i, None] + np.einsum("tij,cj->tci", rot[:, i], corners) for i in feet], axis=1)
 
