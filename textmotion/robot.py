@@ -215,3 +215,11 @@ def forward_kinematics(
     coms = pos + np.einsum("tlij,lj->tli", rot, np.stack([link.com for link in robot.links]))
     out["com"] = (coms * masses[None, :, None]).sum(1) / masses.sum()
     return out
+
+
+def sole_corners(positions: np.ndarray) -> np.ndarray:
+    """World positions [T, 2, 4, 3] of the sole corners of (left, right) foot, pelvis at standing height."""
+    robot = load_robot()
+    rot, pos = link_transforms(positions)
+    feet = [robot.link_index(f) for f in ("l_foot", "r_foot")]
+    return np.stack([pos[:, i, None] + np.einsum("tij,cj->tci", rot[:, i], SOLE_CORNERS) for i in feet], axis=1)

@@ -1,7 +1,8 @@
 """Physics checks of a motion in PyBullet before it goes near a robot.
 
 1. limits      positions and velocities against the robot's limits;
-2. kinematic   joints set frame by frame, pelvis fixed at standing height: self-collisions between
+2. kinematic   joints set frame by frame, pelvis fixed at standing height (raised only when both
+               feet reach below the floor, as on the toes): self-collisions between
                links that are not neighbours (minus an allow-list of intended contacts, e.g. the
                forearms in a clap), links below the ground (feet: beyond a tolerance);
 3. dynamic     pelvis fixed, PD torques in N m/rad within the URDF's effort limits: tracking RMSE,
@@ -24,7 +25,7 @@ import numpy as np
 
 from ..motion import Motion, MotionError
 from ..robot import (EFFORT_LIMIT, JOINT_NAMES, SOLE_CORNERS, LOWER, STANDING_PELVIS_HEIGHT, UPPER,
-                     VELOCITY_LIMIT, forward_kinematics, load_robot, urdf_path)
+                     VELOCITY_LIMIT, forward_kinematics, load_robot, sole_corners, urdf_path)
 
 THRESHOLDS = {
     "velocity_slack": 1.02,  # velocity limit violations beyond 2% (finite differences are noisy)
@@ -139,9 +140,18 @@ def check_limits(motion: Motion) -> CheckResult:
     return CheckResult("limits", ok, summary, details)
 
 
+def rise_on_toes(positions: np.ndarray) -> np.ndarray:
+    """Pelvis rise [T] that the kinematic replay allows: when both feet reach below the floor at
+    standing height (a push-off or a reach onto the toes), a real robot rises with them, by the
+    shallower foot's depth. A foot below the floor while the other stands on it is not lifted."""
+    lowest = sole_corners(positions)[..., 2].min(axis=2)  # [T, 2 feet]
+    return np.maximum(0.0, -lowest.max(axis=1))
+
+
 def check_kinematic(motion: Motion, allowed: set[frozenset[str]] = ALLOWED_CONTACTS) -> CheckResult:
     sim = _Sim(fixed=True)
     pb, c = sim.pb, sim.client
+    rise = rise_on_toes(motion.positions)
     neighbours = _neighbours()
     feet = {"l_foot", "r_foot"}
     collisions: dict[str, list[int]] = {}
@@ -149,6 +159,8 @@ def check_kinematic(motion: Motion, allowed: set[frozenset[str]] = ALLOWED_CONTA
     try:
         for t, q in enumerate(motion.positions):
             sim.set_pose(q)
+            pb.resetBasePositionAndOrientation(sim.body, [0, 0, STANDING_PELVIS_HEIGHT + rise[t]], [0, 0, 0, 1],
+                                               physicsClientId=c)
             pb.performCollisionDetection(physicsClientId=c)
             for cp in pb.getContactPoints(sim.body, sim.body, physicsClientId=c):
                 a, b = sim.links[cp[3]], sim.links[cp[4]]

@@ -528,14 +528,16 @@ def _idle(tl: Timeline, p: Params) -> None:
     "do a happy dance", "dance in place", "shake it to the beat",
 ], default_count=(2, 3))
 def _dance(tl: Timeline, p: Params) -> None:
-    """Bounce the knees, swing the waist and pump the arms in time: twist plus swing_arms, bent knees."""
+    """Bounce the knees, swing the waist and pump the arms in time: twist plus swing_arms, bent knees.
+    The arms pump in front of the body with the elbows well bent: swung back, a forearm would sweep
+    through the pelvis as the waist turns."""
     a, arm, knee = p.u(0.35, 0.55), p.u(0.6, 1.0), p.u(0.35, 0.55)
     tl.hold(p.u(0.1, 0.3))
     for _ in range(p.count):
         for sign in (1, -1):
             start, half = tl.t, p.dur(0.35, 0.45)
-            tl.move(half, at=start, waist_yaw=sign * a, l_shoulder_pitch=-sign * arm - 0.3,
-                    r_shoulder_pitch=sign * arm - 0.3, l_elbow_pitch=p.u(0.8, 1.4), r_elbow_pitch=p.u(0.8, 1.4))
+            tl.move(half, at=start, waist_yaw=sign * a, l_shoulder_pitch=-sign * arm * 0.8 - 0.55,
+                    r_shoulder_pitch=sign * arm * 0.8 - 0.55, l_elbow_pitch=p.u(1.0, 1.6), r_elbow_pitch=p.u(1.0, 1.6))
             tl.move(half / 2, at=start, l_knee_pitch=knee, r_knee_pitch=knee, l_hip_pitch=knee / 2, r_hip_pitch=knee / 2)
             tl.move(half / 2, at=start + half / 2, l_knee_pitch=0.1, r_knee_pitch=0.1, l_hip_pitch=0.05, r_hip_pitch=0.05)
     tl.move(p.dur(0.4, 0.6), waist_yaw=0.0, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0,

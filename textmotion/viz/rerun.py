@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from ..motion import Motion, MotionError
-from ..robot import JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, urdf_path
+from ..robot import (JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, sole_corners,
+                     urdf_path)
 
 SPACING = 0.9  # metres between samples shown side by side (along y)
 TIMELINE = "time"
@@ -108,13 +109,8 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, offset: np
 
 def _sole_outlines(motion: Motion) -> np.ndarray:
     """Closed outlines [T, 2 feet, 5, 3] of the soles, pelvis at standing height."""
-    from ..robot import SOLE_CORNERS, link_transforms, load_robot
-
-    robot = load_robot()
-    rot, pos = link_transforms(motion.positions)
-    corners = np.concatenate([SOLE_CORNERS, SOLE_CORNERS[:1]])  # closed
-    feet = [robot.link_index(f) for f in ("l_foot", "r_foot")]
-    return np.stack([pos[:, i, None] + np.einsum("tij,cj->tci", rot[:, i], corners) for i in feet], axis=1)
+    corners = sole_corners(motion.positions)
+    return np.concatenate([corners, corners[:, :, :1]], axis=2)
 
 
 def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bool = False, validation: list | None = None,
