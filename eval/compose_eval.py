@@ -3,7 +3,9 @@
     python eval/compose_eval.py [--samples 20] [--out eval/results/compose.md]
 
 Each segment of composed prompts is checked against its kind's joint-space meaning; seams are
-checked for jumps beyond the velocity limits; "nod three times" must give three nods; "wave
+checked for jumps beyond the velocity limits; "nod three times" must give three nods (at the
+duration the model predicts for the words, as `sample --duration auto` and sequences use, and at a
+fixed 4 s); "wave
 slowly" must wave at a lower frequency than "wave quickly"; "nod slightly" must nod less than
 "nod deeply".
 """
@@ -69,9 +71,12 @@ def main() -> None:
     for text, count in (("nod three times", 3), ("nod twice", 2), ("wave with your right hand three times", 3), ("clap three times", 3)):
         kind = text.split()[0]
         side = "right" if "right" in text else None
-        counts = [semantics.count(m, kind, side) for m in model.generate(text, duration=4.0, num_samples=n, seed=1)]
-        lines.append(f"| \"{text}\" gives {count} | {100 * np.mean([c == count for c in counts]):.0f}% of {n} (counts {sorted(counts)}) |")
-        print(lines[-1], flush=True)
+        for duration in (None, 4.0):
+            counts = [semantics.count(m, kind, side) for m in model.generate(text, duration=duration, num_samples=n, seed=1)]
+            when = f"predicted {model.predict_duration(text):.1f} s" if duration is None else f"{duration:g} s"
+            lines.append(f"| \"{text}\" gives {count} ({when}) | {100 * np.mean([c == count for c in counts]):.0f}% of {n} "
+                         f"(counts {sorted(counts)}) |")
+            print(lines[-1], flush=True)
     slow = model.generate("wave with your right hand slowly", duration=5.0, num_samples=n, seed=2)
     fast = model.generate("wave with your right hand quickly", duration=5.0, num_samples=n, seed=3)
     fs = [frequency(m, "r_shoulder_yaw") for m in slow]

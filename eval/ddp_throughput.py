@@ -1,9 +1,9 @@
 """Training throughput (samples/s) with 1 and 2 processes on this machine (torchrun, gloo on CPUs).
 
-    python eval/ddp_throughput.py --data data/synthetic [--steps 60]
+    python eval/ddp_throughput.py --data data/synthetic [--sharded data/synthetic_shards] [--steps 150]
 
-Runs the default recipe's model for a few steps in each setting; samples/s counts every rank's
-batch. A benchmark, not a test.
+Runs the default recipe's model for a few steps in each setting (in memory, and streamed from
+shards when ``--sharded`` is given); samples/s counts every rank's batch. A benchmark, not a test.
 """
 
 from __future__ import annotations
@@ -38,12 +38,17 @@ def run(data: Path, procs: int, steps: int, threads: int) -> float:
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--sharded", type=Path, help="the same data written with --shard-size, to measure streaming")
     p.add_argument("--steps", type=int, default=150)
     args = p.parse_args()
-    for procs, threads in ((1, 2), (1, 1), (2, 1)):
+    print("| processes | threads each | data | samples/s | wall (s, with start-up) |\n|---|---|---|---|---|")
+    settings = [(args.data, "in memory", 1, 2), (args.data, "in memory", 1, 1), (args.data, "in memory", 2, 1)]
+    if args.sharded:
+        settings += [(args.sharded, "streamed shards", 1, 2), (args.sharded, "streamed shards", 2, 1)]
+    for data, label, procs, threads in settings:
         started = time.time()
-        rate = run(args.data, procs, args.steps, threads)
-        print(f"| {procs} | {threads} | {rate:.0f} | ({time.time() - started:.0f} s wall) |", flush=True)
+        rate = run(data, procs, args.steps, threads)
+        print(f"| {procs} | {threads} | {label} | {rate:.0f} | {time.time() - started:.0f} |", flush=True)
 
 
 if __name__ == "__main__":

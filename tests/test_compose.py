@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from textmotion.cli import main
-from textmotion.compose import BODY_PARTS, ComposeError, moved_joints, predict_duration, resolve_pronouns, split_prompt
+from textmotion.compose import BODY_PARTS, ComposeError, moved_joints, resolve_pronouns, split_prompt
 from textmotion.motion import Motion
 from textmotion.robot import JOINT_NAMES, VELOCITY_LIMIT
 from textmotion.synth import sample_clip
@@ -24,9 +24,15 @@ def test_prompts_split_into_segments_and_pronouns_resolve():
         split_prompt(" , ; ")
 
 
-def test_duration_rule_and_body_parts():
-    assert predict_duration("wave slowly") > predict_duration("wave") > predict_duration("wave quickly")
-    assert predict_duration("nod three times") > predict_duration("nod")
+def test_the_shipped_duration_head_follows_tempo_and_count_words(model):
+    d = model.predict_duration
+    assert d("wave slowly") > d("wave") > d("wave quickly")
+    assert d("nod four times") > d("nod twice")
+    m = model.generate("nod twice", duration=None, seed=0)[0]
+    assert m.metadata["duration_predicted"] and abs(m.duration - d("nod twice")) < 0.05
+
+
+def test_body_parts():
     assert set(BODY_PARTS["legs"]) <= moved_joints("step forward with the left foot")
     assert not set(BODY_PARTS["arms"]) & moved_joints("step forward with the left foot")
 

@@ -127,6 +127,9 @@ def test_cli_sample_and_its_errors(tiny_run, tmp_path, capsys):
     printed = capsys.readouterr().out
     assert "projection" in printed
     assert Motion.load(tmp_path / "wave_0.npz").num_frames == 100 and (tmp_path / "wave_1.npz").exists()
+    assert main(["sample", "wave", "--model", str(out), "--duration", "auto", "--out", str(target)]) == 0
+    predicted = float(capsys.readouterr().out.split("duration: ")[1].split(" s")[0])
+    assert 1 <= predicted <= 10 and abs(Motion.load(target).duration - predicted) < 0.05
     assert main(["sample", "  ", "--model", str(out), "--out", str(target)]) == 2
     assert main(["sample", "wave", "--model", str(out), "--duration", "12", "--out", str(target)]) == 2
     assert main(["sample", "wave", "--model", str(tmp_path / "nope"), "--out", str(target)]) == 2

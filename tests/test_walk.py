@@ -66,3 +66,18 @@ def test_walk_cli_train_run_eval(tmp_path, capsys):
     result = json.loads((tmp_path / "e.json").read_text())
     assert {"episodes", "falls", "fall_rate", "mean_distance_m", "mean_speed_mps", "tracking_rmse_rad"} <= set(result)
     assert main(["walk", "run", "--policy", str(tmp_path / "nothing")]) == 2
+
+
+def test_episodes_draw_their_reference_from_a_pool_of_closed_strides():
+    env = WalkTrackEnv()
+    assert len(env.refs) >= 16 and len({round(r.period, 2) for r in env.refs}) > 4  # paces differ
+    drawn = set()
+    for seed in range(12):
+        obs, _ = env.reset(seed=seed)
+        drawn.add(id(env.ref))
+        assert obs[7] == np.float32(env.ref.speed)  # the policy is told the pace it must walk at
+    assert len(drawn) > 3
+    for ref in env.refs:  # the loop closes: wrapping from the last frame to the first is one more step
+        wrap = np.abs(ref.q[0] - ref.q[-1]).max()
+        assert wrap <= 2 * np.abs(np.diff(ref.q, axis=0)).max() + 1e-9
+    env.close()

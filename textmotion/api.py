@@ -93,10 +93,23 @@ class TextMotionModel:
         text, steps, guidance = self._check(text, max(MIN_DURATION, frames / self.model.config.fps), steps, guidance)
         return self._sample(text, frames, 1, seed, guidance, steps, sampler, known, known_mask)[0]
 
-    def generate(self, text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
+    def predict_duration(self, text: str) -> float:
+        """Seconds that motions captioned like ``text`` last in the training data (1 to 10):
+        "nod twice" is short, "wave three times slowly" long."""
+        text = (text or "").strip()
+        if not text:
+            raise GenerationError("text is empty: say what the robot should do, e.g. \"wave goodbye\"")
+        pooled, _, _ = self._text_batch([text])
+        return float(np.clip(self.model.predict_duration(pooled)[0].item(), MIN_DURATION, MAX_DURATION))
+
+    def generate(self, text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,
                  guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
                  sampler: str = DEFAULT_SAMPLER) -> list[Motion]:
-        """``num_samples`` motions of ``duration`` seconds for ``text``, projected onto the limits."""
+        """``num_samples`` motions of ``duration`` seconds for ``text``, projected onto the limits.
+        ``duration=None``: as long as the text's motions last in the data (``predict_duration``)."""
+        predicted = duration is None
+        if predicted:
+            duration = self.predict_duration(text)
         text, steps, guidance = self._check(text, duration, steps, guidance)
         if num_samples < 1:
             raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
@@ -109,7 +122,8 @@ class TextMotionModel:
             m = Motion(raw[i], self.model.config.fps, text).resample(fps)
             projected, report = project(m)
             projected.metadata = {"model": str(self.path), "seed": seed, "sample": i, "steps": steps,
-                                  "guidance": guidance, "sampler": sampler, "projection": report.to_dict()}
+                                  "guidance": guidance, "sampler": sampler, "duration_s": duration,
+                                  "duration_predicted": predicted, "projection": report.to_dict()}
             out.append(projected)
         return out
 
@@ -152,7 +166,7 @@ def default_model() -> TextMotionModel:
     return _DEFAULT
 
 
-def generate(text: str, duration: float = 4.0, num_samples: int = 1, seed: int | None = None,
+def generate(text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,
              guidance: float | None = None, steps: int | None = None) -> list[Motion]:
-    """Motions for ``text`` from the shipped default model."""
+    """Motions for ``text`` from the shipped default model (``duration=None``: the predicted one)."""
     return default_model().generate(text, duration, num_samples, seed, guidance, steps)

@@ -7,6 +7,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from .errors import TextMotionError
+
 
 def _positive(text: str) -> float:
     try:
@@ -16,6 +18,11 @@ def _positive(text: str) -> float:
     if not value > 0:
         raise argparse.ArgumentTypeError(f"must be positive, got {text}")
     return value
+
+
+def _duration(text: str) -> float | None:
+    """Seconds, or None for 'auto' (the model predicts the duration from the text)."""
+    return None if text == "auto" else _positive(text)
 
 
 def _count(text: str) -> int:
@@ -42,8 +49,9 @@ def _out_path(text: str) -> Path:
 def cmd_data_synth(args: argparse.Namespace) -> int:
     from .synth import write_dataset
 
-    out = write_dataset(args.out, args.num, seed=args.seed, workers=args.workers)
-    print(f"wrote {args.num} clips to {out} (manifest: {out / 'manifest.jsonl'})")
+    out = write_dataset(args.out, args.num, seed=args.seed, workers=args.workers, shard_size=args.shard_size)
+    shards = f" in shards of {args.shard_size}" if args.shard_size else ""
+    print(f"wrote {args.num} clips{shards} to {out} (manifest: {out / 'manifest.jsonl'})")
     return 0
 
 
@@ -72,7 +80,7 @@ def _print_import(out: Path, reports: list[dict]) -> None:
 def cmd_import_deepmimic(args: argparse.Namespace) -> int:
     from .mocap import import_deepmimic
 
-    out, reports = import_deepmimic(args.files, args.out, text=args.text, fps=args.fps)
+    out, reports = import_deepmimic(args.files, args.out, text=args.text, fps=args.fps, shard_size=args.shard_size)
     _print_import(out, reports)
     return 0
 
@@ -83,7 +91,7 @@ def cmd_import_csv(args: argparse.Namespace) -> int:
     from .mocap import import_csv
 
     joint_map = json.loads(args.joint_map.read_text()) if args.joint_map else None
-    out, reports = import_csv(args.files, args.out, joint_map, args.text, fps=args.fps)
+    out, reports = import_csv(args.files, args.out, joint_map, args.text, fps=args.fps, shard_size=args.shard_size)
     _print_import(out, reports)
     return 0
 
@@ -230,6 +238,8 @@ def cmd_sample(args: argparse.Namespace) -> int:
     else:
         motions = model.generate(args.text, duration=args.duration, num_samples=args.num_samples, seed=args.seed,
                                  fps=args.fps, **options)
+        if args.duration is None:
+            print(f"duration: {motions[0].metadata['duration_s']:.2f} s (predicted from the text)")
     out = args.out or Path(f"{_slug(args.text)}.npz")
     paths = [out] if len(motions) == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(len(motions))]
     for i, (m, path) in enumerate(zip(motions, paths)):
@@ -278,8 +288,10 @@ def cmd_train(args: argparse.Namespace) -> int:
         from .api import default_model_path
 
         init = default_model_path() if args.init == "default" else Path(args.init)
+    if args.mix is not None and len(args.mix) != len(args.data):
+        raise TextMotionError(f"--mix needs one share per --data ({len(args.data)}), got {len(args.mix)}")
     out = train(args.data, args.out, config, resume=args.resume, init=init, text_encoder=args.text_encoder,
-                device=args.device)
+                device=args.device, mix=args.mix)
     print(f"model written to {out / 'model.safetensors'} (config: {out / 'config.json'})")
     return 0
 
@@ -307,6 +319,11 @@ def _add_viz(p: argparse.ArgumentParser, validate: bool = True) -> None:
     p.add_argument("--rerun-spawn", action="store_true", help="open a Rerun viewer (needs a display)")
 
 
+def _add_shard_size(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--shard-size", type=_count, metavar="CLIPS",
+                   help="write shards of this many clips (one .npy each; training streams them) instead of a file per clip")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="textmotion", description="Offline text-to-motion for a 14-joint humanoid.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -317,6 +334,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--num", type=_count, default=20000)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=_count, default=None, help="processes (default: all cores)")
+    _add_shard_size(p)
     p.set_defaults(func=cmd_data_synth)
     p = data.add_parser("check", help="read a dataset folder and report every problem")
     p.add_argument("dir", type=Path)
@@ -325,8 +343,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("sample", help="generate motions from text")
     p.add_argument("text")
-    p.add_argument("--duration", type=_positive, default=4.0, help="seconds, 1 to 10 (default 4)")
-    p.add_argument("--durations", type=_positive, nargs="+", help="seconds per segment of a multi-part prompt")
+    p.add_argument("--duration", type=_duration, default=4.0,
+                   help="seconds, 1 to 10 (default 4), or 'auto': as long as the text's motions last in the data")
+    p.add_argument("--durations", type=_positive, nargs="+",
+                   help="seconds per segment of a multi-part prompt (default: predicted per segment)")
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=int)
     p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.5)")
@@ -377,6 +397,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("train", help="train (or fine-tune) the diffusion model on datasets")
     p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")
+    p.add_argument("--mix", type=float, nargs="+", metavar="SHARE",
+                   help="how often each --data is drawn, in order (default: by clip count)")
     p.add_argument("--out", type=Path, required=True, help="run folder, e.g. runs/NAME")
     p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
     p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
@@ -390,10 +412,10 @@ def build_parser() -> argparse.ArgumentParser:
     walk = sub.add_parser("walk", help="the PPO walking policy: train, run, evaluate").add_subparsers(
         dest="walk_command", required=True, metavar="ACTION")
     p = walk.add_parser("train", help="train a tracking policy with PPO")
-    p.add_argument("--timesteps", type=_count, default=2_000_000)
-    p.add_argument("--n-envs", type=_count, default=2)
+    p.add_argument("--timesteps", type=_count, default=1_200_000, help="environment steps (default: the shipped recipe's)")
+    p.add_argument("--n-envs", type=_count, default=2, help="environment processes (SubprocVecEnv); one per core")
     p.add_argument("--out", type=Path, default=Path("runs/walk"))
-    p.add_argument("--reference", type=Path, help="a walking motion file (default: a synthetic walk)")
+    p.add_argument("--reference", type=Path, help="a walking motion file (default: a pool of synthetic walks)")
     p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=cmd_walk_train)
@@ -421,6 +443,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--text", help="caption for every clip (default: from the file name, e.g. 'walk like a person')")
     p.add_argument("--fps", type=_positive, default=50.0)
+    _add_shard_size(p)
     p.set_defaults(func=cmd_import_deepmimic)
     p = data.add_parser("import-csv", help="import CSV clips (time column + joints) into a dataset")
     p.add_argument("files", type=Path, nargs="+")
@@ -428,6 +451,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--text", required=True, help="caption for the clips")
     p.add_argument("--joint-map", type=Path, help="JSON object: their joint name -> ours")
     p.add_argument("--fps", type=_positive, default=50.0)
+    _add_shard_size(p)
     p.set_defaults(func=cmd_import_csv)
 
     p = sub.add_parser("script", help="render an action script (JSON) into a motion")
@@ -451,8 +475,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .errors import TextMotionError
-
     parser = build_parser()
     args = parser.parse_args(argv)
     known = (TextMotionError, FileNotFoundError)

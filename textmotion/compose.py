@@ -1,7 +1,8 @@
 """Sequences and editing through diffusion inpainting (in the spirit of DoubleTake / PriorMDM).
 
 * ``sequence("raise your right arm, then step forward with the left foot, then lower it")``
-  splits the prompt into segments, gives each a duration, and generates them one after the other:
+  splits the prompt into segments, gives each the duration the model predicts for it (unless
+  given), and generates them one after the other:
   each segment's first ``SEAM`` seconds are inpainted from the end of the previous one, so it
   starts where that one ended and blends smoothly; body parts a segment does not mention keep the
   pose the previous segment left them in (an arm raised stays raised while the legs step).
@@ -50,21 +51,6 @@ def split_prompt(text: str) -> list[str]:
     return parts
 
 
-def predict_duration(segment: str) -> float:
-    """A rule of thumb, in seconds: 3 s, longer for slow or repeated actions, shorter for quick ones."""
-    s = segment.lower()
-    d = 3.0
-    if re.search(r"\b(slow|slowly)\b", s):
-        d *= 1.5
-    if re.search(r"\b(quick|quickly|fast|rapidly)\b", s):
-        d *= 0.75
-    if re.search(r"\b(three times|thrice|four times|five times)\b", s):
-        d *= 1.4
-    if re.search(r"\b(walk|march|dance)\b", s):
-        d = max(d, 4.0)
-    return float(np.clip(d, 1.0, 10.0))
-
-
 def moved_joints(segment: str) -> set[str]:
     """Joints a segment is about; pronoun-only segments ('lower it') move the arms."""
     s = segment.lower()
@@ -107,7 +93,7 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
     """One motion for a multi-part prompt, segment after segment, projected onto the limits."""
     segments = resolve_pronouns(split_prompt(text))
     if durations is None:
-        durations = [predict_duration(s) for s in segments]
+        durations = [model.predict_duration(s) for s in segments]
     if len(durations) != len(segments):
         raise ComposeError(f"{len(durations)} durations for {len(segments)} segments: {segments}")
     rng = np.random.default_rng(seed)

@@ -9,16 +9,26 @@ A dataset is a folder with ``manifest.jsonl``, one clip a line::
 or a list of captions, ``fps`` the clip's frame rate (checked against the file), ``tags`` optional.
 An optional ``dataset.json`` beside the manifest may hold ``{"joint_map": {"their_name": "our_name"}}``
 for data recorded with other joint names or orders.
+
+Datasets larger than memory are sharded: many clips' frames in one ``[frames, 14]`` float32
+``.npy`` (memory-mapped when read), each clip a line naming its rows::
+
+    {"shard": "shards/00003000.npy", "start": 1200, "stop": 1450, "text": "nod twice", "fps": 50}
+
+``ShardStream`` reads a sharded dataset shard by shard, each training process its own share.
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
+from . import atomic
 from .errors import TextMotionError
 from .motion import Motion, MotionError
 from .robot import JOINT_NAMES, LOWER, UPPER
@@ -33,11 +43,12 @@ class DatasetError(TextMotionError):
 
 @dataclass
 class Entry:
-    file: Path
+    file: Path  # the motion file, or the shard
     texts: list[str]
     fps: float
     tags: dict
     line: int
+    rows: tuple[int, int] | None = None  # the clip's rows [start, stop) of a shard
 
 
 @dataclass
@@ -64,8 +75,8 @@ def _parse_line(root: Path, raw: str, lineno: int) -> Entry:
         d = json.loads(raw)
     except json.JSONDecodeError as e:
         raise DatasetError(f"{where}: bad JSON: {e.msg}") from None
-    if not isinstance(d, dict) or "file" not in d:
-        raise DatasetError(f"{where}: a line needs at least 'file'")
+    if not isinstance(d, dict) or ("file" not in d and "shard" not in d):
+        raise DatasetError(f"{where}: a line needs 'file' (or 'shard' with 'start' and 'stop')")
     text = d.get("text")
     texts = [text] if isinstance(text, str) else text
     if not texts or not all(isinstance(t, str) and t.strip() for t in texts):
@@ -73,7 +84,66 @@ def _parse_line(root: Path, raw: str, lineno: int) -> Entry:
     fps = d.get("fps")
     if not isinstance(fps, (int, float)) or isinstance(fps, bool) or not np.isfinite(fps) or fps <= 0:
         raise DatasetError(f"{where}: bad or missing fps: {fps!r}")
+    if "shard" in d:
+        start, stop = d.get("start"), d.get("stop")
+        if not (isinstance(start, int) and isinstance(stop, int) and 0 <= start < stop):
+            raise DatasetError(f"{where}: a shard clip needs integer 'start' < 'stop', got {start!r}, {stop!r}")
+        return Entry(root / d["shard"], texts, float(fps), d.get("tags") or {}, lineno, (start, stop))
     return Entry(root / d["file"], texts, float(fps), d.get("tags") or {}, lineno)
+
+
+@lru_cache(maxsize=64)
+def _shard(path: Path) -> np.ndarray:
+    try:
+        data = np.load(path, mmap_mode="r")
+    except (OSError, ValueError) as e:
+        raise DatasetError(f"{path}: cannot read shard: {e}") from None
+    if data.ndim != 2 or data.shape[1] != len(JOINT_NAMES):
+        raise DatasetError(f"{path}: a shard holds [frames, {len(JOINT_NAMES)}] joint angles, got {list(data.shape)}")
+    return data
+
+
+def load_entry(entry: Entry, jmap: dict[str, str] | None = None) -> Motion:
+    """The motion a manifest line names: a motion file, or rows of a shard."""
+    if entry.rows is None:
+        return Motion.load(entry.file, joint_map=jmap)
+    start, stop = entry.rows
+    data = _shard(entry.file)
+    if stop > len(data):
+        raise DatasetError(f"{entry.file}: rows {start}:{stop} asked, the shard has {len(data)}")
+    return Motion(np.array(data[start:stop], dtype=np.float64), entry.fps, entry.texts[0])
+
+
+def write_shard(root: str | Path, name: str, motions: list[Motion]) -> list[dict]:
+    """Write ``motions`` as ``shards/<name>.npy`` (atomically); returns each clip's manifest fields."""
+    rel = f"shards/{name}.npy"
+    data = np.concatenate([m.positions for m in motions]).astype(np.float32)
+
+    def save(tmp: Path) -> None:
+        with open(tmp, "wb") as f:
+            np.save(f, data)
+
+    atomic.write_with(Path(root) / rel, save)
+    bounds = np.cumsum([0] + [m.num_frames for m in motions])
+    return [{"shard": rel, "start": int(a), "stop": int(b)} for a, b in zip(bounds[:-1], bounds[1:])]
+
+
+def write_clips(clips: list[tuple[Motion, list[str], dict]], root: str | Path, shard_size: int | None = None) -> Path:
+    """A dataset folder from (motion, captions, tags): one file per clip, or shards of
+    ``shard_size`` clips; every file is written atomically, the manifest last."""
+    root = Path(root)
+    lines = []
+    for s in range(0, len(clips), shard_size or len(clips) or 1):
+        part = clips[s:s + shard_size] if shard_size else clips
+        if shard_size:
+            where = write_shard(root, f"{s:08d}", [m for m, _, _ in part])
+        else:
+            where = [{"file": f"clips/{i:06d}.npz"} for i in range(len(part))]
+            for (m, _, _), w in zip(part, where):
+                m.save(root / w["file"])
+        lines += [json.dumps(w | {"text": texts, "fps": m.fps, "tags": tags}) for (m, texts, tags), w in zip(part, where)]
+    atomic.write_text(root / "manifest.jsonl", "\n".join(lines) + "\n")
+    return root
 
 
 def read_manifest(root: str | Path) -> list[Entry]:
@@ -104,7 +174,7 @@ def check_dataset(root: str | Path) -> CheckReport:
             continue
         try:
             entry = _parse_line(root, raw, lineno)
-            motion = Motion.load(entry.file, joint_map=jmap)
+            motion = load_entry(entry, jmap)
         except (DatasetError, MotionError) as e:
             report.errors.append(f"{manifest}:{lineno}: {e}" if not str(e).startswith(str(manifest)) else str(e))
             continue
@@ -135,10 +205,57 @@ def load_dataset(root: str | Path, split: str | None = None) -> list[tuple[Motio
         if split is not None and entry.tags.get("split", "train") != split:
             continue
         try:
-            motion = Motion.load(entry.file, joint_map=jmap)
-        except MotionError as e:
+            motion = load_entry(entry, jmap)
+        except (MotionError, DatasetError) as e:
             raise DatasetError(f"{root / 'manifest.jsonl'}:{entry.line}: {e}") from None
         out.append((motion, entry.texts, entry.tags))
     if not out:
         raise DatasetError(f"{root}: no clips" + (f" with split {split!r}" if split else ""))
     return out
+
+
+def is_sharded(root: str | Path) -> bool:
+    return any(e.rows is not None for e in read_manifest(root))
+
+
+class ShardStream:
+    """One training process's share of a sharded dataset, as an endless stream of
+    (motion, captions, tags). Every epoch the shard order is shuffled with (seed, epoch), the same
+    in every process, and process ``rank`` of ``world`` reads shards rank, rank + world, ...;
+    the clips of a shard come in random order. Only the shards being read are mapped in memory.
+    """
+
+    def __init__(self, root: str | Path, rank: int = 0, world: int = 1, seed: int = 0, split: str = "train"):
+        self.root = Path(root)
+        self.jmap = joint_map(self.root)
+        entries = [e for e in read_manifest(self.root) if e.tags.get("split", "train") == split]
+        if any(e.rows is None for e in entries):
+            raise DatasetError(f"{self.root}: streaming needs a sharded dataset (write it with --shard-size)")
+        shards: dict[Path, list[Entry]] = {}
+        for e in entries:
+            shards.setdefault(e.file, []).append(e)
+        self.shards = [shards[k] for k in sorted(shards)]
+        if len(self.shards) < world:
+            raise DatasetError(f"{self.root}: {len(self.shards)} shards for {world} processes; "
+                               f"write at least one shard per process")
+        self.rank, self.world, self.seed = rank, world, seed
+        self.epoch = 0
+
+    def __len__(self) -> int:
+        """Clips in this process's share of one epoch (about; shards differ in size)."""
+        return sum(len(s) for s in self.shards) // self.world
+
+    def epoch_shards(self, epoch: int) -> list[list[Entry]]:
+        order = np.random.default_rng([self.seed, epoch]).permutation(len(self.shards))
+        # drop the remainder so that every process reads the same number of shards per epoch
+        usable = len(order) - len(order) % self.world
+        return [self.shards[i] for i in order[self.rank:usable:self.world]]
+
+    def __iter__(self) -> Iterator[tuple[Motion, list[str], dict]]:
+        while True:
+            rng = np.random.default_rng([self.seed, self.epoch, self.rank])
+            for shard in self.epoch_shards(self.epoch):
+                for i in rng.permutation(len(shard)):
+                    e = shard[i]
+                    yield load_entry(e, self.jmap), e.texts, e.tags
+            self.epoch += 1

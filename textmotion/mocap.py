@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import atomic
+from .dataset import write_clips
 from .errors import TextMotionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES
@@ -147,19 +147,8 @@ def default_caption(path: Path) -> str:
     return f"{word} like a person"
 
 
-def write_dataset(motions: list[tuple[Motion, list[str], dict]], out: str | Path) -> Path:
-    """A dataset folder (clips + manifest.jsonl) from motions, atomically per file."""
-    out = Path(out)
-    lines = []
-    for i, (motion, texts, tags) in enumerate(motions):
-        rel = f"clips/{i:06d}.npz"
-        motion.save(out / rel)
-        lines.append(json.dumps({"file": rel, "text": texts, "fps": motion.fps, "tags": tags}))
-    atomic.write_text(out / "manifest.jsonl", "\n".join(lines) + "\n")
-    return out
-
-
-def import_deepmimic(files: list[str | Path], out: str | Path, text: str | None = None, fps: float = 50.0) -> tuple[Path, list[dict]]:
+def import_deepmimic(files: list[str | Path], out: str | Path, text: str | None = None, fps: float = 50.0,
+                     shard_size: int | None = None) -> tuple[Path, list[dict]]:
     clips, reports = [], []
     for f in files:
         f = Path(f)
@@ -167,11 +156,11 @@ def import_deepmimic(files: list[str | Path], out: str | Path, text: str | None 
         motion, clipped = retarget_deepmimic(f, fps, caption)
         clips.append((motion, [caption], {"source": f.name, "split": "train"}))
         reports.append({"file": str(f), "frames": motion.num_frames, "seconds": motion.duration, "clipped": clipped})
-    return write_dataset(clips, out), reports
+    return write_clips(clips, out, shard_size), reports
 
 
 def import_csv(files: list[str | Path], out: str | Path, joint_map: dict[str, str] | None, text: str,
-               fps: float = 50.0) -> tuple[Path, list[dict]]:
+               fps: float = 50.0, shard_size: int | None = None) -> tuple[Path, list[dict]]:
     """CSV clips (a ``time`` column, then joint columns named as in ``joint_map`` or as the robot's)."""
     clips, reports = [], []
     for f in files:
@@ -181,4 +170,4 @@ def import_csv(files: list[str | Path], out: str | Path, joint_map: dict[str, st
         clips.append((projected, [text], {"source": Path(f).name, "split": "train"}))
         reports.append({"file": str(f), "frames": projected.num_frames, "seconds": projected.duration,
                         "clipped": report.per_joint_max_change})
-    return write_dataset(clips, out), reports
+    return write_clips(clips, out, shard_size), reports

@@ -21,7 +21,7 @@ import numpy as np
 import torch
 
 from . import atomic
-from .dataset import load_dataset
+from .dataset import is_sharded, load_dataset
 from .diffusion.model import ModelConfig, MotionDiffusion
 from .text import TextEncoder, check_compatible
 
@@ -53,7 +53,8 @@ class TrainConfig:
 
 
 class ClipBank:
-    """Training clips at the model's frame rate with their caption embeddings, batched by length."""
+    """Training clips held in memory at the model's frame rate with their caption embeddings,
+    batched by length."""
 
     def __init__(self, clips: list, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int,
                  progress: bool = True):
@@ -80,9 +81,13 @@ class ClipBank:
         self.bucket_p = np.array([len(b) for b in self.buckets], dtype=np.float64)
         self.bucket_p /= self.bucket_p.sum()
 
-    def stats(self) -> tuple[torch.Tensor, torch.Tensor]:
+    def __len__(self) -> int:
+        return len(self.motions)
+
+    def moments(self) -> tuple[int, np.ndarray, np.ndarray]:
+        """(frames, per-joint mean, per-joint variance) of the data, for the model's normalisation."""
         allq = np.concatenate(self.motions)
-        return torch.from_numpy(allq.mean(0)), torch.from_numpy(allq.std(0).clip(min=0.02))
+        return len(allq), allq.mean(0), allq.var(0)
 
     def batch(self, rng: np.random.Generator, size: int):
         bucket = self.buckets[rng.choice(len(self.buckets), p=self.bucket_p)]
@@ -93,13 +98,107 @@ class ClipBank:
         mask = np.zeros((size, n), dtype=bool)
         caps = []
         for k, i in enumerate(idx):
-            m = self.motions[i]
-            x[k, :len(m)] = m
-            x[k, len(m):] = m[-1]  # pad by holding the last pose: natural content, masked out of the loss
-            mask[k, :len(m)] = True
             caps.append(self.caption_ids[i][rng.integers(len(self.caption_ids[i]))])
+        x, mask = _pad_batch([self.motions[i] for i in idx], self.multiple)
         caps = torch.tensor(caps)
-        return (torch.from_numpy(x), torch.from_numpy(mask), self.pooled[caps], self.tokens[caps].float(), self.pad[caps])
+        return x, mask, self.pooled[caps], self.tokens[caps].float(), self.pad[caps]
+
+
+def _pad_batch(motions: list[np.ndarray], multiple: int) -> tuple[torch.Tensor, torch.Tensor]:
+    """[B, T, J] motions padded to a multiple of the UNet's downsampling, and their [B, T] mask."""
+    n = -(-max(len(m) for m in motions) // multiple) * multiple
+    x = np.empty((len(motions), n, motions[0].shape[1]), dtype=np.float32)
+    mask = np.zeros((len(motions), n), dtype=bool)
+    for k, m in enumerate(motions):
+        x[k, :len(m)] = m
+        x[k, len(m):] = m[-1]  # pad by holding the last pose: natural content, masked out of the loss
+        mask[k, :len(m)] = True
+    return torch.from_numpy(x), torch.from_numpy(mask)
+
+
+class StreamBank:
+    """A sharded dataset streamed through a buffer (``ShardStream``: this process's share), batched
+    by length like ``ClipBank``; captions are embedded as they come (from the on-disk cache after
+    the first epoch) and the most recent ones kept in memory."""
+
+    def __init__(self, root: str | Path, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int,
+                 rank: int, world: int, seed: int, buffer: int = 2048, keep_captions: int = 20000):
+        from .dataset import ShardStream, load_entry, read_manifest
+
+        self.stream = ShardStream(root, rank, world, seed)
+        self.clips = iter(self.stream)
+        self.fps, self.encoder, self.max_tokens, self.multiple = fps, encoder, max_tokens, frame_multiple
+        self.buffer_size, self.keep = buffer, keep_captions
+        self.buffer: dict[int, list[tuple[np.ndarray, list[str]]]] = {}
+        self.captions: dict[str, tuple[torch.Tensor, torch.Tensor]] = {}
+        # normalisation from a fixed sample of the whole dataset: the same on every process
+        entries = [e for e in read_manifest(root) if e.tags.get("split", "train") == "train"]
+        pick = np.random.default_rng(0).choice(len(entries), size=min(2000, len(entries)), replace=False)
+        self._sample = [load_entry(entries[i]).resample(fps).positions for i in pick]
+        self.size = len(entries)
+
+    def __len__(self) -> int:
+        return self.size
+
+    def moments(self) -> tuple[int, np.ndarray, np.ndarray]:
+        allq = np.concatenate(self._sample)
+        return len(allq) * self.size // len(self._sample), allq.mean(0), allq.var(0)
+
+    def _embed(self, texts: list[str]):
+        new = [t for t in dict.fromkeys(texts) if t not in self.captions]
+        for t, e in zip(new, self.encoder.encode(new) if new else []):
+            if len(self.captions) >= self.keep:
+                self.captions.pop(next(iter(self.captions)))  # the oldest
+            self.captions[t] = (torch.from_numpy(e.pooled), torch.from_numpy(e.tokens[:self.max_tokens]).half())
+        pooled = torch.stack([self.captions[t][0] for t in texts])
+        n = max(len(self.captions[t][1]) for t in texts)
+        tokens = torch.zeros(len(texts), n, pooled.shape[1])
+        pad = torch.ones(len(texts), n, dtype=torch.bool)
+        for k, t in enumerate(texts):
+            tok = self.captions[t][1]
+            tokens[k, :len(tok)], pad[k, :len(tok)] = tok.float(), False
+        return pooled, tokens, pad
+
+    def batch(self, rng: np.random.Generator, size: int):
+        while sum(len(v) for v in self.buffer.values()) < self.buffer_size:
+            motion, texts, _ = next(self.clips)
+            q = motion.resample(self.fps).positions.astype(np.float32)
+            self.buffer.setdefault((len(q) + 15) // 16, []).append((q, texts))
+        keys = sorted(self.buffer)
+        counts = np.array([len(self.buffer[k]) for k in keys], dtype=np.float64)
+        key = keys[rng.choice(len(keys), p=counts / counts.sum())]
+        bucket = self.buffer[key]
+        taken = [bucket.pop(int(rng.integers(len(bucket)))) for _ in range(min(size, len(bucket)))]
+        if not bucket:
+            del self.buffer[key]
+        chosen = [taken[i] for i in rng.integers(len(taken), size=size)] if len(taken) < size else taken
+        x, mask = _pad_batch([q for q, _ in chosen], self.multiple)
+        pooled, tokens, pad = self._embed([texts[rng.integers(len(texts))] for _, texts in chosen])
+        return x, mask, pooled, tokens, pad
+
+
+class Mixture:
+    """Several datasets as one: each batch comes from one of them, drawn by its share."""
+
+    def __init__(self, banks: list, shares: list[float] | None = None):
+        self.banks = banks
+        p = np.array(shares if shares is not None else [len(b) for b in banks], dtype=np.float64)
+        self.p = p / p.sum()
+
+    def __len__(self) -> int:
+        return sum(len(b) for b in self.banks)
+
+    def stats(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """Per-joint mean and std over all datasets' frames (std at least 0.02 rad)."""
+        n, mean, var = (np.array(v, dtype=np.float64) for v in zip(*(b.moments() for b in self.banks)))
+        w = n / n.sum()
+        mu = (w[:, None] * mean).sum(0)
+        total = (w[:, None] * (var + (mean - mu) ** 2)).sum(0)
+        return torch.from_numpy(mu).float(), torch.from_numpy(np.sqrt(total).clip(min=0.02)).float()
+
+    def batch(self, rng: np.random.Generator, size: int):
+        bank = self.banks[rng.choice(len(self.banks), p=self.p)] if len(self.banks) > 1 else self.banks[0]
+        return bank.batch(rng, size)
 
 
 def _distributed() -> tuple[int, int]:
@@ -129,6 +228,16 @@ def state_digest(model: torch.nn.Module) -> str:
         h.update(name.encode())
         h.update(tensor.detach().cpu().contiguous().numpy().tobytes())
     return h.hexdigest()
+
+
+def _resume_step(out: Path) -> int:
+    from safetensors import safe_open
+
+    path = out / "train_state.safetensors"
+    if not path.exists():
+        return 0
+    with safe_open(str(path), "pt") as f:
+        return int(f.metadata()["step"])
 
 
 def _lr(cfg: TrainConfig, step: int) -> float:
@@ -174,8 +283,10 @@ def _load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
 
 def train(data: str | Path | list[str | Path], out: str | Path, config: TrainConfig | None = None, resume: bool = False,
           init: str | Path | None = None, text_encoder: str | Path | None = None, device: str | None = None,
-          progress: bool = True) -> Path:
-    """Train (or fine-tune from ``init``) on one or more datasets; returns the run folder."""
+          progress: bool = True, mix: list[float] | None = None) -> Path:
+    """Train (or fine-tune from ``init``) on one or more datasets; returns the run folder.
+    ``mix`` (one share per dataset, default: by clip count) sets how often each dataset is drawn:
+    a handful of motion-capture clips beside 18 000 synthetic ones would otherwise hardly be seen."""
     from tqdm import tqdm
 
     import torch.distributed as dist
@@ -190,7 +301,8 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     rng = np.random.default_rng(cfg.seed if world == 1 else [cfg.seed, rank])
     encoder = TextEncoder(text_encoder)
     sources = [data] if isinstance(data, (str, Path)) else list(data)
-    clips = [c for d in sources for c in load_dataset(d, split="train")]
+    if mix is not None and (len(mix) != len(sources) or min(mix) < 0 or sum(mix) <= 0):
+        raise ValueError(f"mix needs one non-negative share per dataset ({len(sources)}), got {mix}")
 
     if init is not None:
         model, init_config = MotionDiffusion.load(init)
@@ -201,7 +313,16 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
         cfg.model.text_dim = encoder.info.dim
         model = MotionDiffusion(cfg.model)
     progress = progress and rank == 0
-    bank = ClipBank(clips, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, progress)
+    banks = []
+    for d in sources:  # sharded datasets stream, the others are held in memory
+        if is_sharded(d):
+            # after a resume the stream starts a fresh order (seed, step): no epoch bookkeeping
+            banks.append(StreamBank(d, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, rank, world,
+                                    cfg.seed + (_resume_step(out) if resume else 0)))
+        else:
+            banks.append(ClipBank(load_dataset(d, split="train"), cfg.model.fps, encoder, cfg.model.max_tokens,
+                                  model.frame_multiple, progress))
+    bank = Mixture(banks, mix)
     if init is None:
         model.mean, model.std = bank.stats()
     model.to(dev).train()
@@ -220,7 +341,7 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
         else:  # any world size can resume: each rank starts a fresh stream from (seed, rank, step)
             rng = np.random.default_rng([cfg.seed, rank, step])
             torch.manual_seed(cfg.seed + rank + step)
-    extra = {"data": [str(d) for d in sources], "clips": len(clips), "world_size": world,
+    extra = {"data": [str(d) for d in sources], "mix": mix, "clips": len(bank), "world_size": world,
              "train_config": asdict(cfg) | {"model": None}}
     if rank == 0:
         out.mkdir(parents=True, exist_ok=True)

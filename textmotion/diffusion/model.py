@@ -34,11 +34,13 @@ class ModelConfig:
     cond_dim: int = 128
     kernel: int = 5
     attention_levels: int = 2
+    clock_bands: int = 8
     fps: float = 25.0  # the model's own frame rate; outputs are resampled to what the user asks
     text_dim: int = 384
     max_tokens: int = 32
     num_train_steps: int = 1000
     velocity_weight: float = 5.0  # joint steps are small next to angles: weigh them up
+    duration_weight: float = 0.1
     encoder: dict = field(default_factory=dict)  # name, sha256, dim of the text encoder
 
     @classmethod
@@ -53,7 +55,11 @@ class MotionDiffusion(nn.Module):
     def __init__(self, config: ModelConfig):
         super().__init__()
         self.config = config
-        self.unet = MotionUNet(NUM_JOINTS, config.text_dim, config.dims, config.cond_dim, config.kernel, config.attention_levels)
+        self.unet = MotionUNet(NUM_JOINTS, config.text_dim, config.dims, config.cond_dim, config.kernel,
+                               config.attention_levels, config.clock_bands)
+        # how long a caption's motion lasts in the data (log seconds): "nod twice" takes 1.7 s there,
+        # and asked to fill 4 s the UNet would nod on; sequences and `--duration auto` ask this head
+        self.duration_head = nn.Sequential(nn.Linear(config.text_dim, 128), nn.Mish(), nn.Linear(128, 1))
         self.schedule = Schedule(config.num_train_steps)
         self.register_buffer("mean", torch.zeros(NUM_JOINTS))
         self.register_buffer("std", torch.ones(NUM_JOINTS))
@@ -85,31 +91,40 @@ class MotionDiffusion(nn.Module):
         pad = torch.where(drop[:, None], null_pad, pad)
         return pooled, tokens, pad
 
-    def denoise(self, x_t, t, pooled, tokens, pad, drop=None):
-        """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J]."""
+    def denoise(self, x_t, t, length, pooled, tokens, pad, drop=None):
+        """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J] whose first
+        ``length`` [B] frames are motion."""
         pooled, tokens, pad = self._text(pooled, tokens, pad, drop)
-        return self.unet(x_t.transpose(1, 2), t, pooled, tokens, pad).transpose(1, 2)
+        return self.unet(x_t.transpose(1, 2), t, length, pooled, tokens, pad).transpose(1, 2)
+
+    @torch.inference_mode()
+    def predict_duration(self, pooled: torch.Tensor) -> torch.Tensor:
+        """Seconds [B] that motions of these captions last in the training data."""
+        return self.duration_head(pooled)[:, 0].exp()
 
     def forward(self, *args, **kwargs) -> torch.Tensor:
         """The training loss (DistributedDataParallel hooks into forward)."""
         return self.loss(*args, **kwargs)
 
     def loss(self, motion, mask, pooled, tokens, pad, cond_drop: float = 0.1, generator=None) -> torch.Tensor:
-        """Masked x0 loss (plus a velocity term) on a batch of radians [B, T, J], ``mask`` [B, T]."""
+        """Masked x0 loss (plus a velocity term and the duration head's) on a batch of radians
+        [B, T, J], ``mask`` [B, T]."""
         x0 = self.normalize(motion)
+        length = mask.sum(1)
         b = x0.shape[0]
         t = torch.randint(0, self.config.num_train_steps, (b,), device=x0.device, generator=generator)
         noise = torch.randn(x0.shape, device=x0.device, generator=generator)
         x_t = self.schedule.add_noise(x0, noise, t)
         drop = torch.rand(b, device=x0.device, generator=generator) < cond_drop
-        pred = self.denoise(x_t, t, pooled, tokens, pad, drop)
+        pred = self.denoise(x_t, t, length, pooled, tokens, pad, drop)
         m = mask[..., None].float()
         loss = (F.mse_loss(pred, x0, reduction="none") * m).sum() / (m.sum() * x0.shape[-1])
         if self.config.velocity_weight:
             mv = m[:, 1:] * m[:, :-1]
             dv = F.mse_loss(pred[:, 1:] - pred[:, :-1], x0[:, 1:] - x0[:, :-1], reduction="none")
             loss = loss + self.config.velocity_weight * (dv * mv).sum() / (mv.sum() * x0.shape[-1])
-        return loss
+        log_seconds = (length.float() / self.config.fps).log()
+        return loss + self.config.duration_weight * F.mse_loss(self.duration_head(pooled)[:, 0], log_seconds)
 
     @torch.inference_mode()
     def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 1.5,
@@ -129,17 +144,18 @@ class MotionDiffusion(nn.Module):
             kmask = F.pad(known_mask.float(), (0, 0, 0, n - frames)).bool() if n > frames else known_mask
         s = SAMPLERS[sampler](self.schedule)
         s.set_timesteps(steps)
+        length = torch.full((b,), frames, device=device)
         guided = guidance != 1.0
         for i, t in enumerate(s.timesteps):
             tt = torch.full((b,), int(t), device=device, dtype=torch.long)
             if guided:  # one batched pass for the conditional and unconditional predictions
                 drop = torch.cat([torch.zeros(b, dtype=torch.bool), torch.ones(b, dtype=torch.bool)]).to(device)
-                both = self.denoise(torch.cat([x, x]), torch.cat([tt, tt]), torch.cat([pooled, pooled]),
-                                    torch.cat([tokens, tokens]), torch.cat([pad, pad]), drop)
+                both = self.denoise(torch.cat([x, x]), torch.cat([tt, tt]), torch.cat([length, length]),
+                                    torch.cat([pooled, pooled]), torch.cat([tokens, tokens]), torch.cat([pad, pad]), drop)
                 cond, uncond = both.chunk(2)
                 x0 = uncond + guidance * (cond - uncond)
             else:
-                x0 = self.denoise(x, tt, pooled, tokens, pad)
+                x0 = self.denoise(x, tt, length, pooled, tokens, pad)
             if known is not None:
                 x0 = torch.where(kmask, known_n, x0)
             x = s.step(x0, i, x)

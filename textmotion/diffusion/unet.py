@@ -5,6 +5,12 @@ features are scaled and shifted (FiLM) by a vector made of the diffusion-time em
 pooled sentence embedding. Pooled MiniLM embeddings of "left" and "right" variants of a caption
 have cosine ~0.98, so the coarse levels also cross-attend to the caption's token embeddings,
 where the side and count words keep their own vectors.
+
+Convolutions alone cannot count: a frame in the middle of a clip does not know where in the clip
+it lies, so "nod twice" and "nod three times" differ only in words the network cannot place in
+time. The input therefore carries a clock (sines and cosines of the frame's phase within its own
+clip's length), the clip length joins the FiLM condition, and the coarsest level attends to itself
+across the whole clip.
 """
 
 from __future__ import annotations
@@ -20,6 +26,14 @@ def timestep_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
     freqs = torch.exp(-math.log(10000.0) * torch.arange(half, device=t.device) / half)
     args = t.float()[:, None] * freqs[None]
     return torch.cat([args.sin(), args.cos()], dim=-1)
+
+
+def clock(length: torch.Tensor, frames: int, bands: int) -> torch.Tensor:
+    """[B, 2 * bands, frames]: sin and cos of pi * k * (frame / length) for k = 1..bands, the
+    phase of each frame within its clip of ``length`` frames (padding frames run past 1)."""
+    phase = torch.arange(frames, device=length.device)[None] / length.float()[:, None]
+    args = math.pi * phase[:, None, :] * torch.arange(1, bands + 1, device=length.device)[None, :, None]
+    return torch.cat([args.sin(), args.cos()], dim=1)
 
 
 def _groups(channels: int) -> int:
@@ -62,22 +76,38 @@ class CrossAttention(nn.Module):
         return x + out.transpose(1, 2)
 
 
+class SelfAttention(nn.Module):
+    """Every frame of the coarsest level attends to all others: the whole clip in one view."""
+
+    def __init__(self, channels: int, heads: int = 4):
+        super().__init__()
+        self.norm = nn.GroupNorm(_groups(channels), channels)
+        self.attn = nn.MultiheadAttention(channels, heads, batch_first=True)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        h = self.norm(x).transpose(1, 2)
+        out, _ = self.attn(h, h, h, need_weights=False)
+        return x + out.transpose(1, 2)
+
+
 class MotionUNet(nn.Module):
-    """Predicts clean motion x0 [B, J, T] from noisy motion, diffusion time and text.
+    """Predicts clean motion x0 [B, J, T] from noisy motion, diffusion time, clip length and text.
 
     ``T`` must be a multiple of 2 ** (len(dims) - 1).
     """
 
     def __init__(self, joints: int = 14, text_dim: int = 384, dims: tuple[int, ...] = (32, 64, 128),
-                 cond_dim: int = 128, kernel: int = 5, attention_levels: int = 2):
+                 cond_dim: int = 128, kernel: int = 5, attention_levels: int = 2, clock_bands: int = 8):
         super().__init__()
         self.downsample = 2 ** (len(dims) - 1)
+        self.clock_bands = clock_bands
         self.time_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim * 2), nn.Mish(), nn.Linear(cond_dim * 2, cond_dim))
+        self.length_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim), nn.Mish(), nn.Linear(cond_dim, cond_dim))
         self.text_mlp = nn.Sequential(nn.Linear(text_dim, cond_dim), nn.Mish(), nn.Linear(cond_dim, cond_dim))
         self.cond_dim = cond_dim
         full = 2 * cond_dim
         self.down = nn.ModuleList()
-        c_prev = joints
+        c_prev = joints + 2 * clock_bands
         n = len(dims)
         for i, c in enumerate(dims):
             attend = i >= n - attention_levels
@@ -87,8 +117,8 @@ class MotionUNet(nn.Module):
                 nn.Conv1d(c, c, 3, stride=2, padding=1) if i < n - 1 else nn.Identity(),
             ]))
             c_prev = c
-        self.mid = nn.ModuleList([ResBlock(dims[-1], dims[-1], full, kernel), CrossAttention(dims[-1], text_dim),
-                                  ResBlock(dims[-1], dims[-1], full, kernel)])
+        self.mid = nn.ModuleList([ResBlock(dims[-1], dims[-1], full, kernel), SelfAttention(dims[-1]),
+                                  CrossAttention(dims[-1], text_dim), ResBlock(dims[-1], dims[-1], full, kernel)])
         self.up = nn.ModuleList()
         for i in reversed(range(n - 1)):
             attend = i >= n - attention_levels
@@ -99,19 +129,21 @@ class MotionUNet(nn.Module):
             ]))
         self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel), nn.Conv1d(dims[0], joints, 1))
 
-    def forward(self, x: torch.Tensor, t: torch.Tensor, pooled: torch.Tensor, tokens: torch.Tensor,
-                token_pad: torch.Tensor) -> torch.Tensor:
-        cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)), self.text_mlp(pooled)], dim=-1)
+    def forward(self, x: torch.Tensor, t: torch.Tensor, length: torch.Tensor, pooled: torch.Tensor,
+                tokens: torch.Tensor, token_pad: torch.Tensor) -> torch.Tensor:
+        """``length`` [B]: the frames of each clip that are motion (the rest is padding)."""
+        cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)),
+                          self.text_mlp(pooled) + self.length_mlp(timestep_embedding(length, self.cond_dim))], dim=-1)
         skips = []
-        h = x
+        h = torch.cat([x, clock(length, x.shape[-1], self.clock_bands)], dim=1)
         for res1, res2, attn, down in self.down:
             h = res2(res1(h, cond), cond)
             if isinstance(attn, CrossAttention):
                 h = attn(h, tokens, token_pad)
             skips.append(h)
             h = down(h)
-        res1, attn, res2 = self.mid
-        h = res2(attn(res1(h, cond), tokens, token_pad), cond)
+        res1, self_attn, attn, res2 = self.mid
+        h = res2(attn(self_attn(res1(h, cond)), tokens, token_pad), cond)
         skips.pop()  # the deepest level's features are already h
         for up, res1, res2, attn in self.up:
             h = up(h)

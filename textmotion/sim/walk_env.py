@@ -4,10 +4,12 @@ reference in PyBullet (DeepMimic-style imitation).
 The legs have pitch joints only, so the body cannot balance sideways: the pelvis is held in the
 sagittal plane (x and z translation and pitch), as in Walker2D, by three joints between the world
 and the pelvis. The reference is one stride of a walking ``Motion`` looped by a phase variable;
-its forward speed follows from the legs (the stance foot does not slide).
+its forward speed follows from the legs (the stance foot does not slide). Each episode draws its
+reference from a pool (by default synthetic walks of normal and slow pace and several stride lengths), so that the
+policy executes walks it was not trained on, such as the diffusion model's.
 
-Observation: sin/cos of the phase, pelvis height, pitch and their rates, forward speed, joint
-positions and velocities, and the reference's next targets. Action: residuals (scaled by
+Observation: sin/cos of the phase, pelvis height, pitch and their rates, forward speed, the
+reference's speed, joint positions and velocities, and the reference's next targets. Action: residuals (scaled by
 ``ACTION_SCALE`` rad) added to the reference targets of PD position motors capped at the URDF's
 effort limits. Reward: DeepMimic's pose, velocity, end-effector and root terms, plus forward
 progress. Reference state initialisation, early termination on a fall, and switchable domain
@@ -93,6 +95,9 @@ def stride(motion: Motion) -> Reference:
         raise ValueError("the reference needs at least two strides of the left hip (is it a walk?)")
     a, b = peaks[len(peaks) // 2 - 1], peaks[len(peaks) // 2]
     q = m.positions[a:b].astype(np.float64)
+    # close the loop: a generated stride rarely ends exactly where it began, and a jump in the
+    # targets at every wrap would kick the robot; spread the mismatch over the stride
+    q += (m.positions[b] - m.positions[a])[None] * -np.arange(len(q))[:, None] / len(q)
     qd = (np.roll(q, -1, axis=0) - q) * CONTROL_HZ
     fk = forward_kinematics(q, root_position=np.zeros(3))
     feet = np.stack([fk["l_foot"], fk["r_foot"]], axis=1)  # relative to the pelvis
@@ -114,6 +119,21 @@ def default_reference() -> Motion:
     return sample_clip(np.random.default_rng(7), kind="walk", count=4, speed=None, size=None).motion
 
 
+@lru_cache(maxsize=4)
+def reference_pool(size: int = 32, seed: int = 7) -> tuple[Reference, ...]:
+    """Strides of synthetic walks at normal and slow pace, with normal, small and long steps (quick
+    walks, 1.2-1.7 m/s at this size, are left out: a jog rather than a walk for a 1.5 m robot)."""
+    from ..synth import sample_clip
+
+    rng = np.random.default_rng(seed)
+    pool = [stride(default_reference())]
+    while len(pool) < size:
+        speed = [None, None, "slow"][len(pool) % 3]
+        size_word = [None, None, "small", "big"][len(pool) % 4]
+        pool.append(stride(sample_clip(rng, kind="walk", count=4, speed=speed, size=size_word).motion))
+    return tuple(pool)
+
+
 @dataclass
 class Randomization:
     friction: tuple[float, float] = (0.6, 1.2)
@@ -128,13 +148,17 @@ class Randomization:
 class WalkTrackEnv(gym.Env):
     metadata = {"render_modes": ["human"], "render_fps": CONTROL_HZ}
 
-    def __init__(self, reference: Motion | None = None, randomize: bool = False, obs_noise: float = 0.0,
+    def __init__(self, reference: Motion | list[Motion] | None = None, randomize: bool = False, obs_noise: float = 0.0,
                  episode_seconds: float = 20.0, motor_strength: dict[str, float] | None = None,
                  randomization: Randomization | None = None, render_mode: str | None = None):
         import pybullet as pb
 
         self.pb = pb
-        self.ref = stride(reference or default_reference())
+        if reference is None:
+            self.refs = reference_pool()
+        else:
+            self.refs = tuple(stride(m) for m in ([reference] if isinstance(reference, Motion) else reference))
+        self.ref = self.refs[0]
         self.randomize = randomize
         self.rand = randomization or Randomization()
         self.obs_noise = obs_noise
@@ -156,7 +180,7 @@ class WalkTrackEnv(gym.Env):
         self.links = [pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(len(names))]
         self.base_mass = {i: pb.getDynamicsInfo(self.body, i, physicsClientId=c)[0] for i in range(len(names))}
         pb.setJointMotorControlArray(self.body, self.root, pb.VELOCITY_CONTROL, forces=[0, 0, 0], physicsClientId=c)
-        obs_dim = 2 + 5 + 14 * 3
+        obs_dim = 2 + 6 + 14 * 3
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (14,), np.float32)
         self.strength = np.ones(14)
@@ -179,7 +203,8 @@ class WalkTrackEnv(gym.Env):
         (x, z, pitch), (vx, vz, vpitch) = self._root()
         q, qd = self._joints()
         phase = 2 * np.pi * self._frame() / len(self.ref.q)
-        obs = np.concatenate([[np.sin(phase), np.cos(phase), z - STANDING_PELVIS_HEIGHT, pitch, vx, vz, vpitch],
+        obs = np.concatenate([[np.sin(phase), np.cos(phase), z - STANDING_PELVIS_HEIGHT, pitch, vx, vz, vpitch,
+                               self.ref.speed],
                               q, 0.1 * qd, self.ref.q[self._frame(1)]]).astype(np.float32)
         if self.obs_noise:
             obs += self.np_random.normal(0, self.obs_noise, obs.shape).astype(np.float32)
@@ -198,6 +223,7 @@ class WalkTrackEnv(gym.Env):
         self.strength = (rng.uniform(*self.rand.motor_strength, 14) if on.get("motor") else np.ones(14)) * self.fault
         self.latency = int(rng.integers(self.rand.latency_steps[0], self.rand.latency_steps[1] + 1)) if on.get("latency") else 0
         self.push_every = int(3 * CONTROL_HZ) if on.get("push") else 0
+        self.ref = self.refs[int(rng.integers(len(self.refs)))]
         # reference state initialisation: start anywhere in the stride, in the reference's state
         self.phase_frame = int(rng.integers(len(self.ref.q))) if (options or {}).get("random_phase", True) else 0
         k = self._frame()

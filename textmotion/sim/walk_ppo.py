@@ -38,7 +38,7 @@ def _make_env(reference: Motion | None, randomize: bool, seed: int, obs_noise: f
     return make
 
 
-def train_walk(out: str | Path, timesteps: int = 2_000_000, n_envs: int = 2, reference: Motion | None = None,
+def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int = 2, reference: Motion | None = None,
                randomize: bool = True, obs_noise: float = 0.01, seed: int = 0, progress: bool = True) -> Path:
     """Train a tracking policy; writes ``policy.zip``, ``vecnormalize.json``, checkpoints and TensorBoard logs."""
     from stable_baselines3 import PPO
@@ -151,8 +151,11 @@ def rollout(policy: Policy, env: WalkTrackEnv, seconds: float, seed: int = 0) ->
 def evaluate_walk(policy: Policy, episodes: int = 20, seconds: float = 20.0, randomize: bool = False,
                   reference: Motion | None = None, obs_noise: float = 0.0, motor_strength: dict | None = None,
                   seed: int = 0) -> dict:
-    env = WalkTrackEnv(reference, randomize=randomize, obs_noise=obs_noise, episode_seconds=seconds,
-                       motor_strength=motor_strength)
+    from .walk_env import default_reference
+
+    # the benchmark tracks one fixed walk (the pool's first) unless told which
+    env = WalkTrackEnv(reference or default_reference(), randomize=randomize, obs_noise=obs_noise,
+                       episode_seconds=seconds, motor_strength=motor_strength)
     try:
         runs = [rollout(policy, env, seconds, seed=seed + i) for i in range(episodes)]
     finally:

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import atomic
+from ..dataset import write_shard
 from ..motion import Motion
 from .kinds import CAPTION_SIDE, HELD_OUT, KINDS, SPEED_FACTOR, Kind, Params
 from .timeline import Timeline, rest_pose
@@ -119,30 +120,35 @@ def _clip_seed(seed: int, index: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence([seed, index]))
 
 
-def _write_range(args: tuple[str, int, int, int, float, float]) -> list[str]:
-    out, seed, start, stop, heldout_share, fps = args
-    lines = []
+def _write_range(args: tuple[str, int, int, int, float, float, bool]) -> list[str]:
+    out, seed, start, stop, heldout_share, fps, shard = args
+    clips = []
     for i in range(start, stop):
         rng = _clip_seed(seed, i)
         split = "heldout" if rng.random() < heldout_share else "train"
-        clip = sample_clip(rng, split=split, fps=fps)
-        rel = f"clips/{i:06d}.npz"
-        clip.motion.save(Path(out) / rel)
-        lines.append(json.dumps({"file": rel, "text": clip.texts, "fps": fps, "tags": clip.tags}))
-    return lines
+        clips.append(sample_clip(rng, split=split, fps=fps))
+    if shard:  # one shard per job, named by its first clip
+        where = write_shard(out, f"{start:08d}", [c.motion for c in clips])
+    else:
+        where = [{"file": f"clips/{i:06d}.npz"} for i in range(start, stop)]
+        for clip, w in zip(clips, where):
+            clip.motion.save(Path(out) / w["file"])
+    return [json.dumps(w | {"text": c.texts, "fps": fps, "tags": c.tags}) for c, w in zip(clips, where)]
 
 
 def write_dataset(out: str | Path, num: int, seed: int = 0, heldout_share: float = 0.1,
-                  fps: float = FPS, workers: int | None = None, progress: bool = True) -> Path:
-    """Write ``num`` clips and their ``manifest.jsonl`` into ``out``. Clip i depends only on
-    (seed, i), so the result is the same whatever the number of workers."""
+                  fps: float = FPS, workers: int | None = None, progress: bool = True,
+                  shard_size: int | None = None) -> Path:
+    """Write ``num`` clips and their ``manifest.jsonl`` into ``out``: one file per clip, or shards
+    of ``shard_size`` clips. Clip i depends only on (seed, i), so the result is the same whatever
+    the number of workers."""
     from tqdm import tqdm
 
     out = Path(out)
-    (out / "clips").mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
     workers = workers or min(os.cpu_count() or 1, 8)
-    chunk = 250
-    jobs = [(str(out), seed, s, min(s + chunk, num), heldout_share, fps) for s in range(0, num, chunk)]
+    chunk = shard_size or 250
+    jobs = [(str(out), seed, s, min(s + chunk, num), heldout_share, fps, bool(shard_size)) for s in range(0, num, chunk)]
     lines: list[str] = []
     with tqdm(total=num, desc="synth", unit="clip", disable=not progress) as bar:
         if workers == 1:
