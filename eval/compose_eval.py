@@ -6,7 +6,8 @@ Each segment of composed prompts is checked against its kind's joint-space meani
 checked for jumps beyond the velocity limits; "nod three times" must give three nods (at the
 duration the model predicts for the words, as `sample --duration auto` and sequences use, and at a
 fixed 4 s); "wave
-slowly" must wave at a lower frequency than "wave quickly"; "nod slightly" must nod less than
+slowly" must wave at a lower frequency than "wave quickly" (at the predicted durations and at a
+fixed 5 s); "nod slightly" must nod less than
 "nod deeply".
 """
 
@@ -77,12 +78,15 @@ def main() -> None:
             lines.append(f"| \"{text}\" gives {count} ({when}) | {100 * np.mean([c == count for c in counts]):.0f}% of {n} "
                          f"(counts {sorted(counts)}) |")
             print(lines[-1], flush=True)
-    slow = model.generate("wave with your right hand slowly", duration=5.0, num_samples=n, seed=2)
-    fast = model.generate("wave with your right hand quickly", duration=5.0, num_samples=n, seed=3)
-    fs = [frequency(m, "r_shoulder_yaw") for m in slow]
-    ff = [frequency(m, "r_shoulder_yaw") for m in fast]
-    lines.append(f"| \"wave slowly\" lower frequency than \"wave quickly\" | {100 * np.mean([a < b for a, b in zip(fs, ff)]):.0f}% "
-                 f"of {n} pairs (mean {np.mean(fs):.2f} vs {np.mean(ff):.2f} Hz) |")
+    for duration in (None, 5.0):
+        slow = model.generate("wave with your right hand slowly", duration=duration, num_samples=n, seed=2)
+        fast = model.generate("wave with your right hand quickly", duration=duration, num_samples=n, seed=3)
+        fs = [frequency(m, "r_shoulder_yaw") for m in slow]
+        ff = [frequency(m, "r_shoulder_yaw") for m in fast]
+        when = (f"predicted {slow[0].duration:.1f} vs {fast[0].duration:.1f} s" if duration is None else f"both {duration:g} s")
+        lines.append(f"| \"wave slowly\" lower frequency than \"wave quickly\" ({when}) | "
+                     f"{100 * np.mean([a < b for a, b in zip(fs, ff)]):.0f}% of {n} pairs (mean {np.mean(fs):.2f} vs {np.mean(ff):.2f} Hz) |")
+        print(lines[-1], flush=True)
     small = [np.ptp(m.joint("neck_pitch")) for m in model.generate("nod slightly", duration=3.0, num_samples=n, seed=4)]
     big = [np.ptp(m.joint("neck_pitch")) for m in model.generate("nod deeply", duration=3.0, num_samples=n, seed=5)]
     lines.append(f"| \"nod slightly\" smaller than \"nod deeply\" | {100 * np.mean([a < b for a, b in zip(small, big)]):.0f}% "

@@ -37,6 +37,14 @@ def test_samplers_recover_a_gaussian_with_the_exact_denoiser(name, steps, tolera
     assert float(x.std()) == pytest.approx(s, rel=tolerance)
 
 
+def test_trailing_timesteps_spend_no_model_call_on_a_clean_sample():
+    sampler = SAMPLERS["dpmpp"](Schedule())
+    sampler.set_timesteps(8)
+    assert sampler.timesteps.tolist() == [999, 874, 749, 624, 499, 374, 249, 124]
+    sampler.set_timesteps(1000)
+    assert sampler.timesteps.tolist() == list(range(999, -1, -1))
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     root = tmp_path_factory.mktemp("tiny")

@@ -59,6 +59,11 @@ def test_faults_and_randomisation_run(tmp_path):
 def test_walk_cli_train_run_eval(tmp_path, capsys):
     assert main(["walk", "train", "--timesteps", "512", "--n-envs", "1", "--out", str(tmp_path / "w")]) == 0
     assert (tmp_path / "w" / "policy.zip").exists() and (tmp_path / "w" / "vecnormalize.json").exists()
+    # go on training it: the step count carries on and the observation statistics are kept
+    assert main(["walk", "train", "--init", str(tmp_path / "w"), "--timesteps", "256", "--n-envs", "1",
+                 "--out", str(tmp_path / "w2")]) == 0
+    stats = json.loads((tmp_path / "w2" / "vecnormalize.json").read_text())
+    assert stats["info"]["timesteps"] == 512 + 256 and stats["info"]["init"] == str(tmp_path / "w")
     assert main(["walk", "run", "--policy", str(tmp_path / "w"), "--seconds", "2", "--out", str(tmp_path / "run.npz")]) == 0
     assert "walked" in capsys.readouterr().out
     assert main(["walk", "eval", "--policy", str(tmp_path / "w"), "--episodes", "2", "--seconds", "2", "--randomize",

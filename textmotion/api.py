@@ -14,8 +14,11 @@ import numpy as np
 from .errors import TextMotionError
 from .motion import Motion, project
 
-DEFAULT_STEPS = 10
-DEFAULT_GUIDANCE = 1.5
+# On the 440 held-out captions (eval/results): 8 steps without guidance 85.2%, 10 steps with
+# guidance 1.5 84.5%, 10 steps without 85.0%: guidance buys this model nothing, and skipping the
+# unconditional pass halves the cost of a step.
+DEFAULT_STEPS = 8
+DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
 MIN_DURATION, MAX_DURATION = 1.0, 10.0
 

@@ -171,7 +171,7 @@ def cmd_walk_train(args: argparse.Namespace) -> int:
     from .sim.walk_ppo import train_walk
 
     out = train_walk(args.out, timesteps=args.timesteps, n_envs=args.n_envs, reference=_reference(args.reference),
-                     randomize=not args.no_randomize, seed=args.seed)
+                     randomize=not args.no_randomize, seed=args.seed, init=args.init)
     print(f"policy written to {out / 'policy.zip'} (normalisation: {out / 'vecnormalize.json'}; TensorBoard: {out / 'tb'})")
     return 0
 
@@ -349,8 +349,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="seconds per segment of a multi-part prompt (default: predicted per segment)")
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=int)
-    p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.5)")
-    p.add_argument("--steps", type=_count, help="sampler steps (default 10)")
+    p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.0: none)")
+    p.add_argument("--steps", type=_count, help="sampler steps (default 8)")
     p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
     p.add_argument("--fps", type=_positive, default=50.0)
     p.add_argument("--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1")
@@ -413,10 +413,11 @@ def build_parser() -> argparse.ArgumentParser:
         dest="walk_command", required=True, metavar="ACTION")
     p = walk.add_parser("train", help="train a tracking policy with PPO")
     p.add_argument("--timesteps", type=_count, default=1_200_000, help="environment steps (default: the shipped recipe's)")
-    p.add_argument("--n-envs", type=_count, default=2, help="environment processes (SubprocVecEnv); one per core")
+    p.add_argument("--n-envs", type=_count, help="environment processes (SubprocVecEnv; default: one per core)")
     p.add_argument("--out", type=Path, default=Path("runs/walk"))
     p.add_argument("--reference", type=Path, help="a walking motion file (default: a pool of synthetic walks)")
     p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
+    p.add_argument("--init", type=Path, metavar="POLICY", help="go on training this policy (folder or .zip) for --timesteps more")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=cmd_walk_train)
     for name, helptext in (("run", "run the policy once and report"), ("eval", "evaluate the policy over episodes")):

@@ -21,7 +21,7 @@ import numpy as np
 import torch
 
 from . import atomic
-from .dataset import is_sharded, load_dataset
+from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
 from .diffusion.model import ModelConfig, MotionDiffusion
 from .text import TextEncoder, check_compatible
 
@@ -85,7 +85,7 @@ class ClipBank:
         return len(self.motions)
 
     def moments(self) -> tuple[int, np.ndarray, np.ndarray]:
-        """(frames, per-joint mean, per-joint variance) of the data, for the model's normalisation."""
+        """Frames, per-joint mean and variance of the data, for the model's normalisation."""
         allq = np.concatenate(self.motions)
         return len(allq), allq.mean(0), allq.var(0)
 
@@ -96,11 +96,8 @@ class ClipBank:
         n = -(-n // self.multiple) * self.multiple
         x = np.empty((size, n, self.motions[idx[0]].shape[1]), dtype=np.float32)
         mask = np.zeros((size, n), dtype=bool)
-        caps = []
-        for k, i in enumerate(idx):
-            caps.append(self.caption_ids[i][rng.integers(len(self.caption_ids[i]))])
+        caps = torch.tensor([self.caption_ids[i][rng.integers(len(self.caption_ids[i]))] for i in idx])
         x, mask = _pad_batch([self.motions[i] for i in idx], self.multiple)
-        caps = torch.tensor(caps)
         return x, mask, self.pooled[caps], self.tokens[caps].float(), self.pad[caps]
 
 
@@ -123,8 +120,6 @@ class StreamBank:
 
     def __init__(self, root: str | Path, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int,
                  rank: int, world: int, seed: int, buffer: int = 2048, keep_captions: int = 20000):
-        from .dataset import ShardStream, load_entry, read_manifest
-
         self.stream = ShardStream(root, rank, world, seed)
         self.clips = iter(self.stream)
         self.fps, self.encoder, self.max_tokens, self.multiple = fps, encoder, max_tokens, frame_multiple
@@ -134,15 +129,16 @@ class StreamBank:
         # normalisation from a fixed sample of the whole dataset: the same on every process
         entries = [e for e in read_manifest(root) if e.tags.get("split", "train") == "train"]
         pick = np.random.default_rng(0).choice(len(entries), size=min(2000, len(entries)), replace=False)
-        self._sample = [load_entry(entries[i]).resample(fps).positions for i in pick]
+        sample = np.concatenate([load_entry(entries[i]).resample(fps).positions for i in pick])
         self.size = len(entries)
+        self._moments = (len(sample) * self.size // len(pick), sample.mean(0), sample.var(0))
 
     def __len__(self) -> int:
         return self.size
 
     def moments(self) -> tuple[int, np.ndarray, np.ndarray]:
-        allq = np.concatenate(self._sample)
-        return len(allq) * self.size // len(self._sample), allq.mean(0), allq.var(0)
+        """Frames (extrapolated from the sample), per-joint mean and variance of the sample."""
+        return self._moments
 
     def _embed(self, texts: list[str]):
         new = [t for t in dict.fromkeys(texts) if t not in self.captions]

@@ -38,9 +38,11 @@ class _Sampler:
     def set_timesteps(self, num_steps: int) -> None:
         if not 1 <= num_steps <= self.schedule.num_train_steps:
             raise ValueError(f"steps must be in 1..{self.schedule.num_train_steps}, got {num_steps}")
-        # evenly spaced, from the noisiest training step down to 0 ("trailing" spacing)
+        # "trailing" spacing as in diffusers: evenly spaced from the noisiest training step, the
+        # last at n / num_steps - 1, from where the final step lands on the clean sample; spacing
+        # down to t = 0 instead would spend the last model call on a sample with no noise left
         n = self.schedule.num_train_steps
-        self.timesteps = torch.round(torch.linspace(n - 1, 0, num_steps)).long()
+        self.timesteps = (torch.round(torch.arange(n, 0, -n / num_steps)) - 1).long()[:num_steps]
 
     def _ab(self, i: int) -> torch.Tensor:
         """alpha_bar after step i (1.0 past the last step: the clean sample)."""

@@ -8,6 +8,7 @@ textmotion loads only the shipped policy and files the user names.
 from __future__ import annotations
 
 import json
+import os
 import time
 from dataclasses import dataclass
 from importlib import resources
@@ -38,9 +39,12 @@ def _make_env(reference: Motion | None, randomize: bool, seed: int, obs_noise: f
     return make
 
 
-def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int = 2, reference: Motion | None = None,
-               randomize: bool = True, obs_noise: float = 0.01, seed: int = 0, progress: bool = True) -> Path:
-    """Train a tracking policy; writes ``policy.zip``, ``vecnormalize.json``, checkpoints and TensorBoard logs."""
+def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int | None = None, reference: Motion | None = None,
+               randomize: bool = True, obs_noise: float = 0.01, seed: int = 0, progress: bool = True,
+               init: str | Path | None = None) -> Path:
+    """Train a tracking policy; writes ``policy.zip``, ``vecnormalize.json``, checkpoints and TensorBoard logs.
+    ``n_envs`` environment processes collect experience (default: one per core). ``init``: go on
+    training a saved policy (its weights and observation normalisation) for ``timesteps`` more."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
@@ -49,18 +53,29 @@ def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int = 2, ref
     torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    n_envs = n_envs or os.cpu_count() or 1
     makers = [_make_env(reference, randomize, seed + i, obs_noise) for i in range(n_envs)]
     venv = SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers)
     venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=PPO_DEFAULTS["gamma"])
     params = dict(PPO_DEFAULTS)
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
-    model = PPO("MlpPolicy", venv, seed=seed, verbose=1, tensorboard_log=str(out / "tb"), device="cpu", **params)
+    if init is None:
+        model = PPO("MlpPolicy", venv, seed=seed, verbose=1, tensorboard_log=str(out / "tb"), device="cpu", **params)
+        before = 0
+    else:
+        policy_path, stats_path = _policy_files(init)
+        stats = json.loads(stats_path.read_text())
+        before = int(stats.get("info", {}).get("timesteps", 0))
+        venv.obs_rms.mean, venv.obs_rms.var = np.array(stats["mean"]), np.array(stats["var"])
+        venv.obs_rms.count = float(max(before, 1))  # the statistics carry their own weight on
+        model = PPO.load(str(policy_path), env=venv, device="cpu", tensorboard_log=str(out / "tb"))
     started = time.time()
     checkpoints = _checkpoint_callback(out / "checkpoints", every=100_000, venv=venv)
     model.learn(total_timesteps=timesteps, progress_bar=progress, callback=checkpoints)
     elapsed = time.time() - started
-    save_policy(model, venv, out, {"timesteps": timesteps, "n_envs": n_envs, "train_seconds": elapsed,
-                                   "steps_per_second": timesteps / elapsed, "randomize": randomize, "seed": seed})
+    save_policy(model, venv, out, {"timesteps": before + timesteps, "n_envs": n_envs, "train_seconds": elapsed,
+                                   "steps_per_second": timesteps / elapsed, "randomize": randomize, "seed": seed,
+                                   "init": str(init) if init else None})
     venv.close()
     return out
 
@@ -107,18 +122,24 @@ class Policy:
         return action
 
 
-def load_policy(path: str | Path | None = None) -> Policy:
-    """Load ``policy.zip`` (the shipped one by default) and the ``vecnormalize.json`` beside it."""
-    from stable_baselines3 import PPO
-
+def _policy_files(path: str | Path) -> tuple[Path, Path]:
+    """The policy ``.zip`` and its normalisation ``.json`` for a run folder or a policy file."""
     from ..errors import TextMotionError
 
-    path = Path(path) if path else default_policy_path()
+    path = Path(path)
     if path.is_dir():
         path = path / "policy.zip"
     stats_path = path.with_name("vecnormalize.json") if path.name == "policy.zip" else path.with_suffix(".json")
     if not path.exists() or not stats_path.exists():
         raise TextMotionError(f"{path}: no policy there (need {path.name} and {stats_path.name})")
+    return path, stats_path
+
+
+def load_policy(path: str | Path | None = None) -> Policy:
+    """Load ``policy.zip`` (the shipped one by default) and the ``vecnormalize.json`` beside it."""
+    from stable_baselines3 import PPO
+
+    path, stats_path = _policy_files(path or default_policy_path())
     stats = json.loads(stats_path.read_text())
     model = PPO.load(str(path), device="cpu")
     return Policy(model, np.array(stats["mean"]), np.array(stats["var"]), stats["clip_obs"], stats["epsilon"])
