@@ -26,7 +26,8 @@ from textmotion.dataset import load_dataset
 
 
 def time_generate(model: TextMotionModel, batch: int, steps: int, repeats: int) -> float:
-    model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=0, steps=steps)  # warm up
+    for _ in range(3):  # warm up: oneDNN builds its kernels for a new shape on the first calls
+        model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=0, steps=steps)
     started = time.perf_counter()
     for i in range(repeats):
         model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=i, steps=steps)
@@ -53,7 +54,7 @@ def main() -> None:
     p.add_argument("--data", type=Path, required=True)
     p.add_argument("--model", type=Path)
     p.add_argument("--per-kind", type=int, default=5)
-    p.add_argument("--steps", type=int, nargs="+", default=[10, 20, 50, 1000])
+    p.add_argument("--steps", type=int, nargs="+", default=[8, 10, 20, 50, 1000])
     p.add_argument("--out", type=Path, default=Path("eval/results/benchmark.md"))
     args = p.parse_args()
 
@@ -68,7 +69,7 @@ def main() -> None:
     lines = [f"Device: {device}. Model: {model.path}. Accuracy on {len(cases)} held-out captions ({args.per_kind} per kind).", "",
              "| steps | ms per 4 s clip (batch 1) | clips/s (batch 64) | semantic accuracy |", "|---|---|---|---|"]
     for steps in args.steps:
-        one = time_generate(model, 1, steps, repeats=20 if steps <= 50 else 2)
+        one = time_generate(model, 1, steps, repeats=50 if steps <= 50 else 2)
         many = time_generate(model, 64, steps, repeats=2 if steps <= 50 else 1)
         acc = accuracy(model, cases if steps <= 50 else cases[:: max(1, len(cases) // 22)], steps)
         lines.append(f"| {steps} | {1000 * one:.1f} | {64 / many:.1f} | {100 * acc:.1f}% |")

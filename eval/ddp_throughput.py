@@ -17,6 +17,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from textmotion import atomic
+
 
 def run(data: Path, procs: int, steps: int, threads: int) -> float:
     recipe = Path(__file__).parent.parent / "train" / "default.toml"
@@ -40,15 +42,20 @@ def main() -> None:
     p.add_argument("--data", type=Path, required=True)
     p.add_argument("--sharded", type=Path, help="the same data written with --shard-size, to measure streaming")
     p.add_argument("--steps", type=int, default=150)
+    p.add_argument("--out", type=Path, default=Path("eval/results/ddp_throughput.md"))
     args = p.parse_args()
-    print("| processes | threads each | data | samples/s | wall (s, with start-up) |\n|---|---|---|---|---|")
+    lines = ["| processes | threads each | data | samples/s | wall (s, with start-up) |", "|---|---|---|---|---|"]
+    print("\n".join(lines))
     settings = [(args.data, "in memory", 1, 2), (args.data, "in memory", 1, 1), (args.data, "in memory", 2, 1)]
     if args.sharded:
         settings += [(args.sharded, "streamed shards", 1, 2), (args.sharded, "streamed shards", 2, 1)]
     for data, label, procs, threads in settings:
         started = time.time()
         rate = run(data, procs, args.steps, threads)
-        print(f"| {procs} | {threads} | {label} | {rate:.0f} | {time.time() - started:.0f} |", flush=True)
+        lines.append(f"| {procs} | {threads} | {label} | {rate:.0f} | {time.time() - started:.0f} |")
+        print(lines[-1], flush=True)
+    atomic.write_text(args.out, "\n".join(lines) + "\n")
+    print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":
