@@ -58,10 +58,15 @@ class TextMotionModel:
         pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
         return pooled.to(self.device), tokens.to(self.device), pad.to(self.device)
 
-    def _check(self, text: str, duration: float, steps: int | None, guidance: float | None) -> tuple[str, int, float]:
+    @staticmethod
+    def _nonempty(text: str) -> str:
         text = (text or "").strip()
         if not text:
             raise GenerationError("text is empty: say what the robot should do, e.g. \"wave goodbye\"")
+        return text
+
+    def _check(self, text: str, duration: float, steps: int | None, guidance: float | None) -> tuple[str, int, float]:
+        text = self._nonempty(text)
         if not MIN_DURATION <= duration <= MAX_DURATION:
             raise GenerationError(f"duration must be between {MIN_DURATION:g} and {MAX_DURATION:g} s, got {duration:g}")
         steps = DEFAULT_STEPS if steps is None else steps
@@ -99,10 +104,7 @@ class TextMotionModel:
     def predict_duration(self, text: str) -> float:
         """Seconds that motions captioned like ``text`` last in the training data (1 to 10):
         "nod twice" is short, "wave three times slowly" long."""
-        text = (text or "").strip()
-        if not text:
-            raise GenerationError("text is empty: say what the robot should do, e.g. \"wave goodbye\"")
-        pooled, _, _ = self._text_batch([text])
+        pooled, _, _ = self._text_batch([self._nonempty(text)])
         return float(np.clip(self.model.predict_duration(pooled)[0].item(), MIN_DURATION, MAX_DURATION))
 
     def generate(self, text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,

@@ -128,22 +128,26 @@ def write_shard(root: str | Path, name: str, motions: list[Motion]) -> list[dict
     return [{"shard": rel, "start": int(a), "stop": int(b)} for a, b in zip(bounds[:-1], bounds[1:])]
 
 
+def write_part(root: str | Path, start: int, clips: list[tuple[Motion, list[str], dict]], shard: bool) -> list[str]:
+    """Write clips ``start``, ``start + 1``, ... of a dataset, as one shard or a file each (every
+    file atomically); returns their manifest lines."""
+    root = Path(root)
+    if shard:  # named by its first clip
+        where = write_shard(root, f"{start:08d}", [m for m, _, _ in clips])
+    else:
+        where = [{"file": f"clips/{start + i:06d}.npz"} for i in range(len(clips))]
+        for (m, _, _), w in zip(clips, where):
+            m.save(root / w["file"])
+    return [json.dumps(w | {"text": texts, "fps": m.fps, "tags": tags}) for (m, texts, tags), w in zip(clips, where)]
+
+
 def write_clips(clips: list[tuple[Motion, list[str], dict]], root: str | Path, shard_size: int | None = None) -> Path:
     """A dataset folder from (motion, captions, tags): one file per clip, or shards of
-    ``shard_size`` clips; every file is written atomically, the manifest last."""
-    root = Path(root)
-    lines = []
-    for s in range(0, len(clips), shard_size or len(clips) or 1):
-        part = clips[s:s + shard_size] if shard_size else clips
-        if shard_size:
-            where = write_shard(root, f"{s:08d}", [m for m, _, _ in part])
-        else:
-            where = [{"file": f"clips/{i:06d}.npz"} for i in range(len(part))]
-            for (m, _, _), w in zip(part, where):
-                m.save(root / w["file"])
-        lines += [json.dumps(w | {"text": texts, "fps": m.fps, "tags": tags}) for (m, texts, tags), w in zip(part, where)]
-    atomic.write_text(root / "manifest.jsonl", "\n".join(lines) + "\n")
-    return root
+    ``shard_size`` clips; the manifest is written last."""
+    step = shard_size or max(1, len(clips))
+    lines = [line for s in range(0, len(clips), step) for line in write_part(root, s, clips[s:s + step], bool(shard_size))]
+    atomic.write_text(Path(root) / "manifest.jsonl", "\n".join(lines) + "\n")
+    return Path(root)
 
 
 def read_manifest(root: str | Path) -> list[Entry]:
@@ -228,11 +232,11 @@ class ShardStream:
     def __init__(self, root: str | Path, rank: int = 0, world: int = 1, seed: int = 0, split: str = "train"):
         self.root = Path(root)
         self.jmap = joint_map(self.root)
-        entries = [e for e in read_manifest(self.root) if e.tags.get("split", "train") == split]
-        if any(e.rows is None for e in entries):
+        self.entries = [e for e in read_manifest(self.root) if e.tags.get("split", "train") == split]
+        if any(e.rows is None for e in self.entries):
             raise DatasetError(f"{self.root}: streaming needs a sharded dataset (write it with --shard-size)")
         shards: dict[Path, list[Entry]] = {}
-        for e in entries:
+        for e in self.entries:
             shards.setdefault(e.file, []).append(e)
         self.shards = [shards[k] for k in sorted(shards)]
         if len(self.shards) < world:
@@ -240,10 +244,6 @@ class ShardStream:
                                f"write at least one shard per process")
         self.rank, self.world, self.seed = rank, world, seed
         self.epoch = 0
-
-    def __len__(self) -> int:
-        """Clips in this process's share of one epoch (about; shards differ in size)."""
-        return sum(len(s) for s in self.shards) // self.world
 
     def epoch_shards(self, epoch: int) -> list[list[Entry]]:
         order = np.random.default_rng([self.seed, epoch]).permutation(len(self.shards))

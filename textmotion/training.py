@@ -21,7 +21,7 @@ import numpy as np
 import torch
 
 from . import atomic
-from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
+from .dataset import ShardStream, is_sharded, load_dataset, load_entry
 from .diffusion.model import ModelConfig, MotionDiffusion
 from .text import TextEncoder, check_compatible
 
@@ -92,10 +92,6 @@ class ClipBank:
     def batch(self, rng: np.random.Generator, size: int):
         bucket = self.buckets[rng.choice(len(self.buckets), p=self.bucket_p)]
         idx = rng.choice(bucket, size=size, replace=len(bucket) < size)
-        n = max(len(self.motions[i]) for i in idx)
-        n = -(-n // self.multiple) * self.multiple
-        x = np.empty((size, n, self.motions[idx[0]].shape[1]), dtype=np.float32)
-        mask = np.zeros((size, n), dtype=bool)
         caps = torch.tensor([self.caption_ids[i][rng.integers(len(self.caption_ids[i]))] for i in idx])
         x, mask = _pad_batch([self.motions[i] for i in idx], self.multiple)
         return x, mask, self.pooled[caps], self.tokens[caps].float(), self.pad[caps]
@@ -127,7 +123,7 @@ class StreamBank:
         self.buffer: dict[int, list[tuple[np.ndarray, list[str]]]] = {}
         self.captions: dict[str, tuple[torch.Tensor, torch.Tensor]] = {}
         # normalisation from a fixed sample of the whole dataset: the same on every process
-        entries = [e for e in read_manifest(root) if e.tags.get("split", "train") == "train"]
+        entries = self.stream.entries
         pick = np.random.default_rng(0).choice(len(entries), size=min(2000, len(entries)), replace=False)
         sample = np.concatenate([load_entry(entries[i]).resample(fps).positions for i in pick])
         self.size = len(entries)

@@ -5,14 +5,14 @@ The legs have pitch joints only, so the body cannot balance sideways: the pelvis
 sagittal plane (x and z translation and pitch), as in Walker2D, by three joints between the world
 and the pelvis. The reference is one stride of a walking ``Motion`` looped by a phase variable;
 its forward speed follows from the legs (the stance foot does not slide). Each episode draws its
-reference from a pool (by default synthetic walks of normal and slow pace and several stride lengths), so that the
-policy executes walks it was not trained on, such as the diffusion model's.
+reference from a pool (by default synthetic walks of normal and slow pace and several stride
+lengths), so that the policy executes walks it was not trained on, such as the diffusion model's.
 
 Observation: sin/cos of the phase, pelvis height, pitch and their rates, forward speed, the
-reference's speed, joint positions and velocities, and the reference's next targets. Action: residuals (scaled by
-``ACTION_SCALE`` rad) added to the reference targets of PD position motors capped at the URDF's
-effort limits. Reward: DeepMimic's pose, velocity, end-effector and root terms, plus forward
-progress. Reference state initialisation, early termination on a fall, and switchable domain
+reference's speed, joint positions and velocities, and the reference's next targets. Action:
+residuals (scaled by ``ACTION_SCALE`` rad) added to the reference targets of PD position motors
+capped at the URDF's effort limits. Reward: DeepMimic's pose, velocity, end-effector and root
+terms, plus forward progress. Reference state initialisation, early termination on a fall, and switchable domain
 randomisation (friction, link masses, motor strength, action latency, pushes) and observation noise.
 """
 

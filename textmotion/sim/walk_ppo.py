@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import atomic
 from ..motion import Motion
-from .walk_env import CONTROL_HZ, WalkTrackEnv
+from .walk_env import CONTROL_HZ, WalkTrackEnv, default_reference
 
 PPO_DEFAULTS = dict(n_steps=1024, batch_size=512, n_epochs=10, learning_rate=3e-4, gamma=0.98, gae_lambda=0.95,
                     clip_range=0.2, ent_coef=0.0, vf_coef=0.5, max_grad_norm=0.5,
@@ -172,8 +172,6 @@ def rollout(policy: Policy, env: WalkTrackEnv, seconds: float, seed: int = 0) ->
 def evaluate_walk(policy: Policy, episodes: int = 20, seconds: float = 20.0, randomize: bool = False,
                   reference: Motion | None = None, obs_noise: float = 0.0, motor_strength: dict | None = None,
                   seed: int = 0) -> dict:
-    from .walk_env import default_reference
-
     # the benchmark tracks one fixed walk (the pool's first) unless told which
     env = WalkTrackEnv(reference or default_reference(), randomize=randomize, obs_noise=obs_noise,
                        episode_seconds=seconds, motor_strength=motor_strength)

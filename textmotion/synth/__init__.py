@@ -6,7 +6,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -15,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import atomic
-from ..dataset import write_shard
+from ..dataset import write_part
 from ..motion import Motion
 from .kinds import CAPTION_SIDE, HELD_OUT, KINDS, SPEED_FACTOR, Kind, Params
 from .timeline import Timeline, rest_pose
@@ -126,14 +125,9 @@ def _write_range(args: tuple[str, int, int, int, float, float, bool]) -> list[st
     for i in range(start, stop):
         rng = _clip_seed(seed, i)
         split = "heldout" if rng.random() < heldout_share else "train"
-        clips.append(sample_clip(rng, split=split, fps=fps))
-    if shard:  # one shard per job, named by its first clip
-        where = write_shard(out, f"{start:08d}", [c.motion for c in clips])
-    else:
-        where = [{"file": f"clips/{i:06d}.npz"} for i in range(start, stop)]
-        for clip, w in zip(clips, where):
-            clip.motion.save(Path(out) / w["file"])
-    return [json.dumps(w | {"text": c.texts, "fps": fps, "tags": c.tags}) for c, w in zip(clips, where)]
+        clip = sample_clip(rng, split=split, fps=fps)
+        clips.append((clip.motion, clip.texts, clip.tags))
+    return write_part(out, start, clips, shard)  # one shard per job when sharded
 
 
 def write_dataset(out: str | Path, num: int, seed: int = 0, heldout_share: float = 0.1,
