@@ -146,6 +146,9 @@ def test_cli_sample_and_its_errors(tiny_run, tmp_path, capsys):
     assert main(["sample", "wave", "--model", str(tmp_path / "junk.safetensors"), "--out", str(target)]) == 2
     with pytest.raises(SystemExit):
         main(["sample", "wave", "--sampler", "euler"])
+    with pytest.raises(SystemExit):
+        main(["sample", "wave", "--duration", "soon"])
+    assert "give seconds (1 to 10) or 'auto'" in capsys.readouterr().err
 
 
 def test_a_checkpoint_refuses_a_different_text_encoder(tiny_run, tmp_path):

@@ -71,6 +71,8 @@ def test_walk_cli_train_run_eval(tmp_path, capsys):
     result = json.loads((tmp_path / "e.json").read_text())
     assert {"episodes", "falls", "fall_rate", "mean_distance_m", "mean_speed_mps", "tracking_rmse_rad"} <= set(result)
     assert main(["walk", "run", "--policy", str(tmp_path / "nothing")]) == 2
+    assert main(["walk", "train", "--init", str(tmp_path / "nothing"), "--out", str(tmp_path / "w3")]) == 2
+    assert "no such policy" in capsys.readouterr().err and not (tmp_path / "w3").exists()
 
 
 def test_episodes_draw_their_reference_from_a_pool_of_closed_strides():

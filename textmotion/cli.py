@@ -22,7 +22,12 @@ def _positive(text: str) -> float:
 
 def _duration(text: str) -> float | None:
     """Seconds, or None for 'auto' (the model predicts the duration from the text)."""
-    return None if text == "auto" else _positive(text)
+    if text == "auto":
+        return None
+    try:
+        return _positive(text)
+    except argparse.ArgumentTypeError as e:
+        raise argparse.ArgumentTypeError(f"{e}; give seconds (1 to 10) or 'auto'") from None
 
 
 def _count(text: str) -> int:

@@ -51,6 +51,7 @@ def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int | None =
     import torch
 
     torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
+    files = _policy_files(init) if init is not None else None  # a bad path fails before any simulator starts
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     n_envs = n_envs or os.cpu_count() or 1
@@ -59,11 +60,11 @@ def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int | None =
     venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=PPO_DEFAULTS["gamma"])
     params = dict(PPO_DEFAULTS)
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
-    if init is None:
+    if files is None:
         model = PPO("MlpPolicy", venv, seed=seed, verbose=1, tensorboard_log=str(out / "tb"), device="cpu", **params)
         before = 0
     else:
-        policy_path, stats_path = _policy_files(init)
+        policy_path, stats_path = files
         stats = json.loads(stats_path.read_text())
         before = int(stats.get("info", {}).get("timesteps", 0))
         venv.obs_rms.mean, venv.obs_rms.var = np.array(stats["mean"]), np.array(stats["var"])
@@ -127,6 +128,8 @@ def _policy_files(path: str | Path) -> tuple[Path, Path]:
     from ..errors import TextMotionError
 
     path = Path(path)
+    if not path.exists():
+        raise TextMotionError(f"{path}: no such policy (give a run folder or its policy.zip)")
     if path.is_dir():
         path = path / "policy.zip"
     stats_path = path.with_name("vecnormalize.json") if path.name == "policy.zip" else path.with_suffix(".json")
