@@ -57,11 +57,17 @@ def test_faults_and_randomisation_run(tmp_path):
 
 
 def test_walk_cli_train_run_eval(tmp_path, capsys):
-    assert main(["walk", "train", "--timesteps", "512", "--n-envs", "1", "--out", str(tmp_path / "w")]) == 0
+    assert main(["walk", "train", "--timesteps", "512", "--n-envs", "1", "--out", str(tmp_path / "w"),
+                 "--model-walks", "2", "--validate-every", "256", "--validation-episodes", "2"]) == 0
     assert (tmp_path / "w" / "policy.zip").exists() and (tmp_path / "w" / "vecnormalize.json").exists()
+    # the references were the synthetic walks and the model's, and the best validated policy is kept
+    best = json.loads((tmp_path / "w" / "best" / "vecnormalize.json").read_text())["info"]
+    assert best["validation_episodes"] == 2 and 0 <= best["validation_falls"] <= 2
+    assert (tmp_path / "w" / "best" / "policy.zip").exists()
+    assert json.loads((tmp_path / "w" / "vecnormalize.json").read_text())["info"]["references"] == 32 + 2
     # go on training it: the step count carries on and the observation statistics are kept
     assert main(["walk", "train", "--init", str(tmp_path / "w"), "--timesteps", "256", "--n-envs", "1",
-                 "--out", str(tmp_path / "w2")]) == 0
+                 "--out", str(tmp_path / "w2"), "--model-walks", "0", "--validation-episodes", "1"]) == 0
     stats = json.loads((tmp_path / "w2" / "vecnormalize.json").read_text())
     assert stats["info"]["timesteps"] == 512 + 256 and stats["info"]["init"] == str(tmp_path / "w")
     assert main(["walk", "run", "--policy", str(tmp_path / "w"), "--seconds", "2", "--out", str(tmp_path / "run.npz")]) == 0

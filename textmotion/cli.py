@@ -30,14 +30,21 @@ def _duration(text: str) -> float | None:
         raise argparse.ArgumentTypeError(f"{e}; give seconds (1 to 10) or 'auto'") from None
 
 
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {text}")
-    return value
+def _at_least(minimum: int):
+    """An argparse type: an integer no smaller than ``minimum``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {text}")
+        return value
+    return parse
+
+
+_count = _at_least(1)
+_natural = _at_least(0)
 
 
 def _out_path(text: str) -> Path:
@@ -176,8 +183,10 @@ def cmd_walk_train(args: argparse.Namespace) -> int:
     from .sim.walk_ppo import train_walk
 
     out = train_walk(args.out, timesteps=args.timesteps, n_envs=args.n_envs, reference=_reference(args.reference),
-                     randomize=not args.no_randomize, seed=args.seed, init=args.init)
-    print(f"policy written to {out / 'policy.zip'} (normalisation: {out / 'vecnormalize.json'}; TensorBoard: {out / 'tb'})")
+                     randomize=not args.no_randomize, seed=args.seed, init=args.init, num_model_walks=args.model_walks,
+                     validate_every=args.validate_every, validation_episodes=args.validation_episodes)
+    print(f"policy written to {out / 'policy.zip'} (normalisation: {out / 'vecnormalize.json'}; TensorBoard: {out / 'tb'}); "
+          f"fewest validation falls: {out / 'best'}")
     return 0
 
 
@@ -417,10 +426,14 @@ def build_parser() -> argparse.ArgumentParser:
     walk = sub.add_parser("walk", help="the PPO walking policy: train, run, evaluate").add_subparsers(
         dest="walk_command", required=True, metavar="ACTION")
     p = walk.add_parser("train", help="train a tracking policy with PPO")
-    p.add_argument("--timesteps", type=_count, default=1_200_000, help="environment steps (default: the shipped recipe's)")
+    p.add_argument("--timesteps", type=_count, default=2_200_000, help="environment steps (default: the shipped recipe's)")
     p.add_argument("--n-envs", type=_count, help="environment processes (SubprocVecEnv; default: one per core)")
     p.add_argument("--out", type=Path, default=Path("runs/walk"))
-    p.add_argument("--reference", type=Path, help="a walking motion file (default: a pool of synthetic walks)")
+    p.add_argument("--reference", type=Path, help="a walking motion file (default: synthetic and diffusion-model walks)")
+    p.add_argument("--model-walks", type=_natural, default=32, help="walks sampled from the default diffusion model "
+                   "to train on beside the synthetic ones (default 32; 0: none)")
+    p.add_argument("--validate-every", type=_count, default=200_000, help="environment steps between validations")
+    p.add_argument("--validation-episodes", type=_count, default=10, help="randomised episodes per validation")
     p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
     p.add_argument("--init", type=Path, metavar="POLICY", help="go on training this policy (folder or .zip) for --timesteps more")
     p.add_argument("--seed", type=int, default=0)

@@ -119,19 +119,24 @@ def default_reference() -> Motion:
     return sample_clip(np.random.default_rng(7), kind="walk", count=4, speed=None, size=None).motion
 
 
-@lru_cache(maxsize=4)
-def reference_pool(size: int = 32, seed: int = 7) -> tuple[Reference, ...]:
-    """Strides of synthetic walks at normal and slow pace, with normal, small and long steps (quick
-    walks, 1.2-1.7 m/s at this size, are left out: a jog rather than a walk for a 1.5 m robot)."""
+def synthetic_walks(size: int = 32, seed: int = 7) -> list[Motion]:
+    """Synthetic walks at normal and slow pace, with normal, small and long steps (quick walks,
+    1.2-1.7 m/s at this size, are left out: a jog rather than a walk for a 1.5 m robot)."""
     from ..synth import sample_clip
 
     rng = np.random.default_rng(seed)
-    pool = [stride(default_reference())]
-    while len(pool) < size:
-        speed = [None, None, "slow"][len(pool) % 3]
-        size_word = [None, None, "small", "big"][len(pool) % 4]
-        pool.append(stride(sample_clip(rng, kind="walk", count=4, speed=speed, size=size_word).motion))
-    return tuple(pool)
+    walks = [default_reference()]
+    while len(walks) < size:
+        speed = [None, None, "slow"][len(walks) % 3]
+        size_word = [None, None, "small", "big"][len(walks) % 4]
+        walks.append(sample_clip(rng, kind="walk", count=4, speed=speed, size=size_word).motion)
+    return walks
+
+
+@lru_cache(maxsize=4)
+def reference_pool(size: int = 32, seed: int = 7) -> tuple[Reference, ...]:
+    """The strides of ``synthetic_walks``: the references an environment draws from by default."""
+    return tuple(stride(m) for m in synthetic_walks(size, seed))
 
 
 @dataclass

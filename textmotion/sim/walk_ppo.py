@@ -3,6 +3,11 @@
 Observations are normalised by ``VecNormalize``; its statistics are stored beside the policy as
 JSON (not pickle). The policy itself is an SB3 ``.zip``: SB3's loader unpickles parts of it, so
 textmotion loads only the shipped policy and files the user names.
+
+Training tracks synthetic walks and walks sampled from the diffusion model (so that the model's
+walks can be executed), anneals the learning rate to zero (CleanRL's default), and keeps the
+checkpoint with the fewest falls on validation episodes (SB3's ``EvalCallback`` convention), as
+PPO's last iterate is often not its best.
 """
 
 from __future__ import annotations
@@ -18,33 +23,69 @@ import numpy as np
 
 from .. import atomic
 from ..motion import Motion
-from .walk_env import CONTROL_HZ, WalkTrackEnv, default_reference
+from .walk_env import CONTROL_HZ, WalkTrackEnv, default_reference, stride, synthetic_walks
 
-PPO_DEFAULTS = dict(n_steps=1024, batch_size=512, n_epochs=10, learning_rate=3e-4, gamma=0.98, gae_lambda=0.95,
+LEARNING_RATE = 3e-4
+PPO_DEFAULTS = dict(n_steps=1024, batch_size=512, n_epochs=10, gamma=0.98, gae_lambda=0.95,
                     clip_range=0.2, ent_coef=0.0, vf_coef=0.5, max_grad_norm=0.5,
                     policy_kwargs={"net_arch": [256, 256], "log_std_init": -1.0})
+# Captions of the diffusion walks trained on; the seeds are not those of eval/walk_from_text.py.
+MODEL_WALK_TEXTS = ("walk forward", "walk", "take a walk", "walk ahead", "keep walking", "walk slowly")
+MODEL_WALK_SEED = 1000
+VALIDATION_SEED = 10_000  # validation episodes; `walk eval` uses seeds from 0
+
+
+def annealed(progress_remaining: float) -> float:
+    """SB3 learning-rate schedule: linear from ``LEARNING_RATE`` to zero over the run."""
+    return LEARNING_RATE * progress_remaining
 
 
 def default_policy_path() -> Path:
     return Path(str(resources.files("textmotion") / "assets" / "walk_policy.zip"))
 
 
-def _make_env(reference: Motion | None, randomize: bool, seed: int, obs_noise: float):
+def _make_env(references: list[Motion], randomize: bool, seed: int, obs_noise: float):
     def make():
         from stable_baselines3.common.monitor import Monitor
 
-        env = Monitor(WalkTrackEnv(reference, randomize=randomize, obs_noise=obs_noise))
+        env = Monitor(WalkTrackEnv(references, randomize=randomize, obs_noise=obs_noise))
         env.reset(seed=seed)
         return env
     return make
 
 
-def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int | None = None, reference: Motion | None = None,
+def model_walks(count: int, seed: int = MODEL_WALK_SEED, model_path: str | Path | None = None) -> list[Motion]:
+    """Up to ``count`` 6-second walks from the diffusion model (the default one unless given), for
+    the captions of ``MODEL_WALK_TEXTS`` in turn; samples without two strides to cut are dropped."""
+    from ..api import TextMotionModel
+
+    if count == 0:
+        return []
+    model = TextMotionModel(model_path)
+    per_text = -(-count // len(MODEL_WALK_TEXTS))
+    walks = []
+    for i, text in enumerate(MODEL_WALK_TEXTS):
+        for motion in model.generate(text, duration=6.0, num_samples=per_text, seed=seed + i):
+            try:
+                stride(motion)
+            except ValueError:
+                continue
+            walks.append(motion)
+    return walks[:count]
+
+
+def train_walk(out: str | Path, timesteps: int = 2_200_000, n_envs: int | None = None, reference: Motion | None = None,
                randomize: bool = True, obs_noise: float = 0.01, seed: int = 0, progress: bool = True,
-               init: str | Path | None = None) -> Path:
-    """Train a tracking policy; writes ``policy.zip``, ``vecnormalize.json``, checkpoints and TensorBoard logs.
-    ``n_envs`` environment processes collect experience (default: one per core). ``init``: go on
-    training a saved policy (its weights and observation normalisation) for ``timesteps`` more."""
+               init: str | Path | None = None, num_model_walks: int = 32, validate_every: int = 200_000,
+               validation_episodes: int = 10) -> Path:
+    """Train a tracking policy; writes ``policy.zip`` and ``vecnormalize.json`` (the last iterate),
+    ``best/`` (the checkpoint with the fewest validation falls), checkpoints and TensorBoard logs.
+
+    Without ``reference``, episodes track the synthetic walks and ``num_model_walks`` walks of the
+    diffusion model. ``n_envs`` environment processes collect experience (default: one per core).
+    ``init``: go on training a saved policy (its weights and observation normalisation) for
+    ``timesteps`` more. Every ``validate_every`` steps, ``validation_episodes`` randomised
+    20-second episodes on the training references (seeds from ``VALIDATION_SEED``) score the policy."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
@@ -55,13 +96,15 @@ def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int | None =
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     n_envs = n_envs or os.cpu_count() or 1
-    makers = [_make_env(reference, randomize, seed + i, obs_noise) for i in range(n_envs)]
+    references = [reference] if reference is not None else synthetic_walks() + model_walks(num_model_walks)
+    makers = [_make_env(references, randomize, seed + i, obs_noise) for i in range(n_envs)]
     venv = SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers)
     venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=PPO_DEFAULTS["gamma"])
     params = dict(PPO_DEFAULTS)
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
     if files is None:
-        model = PPO("MlpPolicy", venv, seed=seed, verbose=1, tensorboard_log=str(out / "tb"), device="cpu", **params)
+        model = PPO("MlpPolicy", venv, learning_rate=annealed, seed=seed, verbose=1, tensorboard_log=str(out / "tb"),
+                    device="cpu", **params)
         before = 0
     else:
         policy_path, stats_path = files
@@ -71,29 +114,60 @@ def train_walk(out: str | Path, timesteps: int = 1_200_000, n_envs: int | None =
         venv.obs_rms.count = float(max(before, 1))  # the statistics carry their own weight on
         model = PPO.load(str(policy_path), env=venv, device="cpu", tensorboard_log=str(out / "tb"))
     started = time.time()
-    checkpoints = _checkpoint_callback(out / "checkpoints", every=100_000, venv=venv)
-    model.learn(total_timesteps=timesteps, progress_bar=progress, callback=checkpoints)
-    elapsed = time.time() - started
-    save_policy(model, venv, out, {"timesteps": before + timesteps, "n_envs": n_envs, "train_seconds": elapsed,
-                                   "steps_per_second": timesteps / elapsed, "randomize": randomize, "seed": seed,
-                                   "init": str(init) if init else None})
-    venv.close()
+    validation = WalkTrackEnv(references, randomize=randomize)
+    callback = _checkpoint_callback(out, every=100_000, validate_every=validate_every, venv=venv,
+                                    validation=validation, episodes=validation_episodes, before=before)
+    try:
+        model.learn(total_timesteps=timesteps, progress_bar=progress, callback=callback)
+        elapsed = time.time() - started
+        info = {"timesteps": before + timesteps, "n_envs": n_envs, "train_seconds": elapsed,
+                "steps_per_second": timesteps / elapsed, "randomize": randomize, "seed": seed,
+                "init": str(init) if init else None, "references": len(references)}
+        save_policy(model, venv, out, info)
+        callback.validate(info)  # the last iterate competes for best/ too
+    finally:
+        validation.close()
+        venv.close()
     return out
 
 
-def _checkpoint_callback(folder: Path, every: int, venv):
-    """Every ``every`` environment steps, a usable policy: ``policy.zip`` and its JSON normalisation."""
+def _validation_falls(model, venv, env: WalkTrackEnv, episodes: int) -> tuple[int, float]:
+    """Falls and mean distance of the deterministic policy over ``episodes`` validation episodes."""
+    policy = Policy(model, venv.obs_rms.mean.copy(), venv.obs_rms.var.copy(), venv.clip_obs, venv.epsilon)
+    runs = [rollout(policy, env, 20.0, seed=VALIDATION_SEED + i) for i in range(episodes)]
+    return sum(r["fell"] for r in runs), float(np.mean([r["distance_m"] for r in runs]))
+
+
+def _checkpoint_callback(out: Path, every: int, validate_every: int, venv, validation: WalkTrackEnv, episodes: int,
+                         before: int):
+    """Every ``every`` environment steps a usable policy in ``checkpoints/`` (``policy.zip`` and its
+    JSON normalisation); every ``validate_every`` steps a validation, the best so far in ``best/``
+    (fewest falls, then the longest mean distance). ``before``: steps of the policy trained on."""
     from stable_baselines3.common.callbacks import BaseCallback
 
     class Checkpoint(BaseCallback):
         def __init__(self):
             super().__init__()
-            self.next = every
+            self.next, self.next_validation = every, validate_every
+            self.best: tuple[int, float] | None = None
+
+        def validate(self, info: dict) -> None:
+            falls, distance = _validation_falls(self.model, venv, validation, episodes)
+            print(f"validation at {self.num_timesteps} steps: {falls}/{episodes} falls, {distance:.1f} m", flush=True)
+            if self.best is None or (falls, -distance) < (self.best[0], -self.best[1]):
+                self.best = (falls, distance)
+                save_policy(self.model, venv, out / "best", info | {"validation_falls": falls,
+                                                                    "validation_episodes": episodes,
+                                                                    "validation_distance_m": distance})
 
         def _on_step(self) -> bool:
             if self.num_timesteps >= self.next:
                 self.next += every
-                save_policy(self.model, venv, folder / f"step_{self.num_timesteps}", {"timesteps": self.num_timesteps})
+                save_policy(self.model, venv, out / "checkpoints" / f"step_{before + self.num_timesteps}",
+                            {"timesteps": before + self.num_timesteps})
+            if self.num_timesteps >= self.next_validation:
+                self.next_validation += validate_every
+                self.validate({"timesteps": before + self.num_timesteps})
             return True
 
     return Checkpoint()
