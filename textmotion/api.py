@@ -107,11 +107,22 @@ class TextMotionModel:
         pooled, _, _ = self._text_batch([self._nonempty(text)])
         return float(np.clip(self.model.predict_duration(pooled)[0].item(), MIN_DURATION, MAX_DURATION))
 
+    def action_seconds(self, text: str, duration: float) -> float:
+        """How much of a ``duration``-second clip the action of ``text`` takes: all of it, unless the
+        words fix how many times (the counted head) and the action takes less (the duration head);
+        "nod three times" in 4 s is three nods in about 2.2 s, then standing still."""
+        pooled, _, _ = self._text_batch([self._nonempty(text)])
+        if self.model.counted(pooled)[0].item() <= 0.5:
+            return duration
+        return min(duration, self.predict_duration(text))
+
     def generate(self, text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,
                  guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
                  sampler: str = DEFAULT_SAMPLER) -> list[Motion]:
         """``num_samples`` motions of ``duration`` seconds for ``text``, projected onto the limits.
-        ``duration=None``: as long as the text's motions last in the data (``predict_duration``)."""
+        ``duration=None``: as long as the text's motions last in the data (``predict_duration``).
+        When the words name a count, the action keeps its own length (``action_seconds``) and the
+        last pose is held for the rest of the clip."""
         predicted = duration is None
         if predicted:
             duration = self.predict_duration(text)
@@ -120,15 +131,19 @@ class TextMotionModel:
             raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
         if not fps > 0:
             raise GenerationError(f"fps must be positive, got {fps:g}")
-        frames = max(2, int(round(duration * self.model.config.fps)))
-        raw = self._sample(text, frames, num_samples, seed, guidance, steps, sampler)
+        model_fps = self.model.config.fps
+        frames = max(2, int(round(duration * model_fps)))
+        active = frames if predicted else min(frames, max(2, int(round(self.action_seconds(text, duration) * model_fps))))
+        raw = self._sample(text, active, num_samples, seed, guidance, steps, sampler)
+        raw = np.concatenate([raw, np.repeat(raw[:, -1:], frames - active, axis=1)], axis=1)
         out = []
         for i in range(num_samples):
-            m = Motion(raw[i], self.model.config.fps, text).resample(fps)
+            m = Motion(raw[i], model_fps, text).resample(fps)
             projected, report = project(m)
             projected.metadata = {"model": str(self.path), "seed": seed, "sample": i, "steps": steps,
                                   "guidance": guidance, "sampler": sampler, "duration_s": duration,
-                                  "duration_predicted": predicted, "projection": report.to_dict()}
+                                  "duration_predicted": predicted, "held_s": (frames - active) / model_fps,
+                                  "projection": report.to_dict()}
             out.append(projected)
         return out
 

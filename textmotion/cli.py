@@ -254,6 +254,9 @@ def cmd_sample(args: argparse.Namespace) -> int:
                                  fps=args.fps, **options)
         if args.duration is None:
             print(f"duration: {motions[0].metadata['duration_s']:.2f} s (predicted from the text)")
+        held = motions[0].metadata["held_s"]
+        if held > 0:
+            print(f"the words name a count: {args.duration - held:.2f} s of motion, then the last pose held for {held:.2f} s")
     out = args.out or Path(f"{_slug(args.text)}.npz")
     paths = [out] if len(motions) == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(len(motions))]
     for i, (m, path) in enumerate(zip(motions, paths)):

@@ -21,7 +21,7 @@ import numpy as np
 import torch
 
 from . import atomic
-from .dataset import ShardStream, is_sharded, load_dataset, load_entry
+from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
 from .diffusion.model import ModelConfig, MotionDiffusion
 from .text import TextEncoder, check_compatible
 
@@ -381,10 +381,60 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
                     dist.barrier()
     finally:
         bar.close()
+    counted = fit_counted_head(ema, encoder, sources)  # on every rank, so that the replicas stay equal
+    if rank == 0 and counted is not None:
+        ema.save(out, extra | {"step": step, "counted_head": counted})
+        if progress:
+            print(f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
+                  f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out", flush=True)
     if world > 1:
         print(f"rank {rank}/{world}: {step} steps, loss {smoothed:.4f}, weights {state_digest(ema)}", flush=True)
         dist.destroy_process_group()
     return out
+
+
+def fit_counted_head(model: MotionDiffusion, encoder: TextEncoder, sources: list[str | Path],
+                     steps: int = 300) -> dict | None:
+    """Fit ``model.counted_head``, a logistic probe on the pooled text embedding, to whether each
+    caption names its repetition count (the ``count_named`` tag of the synthetic data; clips
+    without tags count as not named). Returns its accuracy on the training and held-out captions,
+    or None (the head left as it was) when the data has no captions of one of the two classes."""
+    labels: dict[str, dict[str, bool]] = {"train": {}, "heldout": {}}
+    for d in sources:
+        for e in read_manifest(d):
+            split = "heldout" if e.tags.get("split") == "heldout" else "train"
+            for text in e.texts:
+                labels[split][text] = bool(e.tags.get("count_named"))
+    train_texts = sorted(labels["train"])
+    y = torch.tensor([labels["train"][t] for t in train_texts], dtype=torch.float32)
+    if not 0 < y.sum() < len(y):
+        return None
+
+    def embed(texts: list[str]) -> torch.Tensor:
+        return torch.from_numpy(np.stack([e.pooled for e in encoder.encode(texts)])) if texts else torch.zeros(0, model.config.text_dim)
+
+    x = embed(train_texts)
+    head = torch.nn.Linear(x.shape[1], 1)
+    for p in head.parameters():  # a convex problem: zero start, the same fit on every rank and run
+        torch.nn.init.zeros_(p)
+    opt = torch.optim.Adam(head.parameters(), lr=0.05)
+    with torch.enable_grad():
+        for _ in range(steps):  # full batch: tens of thousands of 384-d rows fit in one step
+            opt.zero_grad()
+            torch.nn.functional.binary_cross_entropy_with_logits(head(x)[:, 0], y).backward()
+            opt.step()
+    with torch.no_grad():
+        model.counted_head.load_state_dict(head.state_dict())
+
+    def accuracy(texts: list[str], split: str) -> float:
+        if not texts:
+            return float("nan")
+        truth = torch.tensor([labels[split][t] for t in texts])
+        return float(((model.counted(embed(texts).to(model.counted_head.weight.device)).cpu() > 0.5) == truth).float().mean())
+
+    heldout = sorted(labels["heldout"])
+    return {"train_captions": len(train_texts), "train_accuracy": accuracy(train_texts, "train"),
+            "heldout_captions": len(heldout), "heldout_accuracy": accuracy(heldout, "heldout")}
 
 
 class _no_autocast:

@@ -60,6 +60,13 @@ class MotionDiffusion(nn.Module):
         # how long a caption's motion lasts in the data (log seconds): "nod twice" takes 1.7 s there,
         # and asked to fill 4 s the UNet would nod on; sequences and `--duration auto` ask this head
         self.duration_head = nn.Sequential(nn.Linear(config.text_dim, 128), nn.Mish(), nn.Linear(128, 1))
+        # whether the words fix how many times ("nod three times"): then the action keeps its own
+        # length and a longer clip holds still after it. A logistic probe fitted after training
+        # (``training.fit_counted_head``); until then it answers "no" (zero weights, bias -10).
+        # (skip_init: drawing initial weights would shift the random stream of training)
+        self.counted_head = nn.utils.skip_init(nn.Linear, config.text_dim, 1).requires_grad_(False)
+        nn.init.zeros_(self.counted_head.weight)
+        nn.init.constant_(self.counted_head.bias, -10.0)
         self.schedule = Schedule(config.num_train_steps)
         self.register_buffer("mean", torch.zeros(NUM_JOINTS))
         self.register_buffer("std", torch.ones(NUM_JOINTS))
@@ -101,6 +108,11 @@ class MotionDiffusion(nn.Module):
     def predict_duration(self, pooled: torch.Tensor) -> torch.Tensor:
         """Seconds [B] that motions of these captions last in the training data."""
         return self.duration_head(pooled)[:, 0].exp()
+
+    @torch.inference_mode()
+    def counted(self, pooled: torch.Tensor) -> torch.Tensor:
+        """Probability [B] that these captions name a number of repetitions."""
+        return torch.sigmoid(self.counted_head(pooled)[:, 0])
 
     def forward(self, *args, **kwargs) -> torch.Tensor:
         """The training loss (DistributedDataParallel hooks into forward)."""
@@ -203,6 +215,7 @@ class MotionDiffusion(nn.Module):
             raise CheckpointError(f"{weights}: cannot read checkpoint: {e}") from e
         model = cls(ModelConfig.from_dict(config))
         missing, unexpected = model.load_state_dict(state, strict=False)
+        missing = [k for k in missing if not k.startswith("counted_head.")]  # older checkpoints: never counted
         if missing or unexpected:
             raise CheckpointError(f"{weights}: weights do not match the model config "
                                   f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
