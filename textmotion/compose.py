@@ -5,7 +5,9 @@
   given), and generates them one after the other:
   each segment's first ``SEAM`` seconds are inpainted from the end of the previous one, so it
   starts where that one ended and blends smoothly; body parts a segment does not mention keep the
-  pose the previous segment left them in (an arm raised stays raised while the legs step).
+  pose the previous segment left them in (an arm raised stays raised while the legs step). A
+  segment whose words name a count ("nod twice") and that is given more time than the action
+  takes holds its last pose for the rest, as ``generate`` does.
 * ``edit(motion, text, keep="legs")`` keeps some joints of a motion and generates the others.
 * ``inbetween(text, start=pose, end=pose)`` generates a motion through fixed key poses.
 """
@@ -106,16 +108,19 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
         if not 1.0 <= dur <= 10.0:
             raise ComposeError(f"segment {seg!r}: duration must be in 1..10 s, got {dur:g}")
         frames = int(round(dur * mfps))
+        # a named count keeps its own length within a longer segment; the pose is then held
+        active = min(frames, max(2, int(round(model.action_seconds(seg, dur) * mfps))))
         known = mask = None
         if prev is not None:
-            known = np.repeat(prev[-1:], frames + seam, axis=0)
+            known = np.repeat(prev[-1:], active + seam, axis=0)
             known[:seam] = prev[-seam:]
             mask = np.zeros_like(known, dtype=bool)
             mask[:seam] = True  # start where the previous segment ended
             rest = sorted(set(JOINT_NAMES) - moved_joints(seg))
-            mask |= _mask(frames + seam, rest)  # body parts this segment is not about keep their pose
-        raw = model.sample_raw(seg, frames + (seam if prev is not None else 0), seed=int(rng.integers(2**31)),
+            mask |= _mask(active + seam, rest)  # body parts this segment is not about keep their pose
+        raw = model.sample_raw(seg, active + (seam if prev is not None else 0), seed=int(rng.integers(2**31)),
                                known=known, known_mask=mask, **kwargs)
+        raw = np.concatenate([raw, np.repeat(raw[-1:], frames - active, axis=0)])
         new = raw if prev is None else raw[seam:]
         bounds.append((total, total + len(new)))
         total += len(new)
