@@ -32,6 +32,16 @@ def test_the_shipped_duration_head_follows_tempo_and_count_words(model):
     assert m.metadata["duration_predicted"] and abs(m.duration - d("nod twice")) < 0.05
 
 
+def test_a_counted_segment_keeps_its_length_and_then_holds(model):
+    assert model.action_seconds("nod three times", 6.0) == pytest.approx(model.predict_duration("nod three times"))
+    assert model.action_seconds("walk forward", 6.0) == 6.0  # no count named: the walk fills the time
+    m = model.sequence("raise your right arm, then nod three times", durations=[2.0, 6.0], seed=0)
+    nod = m.metadata["segments"][1]
+    held = int((6.0 - model.action_seconds("nod three times", 6.0)) * m.fps)
+    tail = m.positions[nod["end_frame"] - held + 10:nod["end_frame"]]
+    assert held > 50 and np.abs(tail - tail[-1]).max() < 1e-3
+
+
 def test_body_parts():
     assert set(BODY_PARTS["legs"]) <= moved_joints("step forward with the left foot")
     assert not set(BODY_PARTS["arms"]) & moved_joints("step forward with the left foot")

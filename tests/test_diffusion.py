@@ -137,13 +137,17 @@ def test_the_counted_head_tells_named_counts_and_the_action_keeps_its_length(tin
         return model.model.counted(model._text_batch([text])[0]).item()
 
     assert p("nod three times") > 0.5 > p("nod")
-    uncounted = model.generate("nod", duration=6.0, seed=0)[0]
+    uncounted = model.generate("nod", duration=10.0, seed=0)[0]
     assert uncounted.metadata["held_s"] == 0.0
-    counted = model.generate("nod three times", duration=6.0, seed=0)[0]
-    active = model.action_seconds("nod three times", 6.0)
-    assert active == pytest.approx(model.predict_duration("nod three times")) and active < 6.0
-    assert counted.metadata["held_s"] == pytest.approx(6.0 - active, abs=0.04)
-    assert counted.num_frames == 300
+    natural = model.predict_duration("nod three times")
+    assert natural < 6.0
+    # within COUNT_SLACK of the predicted length the requested length may be the action's own
+    assert model.action_seconds("nod three times", natural * 1.4) == pytest.approx(natural * 1.4)
+    counted = model.generate("nod three times", duration=10.0, seed=0)[0]
+    active = model.action_seconds("nod three times", 10.0)
+    assert active == pytest.approx(natural)
+    assert counted.metadata["held_s"] == pytest.approx(10.0 - active, abs=0.04)
+    assert counted.num_frames == 500
     tail = counted.positions[-int(counted.metadata["held_s"] * 50) + 10:]  # the spline resampling rings briefly
     np.testing.assert_allclose(tail, tail[-1:].repeat(len(tail), 0), atol=1e-3)
     # the predicted duration is the action's own: nothing to hold
@@ -161,8 +165,8 @@ def test_cli_sample_and_its_errors(tiny_run, tmp_path, capsys):
     assert main(["sample", "wave", "--model", str(out), "--duration", "auto", "--out", str(target)]) == 0
     predicted = float(capsys.readouterr().out.split("duration: ")[1].split(" s")[0])
     assert 1 <= predicted <= 10 and abs(Motion.load(target).duration - predicted) < 0.05
-    assert main(["sample", "nod three times", "--model", str(out), "--duration", "6", "--out", str(target)]) == 0
-    assert "the words name a count" in capsys.readouterr().out and Motion.load(target).duration == pytest.approx(6.0)
+    assert main(["sample", "nod three times", "--model", str(out), "--duration", "10", "--out", str(target)]) == 0
+    assert "the words name a count" in capsys.readouterr().out and Motion.load(target).duration == pytest.approx(10.0)
     assert main(["sample", "  ", "--model", str(out), "--out", str(target)]) == 2
     assert main(["sample", "wave", "--model", str(out), "--duration", "12", "--out", str(target)]) == 2
     assert main(["sample", "wave", "--model", str(tmp_path / "nope"), "--out", str(target)]) == 2

@@ -21,6 +21,10 @@ DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
 MIN_DURATION, MAX_DURATION = 1.0, 10.0
+# A clip this many times the predicted length of a counted action is longer than the action
+# itself: 95% of the training clips whose words name a count last at most 1.49x the prediction.
+# Within it the requested length is kept (it may be the action's true length).
+COUNT_SLACK = 1.5
 
 
 class GenerationError(TextMotionError):
@@ -109,12 +113,14 @@ class TextMotionModel:
 
     def action_seconds(self, text: str, duration: float) -> float:
         """How much of a ``duration``-second clip the action of ``text`` takes: all of it, unless the
-        words fix how many times (the counted head) and the action takes less (the duration head);
-        "nod three times" in 4 s is three nods in about 2.2 s, then standing still."""
+        words fix how many times (the counted head) and the clip is over ``COUNT_SLACK`` times the
+        predicted length (the duration head); "nod three times" in 4 s is three nods in about
+        2.2 s, then standing still."""
         pooled, _, _ = self._text_batch([self._nonempty(text)])
         if self.model.counted(pooled)[0].item() <= 0.5:
             return duration
-        return min(duration, self.predict_duration(text))
+        natural = self.predict_duration(text)
+        return duration if duration <= COUNT_SLACK * natural else natural
 
     def generate(self, text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,
                  guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
