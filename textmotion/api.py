@@ -27,6 +27,12 @@ MIN_DURATION, MAX_DURATION = 1.0, 10.0
 COUNT_SLACK = 1.5
 
 
+def hold_last(raw: np.ndarray, frames: int) -> np.ndarray:
+    """``raw`` ([..., T, J]) lengthened to ``frames`` by holding its last pose."""
+    tail = np.repeat(raw[..., -1:, :], frames - raw.shape[-2], axis=-2)
+    return np.concatenate([raw, tail], axis=-2)
+
+
 class GenerationError(TextMotionError):
     """Bad arguments to generate(); the message says which and why."""
 
@@ -109,6 +115,9 @@ class TextMotionModel:
         """Seconds that motions captioned like ``text`` last in the training data (1 to 10):
         "nod twice" is short, "wave three times slowly" long."""
         pooled, _, _ = self._text_batch([self._nonempty(text)])
+        return self._predicted_seconds(pooled)
+
+    def _predicted_seconds(self, pooled) -> float:
         return float(np.clip(self.model.predict_duration(pooled)[0].item(), MIN_DURATION, MAX_DURATION))
 
     def action_seconds(self, text: str, duration: float) -> float:
@@ -119,8 +128,13 @@ class TextMotionModel:
         pooled, _, _ = self._text_batch([self._nonempty(text)])
         if self.model.counted(pooled)[0].item() <= 0.5:
             return duration
-        natural = self.predict_duration(text)
+        natural = self._predicted_seconds(pooled)
         return duration if duration <= COUNT_SLACK * natural else natural
+
+    def action_frames(self, text: str, duration: float, frames: int) -> int:
+        """``action_seconds`` in model frames, within a clip of ``frames`` (``duration`` seconds)."""
+        seconds = self.action_seconds(text, duration)
+        return min(frames, max(2, int(round(seconds * self.model.config.fps))))
 
     def generate(self, text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,
                  guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
@@ -139,9 +153,8 @@ class TextMotionModel:
             raise GenerationError(f"fps must be positive, got {fps:g}")
         model_fps = self.model.config.fps
         frames = max(2, int(round(duration * model_fps)))
-        active = frames if predicted else min(frames, max(2, int(round(self.action_seconds(text, duration) * model_fps))))
-        raw = self._sample(text, active, num_samples, seed, guidance, steps, sampler)
-        raw = np.concatenate([raw, np.repeat(raw[:, -1:], frames - active, axis=1)], axis=1)
+        active = frames if predicted else self.action_frames(text, duration, frames)
+        raw = hold_last(self._sample(text, active, num_samples, seed, guidance, steps, sampler), frames)
         out = []
         for i in range(num_samples):
             m = Motion(raw[i], model_fps, text).resample(fps)

@@ -18,6 +18,7 @@ import re
 
 import numpy as np
 
+from .api import hold_last
 from .errors import TextMotionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES
@@ -109,7 +110,7 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
             raise ComposeError(f"segment {seg!r}: duration must be in 1..10 s, got {dur:g}")
         frames = int(round(dur * mfps))
         # a named count keeps its own length within a longer segment; the pose is then held
-        active = min(frames, max(2, int(round(model.action_seconds(seg, dur) * mfps))))
+        active = model.action_frames(seg, dur, frames)
         known = mask = None
         if prev is not None:
             known = np.repeat(prev[-1:], active + seam, axis=0)
@@ -118,9 +119,9 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
             mask[:seam] = True  # start where the previous segment ended
             rest = sorted(set(JOINT_NAMES) - moved_joints(seg))
             mask |= _mask(active + seam, rest)  # body parts this segment is not about keep their pose
-        raw = model.sample_raw(seg, active + (seam if prev is not None else 0), seed=int(rng.integers(2**31)),
-                               known=known, known_mask=mask, **kwargs)
-        raw = np.concatenate([raw, np.repeat(raw[-1:], frames - active, axis=0)])
+        lead = seam if prev is not None else 0
+        raw = model.sample_raw(seg, active + lead, seed=int(rng.integers(2**31)), known=known, known_mask=mask, **kwargs)
+        raw = hold_last(raw, frames + lead)
         new = raw if prev is None else raw[seam:]
         bounds.append((total, total + len(new)))
         total += len(new)

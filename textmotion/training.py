@@ -426,15 +426,15 @@ def fit_counted_head(model: MotionDiffusion, encoder: TextEncoder, sources: list
     with torch.no_grad():
         model.counted_head.load_state_dict(head.state_dict())
 
-    def accuracy(texts: list[str], split: str) -> float:
-        if not texts:
+    def accuracy(x: torch.Tensor, truth: torch.Tensor) -> float:
+        if not len(x):
             return float("nan")
-        truth = torch.tensor([labels[split][t] for t in texts])
-        return float(((model.counted(embed(texts).to(model.counted_head.weight.device)).cpu() > 0.5) == truth).float().mean())
+        return float(((model.counted(x.to(model.counted_head.weight.device)).cpu() > 0.5) == truth.bool()).float().mean())
 
     heldout = sorted(labels["heldout"])
-    return {"train_captions": len(train_texts), "train_accuracy": accuracy(train_texts, "train"),
-            "heldout_captions": len(heldout), "heldout_accuracy": accuracy(heldout, "heldout")}
+    truth = torch.tensor([labels["heldout"][t] for t in heldout])
+    return {"train_captions": len(train_texts), "train_accuracy": accuracy(x, y),
+            "heldout_captions": len(heldout), "heldout_accuracy": accuracy(embed(heldout), truth)}
 
 
 class _no_autocast:
