@@ -36,8 +36,10 @@ def test_a_counted_segment_keeps_its_length_and_then_holds(model):
     assert model.action_seconds("nod three times", 6.0) == pytest.approx(model.predict_duration("nod three times"))
     assert model.action_seconds("walk forward", 6.0) == 6.0  # no count named: the walk fills the time
     m = model.sequence("raise your right arm, then nod three times", durations=[2.0, 6.0], seed=0)
-    nod = m.metadata["segments"][1]
-    held = int((6.0 - model.action_seconds("nod three times", 6.0)) * m.fps)
+    raised, nod = m.metadata["segments"]
+    assert raised["held_s"] == 0.0
+    assert nod["held_s"] == pytest.approx(6.0 - model.action_seconds("nod three times", 6.0), abs=0.05)
+    held = int(nod["held_s"] * m.fps)
     tail = m.positions[nod["end_frame"] - held + 10:nod["end_frame"]]
     assert held > 50 and np.abs(tail - tail[-1]).max() < 1e-3
 

@@ -248,7 +248,8 @@ def cmd_sample(args: argparse.Namespace) -> int:
         seeds = [None] * args.num_samples if args.seed is None else [args.seed + i for i in range(args.num_samples)]
         motions = [model.sequence(args.text, args.durations, seed=s, fps=args.fps, **options) for s in seeds]
         for seg in motions[0].metadata["segments"]:
-            print(f"segment {seg['text']!r}: {seg['duration_s']:.1f} s (frames {seg['start_frame']}-{seg['end_frame']})")
+            held = f", the last {seg['held_s']:.2f} s holding its final pose" if seg["held_s"] > 0 else ""
+            print(f"segment {seg['text']!r}: {seg['duration_s']:.1f} s (frames {seg['start_frame']}-{seg['end_frame']}){held}")
     else:
         motions = model.generate(args.text, duration=args.duration, num_samples=args.num_samples, seed=args.seed,
                                  fps=args.fps, **options)

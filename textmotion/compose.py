@@ -102,7 +102,7 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
     rng = np.random.default_rng(seed)
     mfps = model.model.config.fps
     seam = int(round(SEAM * mfps))
-    pieces, bounds = [], []
+    pieces, bounds, held = [], [], []
     prev = None
     total = 0
     for seg, dur in zip(segments, durations):
@@ -111,6 +111,7 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
         frames = int(round(dur * mfps))
         # a named count keeps its own length within a longer segment; the pose is then held
         active = model.action_frames(seg, dur, frames)
+        held.append((frames - active) / mfps)
         known = mask = None
         if prev is not None:
             known = np.repeat(prev[-1:], active + seam, axis=0)
@@ -130,8 +131,9 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
     joined = Motion(np.concatenate(pieces), mfps, text).resample(fps)
     out, report = project(joined)
     scale = fps / mfps
-    out.metadata = {"segments": [{"text": s, "duration_s": d, "start_frame": int(round(a * scale)),
-                                  "end_frame": int(round(b * scale))} for s, d, (a, b) in zip(segments, durations, bounds)],
+    out.metadata = {"segments": [{"text": s, "duration_s": d, "held_s": h, "start_frame": int(round(a * scale)),
+                                  "end_frame": int(round(b * scale))}
+                                 for s, d, h, (a, b) in zip(segments, durations, held, bounds)],
                     "projection": report.to_dict()}
     return out
 
