@@ -291,18 +291,21 @@ def _nod(q: _Q, side: str | None) -> list[str]:
     return f
 
 
+def _held_beyond(q: _Q, joint: str, positive: bool, limit: float = 0.35) -> list[str]:
+    """The joint held at >= ``limit`` (``positive``) or <= -``limit``."""
+    x = q[joint]
+    held = (x >= limit) if positive else (x <= -limit)
+    return [] if held.mean() >= HELD else [f"{joint} {'>= ' if positive else '<= -'}{limit:g} held"]
+
+
 @_check("look")
 def _look(q: _Q, side: str | None) -> list[str]:
-    neck = q["neck_pitch"]
-    held = (neck >= 0.35) if side == "down" else (neck <= -0.35)
-    return [] if held.mean() >= HELD else [f"neck_pitch {'>= 0.35' if side == 'down' else '<= -0.35'} held"]
+    return _held_beyond(q, "neck_pitch", side == "down")
 
 
 @_check("turn")
 def _turn(q: _Q, side: str | None) -> list[str]:
-    waist = q["waist_yaw"]
-    held = (waist >= 0.35) if side == "left" else (waist <= -0.35)
-    return [] if held.mean() >= HELD else [f"waist_yaw {'>= 0.35' if side == 'left' else '<= -0.35'} held"]
+    return _held_beyond(q, "waist_yaw", side == "left")
 
 
 def _twists(q: _Q) -> int:

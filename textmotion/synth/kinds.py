@@ -437,6 +437,19 @@ def _nod(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.2, 0.5))
 
 
+def _hold_away(tl: Timeline, p: Params, joint: str, sign: int, magnitude: tuple[float, float, float],
+               out: tuple[float, float], back: tuple[float, float]) -> None:
+    """Move one joint away from rest, hold it there, and (30% of clips) bring it back. ``magnitude``
+    is (low, high, big): a big clip draws from [high, big], any other from [low, high]."""
+    low, high, big = magnitude
+    mag = p.u(high, big) if p.size == "big" else p.u(low, high)
+    tl.hold(p.u(0.1, 0.4))
+    tl.move(p.dur(*out), **{joint: sign * mag})
+    tl.hold(p.u(1.5, 2.5))
+    if p.rng.random() < 0.3:
+        tl.move(p.dur(*back), **{joint: 0.0})
+
+
 @kind("look", [
     "look {side}", "look {side} for a moment", "tilt your head {side}", "turn your gaze {side}",
     "look {side} please", "glance {side}", "point your head {side}", "face {side}",
@@ -447,12 +460,7 @@ def _nod(tl: Timeline, p: Params) -> None:
 def _look(tl: Timeline, p: Params) -> None:
     # templates that name no side imply it: "lift your chin" and "look up at the sky" are up,
     # "look at your feet" is down (fixed in CAPTION_SIDE below)
-    mag = p.u(0.65, 0.76) if p.size == "big" else p.u(0.45, 0.65)
-    tl.hold(p.u(0.1, 0.4))
-    tl.move(p.dur(0.5, 0.8), neck_pitch=mag if p.side == "down" else -mag)
-    tl.hold(p.u(1.5, 2.5))
-    if p.rng.random() < 0.3:
-        tl.move(p.dur(0.5, 0.8), neck_pitch=0.0)
+    _hold_away(tl, p, "neck_pitch", 1 if p.side == "down" else -1, (0.45, 0.65, 0.76), (0.5, 0.8), (0.5, 0.8))
 
 
 @kind("turn", [
@@ -463,12 +471,7 @@ def _look(tl: Timeline, p: Params) -> None:
     "twist {side} at the waist", "turn your shoulders to the {side}", "swing your torso round to the {side}",
 ], sides=ARM_SIDES, sizes={"big": ["as far as you can"]})
 def _turn(tl: Timeline, p: Params) -> None:
-    mag = p.u(0.68, 0.76) if p.size == "big" else p.u(0.45, 0.68)
-    tl.hold(p.u(0.1, 0.4))
-    tl.move(p.dur(0.6, 1.0), waist_yaw=mag if p.side == "left" else -mag)
-    tl.hold(p.u(1.5, 2.5))
-    if p.rng.random() < 0.3:
-        tl.move(p.dur(0.6, 0.9), waist_yaw=0.0)
+    _hold_away(tl, p, "waist_yaw", 1 if p.side == "left" else -1, (0.45, 0.68, 0.76), (0.6, 1.0), (0.6, 0.9))
 
 
 @kind("twist", [
