@@ -8,7 +8,7 @@ import torch
 
 from textmotion.api import GenerationError, load_model
 from textmotion.cli import main
-from textmotion.diffusion.model import MotionDiffusion
+from textmotion.diffusion.model import MotionDiffusion, _blur
 from textmotion.diffusion.schedule import SAMPLERS, Schedule
 from textmotion.motion import Motion, project
 from textmotion.synth import write_dataset
@@ -43,6 +43,21 @@ def test_trailing_timesteps_spend_no_model_call_on_a_clean_sample():
     assert sampler.timesteps.tolist() == [999, 874, 749, 624, 499, 374, 249, 124]
     sampler.set_timesteps(1000)
     assert sampler.timesteps.tolist() == list(range(999, -1, -1))
+
+
+def test_text_blur_keeps_unit_length_and_the_first_token():
+    g = torch.Generator().manual_seed(0)
+    pooled = torch.nn.functional.normalize(torch.randn(256, 384, generator=g), dim=-1)
+    pad = torch.zeros(256, 12, dtype=torch.bool)
+    pad[:, 10:] = True  # two padding tokens per caption
+    blurred, dropped = _blur(pooled, pad, 0.02, 0.15, g)
+    assert torch.allclose(blurred.norm(dim=-1), torch.ones(256))
+    cos = (blurred * pooled).sum(-1)
+    assert 0.85 < float(cos.mean()) < 0.97  # noise of norm ~0.4 on a unit vector
+    assert not dropped[:, 0].any() and dropped[:, 10:].all()  # the first token stays, padding stays padding
+    assert abs(float(dropped[:, 1:10].float().mean()) - 0.15) < 0.03
+    same_pooled, same_pad = _blur(pooled, pad, 0.0, 0.0)
+    assert same_pooled is pooled and same_pad is pad  # off by default: no random draws
 
 
 @pytest.fixture(scope="module")

@@ -35,6 +35,8 @@ class TrainConfig:
     weight_decay: float = 0.0
     ema_decay: float = 0.999
     cond_drop: float = 0.1
+    text_noise: float = 0.0  # std of the noise on the pooled text embedding (unit length)
+    token_drop: float = 0.0  # share of caption tokens hidden from the cross-attention
     grad_clip: float = 1.0
     checkpoint_every: int = 500
     grad_accum: int = 1  # micro-batches per optimiser step (global batch = batch_size x grad_accum x ranks)
@@ -355,7 +357,7 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
                 sync = net.no_sync() if world > 1 and not last else _no_autocast()
                 with sync:
                     with amp:
-                        loss = net(x, mask, pooled, tokens, pad, cfg.cond_drop) / cfg.grad_accum
+                        loss = net(x, mask, pooled, tokens, pad, cfg.cond_drop, cfg.text_noise, cfg.token_drop) / cfg.grad_accum
                     loss.backward()
                 value += loss.item()
             torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)

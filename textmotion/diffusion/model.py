@@ -51,6 +51,20 @@ class ModelConfig:
         return cls(**known)
 
 
+def _blur(pooled, pad, noise: float, drop: float, generator=None):
+    """Training captions come from a few templates per kind, seen thousands of times each; a
+    held-out phrasing lands between them. Gaussian noise on the unit-length pooled embedding and
+    dropped tokens (the first one is always kept) make the UNet answer a neighbourhood of each
+    training caption instead of the exact vector, and not lean on any single word."""
+    if noise:
+        pooled = F.normalize(pooled + noise * torch.randn(pooled.shape, device=pooled.device, generator=generator), dim=-1)
+    if drop:
+        dropped = torch.rand(pad.shape, device=pad.device, generator=generator) < drop
+        dropped[:, 0] = False
+        pad = pad | dropped
+    return pooled, pad
+
+
 class MotionDiffusion(nn.Module):
     def __init__(self, config: ModelConfig):
         super().__init__()
@@ -118,10 +132,15 @@ class MotionDiffusion(nn.Module):
         """The training loss (DistributedDataParallel hooks into forward)."""
         return self.loss(*args, **kwargs)
 
-    def loss(self, motion, mask, pooled, tokens, pad, cond_drop: float = 0.1, generator=None) -> torch.Tensor:
+    def loss(self, motion, mask, pooled, tokens, pad, cond_drop: float = 0.1, text_noise: float = 0.0,
+             token_drop: float = 0.0, generator=None) -> torch.Tensor:
         """Masked x0 loss (plus a velocity term and the duration head's) on a batch of radians
-        [B, T, J], ``mask`` [B, T]."""
+        [B, T, J], ``mask`` [B, T]. ``text_noise`` and ``token_drop`` blur the text the UNet sees
+        (see ``_blur``); the duration head gets it clean."""
         x0 = self.normalize(motion)
+        duration_pooled = pooled
+        if text_noise or token_drop:
+            pooled, pad = _blur(pooled, pad, text_noise, token_drop, generator)
         length = mask.sum(1)
         b = x0.shape[0]
         t = torch.randint(0, self.config.num_train_steps, (b,), device=x0.device, generator=generator)
@@ -136,7 +155,7 @@ class MotionDiffusion(nn.Module):
             dv = F.mse_loss(pred[:, 1:] - pred[:, :-1], x0[:, 1:] - x0[:, :-1], reduction="none")
             loss = loss + self.config.velocity_weight * (dv * mv).sum() / (mv.sum() * x0.shape[-1])
         log_seconds = (length.float() / self.config.fps).log()
-        return loss + self.config.duration_weight * F.mse_loss(self.duration_head(pooled)[:, 0], log_seconds)
+        return loss + self.config.duration_weight * F.mse_loss(self.duration_head(duration_pooled)[:, 0], log_seconds)
 
     @torch.inference_mode()
     def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 1.5,
