@@ -18,7 +18,7 @@ import re
 
 import numpy as np
 
-from .api import hold_last
+from .api import MAX_DURATION, MIN_DURATION, hold_last
 from .errors import TextMotionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES
@@ -106,8 +106,8 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
     prev = None
     total = 0
     for seg, dur in zip(segments, durations):
-        if not 1.0 <= dur <= 10.0:
-            raise ComposeError(f"segment {seg!r}: duration must be in 1..10 s, got {dur:g}")
+        if not MIN_DURATION <= dur <= MAX_DURATION:
+            raise ComposeError(f"segment {seg!r}: duration must be in {MIN_DURATION:g}..{MAX_DURATION:g} s, got {dur:g}")
         frames = int(round(dur * mfps))
         # a named count keeps its own length within a longer segment; the pose is then held
         active = model.action_frames(seg, dur, frames)

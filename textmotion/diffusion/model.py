@@ -138,9 +138,8 @@ class MotionDiffusion(nn.Module):
         [B, T, J], ``mask`` [B, T]. ``text_noise`` and ``token_drop`` blur the text the UNet sees
         (see ``_blur``); the duration head gets it clean."""
         x0 = self.normalize(motion)
-        duration_pooled = pooled
-        if text_noise or token_drop:
-            pooled, pad = _blur(pooled, pad, text_noise, token_drop, generator)
+        clean_pooled = pooled
+        pooled, pad = _blur(pooled, pad, text_noise, token_drop, generator)
         length = mask.sum(1)
         b = x0.shape[0]
         t = torch.randint(0, self.config.num_train_steps, (b,), device=x0.device, generator=generator)
@@ -155,7 +154,7 @@ class MotionDiffusion(nn.Module):
             dv = F.mse_loss(pred[:, 1:] - pred[:, :-1], x0[:, 1:] - x0[:, :-1], reduction="none")
             loss = loss + self.config.velocity_weight * (dv * mv).sum() / (mv.sum() * x0.shape[-1])
         log_seconds = (length.float() / self.config.fps).log()
-        return loss + self.config.duration_weight * F.mse_loss(self.duration_head(duration_pooled)[:, 0], log_seconds)
+        return loss + self.config.duration_weight * F.mse_loss(self.duration_head(clean_pooled)[:, 0], log_seconds)
 
     @torch.inference_mode()
     def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 1.5,
