@@ -2,7 +2,10 @@ import numpy as np
 import pytest
 
 from textmotion.cli import main
-from textmotion.compose import BODY_PARTS, ComposeError, moved_joints, resolve_pronouns, split_prompt
+from textmotion import UnknownActionError
+from textmotion.api import GenerationError
+from textmotion.compose import ComposeError
+from textmotion.understanding.segments import BODY_PARTS, SegmentError, moved_joints, resolve_pronouns, split_prompt
 from textmotion.motion import Motion
 from textmotion.robot import JOINT_NAMES, VELOCITY_LIMIT
 from textmotion.synth import sample_clip
@@ -20,8 +23,49 @@ def test_prompts_split_into_segments_and_pronouns_resolve():
         "raise your right arm", "step forward with the left foot", "lower it"]
     assert split_prompt("wave; and then nod twice, after that squat finally bow") == ["wave", "nod twice", "squat", "bow"]
     assert resolve_pronouns(["raise your right arm", "step forward with the left foot", "lower it"])[-1] == "lower your right arm"
-    with pytest.raises(ComposeError):
+    with pytest.raises(SegmentError):
         split_prompt(" , ; ")
+
+
+@pytest.mark.parametrize("prompt, segments", [
+    ("robot, wave hello", ["robot, wave hello"]),
+    ("wave goodbye, please", ["wave goodbye, please"]),
+    ("raise both arms, and finally look down", ["raise both arms", "look down"]),
+    ("first squat, then jump", ["squat", "jump"]),
+    ("okay robot, nod, then bow for me", ["okay robot, nod", "bow for me"]),
+    ("wave; after that, sit down", ["wave", "sit down"]),
+])
+def test_address_words_and_politeness_stay_with_their_clause(model, prompt, segments):
+    assert model.segments(prompt) == segments
+
+
+def test_refusals_name_the_missing_body_and_the_nearest_actions(model, tmp_path, capsys):
+    with pytest.raises(UnknownActionError) as e:
+        model.generate("shake your head no", duration=2.0)
+    assert "neck" in str(e.value) and e.value.reason == "neck_yaw" and len(e.value.nearest) == 3
+    with pytest.raises(UnknownActionError):
+        model.generate("wave, then make me a sandwich")
+    assert model.generate("shake your head no", duration=2.0, allow_unknown=True)[0].num_frames == 100
+    out = tmp_path / "x.npz"
+    assert main(["sample", "do a backflip", "--out", str(out)]) == 3 and not out.exists()
+    assert "refused" in capsys.readouterr().err
+    assert main(["sample", "do a backflip", "--out", str(out), "--force", "--duration", "2"]) == 0 and out.exists()
+    assert main(["explain", "asdf qwer"]) == 3
+    assert main(["explain", "wave with your left hand twice slowly"]) == 0
+    assert "wave (left, 2 times, slow)" in capsys.readouterr().out
+
+
+def test_generate_reads_sequences_like_sample(model):
+    m = model.generate("lift both arms, then bow", seed=0)[0]
+    assert [s["text"] for s in m.metadata["segments"]] == ["lift both arms", "bow"]
+    total = model.generate("wave, then nod", duration=6.0, seed=0)[0]
+    assert total.duration == pytest.approx(6.0, abs=0.05)
+    with pytest.raises(GenerationError, match="a segment lasts"):
+        model.generate("wave, then nod", duration=30.0)
+    with pytest.raises(GenerationError, match="at most 8"):
+        model.generate(", then ".join(["nod"] * 9))
+    with pytest.raises(GenerationError, match="tokens"):
+        model.generate("wave " * 40)
 
 
 def test_the_shipped_duration_head_follows_tempo_and_count_words(model):
@@ -61,7 +105,7 @@ def test_sequence_joins_segments_without_jumps(model):
     a, b = segs[1]["start_frame"], segs[1]["end_frame"]
     arm = JOINT_NAMES.index("r_shoulder_pitch")
     assert np.ptp(m.positions[a + 25:b - 15, arm]) < 0.05  # (the last frames blend into the next segment)
-    with pytest.raises(ComposeError, match="durations"):
+    with pytest.raises(GenerationError, match="1 durations for 2 segments"):
         model.sequence("wave, then nod", durations=[2.0])
 
 

@@ -5,25 +5,68 @@ import pytest
 
 from textmotion import semantics
 from textmotion.motion import project
-from textmotion.synth import KINDS, sample_clip, template_pool, write_dataset
-from textmotion.synth.kinds import HELD_OUT
+from textmotion.synth import KINDS, names_side, sample_clip, template_pool, write_dataset
+from textmotion.synth.phrasings import HELD_OUT
+from textmotion.synth.phrasings import IMPLIED_SIDE
+from textmotion.understanding import words
 
 TABLE_KINDS = {"wave", "raise", "point", "reach_up", "clap", "punch", "walk", "march", "squat", "kick", "step",
                "balance", "nod", "look", "turn", "twist", "bow", "idle", "jump", "swing_arms", "lower"}
+EVERYDAY_KINDS = {"run", "sit_down", "stand_up", "lunge", "salute", "scratch_head", "cross_arms", "throw", "drink", "box",
+                  "swim", "row", "stomp", "tap_foot", "tiptoe", "touch_toes", "bicep_curl", "push", "beckon", "hug",
+                  "bounce"}
+REPEATING = {"nod", "clap", "wave", "squat", "jump", "kick", "punch", "stomp", "step", "bicep_curl", "tap_foot", "push",
+             "throw"}
 
 
-def test_every_kind_of_the_table_exists_with_15_templates():
-    assert TABLE_KINDS <= set(KINDS)
+def test_all_43_kinds_exist_with_60_distinct_templates():
+    assert TABLE_KINDS | EVERYDAY_KINDS | {"dance"} == set(KINDS) and len(KINDS) == 43
+    seen: dict[str, str] = {}
     for kind in KINDS.values():
-        assert len(kind.templates) >= 15, kind.name
-        assert len(set(kind.templates)) == len(kind.templates), kind.name
+        assert len(kind.templates) >= 60, kind.name
+        for t in kind.templates:
+            assert seen.setdefault(t, kind.name) == kind.name, f"{t!r} captions {seen[t]} and {kind.name}"
 
+
+def test_held_out_templates_of_sided_kinds_name_the_side():
+    for kind in KINDS.values():
+        if kind.sides == (None,):
+            continue
+        for i in template_pool(kind, "heldout", kind.sides[0]) + template_pool(kind, "heldout", kind.sides[-1]):
+            t = kind.templates[i]
+            assert names_side(t) or (kind.name, t) in IMPLIED_SIDE, (kind.name, t)
+
+
+@pytest.mark.parametrize("kind", sorted(REPEATING))
+def test_repeating_kinds_take_counts_one_to_five(kind):
+    assert KINDS[kind].counts == (1, 2, 3, 4, 5)
+    for count in (1, 5):
+        clip = sample_clip(np.random.default_rng(count), kind=kind, count=count, speed=None)
+        assert semantics.count(clip.motion, kind, clip.tags["side"]) == clip.tags["count"]
+        assert semantics.check(clip.motion, kind, clip.tags["side"], count=clip.tags["count"]) == []
+
+
+def test_a_salute_without_a_side_is_a_right_salute():
+    for seed in range(20):
+        clip = sample_clip(np.random.default_rng(seed), kind="salute", side="left")
+        assert all("left" in t for t in clip.texts), clip.texts
+
+
+def test_a_wiggle_on_a_slow_rise_counts_against_its_neighbours():
+    t = np.linspace(0, 6, 300)
+    rise = np.clip(t / 3, 0, 1) * 1.5  # 1.5 rad over 3 s, then held
+    wiggle = 0.1 * np.sin(2 * np.pi * 2 * t) * (t > 4)  # 0.2 peak to peak, only once the rise is over
+    x = rise + wiggle
+    assert semantics.oscillations(x, 0.15) <= 1  # against the whole clip's range only the rise counts
+    assert semantics.local_swings(x, 0.15, fps=50.0) >= 6  # against their neighbours they are there
+    assert semantics.local_swings(rise, 0.15, fps=50.0) <= 1
 
 @pytest.mark.parametrize("kind", sorted(KINDS))
 def test_every_clip_means_its_kind_and_stays_in_limits(kind):
     for seed in range(40):
         clip = sample_clip(np.random.default_rng(seed), kind=kind)
-        assert semantics.check(clip.motion, kind, clip.tags["side"]) == [], (seed, clip.tags)
+        count = clip.tags["count"] if clip.tags["count_named"] else None
+        assert semantics.check(clip.motion, kind, clip.tags["side"], count) == [], (seed, clip.tags)
         assert 1.0 <= clip.motion.duration <= 10.0
         _, report = project(clip.motion)
         assert report.frames_changed == 0, (seed, report.summary())
@@ -38,7 +81,7 @@ def test_counts_named_in_the_caption_are_the_counts_in_the_motion(kind):
 
 
 def test_the_checks_tell_sides_apart():
-    for kind in ("wave", "point", "punch", "kick", "step", "balance", "turn", "look"):
+    for kind in sorted(k for k in KINDS if KINDS[k].sides != (None,) and k not in ("raise", "lower", "bicep_curl")):
         for side in KINDS[kind].sides:
             clip = sample_clip(np.random.default_rng(1), kind=kind, side=side)
             assert semantics.check(clip.motion, kind, semantics.opposite_side(kind, side)), (kind, side)
@@ -46,9 +89,16 @@ def test_the_checks_tell_sides_apart():
 
 def test_the_checks_tell_kinds_apart():
     idle = sample_clip(np.random.default_rng(0), kind="idle").motion
-    for kind in sorted(TABLE_KINDS - {"idle", "lower"}):
+    for kind in sorted(set(KINDS) - {"idle", "lower"}):
         side = KINDS[kind].sides[0]
         assert semantics.check(idle, kind, side), kind
+    # the pairs that are easy to confuse are kept apart
+    for kind, other in [("salute", "scratch_head"), ("scratch_head", "salute"), ("drink", "salute"), ("salute", "drink"),
+                        ("beckon", "wave"), ("wave", "beckon"), ("push", "row"), ("row", "push"), ("bow", "tiptoe")]:
+        for seed in range(10):
+            clip = sample_clip(np.random.default_rng(seed), kind=kind)
+            side = clip.tags["side"] if clip.tags["side"] in KINDS[other].sides else KINDS[other].sides[0]
+            assert semantics.check(clip.motion, other, side), (kind, other, seed)
 
 
 def test_modifiers_change_motion_and_text_together():
@@ -56,7 +106,7 @@ def test_modifiers_change_motion_and_text_together():
     fast = [sample_clip(np.random.default_rng(s), kind="wave", speed="fast", count=2).motion.duration for s in range(10)]
     assert min(slow) > max(fast)
     clip = sample_clip(np.random.default_rng(0), kind="nod", count=3, speed="slow")
-    assert all(any(w in t for w in ("three times", "thrice")) for t in clip.texts)
+    assert all(words.count(t) == 3 for t in clip.texts), clip.texts
     assert all(any(w in t for w in ("slow",)) for t in clip.texts)
     left = sample_clip(np.random.default_rng(0), kind="wave", side="left", split="heldout")
     assert all("left" in t for t in left.texts)

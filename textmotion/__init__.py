@@ -4,14 +4,16 @@
 the text encoder) load on first use, so ``import textmotion`` stays fast.
 """
 
+from .errors import TextMotionError, UnknownActionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES
 
-__all__ = ["Motion", "project", "JOINT_NAMES", "generate", "load_model", "default_model"]
+__all__ = ["Motion", "project", "JOINT_NAMES", "TextMotionError", "UnknownActionError", "generate", "interpret",
+           "load_model", "default_model"]
 
 
 def __getattr__(name: str):
-    if name in ("generate", "load_model", "default_model"):
+    if name in ("generate", "interpret", "load_model", "default_model"):
         from . import api
 
         return getattr(api, name)

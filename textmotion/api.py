@@ -20,7 +20,8 @@ from .motion import Motion, project
 DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
-MIN_DURATION, MAX_DURATION = 1.0, 10.0
+MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
+MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
 # A clip this many times the predicted length of a counted action is longer than the action
 # itself: 95% of the training clips whose words name a count last at most 1.49x the prediction.
 # Within it the requested length is kept (it may be the action's true length).
@@ -53,12 +54,44 @@ class TextMotionModel:
         self.encoder = TextEncoder(text_encoder)
         check_compatible(self.config.get("encoder", {}), self.encoder.info)
         self.device = device
+        self._interpreter = None
+
+    @property
+    def interpreter(self):
+        """The understanding of prompts (kinds, modifiers, refusals), loaded on first use."""
+        if self._interpreter is None:
+            from .understanding import Interpreter
+
+            self._interpreter = Interpreter(self.encoder)
+        return self._interpreter
+
+    def segments(self, text: str) -> list[str]:
+        """The prompt's segments, one action each ("robot, wave hello" is one; "wave, then nod" two)."""
+        from .understanding.segments import segments as split
+
+        def is_action(parts: list[str]) -> list[bool]:
+            return [r.reason != "not_an_action" for r in self.interpreter.read(parts)]
+
+        segments = split(self._nonempty(text), is_action)
+        if len(segments) > MAX_SEGMENTS:
+            raise GenerationError(f"{len(segments)} segments; a prompt takes at most {MAX_SEGMENTS}")
+        return segments
+
+    def interpret(self, text: str):
+        """What the prompt asks for, per segment (``understanding.Reading``: kind, side, count,
+        tempo, size, or the refusal and why)."""
+        return self.interpreter.read(self.segments(text))
 
     def _text_batch(self, texts: list[str]):
         import torch
 
+        window = self.model.config.max_tokens
+        for text in texts:
+            if (n := self.encoder.count_tokens(text)) > window:
+                raise GenerationError(f"{text[:40]!r}...: {n} tokens, but the model reads at most {window} "
+                                      "per action: shorten it or split it into actions with 'then'")
         embs = self.encoder.encode(texts)
-        n = min(self.model.config.max_tokens, max(len(e.tokens) for e in embs))
+        n = min(window, max(len(e.tokens) for e in embs))
         tokens = torch.zeros(len(embs), n, embs[0].tokens.shape[1])
         pad = torch.ones(len(embs), n, dtype=torch.bool)
         for i, e in enumerate(embs):
@@ -136,21 +169,65 @@ class TextMotionModel:
         seconds = self.action_seconds(text, duration)
         return min(frames, max(2, int(round(seconds * self.model.config.fps))))
 
-    def generate(self, text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,
+    def generate(self, text: str, duration: float | None = None, num_samples: int = 1, seed: int | None = None,
                  guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
-                 sampler: str = DEFAULT_SAMPLER) -> list[Motion]:
-        """``num_samples`` motions of ``duration`` seconds for ``text``, projected onto the limits.
-        ``duration=None``: as long as the text's motions last in the data (``predict_duration``).
-        When the words name a count, the action keeps its own length (``action_seconds``) and the
-        last pose is held for the rest of the clip."""
+                 sampler: str = DEFAULT_SAMPLER, durations: list[float] | None = None,
+                 allow_unknown: bool = False) -> list[Motion]:
+        """``num_samples`` motions for ``text``, projected onto the limits.
+
+        One action: ``duration`` seconds (None: as long as such motions last in the data,
+        ``predict_duration``); when the words name a count, the action keeps its own length
+        (``action_seconds``) and the last pose is held for the rest. Several ("wave, then nod"):
+        a sequence (``compose.sequence``) whose segments last ``durations`` (one each), or share
+        ``duration`` in proportion to their predicted lengths, or (None) each its predicted length.
+        A prompt naming no known action, or one this body cannot do, raises
+        ``UnknownActionError`` unless ``allow_unknown``."""
+        segments = self.segments(text)
+        readings = self.interpreter.read(segments) if allow_unknown else self.interpreter.check(segments)
+        if num_samples < 1:
+            raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
+        if not 1 <= fps <= 1000:
+            raise GenerationError(f"fps must be in 1..1000, got {fps:g}")
+        understanding = [r.to_dict() for r in readings]
+        if len(segments) > 1 or durations is not None:
+            from .compose import sequence
+
+            lengths = self._segment_durations(segments, duration, durations)
+            seeds = [None] * num_samples if seed is None else [seed + i for i in range(num_samples)]
+            out = [sequence(self, text, segments, lengths, seed=s, fps=fps, guidance=guidance, steps=steps,
+                            sampler=sampler) for s in seeds]
+        else:
+            out = self._generate_one(segments[0], duration, num_samples, seed, guidance, steps, fps, sampler)
+        for m in out:
+            m.metadata["understanding"] = understanding
+        return out
+
+    def _segment_durations(self, segments: list[str], total: float | None, durations: list[float] | None) -> list[float]:
+        """Seconds per segment: as given, or ``total`` shared in proportion to the predicted lengths."""
+        if durations is not None:
+            if len(durations) != len(segments):
+                noun = "segment" if len(segments) == 1 else "segments"
+                raise GenerationError(f"{len(durations)} durations for {len(segments)} {noun}: {segments}")
+            lengths = [float(d) for d in durations]
+        else:
+            lengths = [self.predict_duration(s) for s in segments]
+            if total is not None:
+                lengths = [total * d / sum(lengths) for d in lengths]
+        for seg, d in zip(segments, lengths):
+            if not MIN_DURATION <= d <= MAX_DURATION:
+                why = f" (its share of {total:g} s)" if durations is None and total is not None else ""
+                raise GenerationError(f"segment {seg!r}: {d:.2f} s{why}; a segment lasts "
+                                      f"{MIN_DURATION:g} to {MAX_DURATION:g} s")
+        if sum(lengths) > MAX_TOTAL:
+            raise GenerationError(f"the segments last {sum(lengths):.1f} s in all; at most {MAX_TOTAL:g} s")
+        return lengths
+
+    def _generate_one(self, text: str, duration: float | None, num_samples: int, seed: int | None,
+                      guidance: float | None, steps: int | None, fps: float, sampler: str) -> list[Motion]:
         predicted = duration is None
         if predicted:
             duration = self.predict_duration(text)
         text, steps, guidance = self._check(text, duration, steps, guidance)
-        if num_samples < 1:
-            raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
-        if not fps > 0:
-            raise GenerationError(f"fps must be positive, got {fps:g}")
         model_fps = self.model.config.fps
         frames = max(2, int(round(duration * model_fps)))
         active = frames if predicted else self.action_frames(text, duration, frames)
@@ -166,19 +243,22 @@ class TextMotionModel:
             out.append(projected)
         return out
 
-
     def sequence(self, text: str, durations: list[float] | None = None, seed: int | None = None, fps: float = 50.0,
-                 **kwargs) -> Motion:
-        """A multi-part prompt ("raise your right arm, then step forward") as one motion."""
-        from .compose import sequence
+                 duration: float | None = None, **kwargs) -> Motion:
+        """A multi-part prompt ("raise your right arm, then step forward") as one motion: what
+        ``generate`` returns for it, one sample."""
+        if durations is None:
+            durations = self._segment_durations(self.segments(text), duration, None)
+        return self.generate(text, None, 1, seed, fps=fps, durations=durations, **kwargs)[0]
 
-        return sequence(self, text, durations, seed=seed, fps=fps, **kwargs)
-
-    def edit(self, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None, **kwargs) -> Motion:
+    def edit(self, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None,
+             allow_unknown: bool = False, **kwargs) -> Motion:
         """Keep body parts of ``motion`` (arms, left_arm, right_arm, legs, waist, head, or joint names)
-        and generate the rest from ``text``."""
+        and generate the rest from ``text`` (refused like ``generate`` unless ``allow_unknown``)."""
         from .compose import edit
 
+        if not allow_unknown:
+            self.interpreter.check([self._nonempty(text)])
         return edit(self, motion, text, keep=keep, seed=seed, **kwargs)
 
     def inbetween(self, text: str, duration: float = 4.0, start=None, end=None, keys=None, seed: int | None = None,
@@ -205,7 +285,12 @@ def default_model() -> TextMotionModel:
     return _DEFAULT
 
 
-def generate(text: str, duration: float | None = 4.0, num_samples: int = 1, seed: int | None = None,
-             guidance: float | None = None, steps: int | None = None) -> list[Motion]:
-    """Motions for ``text`` from the shipped default model (``duration=None``: the predicted one)."""
-    return default_model().generate(text, duration, num_samples, seed, guidance, steps)
+def generate(text: str, duration: float | None = None, num_samples: int = 1, seed: int | None = None,
+             **kwargs) -> list[Motion]:
+    """Motions for ``text`` from the shipped default model (see ``TextMotionModel.generate``)."""
+    return default_model().generate(text, duration, num_samples, seed, **kwargs)
+
+
+def interpret(text: str):
+    """What the shipped model understands of ``text``, per segment (``TextMotionModel.interpret``)."""
+    return default_model().interpret(text)

@@ -4,10 +4,11 @@ turns known errors into a one-line message and exit code 2 (1 for a failed --str
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
-from .errors import TextMotionError
+from .errors import TextMotionError, UnknownActionError
 
 
 def _positive(text: str) -> float:
@@ -237,27 +238,31 @@ def _slug(text: str) -> str:
     return "_".join(words[:6]) or "motion"
 
 
+def _print_understanding(readings: list) -> None:
+    for r in readings:
+        print(f"understood {r.describe()}")
+
+
 def cmd_sample(args: argparse.Namespace) -> int:
     from .api import TextMotionModel
 
-    from .compose import split_prompt
-
     model = TextMotionModel(args.model, args.text_encoder)
-    options = dict(guidance=args.guidance, steps=args.steps, sampler=args.sampler)
-    if len(split_prompt(args.text)) > 1 or args.durations:  # "raise your arm, then step forward"
-        seeds = [None] * args.num_samples if args.seed is None else [args.seed + i for i in range(args.num_samples)]
-        motions = [model.sequence(args.text, args.durations, seed=s, fps=args.fps, **options) for s in seeds]
-        for seg in motions[0].metadata["segments"]:
+    readings = model.interpret(args.text)
+    _print_understanding(readings)
+    motions = model.generate(args.text, duration=args.duration, durations=args.durations, num_samples=args.num_samples,
+                             seed=args.seed, fps=args.fps, guidance=args.guidance, steps=args.steps,
+                             sampler=args.sampler, allow_unknown=args.force)
+    meta = motions[0].metadata
+    if "segments" in meta:  # "raise your arm, then step forward"
+        for seg in meta["segments"]:
             held = f", the last {seg['held_s']:.2f} s holding its final pose" if seg["held_s"] > 0 else ""
             print(f"segment {seg['text']!r}: {seg['duration_s']:.1f} s (frames {seg['start_frame']}-{seg['end_frame']}){held}")
     else:
-        motions = model.generate(args.text, duration=args.duration, num_samples=args.num_samples, seed=args.seed,
-                                 fps=args.fps, **options)
-        if args.duration is None:
-            print(f"duration: {motions[0].metadata['duration_s']:.2f} s (predicted from the text)")
-        held = motions[0].metadata["held_s"]
-        if held > 0:
-            print(f"the words name a count: {args.duration - held:.2f} s of motion, then the last pose held for {held:.2f} s")
+        if meta["duration_predicted"]:
+            print(f"duration: {meta['duration_s']:.2f} s (predicted from the text)")
+        if meta["held_s"] > 0:
+            print(f"the words name a count: {meta['duration_s'] - meta['held_s']:.2f} s of motion, "
+                  f"then the last pose held for {meta['held_s']:.2f} s")
     out = args.out or Path(f"{_slug(args.text)}.npz")
     paths = [out] if len(motions) == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(len(motions))]
     for i, (m, path) in enumerate(zip(motions, paths)):
@@ -267,6 +272,33 @@ def cmd_sample(args: argparse.Namespace) -> int:
                   f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad")
         print(f"{path}: \"{m.text}\" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}")
     _after_motion(args, motions)
+    return 0
+
+
+def cmd_explain(args: argparse.Namespace) -> int:
+    from .api import TextMotionModel
+
+    readings = TextMotionModel(args.model, args.text_encoder).interpret(args.text)
+    if args.json:
+        print(json.dumps([r.to_dict() for r in readings], indent=2))
+    else:
+        _print_understanding(readings)
+    return 3 if any(r.refused for r in readings) else 0
+
+
+def cmd_understanding_fit(args: argparse.Namespace) -> int:
+    from .text import TextEncoder
+    from .understanding.classifier import FitConfig, fit
+
+    encoder = TextEncoder(args.text_encoder)
+    model, report = fit(encoder, FitConfig(seed=args.seed))
+    model.save(args.out, {"encoder": encoder.info.to_dict(), "report": report})
+    for part in ("train", "heldout"):
+        r = report[part]
+        print(f"{part}: kind accuracy {100 * r['kind_accuracy']:.1f}% of {r['positives']} action prompts, "
+              f"{100 * r['positives_refused']:.2f}% of them refused; {100 * r['negatives_refused']:.1f}% of "
+              f"{r['negatives']} prompts to refuse refused")
+    print(f"wrote {args.out}")
     return 0
 
 
@@ -361,10 +393,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("sample", help="generate motions from text")
     p.add_argument("text")
-    p.add_argument("--duration", type=_duration, default=4.0,
-                   help="seconds, 1 to 10 (default 4), or 'auto': as long as the text's motions last in the data")
+    p.add_argument("--duration", type=_duration, default=None,
+                   help="seconds (one action: 1 to 10; a multi-part prompt: the total, shared among its segments); "
+                        "default or 'auto': as long as the text's motions last in the data")
     p.add_argument("--durations", type=_positive, nargs="+",
                    help="seconds per segment of a multi-part prompt (default: predicted per segment)")
+    p.add_argument("--force", action="store_true",
+                   help="generate even when the prompt names no known action or one this body cannot do")
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=int)
     p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.0: none)")
@@ -376,6 +411,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     _add_viz(p)
     p.set_defaults(func=cmd_sample)
+
+    p = sub.add_parser("explain", help="print what a prompt is understood as: segments, kind, side, count, tempo, "
+                                       "size, or the refusal and why (exit 3 when refused)")
+    p.add_argument("text")
+    p.add_argument("--json", action="store_true", help="print the understanding as JSON")
+    p.add_argument("--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model")
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    p.set_defaults(func=cmd_explain)
+
+    understanding = sub.add_parser("understanding", help="the prompt classifier (kinds and refusals)").add_subparsers(
+        dest="understanding_command", required=True, metavar="ACTION")
+    p = understanding.add_parser("fit", help="train the classifier on the synthetic library's templates and the "
+                                             "refusal phrasings; prints held-out figures")
+    p.add_argument("--out", type=_out_path, required=True, help="the classifier file (.safetensors)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    p.set_defaults(func=cmd_understanding_fit)
 
     p = sub.add_parser("validate", help="check motions in PyBullet: limits, self-collision, ground, torque, balance")
     p.add_argument("files", type=Path, nargs="+")
@@ -503,6 +555,9 @@ def main(argv: list[str] | None = None) -> int:
     known = (TextMotionError, FileNotFoundError)
     try:
         return args.func(args)
+    except UnknownActionError as e:
+        print(f"textmotion {args.command}: refused: {e}", file=sys.stderr)
+        return 3
     except known as e:
         print(f"textmotion {args.command}: error: {e}", file=sys.stderr)
         return 2

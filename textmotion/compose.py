@@ -14,74 +14,19 @@
 
 from __future__ import annotations
 
-import re
-
 import numpy as np
 
 from .api import MAX_DURATION, MIN_DURATION, hold_last
 from .errors import TextMotionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES
+from .understanding.segments import BODY_PARTS, moved_joints
 
 SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
-BODY_PARTS = {
-    "arms": [n for n in JOINT_NAMES if "shoulder" in n or "elbow" in n],
-    "left_arm": ["l_shoulder_pitch", "l_shoulder_yaw", "l_elbow_pitch"],
-    "right_arm": ["r_shoulder_pitch", "r_shoulder_yaw", "r_elbow_pitch"],
-    "legs": [n for n in JOINT_NAMES if "hip" in n or "knee" in n or "ankle" in n],
-    "waist": ["waist_yaw"],
-    "head": ["neck_pitch"],
-}
-_WORDS = {  # words that make a segment move a body part
-    "arms": r"\b(arms?|hands?|wave|waving|clap|applaud|punch|jab|point|reach|raise|lift|lower|box)\b",
-    "legs": r"\b(legs?|foot|feet|knees?|step|walk|march|kick|squat|jump|hop|balance|bow|crouch|dance)\b",
-    "waist": r"\b(turn|twist|rotate|torso|waist|swivel|dance)\b",
-    "head": r"\b(nod|head|look|glance|gaze|chin|bow)\b",
-}
-_SPLIT = re.compile(r"\s*(?:,?\s*\band then\b|,?\s*\bthen\b|,?\s*\bafter that\b|,?\s*\bfinally\b|;|,)\s*", re.I)
 
 
 class ComposeError(TextMotionError):
     pass
-
-
-def split_prompt(text: str) -> list[str]:
-    """'raise your right arm, then step forward; finally lower it' -> three segments."""
-    parts = [p.strip(" .") for p in _SPLIT.split(text or "")]
-    parts = [p for p in parts if p]
-    if not parts:
-        raise ComposeError("the prompt is empty")
-    return parts
-
-
-def moved_joints(segment: str) -> set[str]:
-    """Joints a segment is about; pronoun-only segments ('lower it') move the arms."""
-    s = segment.lower()
-    joints: set[str] = set()
-    for part, pattern in _WORDS.items():
-        if re.search(pattern, s):
-            joints |= set(BODY_PARTS[part])
-    return joints or set(BODY_PARTS["arms"])
-
-
-def resolve_pronouns(segments: list[str]) -> list[str]:
-    """'lower it' after 'raise your right arm, then step forward with the left foot' becomes
-    'lower your right arm': arm verbs take the last arm named, others the last limb."""
-    limb = re.compile(r"\b((?:your|the) (?:left|right) (arm|hand|leg|foot)|both (arms|hands))\b", re.I)
-    arm_verbs = re.compile(r"\b(lower|raise|lift|drop|put|wave|point|hold)\b", re.I)
-    out, last, last_arm = [], None, None
-    for seg in segments:
-        found = list(limb.finditer(seg))
-        if found:
-            last = found[-1].group(1)
-            arms = [m.group(1) for m in found if (m.group(2) or "").lower() in ("arm", "hand") or m.group(3)]
-            last_arm = arms[-1] if arms else last_arm
-        elif re.search(r"\b(it|them)\b", seg, re.I):
-            ref = last_arm if arm_verbs.search(seg) and last_arm else last
-            if ref:
-                seg = re.sub(r"\b(it|them)\b", ref, seg, count=1, flags=re.I)
-        out.append(seg)
-    return out
 
 
 def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
@@ -91,14 +36,10 @@ def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
     return m
 
 
-def sequence(model, text: str, durations: list[float] | None = None, seed: int | None = None, fps: float = 50.0,
-             **kwargs) -> Motion:
-    """One motion for a multi-part prompt, segment after segment, projected onto the limits."""
-    segments = resolve_pronouns(split_prompt(text))
-    if durations is None:
-        durations = [model.predict_duration(s) for s in segments]
-    if len(durations) != len(segments):
-        raise ComposeError(f"{len(durations)} durations for {len(segments)} segments: {segments}")
+def sequence(model, text: str, segments: list[str], durations: list[float], seed: int | None = None,
+             fps: float = 50.0, **kwargs) -> Motion:
+    """One motion for the ``segments`` of ``text``, segment after segment (``durations`` seconds
+    each, checked by the caller), projected onto the limits."""
     rng = np.random.default_rng(seed)
     mfps = model.model.config.fps
     seam = int(round(SEAM * mfps))
@@ -106,8 +47,6 @@ def sequence(model, text: str, durations: list[float] | None = None, seed: int |
     prev = None
     total = 0
     for seg, dur in zip(segments, durations):
-        if not MIN_DURATION <= dur <= MAX_DURATION:
-            raise ComposeError(f"segment {seg!r}: duration must be in {MIN_DURATION:g}..{MAX_DURATION:g} s, got {dur:g}")
         frames = int(round(dur * mfps))
         # a named count keeps its own length within a longer segment; the pose is then held
         active = model.action_frames(seg, dur, frames)
@@ -151,8 +90,8 @@ def edit(model, motion: Motion, text: str, keep: str | list[str] = "legs", seed:
             raise ComposeError(f"unknown body part or joint {n!r}; parts: {', '.join(BODY_PARTS)}")
     mfps = model.model.config.fps
     src = motion.resample(mfps)
-    if not 1.0 <= src.duration <= 10.0:
-        raise ComposeError(f"the motion lasts {src.duration:.2f} s; editing takes 1 to 10 s")
+    if not MIN_DURATION <= src.duration <= MAX_DURATION:
+        raise ComposeError(f"the motion lasts {src.duration:.2f} s; editing takes {MIN_DURATION:g} to {MAX_DURATION:g} s")
     raw = model.sample_raw(text, src.num_frames, seed=seed, known=src.positions, known_mask=_mask(src.num_frames, joints),
                            **kwargs)
     out = Motion(raw, mfps, text).resample(motion.fps)

@@ -67,6 +67,31 @@ def oscillations(x: np.ndarray, threshold: float, relative: float = 0.6) -> int:
     return (len(swings) + 1) // 2
 
 
+def local_swings(x: np.ndarray, threshold: float, fps: float, window: float = 1.0, relative: float = 0.6) -> int:
+    """Swings of at least ``threshold`` that are also ``relative`` times the signal's range within
+    ``window`` seconds either side: a swing is judged against its neighbours, so a small wiggle
+    riding on a slow rise counts where it stands out, and the half swings into and out of an
+    oscillation do not count, wherever in the clip they are."""
+    w = int(round(window * fps))
+    n = 0
+    for start, end, size in zigzag(x, threshold):
+        lo, hi = max(0, start - w), min(len(x), end + w + 1)
+        n += abs(size) >= relative * float(np.ptp(x[lo:hi]))
+    return n
+
+
+def _events(start: np.ndarray, end: np.ndarray, window: int) -> int:
+    """How many times a frame of ``end`` follows one of ``start`` within ``window`` frames, each
+    ``start`` frame used once (a repetition needs a new start after the last end)."""
+    count, last = 0, -1
+    for j in np.flatnonzero(end):
+        i0 = max(0, j - window, last + 1)
+        if start[i0:j].any():
+            count += 1
+            last = j
+    return count
+
+
 def _corr(a: np.ndarray, b: np.ndarray) -> float:
     if np.std(a) < 1e-6 or np.std(b) < 1e-6:
         return 0.0
@@ -76,9 +101,17 @@ def _corr(a: np.ndarray, b: np.ndarray) -> float:
 class _Q:
     """Joint access by short names: q["l_hip_pitch"], q.arm("left") -> (pitch, yaw, elbow)."""
 
-    def __init__(self, motion: Motion):
+    def __init__(self, motion: Motion, count: int | None = None):
         self.p = motion.positions.astype(np.float64)
         self.fps = motion.fps
+        self.count = count
+
+    def reps(self, default: int) -> int:
+        """The repetitions a check asks for: the count the words named, else the kind's minimum."""
+        return default if self.count is None else self.count
+
+    def frames(self, seconds: float) -> int:
+        return int(round(seconds * self.fps))
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.p[:, JOINT_INDEX[name]]
@@ -124,7 +157,7 @@ def _wave(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
     sp, _, _ = q.arm(side)
     _need(f, (sp <= -1.0).mean() >= HELD, f"{side} shoulder_pitch <= -1.0 held")
-    _need(f, _wave_cycles(q, side) >= 2, f">= 2 oscillations of the {side} shoulder_yaw or elbow")
+    _need(f, _wave_cycles(q, side) >= q.reps(2), f">= {q.reps(2)} oscillations of the {side} shoulder_yaw or elbow")
     _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down")
     return f
 
@@ -176,7 +209,8 @@ def _clap(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
     lp, rp = q.arm("left")[0], q.arm("right")[0]
     _need(f, ((lp <= -0.9) & (rp <= -0.9)).mean() >= HELD, "both shoulder_pitch <= -0.9 held")
-    _need(f, min(_clap_cycles(q, "left"), _clap_cycles(q, "right")) >= 3, ">= 3 closing/opening cycles of both arms")
+    _need(f, min(_clap_cycles(q, "left"), _clap_cycles(q, "right")) >= q.reps(3),
+          f">= {q.reps(3)} closing/opening cycles of both arms")
     return f
 
 
@@ -197,7 +231,7 @@ def _punches(q: _Q, side: str) -> int:
 @_check("punch")
 def _punch(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
-    _need(f, _punches(q, side) >= 1, f"{side} elbow from >= 1.0 to <= 0.4 within 0.4 s, shoulder <= -1.0")
+    _need(f, _punches(q, side) >= q.reps(1), f"{q.reps(1)} x {side} elbow from >= 1.0 to <= 0.4 within 0.4 s, shoulder <= -1.0")
     _need(f, _punches(q, _other(side)) == 0, f"no {_other(side)} punch")
     return f
 
@@ -239,8 +273,14 @@ def _squat(q: _Q, side: str | None) -> list[str]:
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     _need(f, ((lk >= 1.0) & (rk >= 1.0) & (lh >= 0.7) & (rh >= 0.7)).any(), "knees >= 1.0 and hips >= 0.7 together")
     _need(f, _corr(lk, rk) >= 0.8, "knees symmetric (correlation >= 0.8)")
-    _need(f, _squats(q) >= 1, "a descent of >= 0.6")
+    _need(f, _squats(q) >= q.reps(1), f">= {q.reps(1)} descents of >= 0.6")
     return f
+
+
+def _kicks(q: _Q, side: str) -> int:
+    """Rises of the kicking hip to >= 0.9 from below 0.3."""
+    hip = q.leg(side)[0]
+    return _events(hip < 0.3, hip >= 0.9, q.frames(1.0))
 
 
 @_check("kick")
@@ -250,6 +290,7 @@ def _kick(q: _Q, side: str | None) -> list[str]:
     speed = np.diff(hip) * q.fps
     _need(f, hip.max() >= 0.9, f"{side} hip reaches >= 0.9")
     _need(f, speed.max() >= 2.5, f"{side} hip at >= 2.5 rad/s")
+    _need(f, _kicks(q, side) >= q.reps(1), f">= {q.reps(1)} kicks")
     _need(f, np.ptp(q.leg(_other(side))[0]) < 0.4, f"{_other(side)} hip moves < 0.4")
     return f
 
@@ -257,6 +298,12 @@ def _kick(q: _Q, side: str | None) -> list[str]:
 def _first_above(x: np.ndarray, value: float) -> float:
     idx = np.flatnonzero(x > value)
     return float(idx[0]) if len(idx) else float("inf")
+
+
+def _steps(q: _Q) -> int:
+    """Forward swings of either hip of >= 0.4 that end in front (>= 0.3)."""
+    return sum(1 for s in ("left", "right") for _, end, size in zigzag(q.leg(s)[0], 0.4)
+               if size > 0 and q.leg(s)[0][end] >= 0.3)
 
 
 @_check("step")
@@ -268,6 +315,7 @@ def _step(q: _Q, side: str | None) -> list[str]:
     _need(f, lead < _first_above(other, 0.3), f"{side} hip passes 0.3 first")
     _need(f, knee.max() >= 0.25, f"{side} knee bends >= 0.25")
     _need(f, max(hip.max(), other.max()) < 1.0, "hips stay < 1.0")
+    _need(f, _steps(q) >= q.reps(1), f">= {q.reps(1)} steps")
     return f
 
 
@@ -286,7 +334,7 @@ def _nods(q: _Q) -> int:
 @_check("nod")
 def _nod(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
-    _need(f, _nods(q) >= 2, ">= 2 neck oscillations of >= 0.25")
+    _need(f, _nods(q) >= q.reps(2), f">= {q.reps(2)} neck oscillations of >= 0.25")
     _need(f, np.ptp(q["neck_pitch"]) >= 0.35, "neck range >= 0.35")
     return f
 
@@ -321,12 +369,18 @@ def _twist(q: _Q, side: str | None) -> list[str]:
     return f
 
 
+def _bows(q: _Q) -> int:
+    hips = (q["l_hip_pitch"] + q["r_hip_pitch"]) / 2
+    return _events(hips < 0.2, hips >= 0.45, q.frames(3.0))
+
+
 @_check("bow")
 def _bow(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     bowed = (lh >= 0.45) & (rh >= 0.45) & (lk <= 0.4) & (rk <= 0.4)
     _need(f, bowed.mean() >= 0.2, "hips >= 0.45 with knees <= 0.4 for >= 20% of the clip")
+    _need(f, _bows(q) >= q.reps(1), f">= {q.reps(1)} bows")
     _need(f, bowed.any() and q["neck_pitch"][bowed].mean() >= 0.2, "head down while bowed")
     return f
 
@@ -339,15 +393,18 @@ def _idle(q: _Q, side: str | None) -> list[str]:
     return f
 
 
+def _jumps(q: _Q) -> int:
+    """Crouches followed within 0.7 s by a push-off (knees straight, ankles extended)."""
+    (_, lk, la), (_, rk, ra) = q.leg("left"), q.leg("right")
+    crouch = (lk >= 0.7) & (rk >= 0.7)
+    push = (lk <= 0.3) & (rk <= 0.3) & (la <= -0.3) & (ra <= -0.3)
+    return _events(crouch, push, q.frames(0.7))
+
+
 @_check("jump")
 def _jump(q: _Q, side: str | None) -> list[str]:
-    crouch = np.flatnonzero((q["l_knee_pitch"] >= 0.7) & (q["r_knee_pitch"] >= 0.7))
-    push = (q["l_knee_pitch"] <= 0.3) & (q["r_knee_pitch"] <= 0.3) & (q["l_ankle_pitch"] <= -0.3) & (q["r_ankle_pitch"] <= -0.3)
-    window = int(round(0.7 * q.fps))
-    for i in crouch:
-        if push[i:i + window + 1].any():
-            return []
-    return ["knees >= 0.7, then within 0.7 s knees <= 0.3 with ankles <= -0.3"]
+    n = q.reps(1)
+    return [] if _jumps(q) >= n else [f"{n} x (knees >= 0.7, then within 0.7 s knees <= 0.3 with ankles <= -0.3)"]
 
 
 def _arm_swings(q: _Q) -> int:
@@ -372,6 +429,310 @@ def _dance(q: _Q, side: str | None) -> list[str]:
     _need(f, _corr(q["l_shoulder_pitch"], q["r_shoulder_pitch"]) <= -0.2, "arms pump in anti-phase")
     return f
 
+# -- the everyday kinds -------------------------------------------------------------------------
+
+def _arm_down(q: _Q, side: str) -> bool:
+    return bool(q.arm(side)[0].min() > -0.8)
+
+
+def _rises(x: np.ndarray, threshold: float) -> int:
+    return sum(1 for _, _, size in zigzag(x, threshold) if size > 0)
+
+
+@_check("run")
+def _run(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
+    seconds = len(q.p) / q.fps
+    _need(f, _corr(lh, rh) <= -0.4, "hips in anti-phase (correlation <= -0.4)")
+    for s, h in (("left", lh), ("right", rh)):
+        _need(f, _rises(h, 0.25) >= 1.1 * seconds, f"{s} hip >= 1.1 strides per second (peaks of >= 0.25)")
+    _need(f, min(lk.max(), rk.max()) >= 1.2, "both knees >= 1.2 in swing")
+    _need(f, ((q["l_elbow_pitch"] >= 0.9) & (q["r_elbow_pitch"] >= 0.9)).mean() >= 0.6, "both elbows >= 0.9 for >= 60%")
+    return f
+
+
+def _standing(q: _Q, frames: slice) -> bool:
+    legs = [q[n][frames] for n in ("l_hip_pitch", "r_hip_pitch", "l_knee_pitch", "r_knee_pitch")]
+    return bool(max(x.max() for x in legs) <= 0.35)
+
+
+def _seated(q: _Q, frames: slice) -> bool:
+    return bool(min(q["l_hip_pitch"][frames].min(), q["r_hip_pitch"][frames].min()) >= 1.0
+                and min(q["l_knee_pitch"][frames].min(), q["r_knee_pitch"][frames].min()) >= 1.2)
+
+
+@_check("sit_down")
+def _sit_down(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    n = len(q.p)
+    _need(f, _standing(q, slice(0, int(0.15 * n))), "standing over the first 15%")
+    _need(f, _seated(q, slice(int(0.7 * n), None)), "seated over the last 30% (hips >= 1.0, knees >= 1.2)")
+    return f
+
+
+@_check("stand_up")
+def _stand_up(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    n = len(q.p)
+    _need(f, _seated(q, slice(0, int(0.15 * n))), "seated over the first 15% (hips >= 1.0, knees >= 1.2)")
+    _need(f, _standing(q, slice(int(0.7 * n), None)), "standing over the last 30%")
+    return f
+
+
+@_check("lunge")
+def _lunge(q: _Q, side: str | None) -> list[str]:
+    fh, fk, _ = q.leg(side)
+    bh, bk, _ = q.leg(_other(side))
+    held = (fh >= 0.7) & (fk >= 0.8) & (bh <= -0.1) & (bk >= 0.5)
+    return [] if held.mean() >= 0.2 else [f"{side} leg in front (hip >= 0.7, knee >= 0.8), the other behind "
+                                          "(hip <= -0.1, knee >= 0.5), for >= 20%"]
+
+
+def _wiggles(q: _Q, side: str, held: np.ndarray, threshold: float) -> int:
+    """Back-and-forth swings of the elbow or the forearm's twist while ``held``."""
+    _, sy, el = q.arm(side)
+    if held.sum() < 2:
+        return 0
+    return max(len(zigzag(el[held], threshold)), len(zigzag(sy[held], threshold))) // 2
+
+
+@_check("salute")
+def _salute(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    sp, _, el = q.arm(side)
+    held = (sp <= -1.3) & (el >= 1.8)
+    _need(f, held.mean() >= HELD, f"{side} shoulder_pitch <= -1.3 with elbow >= 1.8, held")
+    # one swing in and one out are the salute itself; more is a repeated movement
+    _need(f, _wiggles(q, side, held, 0.12) < 2, "the hand steady at the brow (no repeated movement >= 0.12)")
+    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+    return f
+
+
+@_check("scratch_head")
+def _scratch_head(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    sp, _, el = q.arm(side)
+    held = (sp <= -1.5) & (el >= 1.5)
+    _need(f, held.mean() >= HELD, f"{side} shoulder_pitch <= -1.5 with elbow >= 1.5, held")
+    _need(f, _wiggles(q, side, held, 0.12) >= 3, ">= 3 small oscillations (>= 0.12) of the elbow or shoulder_yaw")
+    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+    return f
+
+
+@_check("cross_arms")
+def _cross_arms(q: _Q, side: str | None) -> list[str]:
+    held = np.ones(len(q.p), dtype=bool)
+    for s in ("left", "right"):
+        sp, sy, el = q.arm(s)
+        held &= (el >= 1.7) & (sp >= -1.3) & (sp <= -0.1) & (sy <= -0.3)
+    return [] if held.mean() >= HELD else ["both elbows >= 1.7, shoulder_pitch in [-1.3, -0.1], shoulder_yaw <= -0.3, held"]
+
+
+def _throws(q: _Q, side: str) -> int:
+    """Wind-ups (shoulder <= -1.6, elbow >= 1.0) released (shoulder >= -0.9, elbow <= 0.6) within
+    0.5 s at a shoulder speed of >= 5 rad/s."""
+    sp, _, el = q.arm(side)
+    speed = np.abs(np.gradient(sp)) * q.fps
+    fast = np.convolve(speed >= 5.0, np.ones(q.frames(0.5)), mode="same") > 0
+    return _events((sp <= -1.6) & (el >= 1.0), (sp >= -0.9) & (el <= 0.6) & fast, q.frames(0.5))
+
+
+@_check("throw")
+def _throw(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    _need(f, _throws(q, side) >= q.reps(1), f"{q.reps(1)} x {side} arm from a wind-up to a release within 0.5 s")
+    _need(f, _throws(q, _other(side)) == 0, f"no {_other(side)} throw")
+    return f
+
+
+@_check("drink")
+def _drink(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    sp, _, el = q.arm(side)
+    _need(f, ((sp >= -1.2) & (sp <= -0.2) & (el >= 2.0)).mean() >= 0.3,
+          f"{side} shoulder_pitch in [-1.2, -0.2] with elbow >= 2.0 for >= 30%")
+    osp, _, oel = q.arm(_other(side))
+    _need(f, osp.min() > -0.8 and oel.max() <= 1.2, f"{_other(side)} arm down with its elbow <= 1.2")
+    return f
+
+
+def _box_punches(q: _Q) -> int:
+    """Punches of the weaker arm: elbow from >= 1.0 to <= 0.5 within 0.4 s, the arm raised."""
+    counts = []
+    for s in ("left", "right"):
+        sp, _, el = q.arm(s)
+        counts.append(_events(el >= 1.0, (el <= 0.5) & (sp <= -1.0), q.frames(0.4)))
+    return min(counts)
+
+
+@_check("box")
+def _box(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    lp, rp = q.arm("left")[0], q.arm("right")[0]
+    guard = (lp <= -0.7) & (rp <= -0.7)
+    _need(f, guard.mean() >= 0.6, "both shoulder_pitch <= -0.7 for >= 60% (guard)")
+    _need(f, _box_punches(q) >= q.reps(2), f">= {q.reps(2)} punches per arm (elbow >= 1.0 to <= 0.5 within 0.4 s)")
+    alternating = guard.sum() > 2 and _corr(q["l_elbow_pitch"][guard], q["r_elbow_pitch"][guard]) <= -0.2
+    _need(f, alternating, "arms alternate (elbow correlation <= -0.2 in the guard)")
+    return f
+
+
+def _strokes(q: _Q, side: str) -> int:
+    return (local_swings(q.arm(side)[0], 1.0, q.fps, window=1.5) + 1) // 2
+
+
+@_check("swim")
+def _swim(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    lp, rp = q.arm("left")[0], q.arm("right")[0]
+    _need(f, min(np.ptp(lp), np.ptp(rp)) >= 2.2, "each shoulder_pitch sweeps >= 2.2")
+    _need(f, min(_strokes(q, "left"), _strokes(q, "right")) >= 2, ">= 2 stroke cycles per arm")
+    _need(f, _corr(lp, rp) <= -0.3, "arms alternate (correlation <= -0.3)")
+    return f
+
+
+def _pulls(q: _Q) -> int:
+    sp = (q["l_shoulder_pitch"] + q["r_shoulder_pitch"]) / 2
+    return sum(1 for _, _, size in zigzag(sp, 0.5) if size > 0)
+
+
+@_check("row")
+def _row(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    _need(f, _corr(q["l_shoulder_pitch"], q["r_shoulder_pitch"]) >= 0.7, "shoulders in phase (correlation >= 0.7)")
+    _need(f, _pulls(q) >= q.reps(2), f">= {q.reps(2)} pulls (shoulder swings >= 0.5)")
+    for s in ("left", "right"):
+        el = q.arm(s)[2]
+        _need(f, el.max() >= 1.3 and el.min() <= 0.6, f"{s} elbow reaches >= 1.3 and <= 0.6")
+    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) >= 0.25, "hips lean (range >= 0.25)")
+    return f
+
+
+def _stomps(q: _Q, side: str) -> int:
+    hip, knee, _ = q.leg(side)
+    return _events((hip >= 0.45) & (knee >= 0.7), knee <= 0.3, q.frames(0.35))
+
+
+@_check("stomp")
+def _stomp(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    _need(f, _stomps(q, side) >= q.reps(1), f"{q.reps(1)} x {side} hip >= 0.45 with knee >= 0.7, then knee <= 0.3 within 0.35 s")
+    _need(f, np.ptp(q.leg(_other(side))[0]) < 0.3, f"{_other(side)} hip moves < 0.3")
+    return f
+
+
+def _taps(q: _Q, side: str) -> int:
+    return (local_swings(q.leg(side)[2], 0.2, q.fps) + 1) // 2
+
+
+@_check("tap_foot")
+def _tap_foot(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    _need(f, _taps(q, side) >= q.reps(3), f">= {q.reps(3)} {side} ankle oscillations of >= 0.2")
+    legs = [q[f"{s}_{j}_pitch"] for s in "lr" for j in ("hip", "knee")]
+    _need(f, max(np.ptp(x) for x in legs) < 0.25, "hips and knees move < 0.25")
+    _need(f, np.ptp(q.leg(_other(side))[2]) < 0.15, f"{_other(side)} ankle moves < 0.15")
+    return f
+
+
+@_check("tiptoe")
+def _tiptoe(q: _Q, side: str | None) -> list[str]:
+    # upright (hips <= 0.3) as well: a bow's flat feet also tip the ankles back past -0.3
+    held = ((q["l_ankle_pitch"] <= -0.3) & (q["r_ankle_pitch"] <= -0.3) & (q["l_knee_pitch"] <= 0.35)
+            & (q["r_knee_pitch"] <= 0.35) & (q["l_hip_pitch"] <= 0.3) & (q["r_hip_pitch"] <= 0.3))
+    return [] if held.mean() >= HELD else ["both ankles <= -0.3 with knees <= 0.35 and hips <= 0.3, held"]
+
+
+def _toe_touches(q: _Q) -> int:
+    hips = (q["l_hip_pitch"] + q["r_hip_pitch"]) / 2
+    return _events(hips < 0.4, hips >= 1.0, q.frames(3.0))
+
+
+@_check("touch_toes")
+def _touch_toes(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    down = ((q["l_hip_pitch"] >= 1.0) & (q["r_hip_pitch"] >= 1.0) & (q["l_knee_pitch"] <= 0.35) & (q["r_knee_pitch"] <= 0.35)
+            & (q["l_shoulder_pitch"] <= -1.0) & (q["r_shoulder_pitch"] <= -1.0))
+    _need(f, down.mean() >= 0.2, "hips >= 1.0, knees <= 0.35 and shoulder_pitch <= -1.0 together for >= 20%")
+    _need(f, _toe_touches(q) >= q.reps(1), f">= {q.reps(1)} reaches down")
+    return f
+
+
+def _curls(q: _Q, side: str | None) -> int:
+    arms = ["left", "right"] if side == "both" else [side]
+    return min(_events(q.arm(s)[2] <= 0.6, q.arm(s)[2] >= 1.8, q.frames(2.0)) for s in arms)
+
+
+@_check("bicep_curl")
+def _bicep_curl(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    arms = ["left", "right"] if side == "both" else [side]
+    _need(f, _curls(q, side) >= q.reps(2), f">= {q.reps(2)} curls (elbow from <= 0.6 to >= 1.8)")
+    for s in arms:
+        sp = q.arm(s)[0]
+        _need(f, sp.min() >= -0.7 and sp.max() <= 0.5, f"{s} shoulder_pitch within [-0.7, 0.5]")
+    if side != "both":
+        _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+    return f
+
+
+def _pushes(q: _Q) -> int:
+    window = q.frames(0.6)
+    reach = (q["l_shoulder_pitch"] <= -1.1) & (q["r_shoulder_pitch"] <= -1.1)
+    bent = (q["l_elbow_pitch"] >= 1.2) & (q["r_elbow_pitch"] >= 1.2)
+    straight = (q["l_elbow_pitch"] <= 0.4) & (q["r_elbow_pitch"] <= 0.4) & reach
+    return _events(bent, straight, window)
+
+
+@_check("push")
+def _push(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    _need(f, _pushes(q) >= q.reps(1), f"{q.reps(1)} x both elbows >= 1.2 to <= 0.4 within 0.6 s, shoulders <= -1.1")
+    _need(f, _corr(q["l_elbow_pitch"], q["r_elbow_pitch"]) >= 0.6, "elbows in phase (correlation >= 0.6)")
+    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) < 0.2, "hips still (< 0.2)")
+    return f
+
+
+def _beckons(q: _Q, side: str) -> int:
+    sp, _, el = q.arm(side)
+    held = (sp >= -1.0) & (sp <= -0.3)
+    return len(zigzag(el[held], 0.4)) // 2 if held.sum() > 1 else 0
+
+
+@_check("beckon")
+def _beckon(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    sp, sy, _ = q.arm(side)
+    _need(f, ((sp >= -1.0) & (sp <= -0.3)).mean() >= HELD, f"{side} shoulder_pitch in [-1.0, -0.3], held")
+    _need(f, _beckons(q, side) >= q.reps(2), f">= {q.reps(2)} elbow oscillations of >= 0.4")
+    _need(f, np.ptp(sy) <= 0.35, f"{side} shoulder_yaw range <= 0.35")
+    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+    return f
+
+
+@_check("hug")
+def _hug(q: _Q, side: str | None) -> list[str]:
+    held = np.ones(len(q.p), dtype=bool)
+    for s in ("left", "right"):
+        sp, sy, el = q.arm(s)
+        held &= (sp >= -1.8) & (sp <= -0.9) & (el >= 0.5) & (el <= 1.7) & (sy <= -0.2)
+    return [] if held.mean() >= HELD else ["both shoulder_pitch in [-1.8, -0.9], elbows in [0.5, 1.7], shoulder_yaw <= -0.2, held"]
+
+
+def _bounces(q: _Q) -> int:
+    return (local_swings((q["l_knee_pitch"] + q["r_knee_pitch"]) / 2, 0.15, q.fps) + 1) // 2
+
+
+@_check("bounce")
+def _bounce(q: _Q, side: str | None) -> list[str]:
+    f: list[str] = []
+    lk, rk = q["l_knee_pitch"], q["r_knee_pitch"]
+    _need(f, _corr(lk, rk) >= 0.8, "knees in phase (correlation >= 0.8)")
+    _need(f, _bounces(q) >= q.reps(3), f">= {q.reps(3)} knee bends of >= 0.15")
+    _need(f, max(lk.max(), rk.max()) < 0.9, "knees never >= 0.9")
+    return f
+
 
 # Repetitions each countable kind shows, for "twice" / "three times".
 COUNTERS: dict[str, Callable[[_Q, str | None], int]] = {
@@ -382,14 +743,29 @@ COUNTERS: dict[str, Callable[[_Q, str | None], int]] = {
     "nod": lambda q, side: _nods(q),
     "twist": lambda q, side: _twists(q),
     "swing_arms": lambda q, side: _arm_swings(q),
+    "jump": lambda q, side: _jumps(q),
+    "kick": _kicks,
+    "bow": lambda q, side: _bows(q),
+    "step": lambda q, side: _steps(q),
+    "stomp": _stomps,
+    "tap_foot": _taps,
+    "throw": _throws,
+    "box": lambda q, side: _box_punches(q),
+    "push": lambda q, side: _pushes(q),
+    "bicep_curl": _curls,
+    "beckon": _beckons,
+    "row": lambda q, side: _pulls(q),
+    "touch_toes": lambda q, side: _toe_touches(q),
+    "bounce": lambda q, side: _bounces(q),
 }
 
 
-def check(motion: Motion, kind: str, side: str | None = None) -> list[str]:
-    """Conditions of ``kind`` (on ``side``) that ``motion`` fails; empty when it is that motion."""
+def check(motion: Motion, kind: str, side: str | None = None, count: int | None = None) -> list[str]:
+    """Conditions of ``kind`` (on ``side``) that ``motion`` fails; empty when it is that motion.
+    ``count``: the repetitions the words named, asked for instead of the kind's minimum."""
     if kind not in CHECKS:
         raise KeyError(f"unknown kind {kind!r}; known: {', '.join(sorted(CHECKS))}")
-    return CHECKS[kind](_Q(motion), side)
+    return CHECKS[kind](_Q(motion, count), side)
 
 
 def count(motion: Motion, kind: str, side: str | None = None) -> int:

@@ -151,6 +151,7 @@ class TextEncoder:
         self.info = encoder_info(path)
         self._bert: _Bert | None = None
         self._tokenizer = None
+        self._counter = None
 
     def _load(self) -> None:
         if self._bert is None:
@@ -160,6 +161,16 @@ class TextEncoder:
             self._tokenizer.no_padding()  # the shipped tokenizer.json pads to 128; we pad per batch
             self._tokenizer.enable_truncation(MAX_TOKENS)
             self._bert = _Bert(self.folder)
+
+    def count_tokens(self, text: str) -> int:
+        """Tokens of ``text`` with the special ones, untruncated (``encode`` keeps ``MAX_TOKENS``)."""
+        if self._counter is None:
+            from tokenizers import Tokenizer
+
+            self._counter = Tokenizer.from_file(str(self.folder / "tokenizer.json"))
+            self._counter.no_padding()
+            self._counter.no_truncation()
+        return len(self._counter.encode(text).ids)
 
     def _cache_path(self, text: str) -> Path:
         key = hashlib.sha256(text.encode("utf-8")).hexdigest()[:32]

@@ -41,6 +41,9 @@ class TrainConfig:
     checkpoint_every: int = 500
     grad_accum: int = 1  # micro-batches per optimiser step (global batch = batch_size x grad_accum x ranks)
     seed: int = 0
+    # the understanding classifier whose kind probabilities join the UNet's condition: "default"
+    # (textmotion/assets/understanding.safetensors) or a path; "" conditions on the text alone
+    understanding: str = ""
     model: ModelConfig = field(default_factory=ModelConfig)
 
     @classmethod
@@ -305,7 +308,15 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     else:
         cfg.model.encoder = encoder.info.to_dict()
         cfg.model.text_dim = encoder.info.dim
+        classifier = None
+        if cfg.understanding:
+            from .understanding.classifier import KindClassifier
+
+            classifier, _ = KindClassifier.load(None if cfg.understanding == "default" else cfg.understanding, encoder)
+            cfg.model.kind_labels, cfg.model.kind_count = tuple(classifier.labels), len(classifier.kinds)
         model = MotionDiffusion(cfg.model)
+        if classifier is not None:
+            model.use_classifier(classifier)
     progress = progress and rank == 0
     banks = []
     for d in sources:  # sharded datasets stream, the others are held in memory

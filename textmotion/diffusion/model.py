@@ -42,12 +42,18 @@ class ModelConfig:
     velocity_weight: float = 5.0  # joint steps are small next to angles: weigh them up
     duration_weight: float = 0.1
     encoder: dict = field(default_factory=dict)  # name, sha256, dim of the text encoder
+    # The understanding classifier's labels (kinds, then refusal reasons), when the UNet is also
+    # conditioned on its probabilities of the kinds; empty: conditioned on the text alone.
+    kind_labels: tuple[str, ...] = ()
+    kind_count: int = 0  # how many of kind_labels are kinds
+    kind_drop: float = 0.15  # share of training rows whose kind is hidden, so the text alone still works
 
     @classmethod
     def from_dict(cls, d: dict) -> ModelConfig:
         known = {k: v for k, v in d.items() if k in cls.__dataclass_fields__}
-        if "dims" in known:
-            known["dims"] = tuple(known["dims"])
+        for key in ("dims", "kind_labels"):
+            if key in known:
+                known[key] = tuple(known[key])
         return cls(**known)
 
 
@@ -81,6 +87,16 @@ class MotionDiffusion(nn.Module):
         self.counted_head = nn.utils.skip_init(nn.Linear, config.text_dim, 1).requires_grad_(False)
         nn.init.zeros_(self.counted_head.weight)
         nn.init.constant_(self.counted_head.bias, -10.0)
+        if config.kind_labels:
+            from ..understanding.classifier import HIDDEN
+
+            # a frozen copy of the understanding classifier (``use_classifier`` fills it in): its
+            # kind probabilities join the FiLM condition, so a phrasing the text layers have never
+            # seen still asks for the kind the classifier reads in it
+            self.kind_head = nn.Sequential(nn.Linear(config.text_dim, HIDDEN), nn.Mish(), nn.Dropout(0.0),
+                                           nn.Linear(HIDDEN, len(config.kind_labels))).requires_grad_(False)
+            self.kind_mlp = nn.Sequential(nn.Linear(config.kind_count, config.cond_dim), nn.Mish(),
+                                          nn.Linear(config.cond_dim, config.cond_dim))
         self.schedule = Schedule(config.num_train_steps)
         self.register_buffer("mean", torch.zeros(NUM_JOINTS))
         self.register_buffer("std", torch.ones(NUM_JOINTS))
@@ -112,11 +128,33 @@ class MotionDiffusion(nn.Module):
         pad = torch.where(drop[:, None], null_pad, pad)
         return pooled, tokens, pad
 
-    def denoise(self, x_t, t, length, pooled, tokens, pad, drop=None):
+    def use_classifier(self, classifier) -> None:
+        """Copy the understanding classifier's weights into the frozen kind head."""
+        if tuple(classifier.labels) != self.config.kind_labels:
+            raise CheckpointError("the understanding classifier's labels differ from the model's kind labels")
+        self.kind_head.load_state_dict({k.removeprefix("net."): v for k, v in classifier.state_dict().items()})
+
+    def kind_probabilities(self, pooled: torch.Tensor) -> torch.Tensor:
+        """[B, kind_count]: the classifier's probabilities of the kinds, renormalised over them."""
+        p = torch.softmax(self.kind_head(pooled), dim=-1)[:, :self.config.kind_count]
+        return p / p.sum(-1, keepdim=True).clamp(min=1e-6)
+
+    def _kind(self, pooled, hide):
+        if not self.config.kind_labels:
+            return None
+        p = self.kind_probabilities(pooled)
+        if hide is not None:
+            p = torch.where(hide[:, None], torch.zeros_like(p), p)
+        return self.kind_mlp(p)
+
+    def denoise(self, x_t, t, length, pooled, tokens, pad, drop=None, hide_kind=None):
         """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J] whose first
-        ``length`` [B] frames are motion."""
+        ``length`` [B] frames are motion. ``drop``: rows without text (and kind); ``hide_kind``:
+        rows with the text but no kind."""
+        hide = drop if hide_kind is None else (hide_kind if drop is None else drop | hide_kind)
+        extra = self._kind(pooled, hide)
         pooled, tokens, pad = self._text(pooled, tokens, pad, drop)
-        return self.unet(x_t.transpose(1, 2), t, length, pooled, tokens, pad).transpose(1, 2)
+        return self.unet(x_t.transpose(1, 2), t, length, pooled, tokens, pad, extra).transpose(1, 2)
 
     @torch.inference_mode()
     def predict_duration(self, pooled: torch.Tensor) -> torch.Tensor:
@@ -146,7 +184,10 @@ class MotionDiffusion(nn.Module):
         noise = torch.randn(x0.shape, device=x0.device, generator=generator)
         x_t = self.schedule.add_noise(x0, noise, t)
         drop = torch.rand(b, device=x0.device, generator=generator) < cond_drop
-        pred = self.denoise(x_t, t, length, pooled, tokens, pad, drop)
+        hide_kind = None
+        if self.config.kind_labels:
+            hide_kind = torch.rand(b, device=x0.device, generator=generator) < self.config.kind_drop
+        pred = self.denoise(x_t, t, length, pooled, tokens, pad, drop, hide_kind)
         m = mask[..., None].float()
         loss = (F.mse_loss(pred, x0, reduction="none") * m).sum() / (m.sum() * x0.shape[-1])
         if self.config.velocity_weight:

@@ -130,10 +130,13 @@ class MotionUNet(nn.Module):
         self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel), nn.Conv1d(dims[0], joints, 1))
 
     def forward(self, x: torch.Tensor, t: torch.Tensor, length: torch.Tensor, pooled: torch.Tensor,
-                tokens: torch.Tensor, token_pad: torch.Tensor) -> torch.Tensor:
-        """``length`` [B]: the frames of each clip that are motion (the rest is padding)."""
-        cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)),
-                          self.text_mlp(pooled) + self.length_mlp(timestep_embedding(length, self.cond_dim))], dim=-1)
+                tokens: torch.Tensor, token_pad: torch.Tensor, extra: torch.Tensor | None = None) -> torch.Tensor:
+        """``length`` [B]: the frames of each clip that are motion (the rest is padding); ``extra``
+        [B, cond_dim]: more condition, added to the text's (the kind of action, when known)."""
+        text = self.text_mlp(pooled) + self.length_mlp(timestep_embedding(length, self.cond_dim))
+        if extra is not None:
+            text = text + extra
+        cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)), text], dim=-1)
         skips = []
         h = torch.cat([x, clock(length, x.shape[-1], self.clock_bands)], dim=1)
         for res1, res2, attn, down in self.down:

@@ -16,19 +16,45 @@ import numpy as np
 from .. import atomic
 from ..dataset import write_part
 from ..motion import Motion
-from .kinds import CAPTION_SIDE, HELD_OUT, KINDS, SPEED_FACTOR, Kind, Params
+from . import everyday_kinds  # noqa: F401  (registers the everyday kinds beside the foundation's)
+from .kinds import KINDS, SPEED_FACTOR, Kind, Params
+from .phrasings import HELD_OUT, IMPLIED_SIDE
 from .timeline import Timeline, rest_pose
 
 FPS = 50.0
 MAX_DURATION = 10.0
 MIN_DURATION = 1.0
 
-SPEED_WORDS = {"slow": ["slowly", "in slow motion", "very slowly", "gently and slowly"],
-               "fast": ["quickly", "fast", "rapidly", "with speed"]}
-COUNT_WORDS = {1: ["once", "one time"], 2: ["twice", "two times"], 3: ["three times", "thrice"],
-               4: ["four times"], 5: ["five times"]}
-PREFIXES = ["", "", "", "", "please ", "can you ", "now ", "robot, ", "could you ", "go ahead and "]
-SUFFIXES = ["", "", "", "", " please", " now", " for me"]
+SPEED_WORDS = {"slow": ["slowly", "in slow motion", "very slowly", "gently and slowly", "nice and slow", "at a slow pace"],
+               "fast": ["quickly", "fast", "rapidly", "with speed", "as fast as you can", "at a quick pace"]}
+COUNT_WORDS = {1: ["once", "one time", "1 time", "just once"],
+               2: ["twice", "two times", "2 times", "a couple of times"],
+               3: ["three times", "thrice", "3 times"], 4: ["four times", "4 times"], 5: ["five times", "5 times"]}
+NUMBER_WORDS = {1: ["one", "a single"], 2: ["two", "2", "a couple of"], 3: ["three", "3"], 4: ["four", "4"],
+                5: ["five", "5"]}
+UNCOUNTED_WORDS = ["a few times", "several times", "repeatedly"]  # repetition words that fix no number
+# Noun forms of a count ("do three squats", "throw two jabs with your left hand"): verb, singular,
+# plural and, for kinds with a side, how the side is said.
+NOUNS = {
+    "squat": [("do", "squat", "squats", "")], "jump": [("do", "jump", "jumps", ""), ("do", "hop", "hops", "")],
+    "nod": [("give", "nod", "nods", ""), ("do", "nod", "nods", "")], "clap": [("give", "clap", "claps", "")],
+    "wave": [("give", "wave", "waves", " with {hand}")], "kick": [("do", "kick", "kicks", " with {leg}")],
+    "punch": [("throw", "punch", "punches", " with {hand}"), ("throw", "jab", "jabs", " with {hand}")],
+    "bow": [("take", "bow", "bows", ""), ("do", "bow", "bows", "")], "stomp": [("do", "stomp", "stomps", " with {foot}")],
+    "step": [("take", "step", "steps", " forward, leading with {foot}")],
+    "bicep_curl": [("do", "bicep curl", "bicep curls", " with {arm}"), ("do", "curl", "curls", " with {arm}")],
+    "tap_foot": [("do", "foot tap", "foot taps", " with {foot}"), ("give", "tap", "taps", " of {foot}")],
+    "push": [("do", "push", "pushes", ""), ("give", "shove", "shoves", "")],
+    "throw": [("make", "throw", "throws", " with {hand}"), ("do", "throw", "throws", " with {arm}")],
+}
+NOUN_SHARE = 0.35  # of the captions that name a count
+# The frames of a request; a question frame ends in "?".
+PREFIXES = ["", "", "", "", "", "", "please ", "can you ", "could you ", "now ", "robot, ", "go ahead and ",
+            "i want you to ", "i'd like you to ", "okay, ", "hey robot, ", "would you ", "try to ", "next, ",
+            "alright, ", "show me how you ", "you should ", "will you ", "let's see you ", "ok, now "]
+QUESTIONS = {"can you ", "could you ", "would you ", "will you "}
+FRAMED = ("robot", "please", "can you", "could you", "i want", "go ahead", "i'd like", "okay", "ok", "now ", "hey")
+SUFFIXES = ["", "", "", "", "", " please", " now", " for me", ", please", " right now", "!", "."]
 
 
 def side_phrases(side: str | None) -> dict[str, str]:
@@ -50,26 +76,48 @@ def template_pool(kind: Kind, split: str, side: str | None) -> list[int]:
     indices = range(n - HELD_OUT, n) if split == "heldout" else range(n - HELD_OUT)
     pool = []
     for i in indices:
-        implied = CAPTION_SIDE.get((kind.name, kind.templates[i]))
+        template = kind.templates[i]
+        implied = IMPLIED_SIDE.get((kind.name, template))
+        if implied is None and kind.unnamed_side and not names_side(template):
+            implied = kind.unnamed_side
         if implied is not None and implied != side:
             continue
         pool.append(i)
     return pool
 
 
+def _noun_phrase(kind: Kind, tags: dict, rng: np.random.Generator) -> str:
+    verb, one, many, side = NOUNS[kind.name][rng.integers(len(NOUNS[kind.name]))]
+    n = tags["count"]
+    number = str(rng.choice(NUMBER_WORDS[n]))
+    return f"{verb} {number} {one if n == 1 else many}{side if tags.get('side') else ''}"
+
+
 def caption(kind: Kind, template: int, tags: dict, rng: np.random.Generator) -> str:
-    """One caption: a template with its side filled in, the modifiers' words, and some politeness."""
-    text = kind.templates[template].format(**side_phrases(tags.get("side")))
+    """One caption: a template (or, for a named count, now and then a noun form such as "do three
+    squats") with its side filled in, the modifiers' words, and a frame."""
     words = []
+    if tags.get("count_named") and kind.name in NOUNS and rng.random() < NOUN_SHARE:
+        text = _noun_phrase(kind, tags, rng)
+    else:
+        text = kind.templates[template]
+        if tags.get("count_named"):
+            words.append(str(rng.choice(COUNT_WORDS[tags["count"]])))
+        elif kind.counts and rng.random() < 0.1:
+            words.append(str(rng.choice(UNCOUNTED_WORDS)))
+    text = text.format(**side_phrases(tags.get("side")))
     if tags.get("speed"):
         words.append(str(rng.choice(SPEED_WORDS[tags["speed"]])))
-    if tags.get("count_named"):
-        words.append(str(rng.choice(COUNT_WORDS[tags["count"]])))
     if tags.get("size"):
         words.append(str(rng.choice(kind.sizes[tags["size"]])))
     rng.shuffle(words)
-    body = " ".join([text] + words)
-    return f"{rng.choice(PREFIXES)}{body}{rng.choice(SUFFIXES)}".strip()
+    body = " ".join([text.rstrip("?")] + words)
+    prefix, suffix = str(rng.choice(PREFIXES)), str(rng.choice(SUFFIXES))
+    if text.startswith(FRAMED):  # the template has its own frame ("robot, wave", "can you nod?")
+        prefix = ""
+    if prefix in QUESTIONS or text.endswith("?"):
+        suffix = "?"
+    return f"{prefix}{body}{suffix}".strip()
 
 
 @dataclass
@@ -79,13 +127,10 @@ class Clip:
     tags: dict
 
 
-def sample_clip(rng: np.random.Generator, kind: str | None = None, split: str = "train",
-                num_captions: int = 3, fps: float = FPS, **modifiers) -> Clip:
-    """Draw one clip. ``modifiers`` (side, count, speed, size) fix what would otherwise be random;
-    a count given here is named in the captions."""
-    k = KINDS[kind] if kind else KINDS[str(rng.choice(sorted(KINDS)))]
+def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifiers) -> dict:
+    """A clip's modifiers, drawn at random except those given in ``modifiers`` (side, count, speed,
+    size); a count given is named in the captions."""
     side = modifiers.get("side", rng.choice(k.sides) if k.sides != (None,) else None)
-    side = None if side is None else str(side)
     count_named = "count" in modifiers or (bool(k.counts) and rng.random() < 0.45)
     if "count" in modifiers:
         count = int(modifiers["count"])
@@ -93,24 +138,40 @@ def sample_clip(rng: np.random.Generator, kind: str | None = None, split: str = 
         count = int(rng.choice(k.counts) if count_named else rng.integers(k.default_count[0], k.default_count[1] + 1))
     speed = modifiers.get("speed", rng.choice(k.speeds) if k.speeds and rng.random() < 0.3 else None)
     size = modifiers.get("size", rng.choice(sorted(k.sizes)) if k.sizes and rng.random() < 0.3 else None)
-    speed = None if speed is None else str(speed)
-    size = None if size is None else str(size)
-    for _ in range(10):
-        params = Params(rng, side, count, speed, size, float(rng.uniform(*SPEED_FACTOR[speed])))
+    return {"kind": k.name, "side": None if side is None else str(side), "count": count, "count_named": count_named,
+            "speed": None if speed is None else str(speed), "size": None if size is None else str(size), "split": split}
+
+
+def captions(k: Kind, tags: dict, rng: np.random.Generator, num: int) -> tuple[list[str], list[int]]:
+    """Up to ``num`` captions of a clip with these tags, from distinct templates of its split."""
+    pool = template_pool(k, tags["split"], tags["side"])
+    chosen = [int(i) for i in rng.choice(pool, size=min(num, len(pool)), replace=False)]
+    return [caption(k, i, tags, rng) for i in chosen], chosen
+
+
+def sample_clip(rng: np.random.Generator, kind: str | None = None, split: str = "train",
+                num_captions: int = 3, fps: float = FPS, **modifiers) -> Clip:
+    """Draw one clip. ``modifiers`` (side, count, speed, size) fix what would otherwise be random;
+    a count given here is named in the captions."""
+    k = KINDS[kind] if kind else KINDS[str(rng.choice(sorted(KINDS)))]
+    tags = draw_tags(k, rng, split, **modifiers)
+    speed_factor = float(rng.uniform(*SPEED_FACTOR[tags["speed"]]))
+    for attempt in range(14):
+        params = Params(rng, tags["side"], tags["count"], tags["speed"], tags["size"], speed_factor)
         timeline = Timeline(rest_pose(rng))
         k.program(timeline, params)
         duration = max(timeline.t, MIN_DURATION)
         if duration <= MAX_DURATION:
             break
-        count = max(1, count - 1)  # too long (slow and many repetitions): one repetition fewer
+        # too long (many repetitions, slowly): move faster first, so that the count the words
+        # name still fits; only then one repetition fewer
+        if attempt < 6 and speed_factor > SPEED_FACTOR["fast"][0]:
+            speed_factor = max(0.85 * speed_factor, SPEED_FACTOR["fast"][0])
+        else:
+            tags["count"] = max(1, tags["count"] - 1)
     else:
         raise RuntimeError(f"kind {k.name} cannot fit in {MAX_DURATION} s")
-    tags = {"kind": k.name, "side": side, "count": count, "count_named": count_named,
-            "speed": speed, "size": size, "split": split}
-    pool = template_pool(k, split, side)
-    chosen = rng.choice(pool, size=min(num_captions, len(pool)), replace=False)
-    texts = [caption(k, int(i), tags, rng) for i in chosen]
-    tags["templates"] = [int(i) for i in chosen]
+    texts, tags["templates"] = captions(k, tags, rng, num_captions)
     motion = Motion(timeline.render(fps, duration), fps, texts[0], {"tags": tags})
     return Clip(motion, texts, tags)
 
@@ -159,4 +220,4 @@ def write_dataset(out: str | Path, num: int, seed: int = 0, heldout_share: float
     return out
 
 
-__all__ = ["KINDS", "Clip", "sample_clip", "write_dataset", "caption", "template_pool", "FPS"]
+__all__ = ["KINDS", "Clip", "sample_clip", "draw_tags", "captions", "write_dataset", "caption", "template_pool", "FPS"]

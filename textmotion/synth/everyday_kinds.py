@@ -1,0 +1,365 @@
+"""The 21 everyday kinds beside the foundation's 22: run, sit_down, stand_up, lunge, salute,
+scratch_head, cross_arms, throw, drink, box, swim, row, stomp, tap_foot, tiptoe, touch_toes,
+bicep_curl, push, beckon, hug and bounce.
+
+Written like ``kinds.py``: every program draws timing, amplitude and holds at random and honours
+its modifiers; ``textmotion.semantics`` states what each must look like. Kinds that are easy to
+confuse are kept apart in joint space: a salute holds the hand still at the brow, a head scratch
+wiggles it higher up, a drink holds the forearm folded in front of the mouth; a beckon curls the
+forearm of a half-raised arm where a wave swings a high one; a push extends both arms forward
+with the hips still, a row pulls them back with the hips leaning.
+"""
+
+from __future__ import annotations
+
+from .kinds import ARM_SIDES, Params, _arm, _arms, _leg, _other, kind
+from .timeline import Timeline
+
+REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
+SIZES_SMALL_BIG = {"small": ["slightly", "a little"], "big": ["big", "as far as you can"]}
+
+
+def _arms_down(p: Params, sides=ARM_SIDES) -> dict[str, float]:
+    rest: dict[str, float] = {}
+    for side in sides:
+        sp, sy, el = _arm(side)
+        rest.update({sp: p.u(-0.1, 0.05), sy: p.u(-0.05, 0.05), el: p.u(0.05, 0.2)})
+    return rest
+
+
+def _legs_straight(p: Params) -> dict[str, float]:
+    return {"l_hip_pitch": 0.0, "r_hip_pitch": 0.0, "l_knee_pitch": p.u(0.03, 0.08), "r_knee_pitch": p.u(0.03, 0.08),
+            "l_ankle_pitch": 0.0, "r_ankle_pitch": 0.0}
+
+
+def _maybe_return(tl: Timeline, p: Params, share: float, duration: tuple[float, float], **pose: float) -> None:
+    """Go back to rest in ``share`` of the clips (the others end holding the pose)."""
+    if p.rng.random() < share:
+        tl.move(p.dur(*duration), **pose)
+        tl.hold(p.u(0.1, 0.3))
+
+
+# -- legs and whole body --------------------------------------------------------------------------
+
+@kind("run", default_count=(6, 9), speeds=("fast",), sizes={"small": ["lightly"], "big": ["with high knees", "hard"]})
+def _run(tl: Timeline, p: Params) -> None:
+    """Run in place: each leg's knee folds up and comes down within one stride, the two legs half a
+    stride apart, elbows bent at about 90 degrees pumping opposite to the legs."""
+    period = p.u(0.58, 0.7) * p.speed_factor ** 0.3  # a fast run shortens the stride's time a little
+    knee_up = p.u(1.6, 1.85) if p.size == "big" else p.u(1.3, 1.6)
+    hip_front = p.u(0.6, 0.75) if p.size == "big" else p.u(0.4, 0.6)
+    elbow = p.u(1.2, 1.6)
+    tl.move(p.u(0.25, 0.35), l_elbow_pitch=elbow, r_elbow_pitch=elbow)
+    t0 = tl.t
+    for i in range(p.count):
+        for side, offset in (("left", 0.0), ("right", 0.5)):
+            hip, knee, ankle = _leg(side)
+            sp = _arm(_other(side))[0]
+            t = t0 + (i + offset) * period
+            tl.key(t + period / 2, **{hip: hip_front + p.u(-0.05, 0.05), knee: knee_up + p.u(-0.05, 0.05),
+                                      ankle: p.u(-0.1, 0.1), sp: -p.u(0.5, 0.7)})
+            tl.key(t + period, **{hip: -p.u(0.1, 0.2), knee: p.u(0.1, 0.25), ankle: p.u(-0.2, -0.05), sp: p.u(0.2, 0.4)})
+    tl.t = t0 + (p.count + 0.5) * period
+    tl.move(p.u(0.3, 0.4), **_legs_straight(p), l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
+    tl.hold(p.u(0.05, 0.15))
+
+
+SEATED = {"hip": (1.1, 1.19), "knee": (1.35, 1.6)}
+
+
+def _seated(p: Params) -> dict[str, float]:
+    pose: dict[str, float] = {}
+    for side in ARM_SIDES:
+        hip, knee, ankle = _leg(side)
+        h, k = p.u(*SEATED["hip"]), p.u(*SEATED["knee"])
+        pose.update({hip: h, knee: k, ankle: min(k - h, 0.45)})
+    return pose
+
+
+@kind("sit_down", speeds=("slow",))
+def _sit_down(tl: Timeline, p: Params) -> None:
+    tl.hold(p.u(0.5, 0.9))
+    arms = {_arm(s)[0]: p.u(-1.0, -0.6) for s in ARM_SIDES}
+    tl.move(p.dur(1.2, 1.7), **_seated(p), **arms)
+    tl.move(p.u(0.5, 0.8), **_arms_down(p))
+    tl.hold(p.u(1.8, 2.8))
+
+
+@kind("stand_up", speeds=("slow",))
+def _stand_up(tl: Timeline, p: Params) -> None:
+    tl.start_at(**_seated(p))
+    tl.hold(p.u(0.5, 0.9))
+    arms = {_arm(s)[0]: p.u(-1.0, -0.6) for s in ARM_SIDES}
+    tl.move(p.dur(1.2, 1.7), **_legs_straight(p), **arms)
+    tl.move(p.u(0.5, 0.8), **_arms_down(p))
+    tl.hold(p.u(1.5, 2.5))
+
+
+@kind("lunge", sides=ARM_SIDES, sizes={"big": ["deep", "as low as you can"]})
+def _lunge(tl: Timeline, p: Params) -> None:
+    """Front leg (the side named) bent and forward, back leg behind with its knee bent and heel up."""
+    fh, fk, fa = _leg(p.side)
+    bh, bk, ba = _leg(_other(p.side))
+    depth = p.u(1.0, 1.15) if p.size == "big" else p.u(0.8, 1.0)
+    knee = depth + p.u(0.1, 0.3)
+    tl.hold(p.u(0.2, 0.5))
+    tl.move(p.dur(0.9, 1.3), **{fh: depth, fk: knee, fa: min(knee - depth, 0.45), bh: -p.u(0.2, 0.35),
+                                bk: p.u(0.65, 0.95), ba: -p.u(0.2, 0.35)})
+    tl.hold(p.u(1.0, 2.0))
+    _maybe_return(tl, p, 0.6, (0.9, 1.2), **_legs_straight(p))
+
+
+@kind("stomp", sides=ARM_SIDES, counts=REPS, default_count=(1, 3), speeds=("slow",),
+      sizes={"big": ["hard", "loudly"]})
+def _stomp(tl: Timeline, p: Params) -> None:
+    hip, knee, ankle = _leg(p.side)
+    tl.hold(p.u(0.2, 0.4))
+    for _ in range(p.count):
+        top = p.u(0.7, 0.9) if p.size == "big" else p.u(0.55, 0.75)
+        tl.move(p.dur(0.3, 0.4), **{hip: top, knee: top + p.u(0.3, 0.45), ankle: p.u(-0.1, 0.1)})
+        tl.hold(p.u(0.05, 0.15))
+        tl.move(p.u(0.2, 0.26), **{hip: p.u(-0.02, 0.03), knee: p.u(0.04, 0.1), ankle: 0.0})
+        tl.hold(p.dur(0.25, 0.45))
+
+
+@kind("tap_foot", sides=ARM_SIDES, counts=REPS, default_count=(3, 5), sizes={"small": ["lightly", "softly"]})
+def _tap_foot(tl: Timeline, p: Params) -> None:
+    """Toes up and down on one foot, heel on the ground: only that ankle moves."""
+    ankle = _leg(p.side)[2]
+    up = p.u(0.24, 0.3) if p.size == "small" else p.u(0.32, 0.45)
+    tl.hold(p.u(0.2, 0.4))
+    for _ in range(p.count):
+        tl.move(p.dur(0.15, 0.25), **{ankle: up})
+        tl.move(p.dur(0.15, 0.25), **{ankle: p.u(-0.02, 0.02)})
+    tl.hold(p.u(0.2, 0.5))
+
+
+@kind("tiptoe", sizes={"big": ["as high as you can", "up high"]})
+def _tiptoe(tl: Timeline, p: Params) -> None:
+    rise = p.u(-0.6, -0.5) if p.size == "big" else p.u(-0.5, -0.36)
+    tl.hold(p.u(0.2, 0.4))
+    tl.move(p.dur(0.6, 0.9), l_ankle_pitch=rise, r_ankle_pitch=rise, l_knee_pitch=p.u(0.0, 0.1),
+            r_knee_pitch=p.u(0.0, 0.1))
+    tl.hold(p.u(1.5, 2.8))
+    _maybe_return(tl, p, 0.4, (0.5, 0.8), l_ankle_pitch=0.0, r_ankle_pitch=0.0)
+
+
+@kind("touch_toes", counts=(1, 2, 3), sizes={"big": ["all the way down"]})
+def _touch_toes(tl: Timeline, p: Params) -> None:
+    """Fold at the hips with straight knees and reach the hands down past the knees; the hips move
+    back so the body stays over the feet (ankles tilt the shins back)."""
+    tl.hold(p.u(0.2, 0.4))
+    for _ in range(p.count):
+        hip = p.u(1.15, 1.19) if p.size == "big" else p.u(1.1, 1.19)
+        reach = p.u(-1.6, -1.2)
+        tl.move(p.dur(0.9, 1.3), l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=p.u(0.05, 0.25),
+                r_knee_pitch=p.u(0.05, 0.25), l_ankle_pitch=-p.u(0.1, 0.2), r_ankle_pitch=-p.u(0.1, 0.2),
+                l_shoulder_pitch=reach, r_shoulder_pitch=reach, neck_pitch=p.u(0.2, 0.5))
+        tl.hold(p.u(1.0, 1.6))
+        tl.move(p.dur(0.9, 1.3), **_legs_straight(p), l_shoulder_pitch=0.0, r_shoulder_pitch=0.0, neck_pitch=0.0)
+        tl.hold(p.u(0.1, 0.3))
+
+
+@kind("bounce", counts=(3, 4, 5), default_count=(3, 6), sizes={"small": ["gently", "lightly"]})
+def _bounce(tl: Timeline, p: Params) -> None:
+    """Small springy knee bends of both legs together, feet flat."""
+    depth = p.u(0.25, 0.3) if p.size == "small" else p.u(0.3, 0.6)
+    tl.hold(p.u(0.1, 0.3))
+    for _ in range(p.count):
+        k = depth + p.u(-0.02, 0.02)
+        tl.move(p.dur(0.2, 0.3), l_knee_pitch=k, r_knee_pitch=k, l_hip_pitch=k / 2, r_hip_pitch=k / 2,
+                l_ankle_pitch=k / 2, r_ankle_pitch=k / 2)
+        tl.move(p.dur(0.2, 0.3), **_legs_straight(p))
+    tl.hold(p.u(0.1, 0.3))
+
+
+# -- arms ---------------------------------------------------------------------------------------
+
+@kind("salute", sides=ARM_SIDES, speeds=("fast",), unnamed_side="right")
+def _salute(tl: Timeline, p: Params) -> None:
+    """The hand snaps to the brow (upper arm raised, forearm folded in) and stays still."""
+    sp, sy, el = _arm(p.side)
+    tl.hold(p.u(0.2, 0.5))
+    tl.move(p.dur(0.4, 0.6), **{sp: p.u(-1.7, -1.45), el: p.u(1.95, 2.25), sy: p.u(-0.35, -0.1)})
+    tl.hold(p.u(1.5, 2.5))
+    _maybe_return(tl, p, 0.6, (0.4, 0.7), **_arms_down(p, [p.side]))
+
+
+@kind("scratch_head", sides=ARM_SIDES)
+def _scratch_head(tl: Timeline, p: Params) -> None:
+    """The hand goes up on top of the head and rubs: small quick elbow and forearm wiggles."""
+    sp, sy, el = _arm(p.side)
+    elbow, yaw = p.u(1.75, 1.95), p.u(-0.2, 0.1)
+    tl.hold(p.u(0.2, 0.4))
+    tl.move(p.dur(0.5, 0.8), **{sp: p.u(-1.9, -1.65), el: elbow, sy: yaw})
+    tl.hold(p.u(0.1, 0.3))
+    for _ in range(int(p.rng.integers(4, 7))):
+        a = p.u(0.1, 0.14)
+        tl.move(p.dur(0.12, 0.2), **{el: elbow + a, sy: yaw + a})
+        tl.move(p.dur(0.12, 0.2), **{el: elbow - a, sy: yaw - a})
+    tl.move(p.u(0.1, 0.2), **{el: elbow, sy: yaw})
+    tl.hold(p.u(0.2, 0.5))
+    _maybe_return(tl, p, 0.5, (0.5, 0.8), **_arms_down(p, [p.side]))
+
+
+@kind("cross_arms")
+def _cross_arms(tl: Timeline, p: Params) -> None:
+    """Forearms folded and turned in across the chest, one over the other."""
+    tl.hold(p.u(0.2, 0.4))
+    pose = {}
+    for side in ARM_SIDES:
+        sp, sy, el = _arm(side)
+        pose.update({sp: p.u(-0.75, -0.45), el: p.u(1.9, 2.2), sy: -p.u(0.45, 0.7)})
+    tl.move(p.dur(0.7, 1.0), **pose)
+    tl.hold(p.u(1.8, 3.0))
+    _maybe_return(tl, p, 0.3, (0.6, 0.9), **_arms_down(p))
+
+
+@kind("throw", sides=ARM_SIDES, counts=REPS, default_count=(1, 2), speeds=("slow",),
+      sizes={"big": ["hard", "as far as you can"]})
+def _throw(tl: Timeline, p: Params) -> None:
+    """Overarm: wind up with the arm high and the elbow bent, whip it forward and down as the
+    elbow straightens (the release), follow through, come back."""
+    sp, sy, el = _arm(p.side)
+    tl.hold(p.u(0.2, 0.4))
+    for _ in range(p.count):
+        tl.move(p.dur(0.5, 0.7), **{sp: p.u(-1.95, -1.75), el: p.u(1.3, 1.8), sy: p.u(0.0, 0.3)})
+        tl.hold(p.u(0.1, 0.3))
+        tl.move(p.u(0.26, 0.32), **{sp: p.u(-0.75, -0.4), el: p.u(0.1, 0.35), sy: p.u(-0.2, 0.1)})
+        tl.move(p.dur(0.3, 0.5), **{sp: p.u(-0.3, 0.0)})
+        tl.hold(p.u(0.1, 0.3))
+    tl.move(p.dur(0.4, 0.6), **_arms_down(p, [p.side]))
+    tl.hold(p.u(0.1, 0.3))
+
+
+@kind("drink", sides=ARM_SIDES)
+def _drink(tl: Timeline, p: Params) -> None:
+    """A cup to the mouth: upper arm forward and down, forearm folded up to the face, a sip held."""
+    sp, sy, el = _arm(p.side)
+    tl.hold(p.u(0.2, 0.4))
+    tl.move(p.dur(0.5, 0.7), **{sp: p.u(-0.6, -0.4), el: p.u(1.2, 1.5)})
+    tl.move(p.dur(0.5, 0.7), **{sp: p.u(-0.95, -0.7), el: p.u(2.1, 2.35), sy: p.u(-0.3, -0.1)})
+    tl.hold(p.u(1.2, 2.2))
+    tl.move(p.dur(0.5, 0.7), **{sp: p.u(-0.6, -0.4), el: p.u(1.2, 1.5)})
+    _maybe_return(tl, p, 0.6, (0.4, 0.6), **_arms_down(p, [p.side]))
+
+
+@kind("box", counts=(2, 3, 4), default_count=(3, 4), speeds=("fast",))
+def _box(tl: Timeline, p: Params) -> None:
+    """A guard with both fists up, then alternating straight punches (``count`` per arm)."""
+    guard = {}
+    for side in ARM_SIDES:
+        sp, sy, el = _arm(side)
+        guard.update({sp: p.u(-1.3, -1.05), el: p.u(1.6, 1.9), sy: p.u(-0.3, -0.1)})
+    tl.hold(p.u(0.1, 0.3))
+    tl.move(p.dur(0.4, 0.6), **guard)
+    lead = str(p.rng.choice(ARM_SIDES))
+    for i in range(2 * p.count):
+        sp, _, el = _arm(lead if i % 2 == 0 else _other(lead))
+        tl.move(p.u(0.13, 0.17) if p.speed == "fast" else p.u(0.16, 0.22), **{sp: p.u(-1.6, -1.4), el: p.u(0.05, 0.25)})
+        tl.hold(p.u(0.03, 0.08))
+        tl.move(p.u(0.2, 0.28), **{sp: guard[sp], el: guard[el]})
+    tl.hold(p.u(0.2, 0.5))
+    _maybe_return(tl, p, 0.5, (0.5, 0.7), **_arms_down(p))
+
+
+@kind("swim", default_count=(2, 4), speeds=("slow",))
+def _swim(tl: Timeline, p: Params) -> None:
+    """Front crawl: the arms windmill in opposition, from overhead to behind the hip."""
+    top, back = p.u(-1.97, -1.85), p.u(0.45, 0.6)
+    half = p.dur(0.65, 0.8)
+    tl.hold(p.u(0.1, 0.3))
+    tl.move(p.dur(0.6, 0.8), l_shoulder_pitch=top, r_shoulder_pitch=back, l_elbow_pitch=p.u(0.1, 0.3),
+            r_elbow_pitch=p.u(0.3, 0.6))
+    for i in range(2 * p.count):
+        up, down = ("right", "left") if i % 2 == 0 else ("left", "right")
+        start = tl.t
+        tl.move(half, at=start, **{_arm(up)[0]: top, _arm(up)[2]: p.u(0.1, 0.3)})
+        tl.move(half, at=start, **{_arm(down)[0]: back, _arm(down)[2]: p.u(0.3, 0.6)})
+    tl.move(p.dur(0.6, 0.8), **_arms_down(p))
+    tl.hold(p.u(0.1, 0.3))
+
+
+@kind("row", counts=(2, 3, 4), default_count=(2, 4), sizes={"big": ["hard", "with long strokes"]})
+def _row(tl: Timeline, p: Params) -> None:
+    """Pull the oars: reach forward leaning from the hips with straight arms, then lean back and
+    pull the hands to the chest, both arms together."""
+    tl.hold(p.u(0.1, 0.3))
+    for _ in range(p.count):
+        reach, lean, bend = p.u(-1.45, -1.2), p.u(0.4, 0.55), p.u(0.2, 0.3)
+        catch = {"l_shoulder_pitch": reach, "r_shoulder_pitch": reach, "l_elbow_pitch": p.u(0.1, 0.3),
+                 "r_elbow_pitch": p.u(0.1, 0.3)}
+        for side in ARM_SIDES:
+            hip, knee, ankle = _leg(side)
+            catch.update({hip: lean, knee: bend, ankle: bend - lean})
+        tl.move(p.dur(0.6, 0.9), **catch)
+        pull = p.u(1.6, 1.9)
+        tl.move(p.dur(0.6, 0.9), l_shoulder_pitch=p.u(-0.35, -0.1), r_shoulder_pitch=p.u(-0.35, -0.1),
+                l_elbow_pitch=pull, r_elbow_pitch=pull, **_legs_straight(p))
+    tl.move(p.dur(0.5, 0.7), **_arms_down(p))
+    tl.hold(p.u(0.1, 0.3))
+
+
+@kind("bicep_curl", sides=("left", "right", "both"), counts=REPS, default_count=(2, 4))
+def _bicep_curl(tl: Timeline, p: Params) -> None:
+    """Upper arm at the side, the forearm curls up to the shoulder and lowers again."""
+    tl.hold(p.u(0.1, 0.3))
+    arms = _arms(p.side)
+    start = tl.t
+    for side in arms:
+        sp, sy, el = _arm(side)
+        tl.move(p.u(0.2, 0.3), at=start, **{sp: p.u(-0.35, 0.0), sy: p.u(-0.1, 0.1), el: p.u(0.1, 0.35)})
+    for _ in range(p.count):
+        start, up, down = tl.t, p.dur(0.45, 0.7), p.dur(0.45, 0.7)
+        top = p.u(2.0, 2.3)
+        for side in arms:
+            tl.move(up, at=start, **{_arm(side)[2]: top})
+        start = tl.t
+        for side in arms:
+            tl.move(down, at=start, **{_arm(side)[2]: p.u(0.1, 0.35)})
+    tl.hold(p.u(0.1, 0.3))
+    tl.move(p.u(0.3, 0.5), **_arms_down(p, arms))
+
+
+@kind("push", counts=REPS, default_count=(1, 2), speeds=("slow",))
+def _push(tl: Timeline, p: Params) -> None:
+    """Both hands from the chest straight forward, arms together, the legs still."""
+    tl.hold(p.u(0.1, 0.3))
+    chest = {"l_shoulder_pitch": p.u(-0.9, -0.7), "r_shoulder_pitch": p.u(-0.9, -0.7),
+             "l_elbow_pitch": p.u(1.6, 1.9), "r_elbow_pitch": p.u(1.6, 1.9)}
+    tl.move(p.dur(0.5, 0.7), **chest)
+    for _ in range(p.count):
+        tl.hold(p.u(0.1, 0.25))
+        sp, el = p.u(-1.6, -1.35), p.u(0.05, 0.25)
+        tl.move(p.dur(0.3, 0.4), l_shoulder_pitch=sp, r_shoulder_pitch=sp, l_elbow_pitch=el, r_elbow_pitch=el)
+        tl.hold(p.u(0.1, 0.3))
+        tl.move(p.dur(0.4, 0.6), **chest)
+    tl.move(p.dur(0.5, 0.7), **_arms_down(p))
+    tl.hold(p.u(0.1, 0.3))
+
+
+@kind("beckon", sides=ARM_SIDES, counts=(2, 3, 4), default_count=(2, 4))
+def _beckon(tl: Timeline, p: Params) -> None:
+    """'Come here': the arm half raised in front, the forearm curling in and out."""
+    sp, sy, el = _arm(p.side)
+    low = p.u(0.4, 0.7)
+    tl.hold(p.u(0.1, 0.3))
+    tl.move(p.dur(0.5, 0.7), **{sp: p.u(-0.85, -0.5), sy: p.u(-0.1, 0.15), el: low})
+    for _ in range(p.count):
+        tl.move(p.dur(0.25, 0.35), **{el: low + p.u(0.7, 1.0)})
+        tl.move(p.dur(0.25, 0.35), **{el: low})
+    tl.hold(p.u(0.1, 0.3))
+    tl.move(p.dur(0.4, 0.6), **_arms_down(p, [p.side]))
+
+
+@kind("hug")
+def _hug(tl: Timeline, p: Params) -> None:
+    """Both arms raised in front, elbows half bent and forearms turned in, as around a person."""
+    tl.hold(p.u(0.2, 0.4))
+    pose = {}
+    for side in ARM_SIDES:
+        sp, sy, el = _arm(side)
+        pose.update({sp: p.u(-1.5, -1.2), el: p.u(0.9, 1.3), sy: -p.u(0.35, 0.6)})
+    tl.move(p.dur(0.7, 1.0), **pose)
+    tl.hold(p.u(1.8, 3.0))
+    _maybe_return(tl, p, 0.4, (0.6, 0.9), **_arms_down(p))

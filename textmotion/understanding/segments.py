@@ -1,0 +1,123 @@
+"""A prompt's segments, one action each, in the order they are to happen.
+
+Split at the words that sequence clauses ("then", "after that", "finally", ...) and at commas and
+semicolons; a short piece that names no action ("robot", "please", "for me") joins its neighbour
+instead of becoming a segment of its own (``segments``, given a test of whether a piece names an
+action), a lone "and" is dropped, and "it" and "them" take the limb last named.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+
+from ..errors import TextMotionError
+from ..robot import JOINT_NAMES
+
+BODY_PARTS = {
+    "arms": [n for n in JOINT_NAMES if "shoulder" in n or "elbow" in n],
+    "left_arm": ["l_shoulder_pitch", "l_shoulder_yaw", "l_elbow_pitch"],
+    "right_arm": ["r_shoulder_pitch", "r_shoulder_yaw", "r_elbow_pitch"],
+    "legs": [n for n in JOINT_NAMES if "hip" in n or "knee" in n or "ankle" in n],
+    "waist": ["waist_yaw"],
+    "head": ["neck_pitch"],
+}
+_WORDS = {  # words that make a segment move a body part
+    "arms": r"\b(arms?|hands?|wave|waving|clap|applaud|punch|jab|point|reach|raise|lift|lower|box|salute|scratch|throw|"
+            r"drink|sip|curl|push|shove|beckon|hug|swim|row|fists?)\b",
+    "legs": r"\b(legs?|foot|feet|knees?|step|walk|march|kick|squat|jump|hop|balance|bow|crouch|dance|run|jog|sit|stand|"
+            r"lunge|stomp|tap|toes|tiptoe|bounce|seat)\b",
+    "waist": r"\b(turn|twist|rotate|torso|waist|swivel|dance)\b",
+    "head": r"\b(nod|head|look|glance|gaze|chin|bow)\b",
+}
+_SPLIT = re.compile(r"\s*(,?\s*\band then\b|,?\s*\bthen\b|,?\s*\bafter that\b|,?\s*\bafterwards\b|,?\s*\bnext\b|"
+                    r",?\s*\bfinally\b|,?\s*\bfollowed by\b|;|,)\s*", re.I)
+_FIRST = re.compile(r"^\s*(?:first(?:ly)?|to start|start by)\s*,?\s*", re.I)
+FILLER = re.compile(r"^(?:robot|hey robot|please|now|okay|ok|alright|for me|thanks|thank you|go ahead|right now|"
+                    r"again)$", re.I)
+FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says
+CONNECTIVE = re.compile(r"^(?:and|and now|then|so|also|and also)$", re.I)  # dropped where a split leaves them alone
+
+
+class SegmentError(TextMotionError):
+    pass
+
+
+def _pieces(text: str) -> list[tuple[str, bool]]:
+    """(piece, whether a sequencing word such as "then" introduced it) in order."""
+    out, sequenced = [], False
+    for i, chunk in enumerate(_SPLIT.split(_FIRST.sub("", text or ""))):
+        if i % 2:  # a separator: words ("then") mark the next piece as a clause of its own
+            sequenced = bool(re.search(r"[a-z]", chunk, re.I))
+            continue
+        piece = chunk.strip(" .!")
+        if piece and not CONNECTIVE.match(piece):
+            out.append((piece, sequenced))
+        sequenced = False
+    return out
+
+
+def split_prompt(text: str) -> list[str]:
+    """'raise your right arm, then step forward; finally lower it' -> three segments."""
+    parts = [p for p, _ in _pieces(text)]
+    if not parts:
+        raise SegmentError("the prompt is empty")
+    return parts
+
+
+def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[str]:
+    """The prompt's segments: ``split_prompt``'s pieces, where a short piece that names no action
+    (address words, politeness: "robot", "please", "for me") and that no sequencing word
+    introduced joins the next piece, or the previous one at the end: "robot, wave hello" is one
+    segment. ``is_action`` tells which pieces name an action."""
+    pieces = _pieces(text)
+    if not pieces:
+        raise SegmentError("the prompt is empty")
+    flags = [sequenced or not FILLER.match(p) for p, sequenced in pieces]
+    unsure = [i for i, f in enumerate(flags) if f and not pieces[i][1] and len(pieces[i][0].split()) <= FILLER_WORDS]
+    for i, ok in zip(unsure, is_action([pieces[i][0] for i in unsure])):
+        flags[i] = ok
+    out: list[str] = []
+    pending = ""
+    for (part, _), action in zip(pieces, flags):
+        if action:
+            out.append(f"{pending}, {part}" if pending else part)
+            pending = ""
+        else:
+            pending = f"{pending}, {part}" if pending else part
+    if pending:
+        if out:
+            out[-1] = f"{out[-1]}, {pending}"
+        else:
+            out.append(pending)
+    return resolve_pronouns(out)
+
+
+def moved_joints(segment: str) -> set[str]:
+    """Joints a segment is about; pronoun-only segments ('lower it') move the arms."""
+    s = segment.lower()
+    joints: set[str] = set()
+    for part, pattern in _WORDS.items():
+        if re.search(pattern, s):
+            joints |= set(BODY_PARTS[part])
+    return joints or set(BODY_PARTS["arms"])
+
+
+def resolve_pronouns(segments: list[str]) -> list[str]:
+    """'lower it' after 'raise your right arm, then step forward with the left foot' becomes
+    'lower your right arm': arm verbs take the last arm named, others the last limb."""
+    limb = re.compile(r"\b((?:your|the) (?:left|right) (arm|hand|leg|foot)|both (arms|hands))\b", re.I)
+    arm_verbs = re.compile(r"\b(lower|raise|lift|drop|put|wave|point|hold)\b", re.I)
+    out, last, last_arm = [], None, None
+    for seg in segments:
+        found = list(limb.finditer(seg))
+        if found:
+            last = found[-1].group(1)
+            arms = [m.group(1) for m in found if (m.group(2) or "").lower() in ("arm", "hand") or m.group(3)]
+            last_arm = arms[-1] if arms else last_arm
+        elif re.search(r"\b(it|them)\b", seg, re.I):
+            ref = last_arm if arm_verbs.search(seg) and last_arm else last
+            if ref:
+                seg = re.sub(r"\b(it|them)\b", ref, seg, count=1, flags=re.I)
+        out.append(seg)
+    return out

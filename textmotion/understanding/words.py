@@ -1,0 +1,77 @@
+"""The modifier words of a prompt, read by rule: side, count, tempo and size.
+
+These words are few and fixed ("left", "twice", "3 times", "slowly", "a little"), so rules read
+them exactly where a learned head would only be nearly right; the kind of action, which people
+say in endless ways, is the classifier's job (``classifier.py``).
+"""
+
+from __future__ import annotations
+
+import re
+
+NUMBERS = {"one": 1, "1": 1, "single": 1, "two": 2, "2": 2, "couple": 2, "three": 3, "3": 3, "four": 4, "4": 4,
+           "five": 5, "5": 5}
+# Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
+COUNT_NOUNS = ("squats?|jumps?|hops?|nods?|claps?|waves?|kicks?|punch(?:es)?|jabs?|bows?|stomps?|steps?|strides?|"
+               "(?:bicep )?curls?|(?:foot )?taps?|push(?:es)?|shoves?|throws?|pitches|reps?|repetitions?|times?")
+_COUNT = [
+    (re.compile(r"\b(?:just )?once\b", re.I), 1),
+    (re.compile(r"\btwice\b", re.I), 2),
+    (re.compile(r"\bthrice\b", re.I), 3),
+]
+_NUMBER_NOUN = re.compile(r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:" + COUNT_NOUNS + r")\b", re.I)
+
+SIDES = {"left": "left", "right": "right", "both": "both", "up": "up", "down": "down"}
+_SIDE = re.compile(r"\b(left|right)\b", re.I)
+_BOTH = re.compile(r"\b(both|two) (arms|hands|legs|feet)\b|\bboth\b", re.I)
+_UP = re.compile(r"\b(up|upward|upwards|sky|ceiling|chin|stars|overhead)\b", re.I)
+_DOWN = re.compile(r"\b(down|downward|downwards|feet|floor|ground|shoes)\b", re.I)
+
+TEMPO = {"slow": re.compile(r"\b(slow|slowly|slow motion|gently and slowly|leisurely)\b", re.I),
+         "fast": re.compile(r"\b(quick|quickly|fast|rapidly|with speed|hurry|briskly)\b", re.I)}
+SIZE = {"small": re.compile(r"\b(slightly|a little|a bit|small|gently|lightly|softly|tiny)\b", re.I),
+        "big": re.compile(r"\b(big|deep|deeply|high|as far as you can|as high as you can|as low as you can|all the way|"
+                          r"enthusiastically|loudly|hard|firmly|long strides|low)\b", re.I)}
+
+
+def count(text: str) -> int | None:
+    """How many times the words say (1 to 5), or None: "nod twice" 2, "do three squats" 3,
+    "clap 4 times" 4, "wave a few times" None."""
+    for pattern, n in _COUNT:
+        if pattern.search(text):
+            return n
+    m = _NUMBER_NOUN.search(text)
+    if m is None:  # "a few times", "several", "some" fix no number
+        return None
+    word = m.group(1).lower()
+    return NUMBERS["couple" if word == "a couple of" else "single" if word == "a single" else word]
+
+
+def side(text: str, sides: tuple[str | None, ...]) -> str | None:
+    """The side the words name among ``sides`` (those of the action's kind), or None."""
+    if "both" in sides and _BOTH.search(text):
+        return "both"
+    found = _SIDE.findall(text)
+    if found and found[-1].lower() in sides:
+        return found[-1].lower()
+    if "up" in sides or "down" in sides:
+        up, down = _UP.search(text), _DOWN.search(text)
+        if up and not down:
+            return "up"
+        if down and not up:
+            return "down"
+    return None
+
+
+def tempo(text: str) -> str | None:
+    for name, pattern in TEMPO.items():
+        if pattern.search(text):
+            return name
+    return None
+
+
+def size(text: str) -> str | None:
+    for name, pattern in SIZE.items():
+        if pattern.search(text):
+            return name
+    return None
