@@ -48,13 +48,98 @@ _count = _at_least(1)
 _natural = _at_least(0)
 
 
+def _seed(text: str) -> int:
+    """A random seed: an integer in 0 .. 2**63 - 1 (what torch and numpy take)."""
+    value = _natural(text)
+    if value >= 2**63:
+        raise argparse.ArgumentTypeError(f"must be below 2**63, got {text}")
+    return value
+
+
+def _fps(text: str) -> float:
+    value = _positive(text)
+    if not 1 <= value <= 1000:
+        raise argparse.ArgumentTypeError(f"must be in 1..1000 frames per second, got {text}")
+    return value
+
+
+def _scale(text: str) -> float:
+    """A finite number >= 0 (noise levels, motor strengths)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (value >= 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
+    return value
+
+
+def _writable(path: Path) -> Path:
+    """``path`` as an output file: not an existing folder, and its parent a folder (or creatable)."""
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{path} is a folder; name a file")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise argparse.ArgumentTypeError(f"{path}: {parent} is a file, not a folder")
+            break
+    return path
+
+
+def _suffixed(*suffixes: str, what: str):
+    """An argparse type: a writable file name ending in one of ``suffixes``."""
+    def parse(text: str) -> Path:
+        path = Path(text)
+        if path.suffix.lower() not in suffixes:
+            raise argparse.ArgumentTypeError(f"{text}: {what}")
+        return _writable(path)
+    return parse
+
+
 def _out_path(text: str) -> Path:
     from .motion import FORMATS
 
+    return _suffixed(*FORMATS, what="use a .npz, .csv or .json file name")(text)
+
+
+_rrd_path = _suffixed(".rrd", what="a Rerun recording's name ends in .rrd")
+_image_path = _suffixed(".png", ".jpg", ".jpeg", ".pdf", ".svg", what="use a .png, .jpg, .pdf or .svg file name")
+_safetensors_path = _suffixed(".safetensors", what="use a .safetensors file name")
+
+
+def _folder_out(text: str) -> Path:
+    """An output folder: not an existing file."""
     path = Path(text)
-    if path.suffix.lower() not in FORMATS:
-        raise argparse.ArgumentTypeError(f"{text}: use a .npz, .csv or .json file name")
-    return path
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a file; name a folder")
+    return _writable(path / "_") and path
+
+
+def _device(text: str) -> str:
+    import re
+
+    if not re.fullmatch(r"cpu|cuda(:\d+)?|mps", text):
+        raise argparse.ArgumentTypeError(f"unknown device {text!r}; use cpu, cuda, cuda:N or mps")
+    return text
+
+
+def _motor(text: str) -> tuple[str, float]:
+    """JOINT=SCALE for --motor-strength."""
+    from .robot import JOINT_NAMES
+
+    name, sep, value = text.partition("=")
+    if not sep:
+        raise argparse.ArgumentTypeError(f"{text!r}: write JOINT=SCALE, e.g. l_knee_pitch=0.5")
+    if name not in JOINT_NAMES:
+        raise argparse.ArgumentTypeError(f"unknown joint {name!r}; joints: {', '.join(JOINT_NAMES)}")
+    return name, _scale(value)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (the usage stays with --help)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message}\n")
 
 
 # -- foundation commands ------------------------------------------------------------------------
@@ -62,7 +147,8 @@ def _out_path(text: str) -> Path:
 def cmd_data_synth(args: argparse.Namespace) -> int:
     from .synth import write_dataset
 
-    out = write_dataset(args.out, args.num, seed=args.seed, workers=args.workers, shard_size=args.shard_size)
+    out = write_dataset(args.out, args.num, seed=args.seed, workers=args.workers, shard_size=args.shard_size,
+                        mode=args.mode)
     shards = f" in shards of {args.shard_size}" if args.shard_size else ""
     print(f"wrote {args.num} clips{shards} to {out} (manifest: {out / 'manifest.jsonl'})")
     return 0
@@ -93,18 +179,28 @@ def _print_import(out: Path, reports: list[dict]) -> None:
 def cmd_import_deepmimic(args: argparse.Namespace) -> int:
     from .mocap import import_deepmimic
 
-    out, reports = import_deepmimic(args.files, args.out, text=args.text, fps=args.fps, shard_size=args.shard_size)
+    out, reports = import_deepmimic(args.files, args.out, text=args.text, fps=args.fps, shard_size=args.shard_size,
+                                    mode=args.mode)
     _print_import(out, reports)
     return 0
 
 
-def cmd_import_csv(args: argparse.Namespace) -> int:
-    import json
+def _joint_map(path: Path) -> dict[str, str]:
+    try:
+        mapping = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise TextMotionError(f"{path}: cannot read the joint map: {e}") from None
+    if not isinstance(mapping, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in mapping.items()):
+        raise TextMotionError(f"{path}: a joint map is a JSON object of their joint name -> ours")
+    return mapping
 
+
+def cmd_import_csv(args: argparse.Namespace) -> int:
     from .mocap import import_csv
 
-    joint_map = json.loads(args.joint_map.read_text()) if args.joint_map else None
-    out, reports = import_csv(args.files, args.out, joint_map, args.text, fps=args.fps, shard_size=args.shard_size)
+    joint_map = _joint_map(args.joint_map) if args.joint_map else None
+    out, reports = import_csv(args.files, args.out, joint_map, args.text, fps=args.fps, shard_size=args.shard_size,
+                              mode=args.mode)
     _print_import(out, reports)
     return 0
 
@@ -220,10 +316,10 @@ def cmd_walk_eval(args: argparse.Namespace) -> int:
     from . import atomic
     from .sim.walk_ppo import evaluate_walk, load_policy
 
-    faults = dict(f.split("=") for f in args.motor_strength or [])
+    faults = dict(args.motor_strength or [])
     result = evaluate_walk(load_policy(args.policy), episodes=args.episodes, seconds=args.seconds, randomize=args.randomize,
                            reference=_reference(args.reference), obs_noise=args.obs_noise,
-                           motor_strength={k: float(v) for k, v in faults.items()}, seed=args.seed)
+                           motor_strength=faults, seed=args.seed)
     _print_walk(result)
     if args.json:
         import json
@@ -306,6 +402,8 @@ def cmd_edit(args: argparse.Namespace) -> int:
     from .api import TextMotionModel
     from .motion import Motion
 
+    if args.keep and args.end:
+        raise TextMotionError("--keep and --end do not go together: --keep edits FILE in place, --end in-betweens after it")
     model = TextMotionModel(args.model)
     motion = Motion.load(args.file)
     options = dict(guidance=args.guidance, steps=args.steps)
@@ -328,7 +426,12 @@ def cmd_edit(args: argparse.Namespace) -> int:
 def cmd_train(args: argparse.Namespace) -> int:
     from .training import TrainConfig, train
 
-    config = TrainConfig.from_toml(args.config) if args.config else TrainConfig()
+    if args.config:
+        config = TrainConfig.from_toml(args.config)
+    elif args.resume and (args.out / "train_state.safetensors").exists():
+        config = TrainConfig.from_run(args.out)  # the run's own recipe: a default one would not fit its weights
+    else:
+        config = TrainConfig()
     if args.steps:
         config.steps = args.steps
     if args.seed is not None:
@@ -362,11 +465,30 @@ def _after_motion(args: argparse.Namespace, motions: list, validation: list | No
             print(f"wrote recording {args.rerun}")
 
 
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("textmotion")
+    except PackageNotFoundError:
+        return "unknown"
+
+
 def _add_viz(p: argparse.ArgumentParser, validate: bool = True) -> None:
     if validate:
         p.add_argument("--validate", action="store_true", help="check the result in PyBullet")
-    p.add_argument("--rerun", type=Path, metavar="OUT.rrd", help="save a Rerun recording")
+    p.add_argument("--rerun", type=_rrd_path, metavar="OUT.rrd", help="save a Rerun recording")
     p.add_argument("--rerun-spawn", action="store_true", help="open a Rerun viewer (needs a display)")
+
+
+def _add_dataset_out(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", type=_folder_out, required=True, help="the dataset folder")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--overwrite", dest="mode", action="store_const", const="overwrite", default="new",
+                      help="replace the dataset already in --out")
+    mode.add_argument("--append", dest="mode", action="store_const", const="append",
+                      help="add to the dataset already in --out")
+    _add_shard_size(p)
 
 
 def _add_shard_size(p: argparse.ArgumentParser) -> None:
@@ -375,16 +497,17 @@ def _add_shard_size(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="textmotion", description="Offline text-to-motion for a 14-joint humanoid.")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    parser = _Parser(prog="textmotion", description="Offline text-to-motion for a 14-joint humanoid.",
+                     epilog="exit codes: 0 done, 1 a --strict check failed, 2 bad input, 3 a refused prompt")
+    parser.add_argument("--version", action="version", version=f"textmotion {_version()}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
     data = sub.add_parser("data", help="make, import and check datasets").add_subparsers(dest="data_command", required=True, metavar="ACTION")
     p = data.add_parser("synth", help="write a scripted-synthetic dataset")
-    p.add_argument("--out", type=Path, required=True)
     p.add_argument("--num", type=_count, default=20000)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--workers", type=_count, default=None, help="processes (default: all cores)")
-    _add_shard_size(p)
+    _add_dataset_out(p)
     p.set_defaults(func=cmd_data_synth)
     p = data.add_parser("check", help="read a dataset folder and report every problem")
     p.add_argument("dir", type=Path)
@@ -401,11 +524,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true",
                    help="generate even when the prompt names no known action or one this body cannot do")
     p.add_argument("--num-samples", type=_count, default=1)
-    p.add_argument("--seed", type=int)
+    p.add_argument("--seed", type=_seed)
     p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.0: none)")
     p.add_argument("--steps", type=_count, help="sampler steps (default 8)")
     p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
-    p.add_argument("--fps", type=_positive, default=50.0)
+    p.add_argument("--fps", type=_fps, default=50.0)
     p.add_argument("--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1")
     p.add_argument("--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model")
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
@@ -424,8 +547,8 @@ def build_parser() -> argparse.ArgumentParser:
         dest="understanding_command", required=True, metavar="ACTION")
     p = understanding.add_parser("fit", help="train the classifier on the synthetic library's templates and the "
                                              "refusal phrasings; prints held-out figures")
-    p.add_argument("--out", type=_out_path, required=True, help="the classifier file (.safetensors)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", type=_safetensors_path, required=True, help="the classifier file (.safetensors)")
+    p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     p.set_defaults(func=cmd_understanding_fit)
 
@@ -442,9 +565,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("eval", help="score a model on a dataset's held-out captions")
     p.add_argument("--model", type=Path, help="checkpoint (default: the shipped model)")
     p.add_argument("--data", type=Path, required=True)
-    p.add_argument("--out", type=Path, default=Path("eval/results"))
+    p.add_argument("--out", type=_folder_out, default=Path("runs/eval"), help="results folder (default runs/eval)")
     p.add_argument("--per-kind", type=_count, default=20)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--steps", type=_count)
     p.add_argument("--guidance", type=float)
     p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
@@ -458,7 +581,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--end", type=Path, help="without --keep: in-between from FILE's last pose to this file's first")
     p.add_argument("--duration", type=_positive, default=3.0, help="in-between length (s)")
     p.add_argument("--out", type=_out_path, required=True)
-    p.add_argument("--seed", type=int)
+    p.add_argument("--seed", type=_seed)
     p.add_argument("--guidance", type=float)
     p.add_argument("--steps", type=_count)
     p.add_argument("--model", type=Path)
@@ -469,14 +592,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")
     p.add_argument("--mix", type=float, nargs="+", metavar="SHARE",
                    help="how often each --data is drawn, in order (default: by clip count)")
-    p.add_argument("--out", type=Path, required=True, help="run folder, e.g. runs/NAME")
+    p.add_argument("--out", type=_folder_out, required=True, help="run folder, e.g. runs/NAME")
     p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
     p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
     p.add_argument("--init", help="start from a model: 'default' (the shipped one) or a checkpoint path")
     p.add_argument("--steps", type=_count, help="override the recipe's number of steps")
-    p.add_argument("--seed", type=int)
+    p.add_argument("--seed", type=_seed)
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
-    p.add_argument("--device", help="cuda, cpu, ... (default: cuda when present)")
+    p.add_argument("--device", type=_device, help="cpu, cuda, cuda:N or mps (default: cuda when present)")
     p.set_defaults(func=cmd_train)
 
     walk = sub.add_parser("walk", help="the PPO walking policy: train, run, evaluate").add_subparsers(
@@ -484,7 +607,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = walk.add_parser("train", help="train a tracking policy with PPO")
     p.add_argument("--timesteps", type=_count, default=2_200_000, help="environment steps (default: the shipped recipe's)")
     p.add_argument("--n-envs", type=_count, help="environment processes (SubprocVecEnv; default: one per core)")
-    p.add_argument("--out", type=Path, default=Path("runs/walk"))
+    p.add_argument("--out", type=_folder_out, default=Path("runs/walk"))
     p.add_argument("--reference", type=Path, help="a walking motion file (default: synthetic and diffusion-model walks)")
     p.add_argument("--model-walks", type=_natural, default=32, help="walks sampled from the default diffusion model "
                    "to train on beside the synthetic ones (default 32; 0: none)")
@@ -492,14 +615,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--validation-episodes", type=_count, default=10, help="randomised episodes per validation")
     p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
     p.add_argument("--init", type=Path, metavar="POLICY", help="go on training this policy (folder or .zip) for --timesteps more")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=_seed, default=0)
     p.set_defaults(func=cmd_walk_train)
     for name, helptext in (("run", "run the policy once and report"), ("eval", "evaluate the policy over episodes")):
         p = walk.add_parser(name, help=helptext)
         p.add_argument("--policy", type=Path, help="policy.zip or its folder (default: the shipped policy)")
         p.add_argument("--reference", type=Path, help="a walking motion file to track")
         p.add_argument("--seconds", type=_positive, default=20.0)
-        p.add_argument("--seed", type=int, default=0)
+        p.add_argument("--seed", type=_seed, default=0)
         if name == "run":
             p.add_argument("--gui", action="store_true", help="show PyBullet's GUI (needs a display)")
             p.add_argument("--out", type=_out_path, help="save the executed joint angles")
@@ -508,31 +631,30 @@ def build_parser() -> argparse.ArgumentParser:
         else:
             p.add_argument("--episodes", type=_count, default=20)
             p.add_argument("--randomize", action="store_true", help="domain randomisation on")
-            p.add_argument("--obs-noise", type=float, default=0.0, help="observation noise (std)")
-            p.add_argument("--motor-strength", nargs="*", metavar="JOINT=SCALE", help="weaken motors, e.g. l_knee_pitch=0.5")
+            p.add_argument("--obs-noise", type=_scale, default=0.0, help="observation noise (std)")
+            p.add_argument("--motor-strength", type=_motor, nargs="*", metavar="JOINT=SCALE",
+                           help="weaken motors, e.g. l_knee_pitch=0.5")
             p.add_argument("--json", type=Path)
             p.set_defaults(func=cmd_walk_eval)
 
     p = data.add_parser("import-deepmimic", help="retarget DeepMimic motion files into a dataset")
     p.add_argument("files", type=Path, nargs="+")
-    p.add_argument("--out", type=Path, required=True)
     p.add_argument("--text", help="caption for every clip (default: from the file name, e.g. 'walk like a person')")
-    p.add_argument("--fps", type=_positive, default=50.0)
-    _add_shard_size(p)
+    p.add_argument("--fps", type=_fps, default=50.0)
+    _add_dataset_out(p)
     p.set_defaults(func=cmd_import_deepmimic)
     p = data.add_parser("import-csv", help="import CSV clips (time column + joints) into a dataset")
     p.add_argument("files", type=Path, nargs="+")
-    p.add_argument("--out", type=Path, required=True)
     p.add_argument("--text", required=True, help="caption for the clips")
     p.add_argument("--joint-map", type=Path, help="JSON object: their joint name -> ours")
-    p.add_argument("--fps", type=_positive, default=50.0)
-    _add_shard_size(p)
+    p.add_argument("--fps", type=_fps, default=50.0)
+    _add_dataset_out(p)
     p.set_defaults(func=cmd_import_csv)
 
     p = sub.add_parser("script", help="render an action script (JSON) into a motion")
     p.add_argument("file", type=Path)
     p.add_argument("--out", type=_out_path, required=True)
-    p.add_argument("--fps", type=_positive, default=50.0)
+    p.add_argument("--fps", type=_fps, default=50.0)
     p.add_argument("--text", help="text stored with the motion")
     _add_viz(p)
     p.set_defaults(func=cmd_script)
@@ -543,10 +665,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")
     p.add_argument("file", type=Path)
-    p.add_argument("--out", type=Path)
+    p.add_argument("--out", type=_image_path, help="image file (.png, .jpg, .pdf, .svg; default: FILE with .png)")
     p.add_argument("--filmstrip", action="store_true", help="draw the robot at six instants instead of joint curves")
     p.set_defaults(func=cmd_plot)
     return parser
+
+
+def _name(args: argparse.Namespace) -> str:
+    """The subcommand as typed: "data import-csv", "walk eval", "sample"."""
+    sub = getattr(args, f"{args.command}_command", None)
+    return f"{args.command} {sub}" if sub else args.command
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -556,10 +684,13 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except UnknownActionError as e:
-        print(f"textmotion {args.command}: refused: {e}", file=sys.stderr)
+        print(f"textmotion {_name(args)}: refused: {e}", file=sys.stderr)
         return 3
     except known as e:
-        print(f"textmotion {args.command}: error: {e}", file=sys.stderr)
+        print(f"textmotion {_name(args)}: error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # the file system said no (a full disk, a read-only folder): still one line
+        print(f"textmotion {_name(args)}: error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

@@ -78,7 +78,7 @@ def _parse_line(root: Path, raw: str, lineno: int) -> Entry:
     if not isinstance(d, dict) or ("file" not in d and "shard" not in d):
         raise DatasetError(f"{where}: a line needs 'file' (or 'shard' with 'start' and 'stop')")
     text = d.get("text")
-    texts = [text] if isinstance(text, str) else text
+    texts = [text] if isinstance(text, str) else text if isinstance(text, list) else None
     if not texts or not all(isinstance(t, str) and t.strip() for t in texts):
         raise DatasetError(f"{where}: missing text (a non-empty string or list of strings)")
     fps = d.get("fps")
@@ -141,12 +141,44 @@ def write_part(root: str | Path, start: int, clips: list[tuple[Motion, list[str]
     return [json.dumps(w | {"text": texts, "fps": m.fps, "tags": tags}) for (m, texts, tags), w in zip(clips, where)]
 
 
-def write_clips(clips: list[tuple[Motion, list[str], dict]], root: str | Path, shard_size: int | None = None) -> Path:
+WRITE_MODES = ("new", "overwrite", "append")
+
+
+def existing_lines(root: str | Path, mode: str = "new") -> list[str]:
+    """The manifest lines a write into ``root`` keeps, and so where its clip numbers start:
+    "new" refuses a folder that already holds a dataset, "overwrite" deletes its clips, shards
+    and manifest first, "append" keeps them all."""
+    if mode not in WRITE_MODES:
+        raise ValueError(f"mode must be one of {WRITE_MODES}, got {mode!r}")
+    root = Path(root)
+    if root.exists() and not root.is_dir():
+        raise DatasetError(f"{root} is a file; name a folder")
+    manifest = root / "manifest.jsonl"
+    if not manifest.exists():
+        return []
+    lines = [line for line in manifest.read_text(encoding="utf-8").splitlines() if line.strip()]
+    if mode == "new":
+        raise DatasetError(f"{root} already holds a dataset ({len(lines)} clips): --overwrite replaces it, "
+                           "--append adds to it")
+    if mode == "overwrite":
+        import shutil
+
+        for sub in ("clips", "shards"):
+            shutil.rmtree(root / sub, ignore_errors=True)
+        manifest.unlink()
+        return []
+    return lines
+
+
+def write_clips(clips: list[tuple[Motion, list[str], dict]], root: str | Path, shard_size: int | None = None,
+                mode: str = "new") -> Path:
     """A dataset folder from (motion, captions, tags): one file per clip, or shards of
-    ``shard_size`` clips; the manifest is written last."""
+    ``shard_size`` clips; the manifest is written last. ``mode``: see ``existing_lines``."""
+    kept = existing_lines(root, mode)
     step = shard_size or max(1, len(clips))
-    lines = [line for s in range(0, len(clips), step) for line in write_part(root, s, clips[s:s + step], bool(shard_size))]
-    atomic.write_text(Path(root) / "manifest.jsonl", "\n".join(lines) + "\n")
+    lines = [line for s in range(0, len(clips), step)
+             for line in write_part(root, len(kept) + s, clips[s:s + step], bool(shard_size))]
+    atomic.write_text(Path(root) / "manifest.jsonl", "\n".join(kept + lines) + "\n")
     return Path(root)
 
 

@@ -15,6 +15,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from .errors import TextMotionError
 from .robot import NUM_JOINTS
 
 FPS = 25.0
@@ -97,10 +98,13 @@ def load_evaluator(path: str | Path) -> MotionEncoder:
     from safetensors import safe_open
     from safetensors.torch import load_file
 
-    with safe_open(str(path), "pt") as f:
-        text_dim = int(f.metadata()["text_dim"])
-    model = MotionEncoder(text_dim)
-    model.load_state_dict(load_file(str(path)))
+    try:
+        with safe_open(str(path), "pt") as f:
+            text_dim = int(f.metadata()["text_dim"])
+        model = MotionEncoder(text_dim)
+        model.load_state_dict(load_file(str(path)))
+    except Exception as e:  # safetensors' own error types, a missing key, mismatched shapes
+        raise TextMotionError(f"{path}: not a textmotion evaluator ({type(e).__name__}: {str(e)[:80]})") from None
     return model.eval()
 
 

@@ -148,7 +148,7 @@ def default_caption(path: Path) -> str:
 
 
 def import_deepmimic(files: list[str | Path], out: str | Path, text: str | None = None, fps: float = 50.0,
-                     shard_size: int | None = None) -> tuple[Path, list[dict]]:
+                     shard_size: int | None = None, mode: str = "new") -> tuple[Path, list[dict]]:
     clips, reports = [], []
     for f in files:
         f = Path(f)
@@ -156,11 +156,11 @@ def import_deepmimic(files: list[str | Path], out: str | Path, text: str | None 
         motion, clipped = retarget_deepmimic(f, fps, caption)
         clips.append((motion, [caption], {"source": f.name, "split": "train"}))
         reports.append({"file": str(f), "frames": motion.num_frames, "seconds": motion.duration, "clipped": clipped})
-    return write_clips(clips, out, shard_size), reports
+    return write_clips(clips, out, shard_size, mode), reports
 
 
 def import_csv(files: list[str | Path], out: str | Path, joint_map: dict[str, str] | None, text: str,
-               fps: float = 50.0, shard_size: int | None = None) -> tuple[Path, list[dict]]:
+               fps: float = 50.0, shard_size: int | None = None, mode: str = "new") -> tuple[Path, list[dict]]:
     """CSV clips (a ``time`` column, then joint columns named as in ``joint_map`` or as the robot's)."""
     clips, reports = [], []
     for f in files:
@@ -170,4 +170,4 @@ def import_csv(files: list[str | Path], out: str | Path, joint_map: dict[str, st
         clips.append((projected, [text], {"source": Path(f).name, "split": "train"}))
         reports.append({"file": str(f), "frames": projected.num_frames, "seconds": projected.duration,
                         "clipped": report.per_joint_max_change})
-    return write_clips(clips, out, shard_size), reports
+    return write_clips(clips, out, shard_size, mode), reports

@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import zipfile
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -129,11 +130,16 @@ class Motion:
                     names = [str(n) for n in z["joint_names"]] if "joint_names" in z else list(JOINT_NAMES)
                     if "fps" not in z:
                         raise MotionError(f"{path}: missing key 'fps'")
+                    if z["fps"].shape != ():
+                        raise MotionError(f"{path}: 'fps' must be one number, got an array of shape {list(z['fps'].shape)}")
                     positions, fps = z["positions"], float(z["fps"])
                     text = str(z["text"]) if "text" in z else ""
                     metadata = json.loads(str(z["metadata"])) if "metadata" in z else {}
             elif suffix == ".json":
                 d = json.loads(path.read_text(encoding="utf-8"))
+                if not isinstance(d, dict):
+                    raise MotionError(f"{path}: a motion .json holds an object with 'fps' and 'positions', "
+                                      f"not a {type(d).__name__}")
                 names = d.get("joint_names", list(JOINT_NAMES))
                 positions, fps = np.asarray(d["positions"], dtype=np.float64), d["fps"]
                 text, metadata = d.get("text", ""), d.get("metadata", {})
@@ -141,9 +147,15 @@ class Motion:
                 positions, fps, names, text, metadata = _read_csv(path)
         except MotionError:
             raise
-        except (OSError, KeyError, ValueError, json.JSONDecodeError) as e:
-            raise MotionError(f"{path}: cannot read motion: {e}") from e
-        positions = _reorder(np.asarray(positions, dtype=np.float64), names, joint_map, path)
+        except (OSError, KeyError, ValueError, TypeError, EOFError, zipfile.BadZipFile) as e:
+            if "pickled" in str(e):  # numpy's words for a file that is not an .npz it wrote
+                e = "not a NumPy .npz archive"
+            raise MotionError(f"{path}: cannot read motion: {e or type(e).__name__}") from None
+        try:
+            positions = np.asarray(positions, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise MotionError(f"{path}: positions must be numbers (radians)") from None
+        positions = _reorder(positions, names, joint_map, path)
         try:
             return cls(positions, fps, text, metadata)
         except MotionError as e:

@@ -89,5 +89,7 @@ def load(path: str | Path) -> Any:
         return json.loads(path.read_text(encoding="utf-8"))
     except OSError as e:
         raise ScriptError(f"{path}: cannot read: {e.strerror}") from None
+    except UnicodeDecodeError:
+        raise ScriptError(f"{path}: not UTF-8 text (an action script is a JSON file)") from None
     except json.JSONDecodeError as e:
         raise ScriptError(f"{path}:{e.lineno}:{e.colno}: bad JSON: {e.msg}") from None

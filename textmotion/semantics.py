@@ -290,7 +290,8 @@ def _kick(q: _Q, side: str | None) -> list[str]:
     speed = np.diff(hip) * q.fps
     _need(f, hip.max() >= 0.9, f"{side} hip reaches >= 0.9")
     _need(f, speed.max() >= 2.5, f"{side} hip at >= 2.5 rad/s")
-    _need(f, _kicks(q, side) >= q.reps(1), f">= {q.reps(1)} kicks")
+    if q.count is not None:  # the table's kick says nothing of how many; a named count does
+        _need(f, _kicks(q, side) >= q.count, f">= {q.count} kicks")
     _need(f, np.ptp(q.leg(_other(side))[0]) < 0.4, f"{_other(side)} hip moves < 0.4")
     return f
 
@@ -315,7 +316,8 @@ def _step(q: _Q, side: str | None) -> list[str]:
     _need(f, lead < _first_above(other, 0.3), f"{side} hip passes 0.3 first")
     _need(f, knee.max() >= 0.25, f"{side} knee bends >= 0.25")
     _need(f, max(hip.max(), other.max()) < 1.0, "hips stay < 1.0")
-    _need(f, _steps(q) >= q.reps(1), f">= {q.reps(1)} steps")
+    if q.count is not None:
+        _need(f, _steps(q) >= q.count, f">= {q.count} steps")
     return f
 
 
@@ -380,7 +382,8 @@ def _bow(q: _Q, side: str | None) -> list[str]:
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     bowed = (lh >= 0.45) & (rh >= 0.45) & (lk <= 0.4) & (rk <= 0.4)
     _need(f, bowed.mean() >= 0.2, "hips >= 0.45 with knees <= 0.4 for >= 20% of the clip")
-    _need(f, _bows(q) >= q.reps(1), f">= {q.reps(1)} bows")
+    if q.count is not None:
+        _need(f, _bows(q) >= q.count, f">= {q.count} bows")
     _need(f, bowed.any() and q["neck_pitch"][bowed].mean() >= 0.2, "head down while bowed")
     return f
 

@@ -14,7 +14,7 @@ import math
 import os
 import time
 import tomllib
-from dataclasses import asdict, dataclass, field
+from dataclasses import MISSING, asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +23,7 @@ import torch
 from . import atomic
 from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
 from .diffusion.model import ModelConfig, MotionDiffusion
+from .errors import TextMotionError
 from .text import TextEncoder, check_compatible
 
 
@@ -48,13 +49,76 @@ class TrainConfig:
 
     @classmethod
     def from_toml(cls, path: str | Path) -> TrainConfig:
-        with open(path, "rb") as f:
-            d = tomllib.load(f)
-        model = ModelConfig.from_dict(d.pop("model", {}))
-        unknown = set(d) - set(cls.__dataclass_fields__)
-        if unknown:
-            raise ValueError(f"{path}: unknown settings {sorted(unknown)}")
-        return cls(**d, model=model)
+        """A recipe, read strictly: a syntax error, an unknown key at any level, a value of the
+        wrong type or out of range is a ``ConfigError`` naming the file and the key."""
+        try:
+            with open(path, "rb") as f:
+                d = tomllib.load(f)
+        except OSError as e:
+            raise ConfigError(f"{path}: cannot read: {e.strerror or e}") from None
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+            raise ConfigError(f"{path}: not valid TOML: {e}") from None
+        return cls.from_dict(d, str(path))
+
+    @classmethod
+    def from_dict(cls, d: dict, where: str = "config") -> TrainConfig:
+        model = d.get("model", {})
+        if not isinstance(model, dict):
+            raise ConfigError(f"{where}: [model] must be a table")
+        settings = {k: v for k, v in d.items() if k != "model"}
+        _check_fields(cls, settings, where, exclude={"model"})
+        _check_fields(ModelConfig, model, f"{where} [model]", exclude={"encoder", "kind_labels", "kind_count", "text_dim"})
+        cfg = cls(**settings, model=ModelConfig.from_dict(model))
+        for name, ok in (("steps", cfg.steps >= 1), ("batch_size", cfg.batch_size >= 1), ("lr", cfg.lr > 0),
+                         ("warmup", cfg.warmup >= 0), ("grad_accum", cfg.grad_accum >= 1),
+                         ("checkpoint_every", cfg.checkpoint_every >= 1), ("ema_decay", 0 <= cfg.ema_decay < 1),
+                         ("cond_drop", 0 <= cfg.cond_drop < 1), ("weight_decay", cfg.weight_decay >= 0),
+                         ("grad_clip", cfg.grad_clip > 0)):
+            if not ok:
+                raise ConfigError(f"{where}: {name} = {getattr(cfg, name)!r} is out of range")
+        if not cfg.model.dims or not all(isinstance(c, int) and c > 0 for c in cfg.model.dims):
+            raise ConfigError(f"{where} [model]: dims must be a list of positive integers, got {list(cfg.model.dims)}")
+        return cfg
+
+    @classmethod
+    def from_run(cls, out: str | Path) -> TrainConfig:
+        """The recipe a run folder was trained with (what ``--resume`` uses when no config is given)."""
+        state = Path(out) / "train_state.safetensors"
+        from safetensors import safe_open
+
+        try:
+            with safe_open(str(state), "pt") as f:
+                d = json.loads(f.metadata()["train_config"])
+        except Exception as e:  # a missing, truncated or foreign file: safetensors has its own errors
+            raise ConfigError(f"{state}: cannot read the run's saved recipe ({e}); give --config") from None
+        model = d.pop("model")
+        cfg = cls(**{k: v for k, v in d.items() if k in cls.__dataclass_fields__})
+        cfg.model = ModelConfig.from_dict(model)
+        return cfg
+
+
+class ConfigError(TextMotionError):
+    """A training recipe or option that cannot be used; the message names the file and key."""
+
+
+def _check_fields(cls, d: dict, where: str, exclude: set[str]) -> None:
+    """Every key of ``d`` a field of the dataclass ``cls``, of the type of its default."""
+    fields = {name: f for name, f in cls.__dataclass_fields__.items() if name not in exclude}
+    for key, value in d.items():
+        if key not in fields:
+            raise ConfigError(f"{where}: unknown setting {key!r}; known: {', '.join(sorted(fields))}")
+        f = fields[key]
+        default = f.default if f.default is not MISSING else f.default_factory()
+        if isinstance(default, bool) or isinstance(value, bool):
+            ok = type(value) is type(default)
+        elif isinstance(default, float):
+            ok = isinstance(value, (int, float))
+        elif isinstance(default, (tuple, list)):
+            ok = isinstance(value, list)
+        else:
+            ok = isinstance(value, type(default))
+        if not ok:
+            raise ConfigError(f"{where}: {key} must be a {type(default).__name__}, got {value!r}")
 
 
 class ClipBank:
@@ -212,7 +276,12 @@ def _distributed() -> tuple[int, int]:
 
 def _device(name: str | None) -> torch.device:
     if name:
-        return torch.device(name)
+        device = torch.device(name)
+        if device.type == "cuda" and not torch.cuda.is_available():
+            raise ConfigError(f"--device {name}: this machine has no CUDA device (this torch build: {torch.__version__})")
+        if device.type == "mps" and not torch.backends.mps.is_available():
+            raise ConfigError(f"--device {name}: MPS is not available here")
+        return device
     if torch.cuda.is_available():
         return torch.device("cuda", int(os.environ.get("LOCAL_RANK", "0")))
     return torch.device("cpu")
@@ -289,7 +358,8 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     import torch.distributed as dist
     from torch.nn.parallel import DistributedDataParallel
 
-    cfg = config or TrainConfig()
+    cfg = replace(config) if config else TrainConfig()  # the caller's config stays as it was
+    cfg.model = replace(cfg.model)
     out = Path(out)
     rank, world = _distributed()
     dev = _device(device)
@@ -299,7 +369,7 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     encoder = TextEncoder(text_encoder)
     sources = [data] if isinstance(data, (str, Path)) else list(data)
     if mix is not None and (len(mix) != len(sources) or min(mix) < 0 or sum(mix) <= 0):
-        raise ValueError(f"mix needs one non-negative share per dataset ({len(sources)}), got {mix}")
+        raise ConfigError(f"--mix needs one non-negative share per dataset ({len(sources)}), not all zero; got {mix}")
 
     if init is not None:
         model, init_config = MotionDiffusion.load(init)

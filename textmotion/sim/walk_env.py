@@ -28,6 +28,7 @@ import gymnasium as gym
 import numpy as np
 
 from .. import atomic
+from ..errors import TextMotionError
 from ..motion import Motion
 from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, urdf_path
 from ..semantics import zigzag
@@ -92,7 +93,7 @@ def stride(motion: Motion) -> Reference:
     hip = m.joint("l_hip_pitch").astype(np.float64)
     peaks = [end for _, end, size in zigzag(hip, 0.2) if size > 0]
     if len(peaks) < 2:
-        raise ValueError("the reference needs at least two strides of the left hip (is it a walk?)")
+        raise TextMotionError("the reference needs at least two strides of the left hip (is it a walk?)")
     a, b = peaks[len(peaks) // 2 - 1], peaks[len(peaks) // 2]
     q = m.positions[a:b].astype(np.float64)
     # close the loop: a generated stride rarely ends exactly where it began, and a jump in the

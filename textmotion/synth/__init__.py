@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import atomic
-from ..dataset import write_part
+from ..dataset import existing_lines, write_part
 from ..motion import Motion
 from . import everyday_kinds  # noqa: F401  (registers the everyday kinds beside the foundation's)
 from .kinds import KINDS, SPEED_FACTOR, Kind, Params
@@ -193,18 +193,21 @@ def _write_range(args: tuple[str, int, int, int, float, float, bool]) -> list[st
 
 def write_dataset(out: str | Path, num: int, seed: int = 0, heldout_share: float = 0.1,
                   fps: float = FPS, workers: int | None = None, progress: bool = True,
-                  shard_size: int | None = None) -> Path:
+                  shard_size: int | None = None, mode: str = "new") -> Path:
     """Write ``num`` clips and their ``manifest.jsonl`` into ``out``: one file per clip, or shards
     of ``shard_size`` clips. Clip i depends only on (seed, i), so the result is the same whatever
-    the number of workers."""
+    the number of workers; ``mode="append"`` adds clips n .. n+num-1 to a dataset of n clips
+    (``dataset.existing_lines``)."""
     from tqdm import tqdm
 
     out = Path(out)
+    lines: list[str] = existing_lines(out, mode)
     out.mkdir(parents=True, exist_ok=True)
     workers = workers or min(os.cpu_count() or 1, 8)
     chunk = shard_size or 250
-    jobs = [(str(out), seed, s, min(s + chunk, num), heldout_share, fps, bool(shard_size)) for s in range(0, num, chunk)]
-    lines: list[str] = []
+    first = len(lines)
+    jobs = [(str(out), seed, s, min(s + chunk, first + num), heldout_share, fps, bool(shard_size))
+            for s in range(first, first + num, chunk)]
     with tqdm(total=num, desc="synth", unit="clip", disable=not progress) as bar:
         if workers == 1:
             results = map(_write_range, jobs)
