@@ -135,3 +135,31 @@ def test_cli_sequence_and_edit(tmp_path, capsys):
                  "--out", str(tmp_path / "e.npz")]) == 0
     assert main(["edit", str(tmp_path / "s.npz"), "walk", "--out", str(tmp_path / "i.npz")]) == 0
     assert main(["edit", str(tmp_path / "s.npz"), "walk", "--keep", "wings", "--out", str(tmp_path / "x.npz")]) == 2
+
+
+@pytest.mark.parametrize("prompt, tracks", [
+    ("walk while waving", ["walk", "wave"]),
+    ("march and clap at the same time", ["march", "clap"]),
+    ("nod as you walk forward", ["nod", "walk forward"]),
+    ("walk forward whilst clapping your hands", ["walk forward", "clap your hands"]),
+    ("squat while looking up", ["squat", "look up"]),
+    ("wave goodbye", ["wave goodbye"]),
+])
+def test_simultaneous_actions_split_into_tracks(prompt, tracks):
+    from textmotion.understanding.tracks import split_tracks
+
+    assert split_tracks(prompt) == tracks
+
+
+def test_tracks_drive_their_own_joints_in_one_sample(model):
+    from textmotion.understanding.tracks import TrackConflict, assign_joints
+
+    (walk, wave), = [r.tracks for r in model.interpret("walk while waving with your right hand")]
+    assert set(BODY_PARTS["legs"]) <= set(walk["joints"]) and wave["joints"] == BODY_PARTS["right_arm"]
+    assert "l_shoulder_pitch" in walk["joints"]  # the walk keeps swinging the arm the wave leaves free
+    m = model.generate("walk while waving with your right hand", duration=4.0, seed=0)[0]
+    assert [t["kind"] for t in m.metadata["tracks"]] == ["walk", "wave"]
+    with pytest.raises(TrackConflict, match="r_shoulder_pitch"):
+        assign_joints([("wave", "wave", "right"), ("punch", "punch", "right")])
+    with pytest.raises(UnknownActionError, match="both need"):
+        model.generate("wave with your right hand while punching with your right hand")

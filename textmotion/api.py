@@ -127,12 +127,22 @@ class TextMotionModel:
 
         generator = torch.Generator(self.device)
         generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
-        pooled, tokens, pad = self._text_batch([text])
         b = num_samples
         k = km = None
         if known is not None:
             k = torch.as_tensor(np.asarray(known, dtype=np.float32), device=self.device)[None].expand(b, -1, -1)
             km = torch.as_tensor(np.asarray(known_mask, dtype=bool), device=self.device)[None].expand(b, -1, -1)
+        tracks = self.interpreter.read([text])[0].tracks
+        if tracks:  # "walk while waving": each track's text drives its joints at every step
+            from .robot import JOINT_NAMES
+
+            pooled, tokens, pad = self._text_batch([t["text"] for t in tracks])
+            masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in tracks], device=self.device)
+            raw = self.model.sample(pooled[:, None].expand(-1, b, -1), tokens[:, None].expand(-1, b, -1, -1),
+                                    pad[:, None].expand(-1, b, -1), frames, steps=steps, guidance=guidance,
+                                    sampler=sampler, generator=generator, known=k, known_mask=km, part_masks=masks)
+            return raw.cpu().numpy()
+        pooled, tokens, pad = self._text_batch([text])
         raw = self.model.sample(pooled.expand(b, -1), tokens.expand(b, -1, -1), pad.expand(b, -1), frames,
                                 steps=steps, guidance=guidance, sampler=sampler, generator=generator, known=k, known_mask=km)
         return raw.cpu().numpy()
@@ -200,6 +210,8 @@ class TextMotionModel:
             out = self._generate_one(segments[0], duration, num_samples, seed, guidance, steps, fps, sampler)
         for m in out:
             m.metadata["understanding"] = understanding
+            if len(readings) == 1 and readings[0].tracks:
+                m.metadata["tracks"] = readings[0].tracks
         return out
 
     def _segment_durations(self, segments: list[str], total: float | None, durations: list[float] | None) -> list[float]:

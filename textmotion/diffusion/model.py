@@ -197,16 +197,38 @@ class MotionDiffusion(nn.Module):
         log_seconds = (length.float() / self.config.fps).log()
         return loss + self.config.duration_weight * F.mse_loss(self.duration_head(clean_pooled)[:, 0], log_seconds)
 
+    def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None):
+        """The denoised prediction at one sampler step. With ``part_masks`` [K, J] the text
+        tensors carry a leading track dimension K and each track predicts its own joints: the
+        tracks are composed at every step (as in DiffCollage and STMC), so their timing and
+        balance come out of one sample instead of being pasted together afterwards."""
+        if part_masks is not None:
+            k, b = part_masks.shape[0], x.shape[0]
+            preds = self._x0(x.repeat(k, 1, 1), t.repeat(k), length.repeat(k), pooled.flatten(0, 1),
+                             tokens.flatten(0, 1), pad.flatten(0, 1), guidance).view(k, b, *x.shape[1:])
+            return (preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0)
+        if guidance == 1.0:
+            return self.denoise(x, t, length, pooled, tokens, pad)
+        b = x.shape[0]  # one batched pass for the conditional and unconditional predictions
+        drop = torch.cat([torch.zeros(b, dtype=torch.bool), torch.ones(b, dtype=torch.bool)]).to(x.device)
+        both = self.denoise(torch.cat([x, x]), torch.cat([t, t]), torch.cat([length, length]),
+                            torch.cat([pooled, pooled]), torch.cat([tokens, tokens]), torch.cat([pad, pad]), drop)
+        cond, uncond = both.chunk(2)
+        return uncond + guidance * (cond - uncond)
+
     @torch.inference_mode()
     def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 1.5,
                sampler: str = "dpmpp", generator: torch.Generator | None = None,
-               known: torch.Tensor | None = None, known_mask: torch.Tensor | None = None) -> torch.Tensor:
+               known: torch.Tensor | None = None, known_mask: torch.Tensor | None = None,
+               part_masks: torch.Tensor | None = None) -> torch.Tensor:
         """Motions [B, frames, J] in radians. ``frames`` is padded up to the UNet's multiple and the
         padding cut off. ``known``/``known_mask`` ([B, frames, J], radians and bool) fix parts of
-        the motion (inpainting): after each step the known entries are put back at that noise level."""
+        the motion (inpainting): after each step the known entries are put back at that noise level.
+        ``part_masks`` [K, J] (bool, each joint in one track): pooled [K, B, D], tokens [K, B, L, D]
+        and pad [K, B, L] hold K tracks' texts, each driving its joints (``_x0``)."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
-        b = pooled.shape[0]
+        b = pooled.shape[-2]
         n = -(-frames // self.frame_multiple) * self.frame_multiple
         device = pooled.device
         x = torch.randn((b, n, NUM_JOINTS), device=device, generator=generator)
@@ -216,17 +238,9 @@ class MotionDiffusion(nn.Module):
         s = SAMPLERS[sampler](self.schedule)
         s.set_timesteps(steps)
         length = torch.full((b,), frames, device=device)
-        guided = guidance != 1.0
         for i, t in enumerate(s.timesteps):
             tt = torch.full((b,), int(t), device=device, dtype=torch.long)
-            if guided:  # one batched pass for the conditional and unconditional predictions
-                drop = torch.cat([torch.zeros(b, dtype=torch.bool), torch.ones(b, dtype=torch.bool)]).to(device)
-                both = self.denoise(torch.cat([x, x]), torch.cat([tt, tt]), torch.cat([length, length]),
-                                    torch.cat([pooled, pooled]), torch.cat([tokens, tokens]), torch.cat([pad, pad]), drop)
-                cond, uncond = both.chunk(2)
-                x0 = uncond + guidance * (cond - uncond)
-            else:
-                x0 = self.denoise(x, tt, length, pooled, tokens, pad)
+            x0 = self._x0(x, tt, length, pooled, tokens, pad, guidance, part_masks)
             if known is not None:
                 x0 = torch.where(kmask, known_n, x0)
             x = s.step(x0, i, x)

@@ -1,0 +1,113 @@
+"""Actions at the same time ("walk while waving"): a segment's tracks and the joints each drives.
+
+``split_tracks`` cuts a segment at "while", "whilst", "as you", "at the same time as" and
+"... and ... at the same time"; ``assign_joints`` gives every joint to one track: each track's
+kind needs some joints (a wave its arm, a walk its legs, a nod the neck) and may also move
+others (a walk swings the arms); needed joints go to their track, and two tracks needing the
+same joint is a ``TrackConflict``; the joints no track needs follow the first track that moves
+them, the rest the first track.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+
+from ..errors import TextMotionError
+from .segments import BODY_PARTS
+
+_WHILE = re.compile(r"\s*,?\s*\b(?:while|whilst|as you|as you are|at the same time as|meanwhile|simultaneously with)\b\s*",
+                    re.I)
+_SAME_TIME = re.compile(r"\s*,?\s*\b(?:at the same time|simultaneously|together|all at once)\s*$", re.I)
+_AND = re.compile(r"\s+\band\b\s+", re.I)
+_GERUND = re.compile(r"^(\w+?)(e?)ing\b", re.I)
+
+
+class TrackConflict(TextMotionError):
+    pass
+
+
+def _arm(side: str | None) -> list[str]:
+    if side == "both":
+        return BODY_PARTS["arms"]
+    return BODY_PARTS["left_arm" if side == "left" else "right_arm"]
+
+
+def _leg_joints(side: str | None) -> list[str]:
+    s = "l" if side == "left" else "r"
+    return [f"{s}_hip_pitch", f"{s}_knee_pitch", f"{s}_ankle_pitch"]
+
+
+ARMS, LEGS, HEAD, WAIST = BODY_PARTS["arms"], BODY_PARTS["legs"], BODY_PARTS["head"], BODY_PARTS["waist"]
+SIDED_ARM = {"wave", "point", "punch", "salute", "scratch_head", "throw", "drink", "beckon", "raise", "lower", "bicep_curl"}
+BOTH_ARMS = {"reach_up", "clap", "swing_arms", "cross_arms", "box", "swim", "push", "hug"}
+WHOLE_LEGS = {"walk", "march", "run", "squat", "jump", "lunge", "tiptoe", "bounce", "sit_down", "stand_up", "step",
+              "kick", "stomp", "tap_foot", "balance"}
+# what a kind moves besides what it needs: a gait swings the arms, a jump swings them too
+ALSO = {"walk": ARMS, "march": ARMS, "run": ARMS, "jump": ARMS, "squat": ARMS, "sit_down": ARMS, "stand_up": ARMS,
+        "balance": ARMS, "row": LEGS, "bow": HEAD}
+
+
+def needed_joints(kind: str, side: str | None) -> list[str]:
+    """The joints an action of ``kind`` cannot do without."""
+    if kind in SIDED_ARM:
+        return _arm(side or "right")
+    if kind in BOTH_ARMS:
+        return ARMS
+    if kind in WHOLE_LEGS:
+        return LEGS
+    if kind in ("nod", "look"):
+        return HEAD
+    if kind in ("turn", "twist"):
+        return WAIST
+    if kind == "row":
+        return ARMS
+    if kind == "bow":
+        return LEGS
+    return ARMS + LEGS + HEAD + WAIST  # dance, idle, touch_toes: the whole body
+
+
+def split_tracks(segment: str) -> list[str]:
+    """'walk while waving' -> ['walk', 'wave']; 'march and clap at the same time' -> ['march', 'clap']."""
+    parts = [p for p in _WHILE.split(segment) if p.strip()]
+    if len(parts) == 1 and _SAME_TIME.search(segment):
+        parts = [p for p in _AND.split(_SAME_TIME.sub("", segment)) if p.strip()]
+    return [_imperative(p.strip(" ,.")) for p in parts]
+
+
+def _imperative(text: str) -> str:
+    """'waving your hand' -> 'wave your hand': a gerund after "while" read as the verb the
+    caption templates use (running -> run, dancing -> dance); other words stay as they are."""
+    m = _GERUND.match(text)
+    if not m:
+        return text
+    stem = m.group(1) + m.group(2)
+    for verb in (stem, stem + "e", stem[:-1]):
+        if verb in _verbs():
+            return verb + text[m.end():]
+    return text
+
+
+@lru_cache(maxsize=1)
+def _verbs() -> frozenset[str]:
+    from ..synth.phrasings import TEMPLATES
+
+    return frozenset(t.split()[0] for templates in TEMPLATES.values() for t in templates)
+
+
+def assign_joints(tracks: list[tuple[str, str, str | None]]) -> list[list[str]]:
+    """Joints per track for (text, kind, side) tracks; raises ``TrackConflict`` where two need the same."""
+    from ..robot import JOINT_NAMES
+
+    owner: dict[str, int] = {}
+    for i, (text, kind, side) in enumerate(tracks):
+        for j in needed_joints(kind, side):
+            if j in owner:
+                raise TrackConflict(f"{tracks[owner[j]][0]!r} and {text!r} both need {j}: this body can do them one "
+                                    "after the other ('then'), not at the same time")
+            owner[j] = i
+    for j in JOINT_NAMES:
+        if j not in owner:
+            movers = [i for i, (_, kind, _) in enumerate(tracks) if j in ALSO.get(kind, [])]
+            owner[j] = movers[0] if movers else 0
+    return [[j for j in JOINT_NAMES if owner[j] == i] for i in range(len(tracks))]
