@@ -45,13 +45,18 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
     rows, generated, reals, captions = [], [], [], []
     for i, (real, texts, tags) in enumerate(tqdm(cases, desc="eval", disable=not progress)):
         duration = float(np.clip(real.duration, 1.0, 10.0))
+        # allow_unknown: a held-out caption the understanding would refuse is still scored (and counted as refused)
         gen = model.generate(texts[0], duration=duration, seed=seed + i, steps=steps, guidance=guidance,
-                             fps=real.fps, sampler=sampler)[0]
+                             fps=real.fps, sampler=sampler, allow_unknown=True)[0]
         kind, side = tags["kind"], tags.get("side")
-        failed = semantics.check(gen, kind, side)
+        count = tags["count"] if tags.get("count_named") else None
+        failed = semantics.check(gen, kind, side, count)
         other = semantics.opposite_side(kind, side)
-        side_error = bool(failed) and other is not None and not semantics.check(gen, kind, other)
+        side_error = bool(failed) and other is not None and not semantics.check(gen, kind, other, count)
+        understood = gen.metadata["understanding"]
         row = {"kind": kind, "side": side, "text": texts[0], "passed": not failed, "failed": failed,
+               "refused": any(u["kind"] is None for u in understood),
+               "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
                "side_error": side_error, "real_passed": not semantics.check(real, kind, side),
                "projection_share": gen.metadata["projection"]["share_changed"],
                "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
@@ -82,7 +87,7 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
     groups = []
     for j, (real, texts, _) in enumerate(multi_cases):
         ms = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), num_samples=5, seed=10_000 + j,
-                            steps=steps, guidance=guidance, sampler=sampler)
+                            steps=steps, guidance=guidance, sampler=sampler, allow_unknown=True)
         groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
     # the real data against itself, on a random halving (the cases are sorted by kind)
     perm = np.random.default_rng(seed).permutation(len(real_f))
@@ -93,7 +98,9 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
         "semantic_accuracy": float(np.mean([r["passed"] for r in rows])),
         "real_semantic_accuracy": float(np.mean([r["real_passed"] for r in rows])),
         "side_error_rate": float(np.mean([r["side_error"] for r in rows if r["side"] is not None] or [0.0])),
-        "count_accuracy": float(np.mean([r["count"] == r["count_found"] for r in rows if "count" in r] or [float("nan")])),
+        "count_accuracy": _mean([r["count"] == r["count_found"] for r in rows if "count" in r]),
+        "refused": float(np.mean([r["refused"] for r in rows])),
+        "understood_kind": float(np.mean([r["understood_kind"] == r["kind"] for r in rows])),
         "r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, gen_f, pooled))),
         "real_r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, real_f, pooled))),
         "fid": evaluator.fid(real_f, gen_f),
@@ -109,6 +116,7 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
         rs = [r for r in rows if r["kind"] == k]
         kinds[k] = {"n": len(rs), "accuracy": float(np.mean([r["passed"] for r in rs])),
                     "side_errors": int(sum(r["side_error"] for r in rs)),
+                    "understood": float(np.mean([r["understood_kind"] == k for r in rs])),
                     "real_accuracy": float(np.mean([r["real_passed"] for r in rs]))}
     result = {"summary": summary, "kinds": kinds, "rows": rows}
     out.mkdir(parents=True, exist_ok=True)
@@ -117,15 +125,28 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
     return result
 
 
+def _mean(values: list) -> float | None:
+    """The mean, or None (JSON null) when there is nothing to average."""
+    return float(np.mean(values)) if values else None
+
+
+def _pct(value: float | None, digits: int = 1) -> str:
+    return "n/a (no such captions)" if value is None else f"{100 * value:.{digits}f}%"
+
+
 def to_markdown(result: dict) -> str:
     s = result["summary"]
-    lines = ["| kind | n | semantic accuracy | side errors | real data |", "|---|---|---|---|---|"]
+    lines = ["| kind | n | semantic accuracy | side errors | understood as the kind | real data |",
+             "|---|---|---|---|---|---|"]
     for k, v in result["kinds"].items():
-        lines.append(f"| {k} | {v['n']} | {100 * v['accuracy']:.0f}% | {v['side_errors']} | {100 * v['real_accuracy']:.0f}% |")
+        lines.append(f"| {k} | {v['n']} | {100 * v['accuracy']:.0f}% | {v['side_errors']} | {100 * v['understood']:.0f}% "
+                     f"| {100 * v['real_accuracy']:.0f}% |")
     lines += ["", "| metric | generated | real held-out |", "|---|---|---|",
               f"| semantic accuracy | {100 * s['semantic_accuracy']:.1f}% | {100 * s['real_semantic_accuracy']:.1f}% |",
               f"| side errors | {100 * s['side_error_rate']:.1f}% | |",
-              f"| count accuracy (captions naming a count) | {100 * s['count_accuracy']:.1f}% | |",
+              f"| count accuracy (captions naming a count) | {_pct(s['count_accuracy'])} | |",
+              f"| held-out captions refused by the understanding | {_pct(s['refused'], 2)} | |",
+              f"| held-out captions understood as their kind | {_pct(s['understood_kind'])} | |",
               f"| R-precision top-1 / top-3 | {s['r_precision']['top1']:.3f} / {s['r_precision']['top3']:.3f} | "
               f"{s['real_r_precision']['top1']:.3f} / {s['real_r_precision']['top3']:.3f} |",
               f"| FID (vs real held-out) | {s['fid']:.3f} | {s['real_fid_half_vs_half']:.3f} (half vs half) |",
