@@ -371,6 +371,26 @@ def cmd_sample(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    from .motion import Motion
+
+    motion = Motion.load(args.file)
+    if args.format == "bvh":
+        from .export.bvh import write_bvh
+
+        if args.out.suffix.lower() != ".bvh":
+            raise TextMotionError(f"--out {args.out}: a BVH file name ends in .bvh")
+        print(f"wrote {write_bvh(motion, args.out)}: {motion.num_frames} frames, Y-up, centimetres")
+    else:
+        from .export.mujoco import export_mujoco
+
+        if args.out.exists() and not args.out.is_dir():
+            raise TextMotionError(f"--out {args.out} is a file; MuJoCo export writes a folder")
+        model, trajectory = export_mujoco(motion, args.out)
+        print(f"wrote {model} and {trajectory} (qpos [{motion.num_frames}, 21])")
+    return 0
+
+
 def cmd_explain(args: argparse.Namespace) -> int:
     from .api import TextMotionModel
 
@@ -551,6 +571,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     p.set_defaults(func=cmd_understanding_fit)
+
+    p = sub.add_parser("export", help="write a motion for other tools: BVH (Blender) or MuJoCo (MJCF + qpos)")
+    p.add_argument("file", type=Path)
+    p.add_argument("--format", choices=["bvh", "mujoco"], required=True)
+    p.add_argument("--out", type=lambda t: _writable(Path(t)), required=True, help="a .bvh file, or a folder for mujoco")
+    p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("validate", help="check motions in PyBullet: limits, self-collision, ground, torque, balance")
     p.add_argument("files", type=Path, nargs="+")

@@ -1,0 +1,96 @@
+import numpy as np
+import pytest
+
+from textmotion.export.bvh import UNIT, write_bvh
+from textmotion.grounding import foot_skating, ground
+from textmotion.robot import forward_kinematics
+from textmotion.synth import sample_clip
+
+
+def _rot(axis: str, deg: np.ndarray) -> np.ndarray:
+    a = np.radians(deg)
+    c, s = np.cos(a), np.sin(a)
+    r = np.zeros(a.shape + (3, 3))
+    i, j = {"X": (1, 2), "Y": (2, 0), "Z": (0, 1)}[axis]
+    k = 3 - i - j
+    r[..., k, k] = 1
+    r[..., i, i], r[..., i, j], r[..., j, i], r[..., j, j] = c, -s, s, c
+    return r
+
+
+def _bvh_end_sites(path) -> dict[str, np.ndarray]:
+    """World positions [T, 3] of every End Site, by an independent reader (the bvh package) and
+    the BVH convention: world = parent @ translate(offset) @ rotations in channel order."""
+    from bvh import Bvh
+
+    with open(path) as f:
+        doc = Bvh(f.read())
+    frames = np.array(doc.frames, dtype=np.float64)
+    t = len(frames)
+    out = {}
+
+    def visit(node, rot, pos, col):
+        offset = np.array([float(v) for v in node["OFFSET"]])
+        pos = pos + np.einsum("tij,j->ti", rot, offset)
+        if node.value[0] == "End":  # an End Site: the point at the end of its parent
+            out[node.parent.name] = pos / UNIT
+            return col
+        for ch in doc.joint_channels(node.name):
+            if ch.endswith("position"):
+                pos = pos + np.eye(3)["XYZ".index(ch[0])] * frames[:, col, None]
+            else:
+                rot = rot @ _rot(ch[0], frames[:, col])
+            col += 1
+        for child in list(node.filter("JOINT")) + list(node.filter("End")):
+            col = visit(child, rot, pos, col)
+        return col
+
+    visit(doc.get_joint("pelvis"), np.broadcast_to(np.eye(3), (t, 3, 3)), np.zeros((t, 3)), 0)
+    assert len(doc.frames) == t and doc.frame_time > 0
+    return {k: np.stack([v[:, 2], v[:, 0], v[:, 1]], axis=1) for k, v in out.items()}  # back to robot axes
+
+
+@pytest.mark.parametrize("kind", ["walk", "squat", "wave"])
+def test_bvh_round_trip_matches_the_forward_kinematics(tmp_path, kind):
+    motion = sample_clip(np.random.default_rng(0), kind=kind).motion
+    path = write_bvh(motion, tmp_path / "m.bvh")
+    g = ground(motion)
+    fk = forward_kinematics(motion.positions, g.root_position, g.root_rotation)
+    sites = _bvh_end_sites(path)
+    for link, point in (("l_forearm", "l_hand"), ("r_forearm", "r_hand"), ("l_foot", "l_foot"), ("r_foot", "r_foot"),
+                        ("head", "head")):
+        assert np.abs(sites[link] - fk[point]).max() < 1e-3, point
+    if kind == "walk":
+        assert g.root_position[-1, 0] > 0.5  # the grounded root moves forward
+    if kind == "squat":
+        assert g.root_position[:, 2].min() < 0.65  # and goes down in a squat
+
+
+def test_grounded_feet_stand_on_the_floor_and_do_not_slide_when_still():
+    motion = sample_clip(np.random.default_rng(1), kind="squat").motion
+    g = ground(motion)
+    fk = forward_kinematics(motion.positions, g.root_position, g.root_rotation)
+    assert abs(min(fk["l_foot"][:, 2].min(), fk["r_foot"][:, 2].min())) < 0.07
+    assert foot_skating(motion, g) == 0.0
+
+
+def test_mujoco_export_loads_replays_and_keeps_the_limits(tmp_path):
+    mujoco = pytest.importorskip("mujoco")
+    from textmotion.export.mujoco import export_mujoco
+    from textmotion.robot import JOINT_NAMES, LOWER, UPPER
+
+    motion = sample_clip(np.random.default_rng(0), kind="walk").motion
+    xml, traj = export_mujoco(motion, tmp_path / "mj")
+    model = mujoco.MjModel.from_xml_path(str(xml))
+    assert model.nq == 21 and model.nu == 14
+    for i, name in enumerate(JOINT_NAMES):
+        np.testing.assert_allclose(model.jnt_range[model.joint(name).id], [LOWER[i], UPPER[i]], atol=1e-6)
+    data = mujoco.MjData(model)
+    qpos = np.load(traj)["qpos"]
+    g = ground(motion)
+    fk = forward_kinematics(motion.positions, g.root_position, g.root_rotation)
+    for t in range(0, motion.num_frames, 7):
+        data.qpos[:] = qpos[t]
+        mujoco.mj_forward(model, data)
+        for point in ("head", "l_hand", "r_hand", "l_foot", "r_foot"):
+            assert np.abs(data.site(point).xpos - fk[point][t]).max() < 1e-3, (t, point)

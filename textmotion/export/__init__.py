@@ -1,0 +1,1 @@
+"""Motions out to other tools: BVH (Blender, animation pipelines) and MuJoCo (MJCF and a qpos trajectory)."""

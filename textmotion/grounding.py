@@ -1,0 +1,84 @@
+"""The floating base a motion implies: where the pelvis must be so that the feet stand on the ground.
+
+A ``Motion`` holds joint angles only. ``ground(motion)`` derives, in the sagittal plane the joints
+move in, the pelvis height that puts the lowest sole corner on the floor and the forward position
+that keeps the supporting foot from sliding: the foot lower in the body frame supports, and of
+two feet on the floor the one not swinging against the body. The pelvis stays upright (pitch 0):
+tipping it is what balance needs, not what the joint angles say. Vectorised over frames with the
+forward kinematics. Flight is not modelled: some
+sole always touches the floor (a jump's push-off rises onto the toes, it does not leave the
+ground). ``foot_skating`` is the share of frames in which a foot within 5 cm of the floor slides
+faster than 0.5 m/s, the GMD figure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .motion import Motion
+from .robot import SOLE_CORNERS, link_transforms, load_robot
+
+CONTACT_HEIGHT = 0.05  # m: a foot this close to the floor is in contact (for skating)
+SKATE_SPEED = 0.5  # m/s: a foot in contact sliding faster than this skates
+SUPPORT_BLEND = 0.02  # m: over this height difference support passes from one foot to the other
+PLANTED_SPEED = 0.2  # m/s: a foot moving this fast against the body supports half as much
+
+
+@dataclass
+class Grounded:
+    """The floating base of a motion, per frame."""
+
+    root_position: np.ndarray  # [T, 3] pelvis origin in the world, m (x forward, z up)
+    root_pitch: np.ndarray  # [T] pelvis pitch about y, rad (positive tips the pelvis forward)
+    support: np.ndarray  # [T, 2] share of the left and right foot in supporting the body (rows sum to 1)
+
+    @property
+    def root_rotation(self) -> np.ndarray:
+        """[T, 3, 3] pelvis rotation matrices (pitch about y)."""
+        c, s = np.cos(self.root_pitch), np.sin(self.root_pitch)
+        r = np.zeros((len(c), 3, 3))
+        r[:, 0, 0], r[:, 0, 2], r[:, 1, 1], r[:, 2, 0], r[:, 2, 2] = c, s, 1.0, -s, c
+        return r
+
+
+def _feet(positions: np.ndarray, root_position=None, root_rotation=None) -> tuple[np.ndarray, np.ndarray]:
+    """Sole corners [T, 2, 4, 3] and foot rotations [T, 2, 3, 3] of (left, right)."""
+    robot = load_robot()
+    rot, pos = link_transforms(positions, root_position, root_rotation)
+    feet = [robot.link_index(f) for f in ("l_foot", "r_foot")]
+    corners = np.stack([pos[:, i, None] + np.einsum("tij,cj->tci", rot[:, i], SOLE_CORNERS) for i in feet], axis=1)
+    return corners, rot[:, feet]
+
+
+def ground(motion: Motion) -> Grounded:
+    """The pelvis pose per frame that stands ``motion`` on flat ground (see the module docstring)."""
+    q = motion.positions.astype(np.float64)
+    n = len(q)
+    zero = np.zeros((n, 3))
+    corners, _ = _feet(q, zero)
+    low = corners[..., 2].min(-1)  # [T, 2] lowest corner of each sole, body frame
+    centre = corners.mean(2)[..., 0]  # [T, 2] sole centres' x, body frame
+    speed = np.abs(np.gradient(centre, axis=0)) * motion.fps  # [T, 2] m/s relative to the body
+    # a foot supports when it is the lower one (within SUPPORT_BLEND) and is not swinging: of two
+    # feet on the floor, the one that moves against the body is the one that would slide
+    lowness = np.clip(1.0 - (low - low.min(1, keepdims=True)) / SUPPORT_BLEND, 0.0, 1.0)
+    weight = lowness / (1.0 + (speed / PLANTED_SPEED) ** 2) + 1e-9
+    support = weight / weight.sum(1, keepdims=True)
+    pitch = np.zeros(n)  # the pelvis stays upright: its pitch is the balance projection's business
+    height = -corners[..., 2].min(axis=(1, 2))  # the lowest corner on the floor
+    w = (support[1:] + support[:-1]) / 2
+    x = np.concatenate([[0.0], -np.cumsum((w * np.diff(centre, axis=0)).sum(1))])
+    return Grounded(np.stack([x, np.zeros(n), height], axis=1), pitch, support)
+
+
+def foot_skating(motion: Motion, grounded: Grounded | None = None) -> float:
+    """Share of frames in which a foot within ``CONTACT_HEIGHT`` of the floor slides faster than
+    ``SKATE_SPEED`` (horizontally)."""
+    g = grounded or ground(motion)
+    corners, _ = _feet(motion.positions.astype(np.float64), g.root_position, g.root_rotation)
+    centre = corners.mean(2)  # [T, 2, 3]
+    speed = np.linalg.norm(np.diff(centre[..., :2], axis=0), axis=-1) * motion.fps  # [T-1, 2]
+    near = corners[..., 2].min(-1)[1:] <= CONTACT_HEIGHT
+    return float((near & (speed > SKATE_SPEED)).any(1).mean()) if len(speed) else 0.0
