@@ -37,8 +37,10 @@ def time_generate(model: TextMotionModel, batch: int, steps: int, repeats: int) 
 def accuracy(model: TextMotionModel, cases: list, steps: int) -> float:
     ok = []
     for i, (real, texts, tags) in enumerate(cases):
-        m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i, steps=steps)[0]
-        ok.append(not semantics.check(m, tags["kind"], tags.get("side")))
+        m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i, steps=steps,
+                           allow_unknown=True)[0]
+        count = tags["count"] if tags.get("count_named") else None
+        ok.append(not semantics.check(m, tags["kind"], tags.get("side"), count))
     return float(np.mean(ok))
 
 

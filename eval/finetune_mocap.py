@@ -67,7 +67,8 @@ def main() -> None:
         real_f = evaluator.features(enc, [real.resample(evaluator.FPS).positions])[0]
         row = {"caption": text}
         for label, model in models.items():
-            gen = model.generate(text, duration=float(np.clip(real.duration, 1, 10)), num_samples=args.samples, seed=0)
+            gen = model.generate(text, duration=float(np.clip(real.duration, 1, 10)), num_samples=args.samples, seed=0,
+                                 allow_unknown=True)
             f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in gen])
             cos = f @ real_f / (np.linalg.norm(f, axis=1) * np.linalg.norm(real_f))
             dist = [np.linalg.norm(profile(m.resample(real.fps).positions) - profile(real.positions)) for m in gen]

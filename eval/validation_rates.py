@@ -43,7 +43,7 @@ def main() -> None:
         per_check = defaultdict(list)
         passed = []
         for i, (real, texts, tags) in enumerate(cases[kind]):
-            m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i)[0]
+            m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i, allow_unknown=True)[0]
             m.metadata["tags"] = {"kind": kind}
             report = validate(m)
             passed.append(report.passed)

@@ -94,3 +94,45 @@ def test_mujoco_export_loads_replays_and_keeps_the_limits(tmp_path):
         mujoco.mj_forward(model, data)
         for point in ("head", "l_hand", "r_hand", "l_foot", "r_foot"):
             assert np.abs(data.site(point).xpos - fk[point][t]).max() < 1e-3, (t, point)
+
+
+BLENDER_SCRIPT = """
+import builtins, json, sys
+_open = builtins.open  # Debian's Blender 3.4 BVH importer opens files with mode "rU", gone in Python 3.11
+builtins.open = lambda f, mode="r", *a, **k: _open(f, mode.replace("U", ""), *a, **k)
+import bpy
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.import_anim.bvh(filepath=sys.argv[-2], global_scale=0.01, frame_start=1, use_fps_scale=False)
+arm = [o for o in bpy.context.scene.objects if o.type == "ARMATURE"][0]
+out = {}
+for f in (1, 40, 90):
+    bpy.context.scene.frame_set(f)
+    out[f] = {b.name: list(arm.matrix_world @ b.head) for b in arm.pose.bones}
+open(sys.argv[-1], "w").write(json.dumps(out))
+"""
+
+
+@pytest.mark.slow
+def test_blender_imports_the_bvh_with_its_bones_where_our_links_are(tmp_path):
+    import json
+    import shutil
+    import subprocess
+
+    if shutil.which("blender") is None:
+        pytest.skip("Blender is not installed (Debian: apt-get install blender)")
+    from textmotion.robot import link_transforms, load_robot
+
+    motion = sample_clip(np.random.default_rng(0), kind="walk").motion
+    write_bvh(motion, tmp_path / "walk.bvh")
+    (tmp_path / "import.py").write_text(BLENDER_SCRIPT)
+    subprocess.run(["blender", "-b", "--python", str(tmp_path / "import.py"), "--", str(tmp_path / "walk.bvh"),
+                    str(tmp_path / "heads.json")], check=True, capture_output=True, timeout=300)
+    heads = json.loads((tmp_path / "heads.json").read_text())
+    g = ground(motion)
+    _, pos = link_transforms(motion.positions, g.root_position, g.root_rotation)
+    names = [link.name for link in load_robot().links]
+    for frame, bones in heads.items():
+        for name, head in bones.items():
+            p = pos[int(frame) - 1, names.index(name)]
+            # Blender is Z-up and its BVH importer faces the figure along -Y: (x, y, z) = robot (y, -x, z)
+            assert np.abs(np.array(head) - [p[1], -p[0], p[2]]).max() < 1e-3, (frame, name)

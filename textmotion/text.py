@@ -22,7 +22,8 @@ from .errors import TextMotionError
 
 DEFAULT_NAME = "all-MiniLM-L6-v2"
 DEFAULT_SHA256 = "53aa51172d142c89d9012cce15ae4d6cc0ca6895895114379cacb4fab128d9db"
-MAX_TOKENS = 32  # captions are short; longer prompts are truncated
+MAX_TOKENS = 32  # captions are short: the encoder reads 32 tokens (the API refuses longer segments)
+RECENT = 256  # embeddings kept in memory besides the on-disk cache
 
 
 class TextEncoderError(TextMotionError):
@@ -152,6 +153,7 @@ class TextEncoder:
         self._bert: _Bert | None = None
         self._tokenizer = None
         self._counter = None
+        self._recent: dict[str, Embedding] = {}  # the last RECENT embeddings, in memory
 
     def _load(self) -> None:
         if self._bert is None:
@@ -181,20 +183,29 @@ class TextEncoder:
         out: list[Embedding | None] = [None] * len(texts)
         missing = []
         for i, text in enumerate(texts):
+            if text in self._recent:  # a prompt is read by the understanding, then sampled: one file read
+                out[i] = self._recent[text]
+                continue
             path = self._cache_path(text)
             if use_cache and path.exists():
                 with np.load(path) as z:
                     if str(z["text"]) == text:
-                        out[i] = Embedding(z["pooled"], z["tokens"])
+                        out[i] = self._remember(text, Embedding(z["pooled"], z["tokens"]))
                         continue
             missing.append(i)
         for start in range(0, len(missing), 256):
             chunk = missing[start:start + 256]
             for i, emb in zip(chunk, self._encode([texts[i] for i in chunk])):
-                out[i] = emb
+                out[i] = self._remember(texts[i], emb)
                 if use_cache:
                     self._store(texts[i], emb)
         return out  # type: ignore[return-value]
+
+    def _remember(self, text: str, emb: Embedding) -> Embedding:
+        if len(self._recent) >= RECENT:
+            self._recent.pop(next(iter(self._recent)))  # the oldest first
+        self._recent[text] = emb
+        return emb
 
     def _store(self, text: str, emb: Embedding) -> None:
         from . import atomic
