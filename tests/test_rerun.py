@@ -6,7 +6,7 @@ from textmotion.cli import main
 from textmotion.robot import JOINT_NAMES
 from textmotion.sim.validate import validate
 from textmotion.synth import sample_clip
-from textmotion.viz.rerun import log_motions
+from textmotion.viz.rerun import LIMB_OF, log_motions
 
 
 def _chunks(path):
@@ -35,14 +35,15 @@ def test_recording_has_robot_joint_series_prompt_and_checks(recording):
         assert any(p.startswith(f"/sample_{i}/humanoid14/visual_geometries") for p in chunks), "URDF geometry"
         assert f"/sample_{i}/com" in chunks and f"/sample_{i}/support" in chunks
         for name in JOINT_NAMES:
-            assert f"/sample_{i}/joints/{name}" in chunks
-            assert f"/sample_{i}/joints/limits/{name}_lower" in chunks
+            assert f"/sample_{i}/joints/{LIMB_OF[name]}/{name}" in chunks
+            assert f"/sample_{i}/joints/{LIMB_OF[name]}/limits/{name}_lower" in chunks
+    assert "/validation_table" in chunks
 
 
 def test_joint_series_have_one_value_per_frame_over_the_motion(recording):
     _, motions, chunks = recording
     for i, m in enumerate(motions):
-        batches = [b for b in chunks[f"/sample_{i}/joints/l_shoulder_pitch"] if "time" in b.schema.names]
+        batches = [b for b in chunks[f"/sample_{i}/joints/left_arm/l_shoulder_pitch"] if "time" in b.schema.names]
         values = np.concatenate([np.concatenate(b.column("Scalars:scalars").to_pylist()) for b in batches])
         times = np.concatenate([np.asarray(b.column("time").cast("int64").to_pylist()) for b in batches]) / 1e9
         assert len(values) == m.num_frames
@@ -57,6 +58,15 @@ def test_robot_transforms_change_over_time(recording):
     quats = [q for b in batches for q in b.column([n for n in b.schema.names if "quaternion" in n.lower()][0]).to_pylist()]
     assert len(quats) == motions[0].num_frames
     assert len({tuple(np.round(np.ravel(q), 4)) for q in quats}) > 10
+
+
+def test_the_robot_goes_down_in_a_squat(tmp_path):
+    squat = sample_clip(np.random.default_rng(0), kind="squat").motion
+    log_motions([squat], path=tmp_path / "squat.rrd")
+    batches = [b for b in _chunks(tmp_path / "squat.rrd")["/sample_0/root"] if "time" in b.schema.names]
+    name = [n for n in batches[0].schema.names if "translation" in n.lower()][0]
+    heights = np.array([np.ravel(t)[2] for b in batches for t in b.column(name).to_pylist()])
+    assert len(heights) == squat.num_frames and heights.max() - heights.min() > 0.15
 
 
 def test_cli_records_and_never_spawns_without_a_display(tmp_path, monkeypatch, capsys):

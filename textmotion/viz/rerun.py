@@ -11,12 +11,21 @@ from pathlib import Path
 
 import numpy as np
 
+from ..grounding import ground
 from ..motion import Motion, MotionError
 from ..robot import (JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, sole_corners,
                      urdf_path)
 
 SPACING = 0.9  # metres between samples shown side by side (along y)
 TIMELINE = "time"
+# the joint plots, one view per limb: each joint with only its own limits
+LIMBS = {
+    "legs": [n for n in JOINT_NAMES if "hip" in n or "knee" in n or "ankle" in n],
+    "left_arm": ["l_shoulder_pitch", "l_shoulder_yaw", "l_elbow_pitch"],
+    "right_arm": ["r_shoulder_pitch", "r_shoulder_yaw", "r_elbow_pitch"],
+    "torso_and_head": ["waist_yaw", "neck_pitch"],
+}
+LIMB_OF = {name: limb for limb, names in LIMBS.items() for name in names}
 
 
 def can_spawn() -> bool:
@@ -24,20 +33,31 @@ def can_spawn() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) and not os.environ.get("CI")
 
 
-def _blueprint(n: int, validated: bool):
+def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray]):
     import rerun.blueprint as rrb
 
-    plots = [rrb.TimeSeriesView(origin=f"sample_{i}/joints", name=f"joints, sample {i}") for i in range(n)]
-    side = [rrb.TextDocumentView(origin="prompt", name="prompt")]
+    n = len(motions)
+    limb_views = [rrb.TimeSeriesView(origin=f"sample_{i}/joints/{limb}", name=f"{limb.replace('_', ' ')}"
+                                     + (f", sample {i}" if n > 1 else "")) for i in range(n) for limb in LIMBS]
+    side = [rrb.TextDocumentView(origin="prompt", name="prompt and understanding")]
     if validated:
-        side.append(rrb.TextLogView(origin="validation", name="validation"))
+        side.append(rrb.TextDocumentView(origin="validation_table", name="validation"))
+        side.append(rrb.TextLogView(origin="validation", name="validation events"))
+    # a camera that frames every sample's whole body over its whole path, from the front-left
+    path = np.concatenate(roots)
+    lo, hi = path.min(0) - [0.4, 0.5, STANDING_PELVIS_HEIGHT], path.max(0) + [0.4, 0.5, 0.8]
+    centre = (lo + hi) / 2
+    size = float(np.max(hi - lo))
+    eye = rrb.EyeControls3D(position=centre + np.array([1.6, 1.2, 0.5]) * max(size, 1.6), look_target=centre,
+                            eye_up=[0.0, 0.0, 1.0])
+    robot = rrb.Spatial3DView(origin="/", name="robot", contents=["+ /**", "- /sample_*/joints/**"], eye_controls=eye)
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Vertical(rrb.Spatial3DView(origin="/", name="robot", contents=["+ /**", "- /sample_*/joints/**"]),
-                         *side, row_shares=[3] + [1] * len(side)),
-            rrb.Tabs(*plots) if n > 1 else plots[0],
+            rrb.Vertical(robot, *side, row_shares=[4] + [1] * len(side)),
+            rrb.Grid(*limb_views) if n == 1 else rrb.Tabs(*limb_views),
             column_shares=[3, 2]),
-        collapse_panels=True)
+        rrb.TimePanel(timeline=TIMELINE, play_state="playing", loop_mode="all"),
+        collapse_panels=False)
 
 
 def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
@@ -48,11 +68,13 @@ def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
     tree = UrdfTree.from_file_path(urdf_path(), entity_path_prefix=prefix, frame_prefix=f"{prefix}/",
                                    static_transform_entity_path=f"{prefix}/tf_static")
     tree.log_urdf_to_recording(rec)
-    offset = np.array([0.0, -SPACING * i, STANDING_PELVIS_HEIGHT])
-    # place this sample's root frame in the world, beside the others
-    rec.log(f"{prefix}/root", rr.Transform3D(translation=offset, parent_frame="tf#/", child_frame=f"{prefix}/pelvis"),
-            static=True)
+    offset = np.array([0.0, -SPACING * i, 0.0])
+    # this sample's pelvis in the world, beside the others, where the grounded motion puts it (a
+    # squat goes down, a walk moves forward)
+    root = ground(motion).root_position + offset
     times = rr.TimeColumn(TIMELINE, duration=motion.times)
+    rec.log(f"{prefix}/root", rr.Transform3D(parent_frame="tf#/", child_frame=f"{prefix}/pelvis"), static=True)
+    rec.send_columns(f"{prefix}/root", indexes=[times], columns=rr.Transform3D.columns(translation=root))
     for joint in tree.joints():
         if joint.joint_type == "fixed":
             continue
@@ -60,19 +82,49 @@ def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
         rec.send_columns(f"{prefix}/transforms/{joint.name}", indexes=[times],
                          columns=joint.compute_transform_columns(values, clamp=False))
     for j, name in enumerate(JOINT_NAMES):
-        path = f"{prefix}/joints/{name}"
+        path = f"{prefix}/joints/{LIMB_OF[name]}/{name}"
         rec.log(path, rr.SeriesLines(names=name, widths=2.0), static=True)
         rec.send_columns(path, indexes=[times], columns=rr.Scalars.columns(scalars=motion.positions[:, j].astype(np.float64)))
         for bound, value in (("lower", LOWER[j]), ("upper", UPPER[j])):
-            limit = f"{prefix}/joints/limits/{name}_{bound}"
+            limit = f"{prefix}/joints/{LIMB_OF[name]}/limits/{name}_{bound}"
             rec.log(limit, rr.SeriesLines(names=f"{name} {bound} limit", colors=[150, 150, 150], widths=0.5), static=True)
             rec.send_columns(limit, indexes=[rr.TimeColumn(TIMELINE, duration=motion.times[[0, -1]])],
                              columns=rr.Scalars.columns(scalars=[float(value)] * 2))
     if validation is not None:
-        _log_validation(rec, prefix, i, motion, validation, offset)
+        _log_validation(rec, prefix, i, motion, validation, root)
 
 
-def _log_validation(rec, prefix: str, i: int, motion: Motion, report, offset: np.ndarray) -> None:
+def _validation_table(reports: list) -> str:
+    """Markdown: every check of every sample with its figures, failures in bold."""
+    lines = ["| sample | check | result | figures |", "|---|---|---|---|"]
+    for i, report in enumerate(reports):
+        for c in report.checks:
+            result = "pass" if c.passed else "**FAIL**"
+            lines.append(f"| {i} | {c.name} | {result} | {c.summary} |")
+        lines.append(f"| {i} | **all** | {'pass' if report.passed else '**FAIL**'} | |")
+    return "\n".join(lines)
+
+
+def _prompt_document(motions: list[Motion]) -> str:
+    """Markdown: the prompt, what it was understood as, and the segments."""
+    m = motions[0]
+    lines = [f"## {m.text or '(no text)'}", ""]
+    for r in m.metadata.get("understanding", []):
+        if r.get("kind") is None:
+            lines.append(f"- **{r['text']}**: refused, {r.get('why', '')}")
+            continue
+        mods = ", ".join(str(v) for v in (r.get("side"), f"{r['count']} times" if r.get("count") else None,
+                                          r.get("tempo"), r.get("size")) if v)
+        tracks = "; ".join(f"{t['kind']} on {len(t['joints'])} joints" for t in r.get("tracks", []))
+        lines.append(f"- **{r['text']}**: {r['kind']}" + (f" ({mods})" if mods else "") + (f", at the same time: {tracks}"
+                                                                                           if tracks else ""))
+    for seg in m.metadata.get("segments", []):
+        lines.append(f"- segment *{seg['text']}*: {seg['start_frame'] / m.fps:.2f}-{seg['end_frame'] / m.fps:.2f} s")
+    lines.append(f"\n{m.duration:.2f} s at {m.fps:g} fps; {len(motions)} sample{'s' if len(motions) > 1 else ''}")
+    return "\n".join(lines)
+
+
+def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.ndarray) -> None:
     import rerun as rr
 
     level = rr.TextLogLevel.INFO if report.passed else rr.TextLogLevel.WARN
@@ -81,13 +133,13 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, offset: np
                                          level=rr.TextLogLevel.INFO if check.passed else rr.TextLogLevel.ERROR), static=True)
     rec.log("validation", rr.TextLog(f"sample {i}: {'PASS' if report.passed else 'FAIL'}", level=level), static=True)
     # centre of mass over time, with the frames where links collide marked
-    com = forward_kinematics(motion.positions)["com"] - np.array([0, 0, STANDING_PELVIS_HEIGHT]) + offset
+    com = forward_kinematics(motion.positions, root)["com"]
     times = rr.TimeColumn(TIMELINE, duration=motion.times)
     rec.send_columns(f"{prefix}/com", indexes=[times],
                      columns=rr.Points3D.columns(positions=com).partition([1] * len(com)))
     rec.log(f"{prefix}/com", rr.Points3D.from_fields(radii=0.03, colors=[255, 200, 0]), static=True)
     # the support polygon: both soles' outlines under the centre of mass, frame by frame
-    soles = _sole_outlines(motion) + offset - np.array([0, 0, STANDING_PELVIS_HEIGHT])
+    soles = _sole_outlines(motion) + (root - np.array([0, 0, STANDING_PELVIS_HEIGHT]))[:, None, None]
     rec.send_columns(f"{prefix}/support", indexes=[times],
                      columns=rr.LineStrips3D.columns(strips=soles.reshape(-1, 5, 3)).partition([2] * len(soles)))
     rec.log(f"{prefix}/support", rr.LineStrips3D.from_fields(colors=[255, 200, 0], radii=0.005), static=True)
@@ -123,15 +175,18 @@ def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bo
     if spawn and not can_spawn():
         raise MotionError("--rerun-spawn needs a display (and is never done on CI); use --rerun out.rrd and open it later")
     rec = rr.RecordingStream(name)
-    blueprint = _blueprint(len(motions), validation is not None)
+    roots = [ground(m).root_position + [0.0, -SPACING * i, 0.0] for i, m in enumerate(motions)]
+    blueprint = _blueprint(motions, validation is not None, roots)
     if path is not None:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         rec.save(path, default_blueprint=blueprint)
     if spawn:
         rec.spawn(default_blueprint=blueprint)
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    texts = sorted({m.text for m in motions if m.text})
-    rec.log("prompt", rr.TextDocument("\n".join(texts) or "(no text)"), static=True)
+    rec.log("prompt", rr.TextDocument(_prompt_document(motions), media_type=rr.MediaType.MARKDOWN), static=True)
+    if validation:
+        rec.log("validation_table", rr.TextDocument(_validation_table(validation), media_type=rr.MediaType.MARKDOWN),
+                static=True)
     for i, m in enumerate(motions):
         _log_sample(rec, i, m, validation[i] if validation else None)
     rec.flush()
