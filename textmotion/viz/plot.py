@@ -36,15 +36,15 @@ def plot_motion(motions: Motion | list[Motion], out: str | Path) -> Path:
     return out
 
 
-def _skeleton(q) -> list:
-    """Line segments of the robot (link origins joined parent to child) for one pose."""
+def _skeleton(q, root) -> list:
+    """Line segments of the robot (link origins joined parent to child) for one pose, the pelvis at ``root``."""
     from ..robot import forward_kinematics, link_transforms, load_robot
 
     robot = load_robot()
-    _, pos = link_transforms(q)
+    _, pos = link_transforms(q, root)
     index = {link.name: i for i, link in enumerate(robot.links)}
     segments = [(pos[0, index[j.parent]], pos[0, index[j.child]]) for j in robot.joints]
-    fk = forward_kinematics(q)
+    fk = forward_kinematics(q, root)
     for end, link in (("l_hand", "l_forearm"), ("r_hand", "r_forearm"), ("l_foot", "l_foot"), ("r_foot", "r_foot"),
                       ("head", "head")):
         segments.append((pos[0, index[link]], fk[end][0]))
@@ -52,30 +52,36 @@ def _skeleton(q) -> list:
 
 
 def plot_filmstrip(motion: Motion, out: str | Path, frames: int = 6) -> Path:
-    """The robot drawn at ``frames`` instants, seen from the side (x-z) and the front (y-z)."""
+    """The robot drawn at ``frames`` instants, seen from the side (x-z) and the front (y-z), standing
+    on the floor where the grounded motion puts it (``grounding.ground``: down in a squat; each
+    view is centred on the pelvis, whose forward travel is printed)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
+    from ..grounding import ground
+
+    root = ground(motion).root_position
     times = np.linspace(0, motion.num_frames - 1, frames).astype(int)
     fig, axes = plt.subplots(2, frames, figsize=(2.2 * frames, 5.6), sharey=True)
     for k, t in enumerate(times):
         for row, (axis, label) in enumerate(((0, "side (x forward)"), (1, "front (y left)"))):
             ax = axes[row, k]
-            for a, b in _skeleton(motion.positions[t]):
+            for a, b in _skeleton(motion.positions[t], root[t]):
                 side = "tab:blue" if a[1] > 0.01 or b[1] > 0.01 else "tab:red" if a[1] < -0.01 or b[1] < -0.01 else "0.3"
                 ax.plot([a[axis], b[axis]], [a[2], b[2]], color=side, lw=3, solid_capstyle="round")
             ax.axhline(0, color="0.6", lw=1)
-            ax.set_xlim(-0.7, 0.7)
+            centre = root[t, axis]
+            ax.set_xlim(centre - 0.7, centre + 0.7)
             ax.set_ylim(-0.05, 1.7)
             ax.set_aspect("equal")
             ax.set_xticks([])
             if k == 0:
                 ax.set_ylabel(label)
             if row == 0:
-                ax.set_title(f"{motion.times[t]:.1f} s", fontsize=9)
+                ax.set_title(f"{motion.times[t]:.1f} s, x {root[t, 0]:+.2f} m", fontsize=9)
     fig.suptitle(f"{motion.text or 'motion'}  (blue: left, red: right)", fontsize=11)
     fig.tight_layout()
     out = Path(out)
