@@ -264,9 +264,19 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
-    from .viz.rerun import view
+    from .viz.rerun import recording_of, view
 
-    view(args.file)
+    if args.screenshot is None:
+        view(args.file)
+        return 0
+    import tempfile
+
+    from .viz.screenshot import screenshot
+
+    with tempfile.TemporaryDirectory() as folder:
+        # a motion file is recorded paused, so the picture shows --time; a recording plays as it was saved
+        out = screenshot(recording_of(args.file, Path(folder), play=False), args.screenshot, at=args.time)
+    print(f"wrote {out}")
     return 0
 
 
@@ -685,8 +695,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_viz(p)
     p.set_defaults(func=cmd_script)
 
-    p = sub.add_parser("view", help="open a motion file or .rrd recording in the Rerun viewer")
+    p = sub.add_parser("view", help="open a motion file or .rrd recording in the Rerun viewer, or save a screenshot")
     p.add_argument("file", type=Path)
+    p.add_argument("--screenshot", type=_suffixed(".png", what="a screenshot is a .png file"),
+                   help="render the viewer headless (Rerun's web viewer in Chromium) and save it here")
+    p.add_argument("--time", type=_scale, help="with --screenshot: the time cursor, seconds")
     p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")

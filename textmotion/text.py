@@ -174,6 +174,10 @@ class TextEncoder:
             self._counter.no_truncation()
         return len(self._counter.encode(text).ids)
 
+    def uncached(self, texts: list[str]) -> list[str]:
+        """The texts ``encode`` would have to run the encoder for."""
+        return [t for t in texts if t not in self._recent and not self._cache_path(t).exists()]
+
     def _cache_path(self, text: str) -> Path:
         key = hashlib.sha256(text.encode("utf-8")).hexdigest()[:32]
         return cache_dir() / "embeddings" / self.info.sha256[:16] / f"{key}.npz"

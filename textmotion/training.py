@@ -132,8 +132,9 @@ class ClipBank:
         unique = sorted({t for texts in self.captions for t in texts})
         index = {t: i for i, t in enumerate(unique)}
         self.caption_ids = [[index[t] for t in texts] for texts in self.captions]
-        if progress:
-            print(f"encoding {len(unique)} captions (cached after the first run)", flush=True)
+        missing = len(encoder.uncached(unique)) if progress else 0
+        if missing:
+            print(f"encoding {missing} captions ({len(unique) - missing} cached)", flush=True)
         embs = encoder.encode(unique)
         self.pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
         length = min(max_tokens, max(len(e.tokens) for e in embs))

@@ -80,7 +80,9 @@ class _Sim:
     """A PyBullet DIRECT world with the robot and a ground plane; joints mapped by name."""
 
     def __init__(self, fixed: bool, floor: bool = True):
-        import pybullet as pb
+        from . import pybullet
+
+        pb = pybullet()
 
         self.pb = pb
         self.client = pb.connect(pb.DIRECT)
@@ -262,7 +264,9 @@ def is_locomotion(motion: Motion) -> bool:
 
 
 def check_standing(motion: Motion) -> CheckResult:
-    import pybullet as pb
+    from . import pybullet
+
+    pb = pybullet()
 
     heights, tilts, outside, fell_at = [], [], 0, None
     samples = 0
@@ -318,8 +322,9 @@ def replay_gui(motion: Motion) -> None:
     import os
     import time
 
-    import pybullet as pb
+    from . import pybullet
 
+    pb = pybullet()
     if not os.environ.get("DISPLAY"):
         raise MotionError("--gui needs a display (DISPLAY is not set)")
     client = pb.connect(pb.GUI)

@@ -157,7 +157,9 @@ class WalkTrackEnv(gym.Env):
     def __init__(self, reference: Motion | list[Motion] | None = None, randomize: bool = False, obs_noise: float = 0.0,
                  episode_seconds: float = 20.0, motor_strength: dict[str, float] | None = None,
                  randomization: Randomization | None = None, render_mode: str | None = None):
-        import pybullet as pb
+        from . import pybullet
+
+        pb = pybullet()
 
         self.pb = pb
         if reference is None:

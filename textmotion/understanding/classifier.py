@@ -138,8 +138,9 @@ def fit(encoder: TextEncoder, cfg: FitConfig | None = None, progress: bool = Tru
     torch.manual_seed(cfg.seed)
     labels = sorted(KINDS) + list(REASONS)
     parts = {part: _examples(part, cfg, rng) for part in ("train", "heldout")}
-    if progress:
-        print(f"embedding {sum(len(t) for t, _ in parts.values())} prompts (cached after the first run)", flush=True)
+    missing = len(encoder.uncached(sorted({t for texts, _ in parts.values() for t in texts}))) if progress else 0
+    if missing:
+        print(f"encoding {missing} prompts (the others are cached)", flush=True)
     data = {part: (_embed(encoder, texts), torch.tensor([labels.index(y) for y in ys])) for part, (texts, ys) in parts.items()}
     x, y = data["train"]
     model = KindClassifier(labels, x.shape[1], cfg.dropout)

@@ -33,12 +33,14 @@ def can_spawn() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) and not os.environ.get("CI")
 
 
-def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray]):
+def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], play: bool = True):
     import rerun.blueprint as rrb
 
     n = len(motions)
+    # the legends would cover the curves (each joint's two limits are series too): names show on hover
     limb_views = [rrb.TimeSeriesView(origin=f"sample_{i}/joints/{limb}", name=f"{limb.replace('_', ' ')}"
-                                     + (f", sample {i}" if n > 1 else "")) for i in range(n) for limb in LIMBS]
+                                     + (f", sample {i}" if n > 1 else ""), plot_legend=rrb.PlotLegend(visible=False))
+                  for i in range(n) for limb in LIMBS]
     side = [rrb.TextDocumentView(origin="prompt", name="prompt and understanding")]
     if validated:
         side.append(rrb.TextDocumentView(origin="validation_table", name="validation"))
@@ -48,7 +50,7 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray]):
     lo, hi = path.min(0) - [0.4, 0.5, STANDING_PELVIS_HEIGHT], path.max(0) + [0.4, 0.5, 0.8]
     centre = (lo + hi) / 2
     size = float(np.max(hi - lo))
-    eye = rrb.EyeControls3D(position=centre + np.array([1.6, 1.2, 0.5]) * max(size, 1.6), look_target=centre,
+    eye = rrb.EyeControls3D(position=centre + np.array([1.1, 0.8, 0.25]) * max(size, 1.7), look_target=centre,
                             eye_up=[0.0, 0.0, 1.0])
     robot = rrb.Spatial3DView(origin="/", name="robot", contents=["+ /**", "- /sample_*/joints/**"], eye_controls=eye)
     return rrb.Blueprint(
@@ -56,8 +58,8 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray]):
             rrb.Vertical(robot, *side, row_shares=[4] + [1] * len(side)),
             rrb.Grid(*limb_views) if n == 1 else rrb.Tabs(*limb_views),
             column_shares=[3, 2]),
-        rrb.TimePanel(timeline=TIMELINE, play_state="playing", loop_mode="all"),
-        collapse_panels=False)
+        rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(timeline=TIMELINE, play_state="playing" if play else "paused", loop_mode="all", state="collapsed"))
 
 
 def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
@@ -166,8 +168,9 @@ def _sole_outlines(motion: Motion) -> np.ndarray:
 
 
 def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bool = False, validation: list | None = None,
-                name: str = "textmotion") -> None:
-    """Record motions (several samples of one prompt side by side) to ``path`` and/or a viewer."""
+                name: str = "textmotion", play: bool = True) -> None:
+    """Record motions (several samples of one prompt side by side) to ``path`` and/or a viewer;
+    ``play``: the viewer starts playing, looped (else paused, as for a screenshot)."""
     import rerun as rr
 
     if not motions:
@@ -176,7 +179,7 @@ def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bo
         raise MotionError("--rerun-spawn needs a display (and is never done on CI); use --rerun out.rrd and open it later")
     rec = rr.RecordingStream(name)
     roots = [ground(m).root_position + [0.0, -SPACING * i, 0.0] for i, m in enumerate(motions)]
-    blueprint = _blueprint(motions, validation is not None, roots)
+    blueprint = _blueprint(motions, validation is not None, roots, play)
     if path is not None:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         rec.save(path, default_blueprint=blueprint)
@@ -193,19 +196,25 @@ def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bo
     rec.disconnect()
 
 
+def recording_of(file: str | Path, folder: Path, play: bool = True) -> Path:
+    """``file`` itself if it is a recording (.rrd), else a recording of the motion file in ``folder``."""
+    file = Path(file)
+    if not file.exists():
+        raise MotionError(f"{file}: no such file")
+    if file.suffix == ".rrd":
+        return file
+    out = folder / f"{file.stem}.rrd"
+    log_motions([Motion.load(file)], path=out, play=play)
+    return out
+
+
 def view(file: str | Path) -> None:
     """Open a motion file (.npz/.csv/.json) or a recording (.rrd) in the Rerun viewer."""
     import subprocess
     import sys
     import tempfile
 
-    file = Path(file)
-    if not file.exists():
-        raise MotionError(f"{file}: no such file")
     if not can_spawn():
         raise MotionError("the viewer needs a display (DISPLAY is not set)")
-    if file.suffix != ".rrd":
-        out = Path(tempfile.mkdtemp()) / f"{file.stem}.rrd"
-        log_motions([Motion.load(file)], path=out)
-        file = out
-    subprocess.run([sys.executable, "-m", "rerun", str(file)], check=False)
+    with tempfile.TemporaryDirectory() as folder:
+        subprocess.run([sys.executable, "-m", "rerun", str(recording_of(file, Path(folder)))], check=False)

@@ -1,0 +1,120 @@
+"""Screenshots of the Rerun viewer itself, without a display: Rerun's web viewer rendered by
+headless Chromium on its software rasteriser (SwiftShader).
+
+``rerun --serve-web`` serves the recording; Chromium opens the viewer with the time cursor at the
+time asked (a ``#when=time@...`` fragment) and is driven over its DevTools protocol: the page is
+captured every ``POLL`` seconds once it has had ``SETTLE`` seconds to load, until two captures
+agree (the frame has settled) or ``TIMEOUT`` runs out. A one-shot ``chromium --screenshot`` fires
+before the app has loaded, which is why the protocol is used.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import base64
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.parse
+import urllib.request
+from pathlib import Path
+
+from .. import atomic
+from ..errors import TextMotionError
+
+SETTLE, POLL, TIMEOUT = 8.0, 2.0, 60.0  # seconds
+BROWSERS = ("chromium", "chromium-browser", "google-chrome")
+# software rendering: WebGL through ANGLE on SwiftShader
+GPU_FLAGS = ("--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--use-gl=angle")
+
+
+class ScreenshotError(TextMotionError):
+    pass
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_for(url: str, until: float):
+    while True:
+        try:
+            return json.load(urllib.request.urlopen(url, timeout=2))
+        except OSError:
+            if time.time() > until:
+                raise ScreenshotError(f"no answer from {url}") from None
+            time.sleep(0.3)
+
+
+async def _capture(ws_url: str, settle: float, poll: float, until: float) -> bytes:
+    import websockets
+
+    async with websockets.connect(ws_url, max_size=64_000_000) as ws:
+        await asyncio.sleep(settle)
+        last, n = None, 0
+        while True:
+            n += 1
+            await ws.send(json.dumps({"id": n, "method": "Page.captureScreenshot", "params": {"format": "png"}}))
+            while True:
+                message = json.loads(await ws.recv())
+                if message.get("id") == n:
+                    break
+            png = base64.b64decode(message["result"]["data"])
+            if png == last or time.time() > until:
+                return png
+            last = png
+            await asyncio.sleep(poll)
+
+
+def screenshot(recording: str | Path, out: str | Path, at: float | None = None, size: tuple[int, int] = (1600, 900),
+               timeout: float = TIMEOUT) -> Path:
+    """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``; ``at``:
+    the time cursor in seconds (default: where the viewer starts)."""
+    browser = next((b for b in map(shutil.which, BROWSERS) if b), None)
+    if browser is None:
+        raise ScreenshotError("--screenshot needs Chromium (Debian: apt-get install chromium)")
+    web, grpc, devtools = _free_port(), _free_port(), _free_port()
+    source = f"rerun+http://127.0.0.1:{grpc}/proxy" + (f"#when=time@{at:g}s" if at is not None else "")
+    url = f"http://127.0.0.1:{web}/?url={urllib.parse.quote(source, safe='')}"
+    until = time.time() + timeout
+    with tempfile.TemporaryDirectory() as profile:
+        # own process groups: `python -m rerun` runs the viewer binary as a child, and Chromium has many
+        server = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-web", "--web-viewer-port", str(web),
+                                   "--port", str(grpc), str(recording)],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        chrome = None
+        try:
+            _wait_for_port(web, until)
+            chrome = subprocess.Popen([browser, "--headless=new", "--no-sandbox", "--disable-gpu-sandbox",
+                                       f"--user-data-dir={profile}", f"--remote-debugging-port={devtools}",
+                                       f"--window-size={size[0]},{size[1]}", *GPU_FLAGS, url],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            pages = _wait_for(f"http://127.0.0.1:{devtools}/json/list", until)
+            page = next(p for p in pages if p["type"] == "page")
+            png = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until))
+        finally:
+            for proc in (chrome, server):
+                if proc is not None:
+                    os.killpg(proc.pid, signal.SIGTERM)
+                    proc.wait(timeout=10)
+    out = Path(out)
+    atomic.write_with(out, lambda tmp: tmp.write_bytes(png))
+    return out
+
+
+def _wait_for_port(port: int, until: float) -> None:
+    while True:
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        if time.time() > until:
+            raise ScreenshotError(f"the Rerun web viewer did not start on port {port}")
+        time.sleep(0.2)
