@@ -135,9 +135,9 @@ def test_generate_from_a_checkpoint(tiny_run):
         assert project(m)[1].frames_changed == 0  # already projected
     same = model.generate("wave goodbye", duration=2.0, num_samples=3, seed=0)
     np.testing.assert_array_equal(motions[0].positions, same[0].positions)
-    for bad, match in [(dict(text=""), "empty"), (dict(text="x", duration=11), "between 1 and 10"),
-                       (dict(text="x", duration=0.5), "between"), (dict(text="x", steps=0), "steps"),
-                       (dict(text="x", guidance=-1), "guidance")]:
+    for bad, match in [(dict(text=""), "empty"), (dict(text="wave", duration=11), "between 1 and 10"),
+                       (dict(text="wave", duration=0.5), "between"), (dict(text="wave", steps=0), "steps"),
+                       (dict(text="wave", guidance=-1), "guidance")]:
         with pytest.raises(GenerationError, match=match):
             model.generate(**bad)
 
