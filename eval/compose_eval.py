@@ -26,6 +26,7 @@ from textmotion import atomic, semantics
 from textmotion.api import TextMotionModel
 from textmotion.motion import Motion
 from textmotion.robot import VELOCITY_LIMIT
+from textmotion.synth import KINDS
 
 SEQUENCES = [
     ("raise your right arm, then step forward with the left foot, then lower it", [("raise", "right"), ("step", "left"), ("lower", "right")]),
@@ -133,11 +134,16 @@ def _raw_steps_ok(m: Motion) -> bool:
         (np.abs(np.diff(m.positions, axis=0)) * m.fps <= VELOCITY_LIMIT * 1.001).all())
 
 
+def _right(m: Motion, kind: str, side: str | None, ignored: tuple[str, ...] = ()) -> bool:
+    """The kind's checks pass (on either side where the words name none: "wave hello")."""
+    sides = [side] if side is not None or KINDS[kind].sides == (None,) else list(KINDS[kind].sides)
+    return any(not [f for f in semantics.check(m, kind, s) if not any(w in f for w in ignored)] for s in sides)
+
+
 def _track_ok(m: Motion, kind: str, side: str | None, joints: list[str]) -> bool:
     arms = all(any(j.startswith(s) for j in joints) for s in ("l_shoulder", "r_shoulder"))
     legs = any("hip" in j for j in joints)
-    ignored = (() if arms else ABOUT_ARMS) + (() if legs else ABOUT_LEGS)
-    return not [f for f in semantics.check(m, kind, side) if not any(w in f for w in ignored)]
+    return _right(m, kind, side, (() if arms else ABOUT_ARMS) + (() if legs else ABOUT_LEGS))
 
 
 def main() -> None:
@@ -158,7 +164,7 @@ def main() -> None:
             m = model.generate(text, seed=s)[0]
             for seg, (kind, side) in zip(m.metadata["segments"], expect):
                 part = Motion(m.positions[seg["start_frame"]:seg["end_frame"]], m.fps, seg["text"])
-                right.append(not semantics.check(part, kind, side))
+                right.append(_right(part, kind, side))
             smooth.append(_raw_steps_ok(m))
         seg_ok += right
         seams += smooth

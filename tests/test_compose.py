@@ -144,6 +144,8 @@ def test_cli_sequence_and_edit(tmp_path, capsys):
     ("walk forward whilst clapping your hands", ["walk forward", "clap your hands"]),
     ("squat while looking up", ["squat", "look up"]),
     ("wave goodbye", ["wave goodbye"]),
+    ("jump as high as you can", ["jump as high as you can"]),  # "as you" joins actions, not "as ... as you can"
+    ("nod as you are walking", ["nod", "walk"]),
 ])
 def test_simultaneous_actions_split_into_tracks(prompt, tracks):
     from textmotion.understanding.tracks import split_tracks

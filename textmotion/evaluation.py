@@ -57,7 +57,7 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
         row = {"kind": kind, "side": side, "text": texts[0], "passed": not failed, "failed": failed,
                "refused": any(u["kind"] is None for u in understood),
                "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
-               "side_error": side_error, "real_passed": not semantics.check(real, kind, side),
+               "side_error": side_error, "real_passed": not semantics.check(real, kind, side, count),
                "projection_share": gen.metadata["projection"]["share_changed"],
                "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
                "jerk": _jerk(gen), "real_jerk": _jerk(real)}

@@ -16,8 +16,9 @@ from functools import lru_cache
 from ..errors import TextMotionError
 from .segments import BODY_PARTS
 
-_WHILE = re.compile(r"\s*,?\s*\b(?:while|whilst|as you|as you are|at the same time as|meanwhile|simultaneously with)\b\s*",
-                    re.I)
+# "as you" joins actions ("nod as you walk") but not in "as fast as you can"
+_WHILE = re.compile(r"\s*,?\s*\b(?:while|whilst|as you(?! can\b| could\b| like\b)(?: are)?|at the same time as|meanwhile|"
+                    r"simultaneously with)\b\s*", re.I)
 _SAME_TIME = re.compile(r"\s*,?\s*\b(?:at the same time|simultaneously|together|all at once)\s*$", re.I)
 _AND = re.compile(r"\s+\band\b\s+", re.I)
 _GERUND = re.compile(r"^(\w+?)(e?)ing\b", re.I)
