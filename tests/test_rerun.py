@@ -91,7 +91,7 @@ def test_a_screenshot_of_the_viewer_shows_the_recording(tmp_path):
 
     wave = sample_clip(np.random.default_rng(0), kind="wave", side="left").motion
     log_motions([wave], path=tmp_path / "wave.rrd", play=False)
-    png = screenshot(tmp_path / "wave.rrd", tmp_path / "wave.png", at=2.0, size=(1200, 700))
+    png = screenshot(tmp_path / "wave.rrd", tmp_path / "wave.png", size=(1200, 700))
     image = np.asarray(Image.open(png).convert("RGB"), dtype=np.float64)
     assert image.shape[1] == 1200 and image.shape[0] > 500  # headless Chromium's viewport: the window less its frame
     assert image.std() > 20  # the viewer drew panels and plots, not one blank colour

@@ -274,8 +274,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     from .viz.screenshot import screenshot
 
     with tempfile.TemporaryDirectory() as folder:
-        # a motion file is recorded paused, so the picture shows --time; a recording plays as it was saved
-        out = screenshot(recording_of(args.file, Path(folder), play=False), args.screenshot, at=args.time)
+        out = screenshot(recording_of(args.file, Path(folder), play=False), args.screenshot)
     print(f"wrote {out}")
     return 0
 
@@ -699,7 +698,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("file", type=Path)
     p.add_argument("--screenshot", type=_suffixed(".png", what="a screenshot is a .png file"),
                    help="render the viewer headless (Rerun's web viewer in Chromium) and save it here")
-    p.add_argument("--time", type=_scale, help="with --screenshot: the time cursor, seconds")
     p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")

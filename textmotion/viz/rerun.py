@@ -50,8 +50,8 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], 
     lo, hi = path.min(0) - [0.4, 0.5, STANDING_PELVIS_HEIGHT], path.max(0) + [0.4, 0.5, 0.8]
     centre = (lo + hi) / 2
     size = float(np.max(hi - lo))
-    eye = rrb.EyeControls3D(position=centre + np.array([1.1, 0.8, 0.25]) * max(size, 1.7), look_target=centre,
-                            eye_up=[0.0, 0.0, 1.0])
+    eye = rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, position=centre + np.array([1.5, 1.1, 0.35]) * max(size, 1.8),
+                            look_target=centre, eye_up=[0.0, 0.0, 1.0])
     robot = rrb.Spatial3DView(origin="/", name="robot", contents=["+ /**", "- /sample_*/joints/**"], eye_controls=eye)
     return rrb.Blueprint(
         rrb.Horizontal(
@@ -83,6 +83,7 @@ def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
         values = motion.positions[:, JOINT_NAMES.index(joint.name)].astype(np.float64)
         rec.send_columns(f"{prefix}/transforms/{joint.name}", indexes=[times],
                          columns=joint.compute_transform_columns(values, clamp=False))
+
     for j, name in enumerate(JOINT_NAMES):
         path = f"{prefix}/joints/{LIMB_OF[name]}/{name}"
         rec.log(path, rr.SeriesLines(names=name, widths=2.0), static=True)
@@ -146,6 +147,7 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.n
                      columns=rr.LineStrips3D.columns(strips=soles.reshape(-1, 5, 3)).partition([2] * len(soles)))
     rec.log(f"{prefix}/support", rr.LineStrips3D.from_fields(colors=[255, 200, 0], radii=0.005), static=True)
     kinematic = report.check("kinematic").details
+    _mark_on_body(rec, prefix, motion, root, kinematic)
     for pair, frames in kinematic.get("self_collisions", {}).items():
         for f in frames:
             rr.set_time(TIMELINE, duration=float(motion.times[f]), recording=rec)
@@ -161,6 +163,28 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.n
             rec.log("validation", rr.TextLog(f"sample {i}: fell on the floating base", level=rr.TextLogLevel.ERROR))
 
 
+def _mark_on_body(rec, prefix: str, motion: Motion, root: np.ndarray, kinematic: dict) -> None:
+    """Red points on the links a kinematic check failed on, at the frames it failed (the colliding
+    pair, or the link below the ground), so the failure shows on the body as well as in the log."""
+    import rerun as rr
+
+    from ..robot import link_transforms, load_robot
+
+    names = [link.name for link in load_robot().links]
+    _, pos = link_transforms(motion.positions, root)
+    marks: dict[int, list[np.ndarray]] = {}
+    for pair, frames in kinematic.get("self_collisions", {}).items():
+        for f in frames:
+            marks.setdefault(f, []).extend(pos[f, names.index(link)] for link in pair.split("-") if link in names)
+    for link, frames in kinematic.get("below_ground", {}).items():
+        for f in frames:
+            if link in names:
+                marks.setdefault(f, []).append(pos[f, names.index(link)])
+    for f in sorted(marks):
+        rr.set_time(TIMELINE, duration=float(motion.times[f]), recording=rec)
+        rec.log(f"{prefix}/failures", rr.Points3D(np.array(marks[f]), radii=0.05, colors=[230, 40, 40]))
+
+
 def _sole_outlines(motion: Motion) -> np.ndarray:
     """Closed outlines [T, 2 feet, 5, 3] of the soles, pelvis at standing height."""
     corners = sole_corners(motion.positions)
@@ -170,7 +194,7 @@ def _sole_outlines(motion: Motion) -> np.ndarray:
 def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bool = False, validation: list | None = None,
                 name: str = "textmotion", play: bool = True) -> None:
     """Record motions (several samples of one prompt side by side) to ``path`` and/or a viewer;
-    ``play``: the viewer starts playing, looped (else paused, as for a screenshot)."""
+    ``play``: the viewer starts playing, looped (else paused at the start)."""
     import rerun as rr
 
     if not motions:

@@ -1,8 +1,8 @@
 """Screenshots of the Rerun viewer itself, without a display: Rerun's web viewer rendered by
 headless Chromium on its software rasteriser (SwiftShader).
 
-``rerun --serve-web`` serves the recording; Chromium opens the viewer with the time cursor at the
-time asked (a ``#when=time@...`` fragment) and is driven over its DevTools protocol: the page is
+``rerun --serve-web`` serves the recording; Chromium opens the viewer (its time cursor at the start:
+a ``#when=`` fragment on the server's URL did not move it) and is driven over its DevTools protocol: the page is
 captured every ``POLL`` seconds once it has had ``SETTLE`` seconds to load, until two captures
 agree (the frame has settled) or ``TIMEOUT`` runs out. A one-shot ``chromium --screenshot`` fires
 before the app has loaded, which is why the protocol is used.
@@ -74,15 +74,14 @@ async def _capture(ws_url: str, settle: float, poll: float, until: float) -> byt
             await asyncio.sleep(poll)
 
 
-def screenshot(recording: str | Path, out: str | Path, at: float | None = None, size: tuple[int, int] = (1600, 900),
+def screenshot(recording: str | Path, out: str | Path, size: tuple[int, int] = (1600, 900),
                timeout: float = TIMEOUT) -> Path:
-    """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``; ``at``:
-    the time cursor in seconds (default: where the viewer starts)."""
+    """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``."""
     browser = next((b for b in map(shutil.which, BROWSERS) if b), None)
     if browser is None:
         raise ScreenshotError("--screenshot needs Chromium (Debian: apt-get install chromium)")
     web, grpc, devtools = _free_port(), _free_port(), _free_port()
-    source = f"rerun+http://127.0.0.1:{grpc}/proxy" + (f"#when=time@{at:g}s" if at is not None else "")
+    source = f"rerun+http://127.0.0.1:{grpc}/proxy"
     url = f"http://127.0.0.1:{web}/?url={urllib.parse.quote(source, safe='')}"
     until = time.time() + timeout
     with tempfile.TemporaryDirectory() as profile:
