@@ -202,17 +202,24 @@ def _scratch_head(tl: Timeline, p: Params) -> None:
     _maybe_return(tl, p, 0.5, (0.5, 0.8), **_arms_down(p, [p.side]))
 
 
-@kind("cross_arms")
-def _cross_arms(tl: Timeline, p: Params) -> None:
-    """Forearms folded and turned in across the chest, one over the other."""
+def _hold_arms(tl: Timeline, p: Params, pitch: tuple[float, float], elbow: tuple[float, float],
+               yaw_in: tuple[float, float], back: float) -> None:
+    """Both arms into a pose (shoulder pitch, elbow, forearms turned in by ``yaw_in``), held, and
+    back to rest in ``back`` of the clips."""
     tl.hold(p.u(0.2, 0.4))
     pose = {}
     for side in ARM_SIDES:
         sp, sy, el = _arm(side)
-        pose.update({sp: p.u(-0.75, -0.45), el: p.u(1.9, 2.2), sy: -p.u(0.45, 0.7)})
+        pose.update({sp: p.u(*pitch), el: p.u(*elbow), sy: -p.u(*yaw_in)})
     tl.move(p.dur(0.7, 1.0), **pose)
     tl.hold(p.u(1.8, 3.0))
-    _maybe_return(tl, p, 0.3, (0.6, 0.9), **_arms_down(p))
+    _maybe_return(tl, p, back, (0.6, 0.9), **_arms_down(p))
+
+
+@kind("cross_arms")
+def _cross_arms(tl: Timeline, p: Params) -> None:
+    """Forearms folded and turned in across the chest, one over the other."""
+    _hold_arms(tl, p, pitch=(-0.75, -0.45), elbow=(1.9, 2.2), yaw_in=(0.45, 0.7), back=0.3)
 
 
 @kind("throw", sides=ARM_SIDES, counts=REPS, default_count=(1, 2), speeds=("slow",),
@@ -355,11 +362,4 @@ def _beckon(tl: Timeline, p: Params) -> None:
 @kind("hug")
 def _hug(tl: Timeline, p: Params) -> None:
     """Both arms raised in front, elbows half bent and forearms turned in, as around a person."""
-    tl.hold(p.u(0.2, 0.4))
-    pose = {}
-    for side in ARM_SIDES:
-        sp, sy, el = _arm(side)
-        pose.update({sp: p.u(-1.5, -1.2), el: p.u(0.9, 1.3), sy: -p.u(0.35, 0.6)})
-    tl.move(p.dur(0.7, 1.0), **pose)
-    tl.hold(p.u(1.8, 3.0))
-    _maybe_return(tl, p, 0.4, (0.6, 0.9), **_arms_down(p))
+    _hold_arms(tl, p, pitch=(-1.5, -1.2), elbow=(0.9, 1.3), yaw_in=(0.35, 0.6), back=0.4)
