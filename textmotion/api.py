@@ -14,9 +14,9 @@ import numpy as np
 from .errors import TextMotionError
 from .motion import Motion, project
 
-# On the 440 held-out captions (eval/results): 8 steps without guidance 85.2%, 10 steps with
-# guidance 1.5 84.5%, 10 steps without 85.0%: guidance buys this model nothing, and skipping the
-# unconditional pass halves the cost of a step.
+# eval/results/benchmark.md: 8 steps score what 10 do (87.6% of 129 held-out captions) in 4/5 of
+# the time; 1000 steps reach 92.3% at 110 times the cost. Without guidance a step is one UNet pass
+# (the previous model gained nothing from guidance 1.5; not re-measured for this one).
 DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"

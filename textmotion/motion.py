@@ -282,9 +282,3 @@ def project(motion: Motion, velocity_scale: float = 1.0) -> tuple[Motion, Projec
         per_joint_max_change={n: float(diff[:, i].max()) for i, n in enumerate(JOINT_NAMES)},
     )
     return Motion(out32, motion.fps, motion.text, dict(motion.metadata)), report
-
-
-def within_limits(motion: Motion) -> bool:
-    """True when positions and per-frame velocities are inside the robot's limits."""
-    _, report = project(motion)
-    return report.frames_changed == 0

@@ -167,10 +167,6 @@ def _axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     return np.eye(3) + s * k + (1 - c) * (k @ k)
 
 
-def yaw_rotation(angle: np.ndarray) -> np.ndarray:
-    return _axis_angle(np.array([0.0, 0.0, 1.0]), np.asarray(angle, dtype=np.float64))
-
-
 def link_transforms(
     positions: np.ndarray,
     root_position: np.ndarray | None = None,
