@@ -165,3 +165,19 @@ def test_tracks_drive_their_own_joints_in_one_sample(model):
         assign_joints([("wave", "wave", "right"), ("punch", "punch", "right")])
     with pytest.raises(UnknownActionError, match="both need"):
         model.generate("wave with your right hand while punching with your right hand")
+
+
+def test_the_seam_blend_keeps_the_velocity_limits_and_then_follows_the_segment():
+    from textmotion.compose import SEAM_SPEED, seam_blend
+
+    fps, seam = 25.0, 10
+    raw = np.zeros((60, 14), dtype=np.float32)
+    raw[seam:, 7] = -1.5  # the new segment starts 1.5 rad away from where the previous one ended
+    raw[seam:, 8] = np.linspace(0, 0.2, 50)  # and this joint is already within the limits
+    out, took = seam_blend(raw, seam, fps)
+    steps = np.abs(np.diff(out, axis=0)) * fps
+    assert (steps <= SEAM_SPEED * VELOCITY_LIMIT + 1e-4).all()
+    np.testing.assert_array_equal(out[:seam], raw[:seam])
+    np.testing.assert_allclose(out[-20:], raw[-20:])  # caught up, then untouched
+    assert 0.15 < took < 0.35  # 1.5 rad at 0.85 x 8 rad/s
+    np.testing.assert_allclose(seam_blend(out, seam, fps)[0], out, atol=1e-5)  # a blended seam needs no more

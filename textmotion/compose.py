@@ -19,14 +19,40 @@ import numpy as np
 from .api import MAX_DURATION, MIN_DURATION, hold_last
 from .errors import TextMotionError
 from .motion import Motion, project
-from .robot import JOINT_NAMES
+from .robot import JOINT_NAMES, VELOCITY_LIMIT
 from .understanding.segments import BODY_PARTS, moved_joints
 
 SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
 
 
+SEAM_SPEED = 0.85  # of the velocity limits: a blended seam stays this far inside them, so the
+# spline resampling to the output rate does not carry it over
+
+
 class ComposeError(TextMotionError):
     pass
+
+
+def seam_blend(raw: np.ndarray, seam: int, fps: float) -> tuple[np.ndarray, float]:
+    """Join a segment to the previous one within the velocity limits, by construction: from the
+    last inpainted frame (``seam - 1``, the previous segment's pose) every joint follows the new
+    segment, moving at most ``SEAM_SPEED`` times its velocity limit per frame until it has caught
+    up with it (from then on the segment is untouched). Returns the blended segment and how long
+    the catch-up took (seconds, the slowest joint)."""
+    out = raw.astype(np.float64).copy()
+    step = SEAM_SPEED * VELOCITY_LIMIT.astype(np.float64) / fps
+    behind = np.zeros(out.shape[1], dtype=bool)
+    last = np.zeros(out.shape[1], dtype=int)
+    for t in range(seam, len(out)):
+        wanted = out[t] - out[t - 1]
+        clipped = np.clip(wanted, -step, step)
+        lagging = np.abs(wanted - clipped) > 1e-9
+        if not lagging.any() and not behind.any():
+            break
+        out[t] = out[t - 1] + clipped
+        behind = lagging
+        last[lagging] = t
+    return out.astype(raw.dtype), float((last.max() - seam + 1) / fps) if last.any() else 0.0
 
 
 def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
@@ -43,7 +69,7 @@ def sequence(model, text: str, segments: list[str], durations: list[float], seed
     rng = np.random.default_rng(seed)
     mfps = model.model.config.fps
     seam = int(round(SEAM * mfps))
-    pieces, bounds, held = [], [], []
+    pieces, bounds, held, catch_up = [], [], [], []
     prev = None
     total = 0
     for seg, dur in zip(segments, durations):
@@ -62,6 +88,9 @@ def sequence(model, text: str, segments: list[str], durations: list[float], seed
         lead = seam if prev is not None else 0
         raw = model.sample_raw(seg, active + lead, seed=int(rng.integers(2**31)), known=known, known_mask=mask, **kwargs)
         raw = hold_last(raw, frames + lead)
+        if prev is not None:
+            raw, caught = seam_blend(raw, seam, mfps)
+            catch_up.append(caught)
         new = raw if prev is None else raw[seam:]
         bounds.append((total, total + len(new)))
         total += len(new)
@@ -70,9 +99,10 @@ def sequence(model, text: str, segments: list[str], durations: list[float], seed
     joined = Motion(np.concatenate(pieces), mfps, text).resample(fps)
     out, report = project(joined)
     scale = fps / mfps
+    blends = [0.0] + catch_up
     out.metadata = {"segments": [{"text": s, "duration_s": d, "held_s": h, "start_frame": int(round(a * scale)),
-                                  "end_frame": int(round(b * scale))}
-                                 for s, d, h, (a, b) in zip(segments, durations, held, bounds)],
+                                  "end_frame": int(round(b * scale)), "seam_blend_s": c}
+                                 for s, d, h, (a, b), c in zip(segments, durations, held, bounds, blends)],
                     "projection": report.to_dict()}
     return out
 
