@@ -18,7 +18,7 @@ import numpy as np
 from textmotion import atomic
 from textmotion.text import TextEncoder
 from textmotion.understanding import Interpreter
-from textmotion.understanding.classifier import FitConfig, _embed, _examples, measure
+from textmotion.understanding.classifier import FitConfig, embed, examples, measure
 
 EVERYDAY = ["sit down", "run in place", "salute", "scratch your head", "throw a ball", "shake your head no",
             "shrug your shoulders", "do jumping jacks", "wiggle your fingers", "do a backflip", "make me a sandwich",
@@ -33,8 +33,8 @@ def main() -> None:
     args = p.parse_args()
     encoder = TextEncoder()
     interpreter = Interpreter(encoder)
-    texts, truth = _examples("heldout", FitConfig(), np.random.default_rng(args.seed))
-    result = measure(interpreter.classifier, _embed(encoder, texts).numpy(), truth)
+    texts, truth = examples("heldout", FitConfig(), np.random.default_rng(args.seed))
+    result = measure(interpreter.classifier, embed(encoder, texts).numpy(), truth)
     everyday = [r.to_dict() | {"line": r.describe()} for r in interpreter.read(EVERYDAY)]
     lines = [f"Held-out: {result['positives']} captions of unseen templates, {result['negatives']} prompts to refuse.", "",
              "| figure | value | target |", "|---|---|---|",

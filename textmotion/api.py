@@ -22,6 +22,7 @@ DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
 MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
 MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
+MIN_FPS, MAX_FPS = 1.0, 1000.0  # frame rates a motion is written at
 # A clip this many times the predicted length of a counted action is longer than the action
 # itself: 95% of the training clips whose words name a count last at most 1.49x the prediction.
 # Within it the requested length is kept (it may be the action's true length).
@@ -196,8 +197,8 @@ class TextMotionModel:
         readings = self.interpreter.read(segments) if allow_unknown else self.interpreter.check(segments)
         if num_samples < 1:
             raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
-        if not 1 <= fps <= 1000:
-            raise GenerationError(f"fps must be in 1..1000, got {fps:g}")
+        if not MIN_FPS <= fps <= MAX_FPS:
+            raise GenerationError(f"fps must be in {MIN_FPS:g}..{MAX_FPS:g}, got {fps:g}")
         understanding = [r.to_dict() for r in readings]
         if len(segments) > 1 or durations is not None:
             from .compose import sequence

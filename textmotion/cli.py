@@ -57,9 +57,11 @@ def _seed(text: str) -> int:
 
 
 def _fps(text: str) -> float:
+    from .api import MAX_FPS, MIN_FPS
+
     value = _positive(text)
-    if not 1 <= value <= 1000:
-        raise argparse.ArgumentTypeError(f"must be in 1..1000 frames per second, got {text}")
+    if not MIN_FPS <= value <= MAX_FPS:
+        raise argparse.ArgumentTypeError(f"must be in {MIN_FPS:g}..{MAX_FPS:g} frames per second, got {text}")
     return value
 
 
@@ -74,15 +76,20 @@ def _scale(text: str) -> float:
     return value
 
 
-def _writable(path: Path) -> Path:
-    """``path`` as an output file: not an existing folder, and its parent a folder (or creatable)."""
-    if path.is_dir():
-        raise argparse.ArgumentTypeError(f"{path} is a folder; name a file")
+def _parents_are_folders(path: Path) -> None:
+    """The nearest existing parent of ``path`` is a folder (the rest can be made)."""
     for parent in path.parents:
         if parent.exists():
             if not parent.is_dir():
                 raise argparse.ArgumentTypeError(f"{path}: {parent} is a file, not a folder")
-            break
+            return
+
+
+def _writable(path: Path) -> Path:
+    """``path`` as an output file: not an existing folder, and its parent a folder (or creatable)."""
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{path} is a folder; name a file")
+    _parents_are_folders(path)
     return path
 
 
@@ -112,7 +119,8 @@ def _folder_out(text: str) -> Path:
     path = Path(text)
     if path.exists() and not path.is_dir():
         raise argparse.ArgumentTypeError(f"{text} is a file; name a folder")
-    return _writable(path / "_") and path
+    _parents_are_folders(path)
+    return path
 
 
 def _device(text: str) -> str:

@@ -23,10 +23,9 @@ from .robot import JOINT_NAMES, VELOCITY_LIMIT
 from .understanding.segments import BODY_PARTS, moved_joints
 
 SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
-
-
-SEAM_SPEED = 0.85  # of the velocity limits: a blended seam stays this far inside them, so the
-# spline resampling to the output rate does not carry it over
+# a blended seam moves at most this share of the velocity limits, so that the spline resampling to
+# the output rate does not carry it over them
+SEAM_SPEED = 0.85
 
 
 class ComposeError(TextMotionError):

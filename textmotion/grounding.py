@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .motion import Motion
-from .robot import SOLE_CORNERS, link_transforms, load_robot
+from .robot import sole_corners
 
 CONTACT_HEIGHT = 0.05  # m: a foot this close to the floor is in contact (for skating)
 SKATE_SPEED = 0.5  # m/s: a foot in contact sliding faster than this skates
@@ -43,21 +43,12 @@ class Grounded:
         return r
 
 
-def _feet(positions: np.ndarray, root_position=None, root_rotation=None) -> tuple[np.ndarray, np.ndarray]:
-    """Sole corners [T, 2, 4, 3] and foot rotations [T, 2, 3, 3] of (left, right)."""
-    robot = load_robot()
-    rot, pos = link_transforms(positions, root_position, root_rotation)
-    feet = [robot.link_index(f) for f in ("l_foot", "r_foot")]
-    corners = np.stack([pos[:, i, None] + np.einsum("tij,cj->tci", rot[:, i], SOLE_CORNERS) for i in feet], axis=1)
-    return corners, rot[:, feet]
-
-
 def ground(motion: Motion) -> Grounded:
     """The pelvis pose per frame that stands ``motion`` on flat ground (see the module docstring)."""
     q = motion.positions.astype(np.float64)
     n = len(q)
     zero = np.zeros((n, 3))
-    corners, _ = _feet(q, zero)
+    corners = sole_corners(q, zero)
     low = corners[..., 2].min(-1)  # [T, 2] lowest corner of each sole, body frame
     centre = corners.mean(2)[..., 0]  # [T, 2] sole centres' x, body frame
     speed = np.abs(np.gradient(centre, axis=0)) * motion.fps  # [T, 2] m/s relative to the body
@@ -77,7 +68,7 @@ def foot_skating(motion: Motion, grounded: Grounded | None = None) -> float:
     """Share of frames in which a foot within ``CONTACT_HEIGHT`` of the floor slides faster than
     ``SKATE_SPEED`` (horizontally)."""
     g = grounded or ground(motion)
-    corners, _ = _feet(motion.positions.astype(np.float64), g.root_position, g.root_rotation)
+    corners = sole_corners(motion.positions.astype(np.float64), g.root_position, g.root_rotation)
     centre = corners.mean(2)  # [T, 2, 3]
     speed = np.linalg.norm(np.diff(centre[..., :2], axis=0), axis=-1) * motion.fps  # [T-1, 2]
     near = corners[..., 2].min(-1)[1:] <= CONTACT_HEIGHT

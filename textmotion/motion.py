@@ -6,8 +6,8 @@ from __future__ import annotations
 import csv
 import io
 import json
-import zipfile
 import math
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any

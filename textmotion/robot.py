@@ -213,9 +213,11 @@ def forward_kinematics(
     return out
 
 
-def sole_corners(positions: np.ndarray) -> np.ndarray:
-    """World positions [T, 2, 4, 3] of the sole corners of (left, right) foot, pelvis at standing height."""
+def sole_corners(positions: np.ndarray, root_position: np.ndarray | None = None,
+                 root_rotation: np.ndarray | None = None) -> np.ndarray:
+    """World positions [T, 2, 4, 3] of the sole corners of (left, right) foot, the pelvis at
+    ``root_position`` / ``root_rotation`` (default: standing height, upright)."""
     robot = load_robot()
-    rot, pos = link_transforms(positions)
+    rot, pos = link_transforms(positions, root_position, root_rotation)
     feet = [robot.link_index(f) for f in ("l_foot", "r_foot")]
     return np.stack([pos[:, i, None] + np.einsum("tij,cj->tci", rot[:, i], SOLE_CORNERS) for i in feet], axis=1)

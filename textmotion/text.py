@@ -187,7 +187,7 @@ class TextEncoder:
         out: list[Embedding | None] = [None] * len(texts)
         missing = []
         for i, text in enumerate(texts):
-            if text in self._recent:  # a prompt is read by the understanding, then sampled: one file read
+            if use_cache and text in self._recent:  # a prompt is read by the understanding, then sampled
                 out[i] = self._recent[text]
                 continue
             path = self._cache_path(text)

@@ -135,9 +135,9 @@ class MotionDiffusion(nn.Module):
         self.kind_head.load_state_dict({k.removeprefix("net."): v for k, v in classifier.state_dict().items()})
 
     def kind_probabilities(self, pooled: torch.Tensor) -> torch.Tensor:
-        """[B, kind_count]: the classifier's probabilities of the kinds, renormalised over them."""
-        p = torch.softmax(self.kind_head(pooled), dim=-1)[:, :self.config.kind_count]
-        return p / p.sum(-1, keepdim=True).clamp(min=1e-6)
+        """[B, kind_count]: the classifier's probabilities of the kinds, renormalised over them
+        (a softmax over the kinds' logits alone)."""
+        return torch.softmax(self.kind_head(pooled)[:, :self.config.kind_count], dim=-1)
 
     def _kind(self, pooled, hide):
         if not self.config.kind_labels:

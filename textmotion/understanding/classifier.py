@@ -94,11 +94,10 @@ class KindClassifier(nn.Module):
         return model.eval(), info
 
 
-def _examples(part: str, cfg: FitConfig, rng: np.random.Generator) -> tuple[list[str], list[str]]:
+def examples(part: str, cfg: FitConfig, rng: np.random.Generator) -> tuple[list[str], list[str]]:
     """(texts, labels) of one part ("train" or "heldout"): captions of the kinds' templates of that
     split, and framed refusal phrasings of that part with gibberish."""
-    from ..synth import KINDS, captions, draw_tags
-    from ..synth import PREFIXES, SUFFIXES
+    from ..synth import KINDS, PREFIXES, SUFFIXES, captions, draw_tags
 
     texts, labels = [], []
     split_name = "train" if part == "train" else "heldout"
@@ -122,7 +121,8 @@ def _examples(part: str, cfg: FitConfig, rng: np.random.Generator) -> tuple[list
     return texts, labels
 
 
-def _embed(encoder: TextEncoder, texts: list[str]) -> torch.Tensor:
+def embed(encoder: TextEncoder, texts: list[str]) -> torch.Tensor:
+    """Pooled embeddings [N, D] of ``texts`` (each distinct text encoded once)."""
     unique = sorted(set(texts))
     index = {t: i for i, t in enumerate(unique)}
     pooled = np.stack([e.pooled for e in encoder.encode(unique)])
@@ -137,11 +137,11 @@ def fit(encoder: TextEncoder, cfg: FitConfig | None = None, progress: bool = Tru
     rng = np.random.default_rng(cfg.seed)
     torch.manual_seed(cfg.seed)
     labels = sorted(KINDS) + list(REASONS)
-    parts = {part: _examples(part, cfg, rng) for part in ("train", "heldout")}
+    parts = {part: examples(part, cfg, rng) for part in ("train", "heldout")}
     missing = len(encoder.uncached(sorted({t for texts, _ in parts.values() for t in texts}))) if progress else 0
     if missing:
         print(f"encoding {missing} prompts (the others are cached)", flush=True)
-    data = {part: (_embed(encoder, texts), torch.tensor([labels.index(y) for y in ys])) for part, (texts, ys) in parts.items()}
+    data = {part: (embed(encoder, texts), torch.tensor([labels.index(y) for y in ys])) for part, (texts, ys) in parts.items()}
     x, y = data["train"]
     model = KindClassifier(labels, x.shape[1], cfg.dropout)
     # classes are weighted to count equally: the refusal reasons have far fewer examples than the kinds
@@ -182,4 +182,5 @@ def _refusal_mass(model: KindClassifier, probs: np.ndarray) -> np.ndarray:
     return probs[:, len(model.kinds):].sum(1)
 
 
-__all__ = ["KindClassifier", "FitConfig", "fit", "measure", "default_path", "REFUSE_AT", "ClassifierError"]
+__all__ = ["KindClassifier", "FitConfig", "fit", "measure", "examples", "embed", "default_path", "REFUSE_AT",
+           "ClassifierError"]

@@ -34,11 +34,6 @@ def _arm(side: str | None) -> list[str]:
     return BODY_PARTS["left_arm" if side == "left" else "right_arm"]
 
 
-def _leg_joints(side: str | None) -> list[str]:
-    s = "l" if side == "left" else "r"
-    return [f"{s}_hip_pitch", f"{s}_knee_pitch", f"{s}_ankle_pitch"]
-
-
 ARMS, LEGS, HEAD, WAIST = BODY_PARTS["arms"], BODY_PARTS["legs"], BODY_PARTS["head"], BODY_PARTS["waist"]
 SIDED_ARM = {"wave", "point", "punch", "salute", "scratch_head", "throw", "drink", "beckon", "raise", "lower", "bicep_curl"}
 BOTH_ARMS = {"reach_up", "clap", "swing_arms", "cross_arms", "box", "swim", "push", "hug"}

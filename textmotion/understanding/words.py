@@ -21,7 +21,6 @@ _COUNT = [
 ]
 _NUMBER_NOUN = re.compile(r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:" + COUNT_NOUNS + r")\b", re.I)
 
-SIDES = {"left": "left", "right": "right", "both": "both", "up": "up", "down": "down"}
 _SIDE = re.compile(r"\b(left|right)\b", re.I)
 _BOTH = re.compile(r"\b(both|two) (arms|hands|legs|feet)\b|\bboth\b", re.I)
 _UP = re.compile(r"\b(up|upward|upwards|sky|ceiling|chin|stars|overhead)\b", re.I)

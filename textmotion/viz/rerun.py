@@ -142,7 +142,7 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.n
                      columns=rr.Points3D.columns(positions=com).partition([1] * len(com)))
     rec.log(f"{prefix}/com", rr.Points3D.from_fields(radii=0.03, colors=[255, 200, 0]), static=True)
     # the support polygon: both soles' outlines under the centre of mass, frame by frame
-    soles = _sole_outlines(motion) + (root - np.array([0, 0, STANDING_PELVIS_HEIGHT]))[:, None, None]
+    soles = _sole_outlines(motion, root)
     rec.send_columns(f"{prefix}/support", indexes=[times],
                      columns=rr.LineStrips3D.columns(strips=soles.reshape(-1, 5, 3)).partition([2] * len(soles)))
     rec.log(f"{prefix}/support", rr.LineStrips3D.from_fields(colors=[255, 200, 0], radii=0.005), static=True)
@@ -185,9 +185,9 @@ def _mark_on_body(rec, prefix: str, motion: Motion, root: np.ndarray, kinematic:
         rec.log(f"{prefix}/failures", rr.Points3D(np.array(marks[f]), radii=0.05, colors=[230, 40, 40]))
 
 
-def _sole_outlines(motion: Motion) -> np.ndarray:
-    """Closed outlines [T, 2 feet, 5, 3] of the soles, pelvis at standing height."""
-    corners = sole_corners(motion.positions)
+def _sole_outlines(motion: Motion, root: np.ndarray) -> np.ndarray:
+    """Closed outlines [T, 2 feet, 5, 3] of the soles, the pelvis at ``root`` [T, 3]."""
+    corners = sole_corners(motion.positions, root)
     return np.concatenate([corners, corners[:, :, :1]], axis=2)
 
 
