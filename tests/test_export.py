@@ -136,3 +136,14 @@ def test_blender_imports_the_bvh_with_its_bones_where_our_links_are(tmp_path):
             p = pos[int(frame) - 1, names.index(name)]
             # Blender is Z-up and its BVH importer faces the figure along -Y: (x, y, z) = robot (y, -x, z)
             assert np.abs(np.array(head) - [p[1], -p[0], p[2]]).max() < 1e-3, (frame, name)
+
+
+def test_mujoco_export_without_mujoco_says_how_to_get_it(tmp_path, monkeypatch):
+    import sys
+
+    from textmotion.export.mujoco import ExportError, export_mujoco
+
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # as on an install without the extra
+    with pytest.raises(ExportError, match=r"textmotion\[mujoco\]"):
+        export_mujoco(sample_clip(np.random.default_rng(0), kind="wave").motion, tmp_path / "mj")
+    assert not (tmp_path / "mj").exists()

@@ -18,9 +18,23 @@ from pathlib import Path
 import numpy as np
 
 from .. import atomic
+from ..errors import TextMotionError
 from ..grounding import ground
 from ..motion import Motion
 from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, POINTS, STANDING_PELVIS_HEIGHT, load_robot, urdf_path
+
+class ExportError(TextMotionError):
+    pass
+
+
+def _mujoco():
+    """The ``mujoco`` module, or a one-line error saying how to get it (it is an optional extra)."""
+    try:
+        import mujoco
+    except ImportError:
+        raise ExportError("MuJoCo export needs the mujoco package: pip install 'textmotion[mujoco]'") from None
+    return mujoco
+
 
 FULL_EFFORT_ERROR = 0.2  # rad: a position error this large asks for the joint's full effort
 MODEL_FILE, TRAJECTORY_FILE = "humanoid14.xml", "trajectory.npz"
@@ -28,7 +42,7 @@ MODEL_FILE, TRAJECTORY_FILE = "humanoid14.xml", "trajectory.npz"
 
 def mjcf() -> str:
     """The robot as MJCF text (floating pelvis, floor, sites, position actuators)."""
-    import mujoco
+    mujoco = _mujoco()
 
     model = mujoco.MjModel.from_xml_path(str(urdf_path()))
     with tempfile.TemporaryDirectory() as folder:  # MuJoCo writes the compiled model only to a file
@@ -61,7 +75,7 @@ def mjcf() -> str:
 
 def qpos_names(model) -> list[str]:
     """The joint names in MuJoCo's qpos order after the 7 free-joint coordinates."""
-    import mujoco
+    mujoco = _mujoco()
 
     names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)]
     return sorted((n for n in names if n != "root"), key=lambda n: model.jnt_qposadr[model.joint(n).id])
@@ -81,7 +95,7 @@ def trajectory(motion: Motion, model) -> np.ndarray:
 
 def export_mujoco(motion: Motion, out: str | Path) -> tuple[Path, Path]:
     """Write ``out/humanoid14.xml`` and ``out/trajectory.npz`` (qpos, time, fps, qpos_names)."""
-    import mujoco
+    mujoco = _mujoco()
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
