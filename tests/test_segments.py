@@ -7,6 +7,8 @@ TABLE = [
     ("wave goodbye", ["wave goodbye"]),
     ("robot, wave hello", ["robot, wave hello"]),
     ("wave goodbye, please", ["wave goodbye, please"]),
+    ("take three steps forward, leading with your left foot", ["take three steps forward, leading with your left foot"]),
+    ("row the boat, using both arms, then nod", ["row the boat, using both arms", "nod"]),
     ("please, nod", ["please, nod"]),
     ("okay robot, nod, then bow for me", ["okay robot, nod", "bow for me"]),
     ("raise both arms, and finally look down", ["raise both arms", "look down"]),

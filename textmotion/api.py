@@ -6,11 +6,14 @@ to the requested fps -> joint-limit projection -> ``Motion``.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from .choice import found, verdict
 from .errors import TextMotionError
 from .motion import Motion, project
 
@@ -20,6 +23,14 @@ from .motion import Motion, project
 DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
+# At most this many draws per motion asked for: one first, and where it fails the rule checks of
+# what the words asked (``choice``), the rest in one batch, keeping the first that passes.
+DEFAULT_CANDIDATES = 8
+# Simultaneous tracks ("walk while waving") are each sampled with this classifier-free guidance
+# unless one is given: on the 22 simultaneous prompts of eval/compose_eval.py (4 samples each,
+# one draw) 45% of tracks are right at guidance 1, 64% at 3, 66% at 4, 56% at 5.
+TRACK_GUIDANCE = 3.0
+RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
 MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
 MIN_FPS, MAX_FPS = 1.0, 1000.0  # frame rates a motion is written at
@@ -37,6 +48,11 @@ def hold_last(raw: np.ndarray, frames: int) -> np.ndarray:
 
 class GenerationError(TextMotionError):
     """Bad arguments to generate(); the message says which and why."""
+
+
+def _check_candidates(candidates: int) -> None:
+    if not 1 <= candidates <= 64:
+        raise GenerationError(f"candidates must be in 1..64, got {candidates}")
 
 
 def default_model_path() -> Path:
@@ -121,39 +137,74 @@ class TextMotionModel:
             raise GenerationError(f"guidance must be in 0..20, got {guidance:g}")
         return text, steps, guidance
 
-    def _sample(self, text: str, frames: int, num_samples: int, seed: int | None, guidance: float, steps: int,
-                sampler: str, known: np.ndarray | None = None, known_mask: np.ndarray | None = None) -> np.ndarray:
-        """Raw samples [N, frames, 14] at the model's frame rate (not projected)."""
+    def _generator(self, seed: int | None):
         import torch
 
         generator = torch.Generator(self.device)
         generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
+        return generator
+
+    def _sample(self, reading, frames: int, num_samples: int, generator, guidance: float, steps: int,
+                sampler: str, known: np.ndarray | None = None, known_mask: np.ndarray | None = None) -> np.ndarray:
+        """Raw samples [N, frames, 14] at the model's frame rate (not projected) for the text of
+        ``reading`` (an ``understanding.Reading``; with tracks, each track's text drives its joints)."""
+        import torch
+
         b = num_samples
         k = km = None
         if known is not None:
             k = torch.as_tensor(np.asarray(known, dtype=np.float32), device=self.device)[None].expand(b, -1, -1)
             km = torch.as_tensor(np.asarray(known_mask, dtype=bool), device=self.device)[None].expand(b, -1, -1)
-        tracks = self.interpreter.read([text])[0].tracks
-        if tracks:  # "walk while waving": each track's text drives its joints at every step
+        if reading.tracks:  # "walk while waving": each track's text drives its joints at every step
             from .robot import JOINT_NAMES
 
-            pooled, tokens, pad = self._text_batch([t["text"] for t in tracks])
-            masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in tracks], device=self.device)
+            pooled, tokens, pad = self._text_batch([t["text"] for t in reading.tracks])
+            masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in reading.tracks], device=self.device)
             raw = self.model.sample(pooled[:, None].expand(-1, b, -1), tokens[:, None].expand(-1, b, -1, -1),
                                     pad[:, None].expand(-1, b, -1), frames, steps=steps, guidance=guidance,
                                     sampler=sampler, generator=generator, known=k, known_mask=km, part_masks=masks)
             return raw.cpu().numpy()
-        pooled, tokens, pad = self._text_batch([text])
+        pooled, tokens, pad = self._text_batch([reading.text])
         raw = self.model.sample(pooled.expand(b, -1), tokens.expand(b, -1, -1), pad.expand(b, -1), frames,
                                 steps=steps, guidance=guidance, sampler=sampler, generator=generator, known=k, known_mask=km)
         return raw.cpu().numpy()
 
+    def _draw(self, reading, frames: int, num_samples: int, candidates: int, seed: int | None,
+              judge: Callable[[np.ndarray], tuple[Any, list[str]]], **sampling) -> list[tuple[Any, list[str]]]:
+        """``num_samples`` judged draws: ``judge`` turns a raw sample [frames, 14] into what is
+        kept and the conditions it fails. A draw that fails is replaced by the first of
+        ``candidates - 1`` more (drawn for all such at once) that passes, or else by the one
+        failing the fewest conditions; so a prompt the model gets right costs one draw."""
+        generator = self._generator(seed)
+        results = [judge(r) for r in self._sample(reading, frames, num_samples, generator, **sampling)]
+        again = [i for i, (_, failed) in enumerate(results) if failed]
+        if again and candidates > 1:
+            more = self._sample(reading, frames, len(again) * (candidates - 1), generator, **sampling)
+            for i, group in zip(again, more.reshape(len(again), candidates - 1, *more.shape[1:])):
+                for r in group:
+                    kept, failed = judge(r)
+                    if len(failed) < len(results[i][1]):
+                        results[i] = (kept, failed)
+                    if not failed:
+                        break
+        return results
+
     def sample_raw(self, text: str, frames: int, seed: int | None = None, guidance: float | None = None,
                    steps: int | None = None, sampler: str = DEFAULT_SAMPLER, known: np.ndarray | None = None,
-                   known_mask: np.ndarray | None = None) -> np.ndarray:
-        """One raw sample [frames, 14] at the model's frame rate; ``known``/``known_mask`` inpaint."""
+                   known_mask: np.ndarray | None = None, candidates: int = 1, judge_from: int = 0) -> np.ndarray:
+        """One raw sample [frames, 14] at the model's frame rate; ``known``/``known_mask`` inpaint.
+        With ``candidates`` > 1, draws until one whose frames from ``judge_from`` on pass the rule
+        checks of what ``text`` asks (``_draw``)."""
         text, steps, guidance = self._check(text, max(MIN_DURATION, frames / self.model.config.fps), steps, guidance)
-        return self._sample(text, frames, 1, seed, guidance, steps, sampler, known, known_mask)[0]
+        _check_candidates(candidates)
+        reading = self.interpreter.read([text])[0]
+        fps = self.model.config.fps
+
+        def judge(r: np.ndarray) -> tuple[np.ndarray, list[str]]:
+            return r, verdict(Motion(r[judge_from:], fps, text), reading)
+
+        return self._draw(reading, frames, 1, candidates, seed, judge, guidance=guidance, steps=steps,
+                          sampler=sampler, known=known, known_mask=known_mask)[0][0]
 
     def predict_duration(self, text: str) -> float:
         """Seconds that motions captioned like ``text`` last in the training data (1 to 10):
@@ -183,7 +234,7 @@ class TextMotionModel:
     def generate(self, text: str, duration: float | None = None, num_samples: int = 1, seed: int | None = None,
                  guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
                  sampler: str = DEFAULT_SAMPLER, durations: list[float] | None = None,
-                 allow_unknown: bool = False) -> list[Motion]:
+                 allow_unknown: bool = False, candidates: int = DEFAULT_CANDIDATES) -> list[Motion]:
         """``num_samples`` motions for ``text``, projected onto the limits.
 
         One action: ``duration`` seconds (None: as long as such motions last in the data,
@@ -192,13 +243,16 @@ class TextMotionModel:
         a sequence (``compose.sequence``) whose segments last ``durations`` (one each), or share
         ``duration`` in proportion to their predicted lengths, or (None) each its predicted length.
         A prompt naming no known action, or one this body cannot do, raises
-        ``UnknownActionError`` unless ``allow_unknown``."""
+        ``UnknownActionError`` unless ``allow_unknown``. Each motion (each segment of a sequence)
+        is the first of ``candidates`` draws that passes the rule checks of what its words ask
+        (``choice``); ``metadata["checks"]`` lists what the kept one fails, if any."""
         segments = self.segments(text)
         readings = self.interpreter.read(segments) if allow_unknown else self.interpreter.check(segments)
         if num_samples < 1:
             raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
         if not MIN_FPS <= fps <= MAX_FPS:
             raise GenerationError(f"fps must be in {MIN_FPS:g}..{MAX_FPS:g}, got {fps:g}")
+        _check_candidates(candidates)
         understanding = [r.to_dict() for r in readings]
         if len(segments) > 1 or durations is not None:
             from .compose import sequence
@@ -206,9 +260,13 @@ class TextMotionModel:
             lengths = self._segment_durations(segments, duration, durations)
             seeds = [None] * num_samples if seed is None else [seed + i for i in range(num_samples)]
             out = [sequence(self, text, segments, lengths, seed=s, fps=fps, guidance=guidance, steps=steps,
-                            sampler=sampler) for s in seeds]
+                            sampler=sampler, candidates=candidates) for s in seeds]
+            for m in out:
+                m.metadata["checks"] = {"candidates": candidates, "failed": [
+                    f"segment {i + 1}: {f}" for i, (seg, r) in enumerate(zip(m.metadata["segments"], readings))
+                    for f in verdict(Motion(m.positions[seg["start_frame"]:seg["end_frame"]], fps, seg["text"]), r)]}
         else:
-            out = self._generate_one(segments[0], duration, num_samples, seed, guidance, steps, fps, sampler)
+            out = self._generate_one(readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates)
         for m in out:
             m.metadata["understanding"] = understanding
             if len(readings) == 1 and readings[0].tracks:
@@ -235,26 +293,70 @@ class TextMotionModel:
             raise GenerationError(f"the segments last {sum(lengths):.1f} s in all; at most {MAX_TOTAL:g} s")
         return lengths
 
-    def _generate_one(self, text: str, duration: float | None, num_samples: int, seed: int | None,
-                      guidance: float | None, steps: int | None, fps: float, sampler: str) -> list[Motion]:
+    def _generate_one(self, reading, duration: float | None, num_samples: int, seed: int | None,
+                      guidance: float | None, steps: int | None, fps: float, sampler: str,
+                      candidates: int) -> list[Motion]:
+        text = reading.text
         predicted = duration is None
         if predicted:
             duration = self.predict_duration(text)
+        guidance_default = guidance is None
         text, steps, guidance = self._check(text, duration, steps, guidance)
         model_fps = self.model.config.fps
-        frames = max(2, int(round(duration * model_fps)))
+        frames = max(2, round(duration * model_fps))
         active = frames if predicted else self.action_frames(text, duration, frames)
-        raw = hold_last(self._sample(text, active, num_samples, seed, guidance, steps, sampler), frames)
+        sampling = {"guidance": TRACK_GUIDANCE if reading.tracks and guidance_default else guidance,
+                    "steps": steps, "sampler": sampler}
+
+        def judge_at(active: int) -> Callable:
+            # a predicted length is the action's; a requested one holds the last pose after it, or
+            # grows to the action's where the count needs more time than was asked
+            clip = max(active, round(MIN_DURATION * model_fps)) if predicted else max(active, frames)
+
+            def judge(r: np.ndarray):
+                projected, report = project(Motion(hold_last(r, clip), model_fps, text).resample(fps))
+                return (projected, report, active), verdict(projected, reading)
+            return judge
+
+        drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
+        for i in range(num_samples if candidates > 1 else 0):
+            drawn[i] = self._recount(drawn[i], reading, frames if not predicted else None, candidates,
+                                     None if seed is None else seed + 1 + RETIMES * i, judge_at, sampling)
         out = []
-        for i in range(num_samples):
-            m = Motion(raw[i], model_fps, text).resample(fps)
-            projected, report = project(m)
+        for i, ((projected, report, action), failed) in enumerate(drawn):
+            clip = projected.num_frames * model_fps / fps
             projected.metadata = {"model": str(self.path), "seed": seed, "sample": i, "steps": steps,
-                                  "guidance": guidance, "sampler": sampler, "duration_s": duration,
-                                  "duration_predicted": predicted, "held_s": (frames - active) / model_fps,
-                                  "projection": report.to_dict()}
+                                  "guidance": sampling["guidance"], "sampler": sampler, "duration_s": projected.duration,
+                                  "duration_predicted": predicted, "held_s": (clip - action) / model_fps,
+                                  "projection": report.to_dict(), "checks": {"candidates": candidates, "failed": failed}}
+            if clip > frames and not predicted:
+                projected.metadata["lengthened"] = (f"{reading.count} repetitions take {clip / model_fps:.1f} s; "
+                                                    f"{duration:g} s were asked")
             out.append(projected)
         return out
+
+    def _recount(self, drawn: tuple, reading, asked: int | None, candidates: int, seed: int | None,
+                 judge_at: Callable, sampling: dict) -> tuple:
+        """A judged draw whose action shows the wrong number of repetitions ("jump five times" in
+        the length predicted for it, two claps that came out as four) drawn again, up to
+        ``RETIMES`` times, at the length the repetitions it shows ask for: within the ``asked``
+        frames first where a length was asked, else anywhere in 0.5 to 10 s."""
+        fps = self.model.config.fps
+        for attempt in range(RETIMES):
+            (motion, _, action), failed = drawn
+            n = found(motion, reading) if failed else None
+            if n is None or n == reading.count:
+                break
+            retimed = min(round(MAX_DURATION * fps), round(action * reading.count / max(1, n)))
+            if asked is not None and action < asked < retimed:
+                retimed = asked
+            if retimed == action or retimed < MIN_DURATION * fps / 2:
+                break
+            redrawn = self._draw(reading, retimed, 1, candidates, None if seed is None else seed + attempt,
+                                 judge_at(retimed), **sampling)[0]
+            if len(redrawn[1]) < len(failed):
+                drawn = redrawn
+        return drawn
 
     def sequence(self, text: str, durations: list[float] | None = None, seed: int | None = None, fps: float = 50.0,
                  duration: float | None = None, **kwargs) -> Motion:

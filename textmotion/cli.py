@@ -242,7 +242,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
     from .evaluation import evaluate, to_markdown
 
     result = evaluate(args.model, args.data, args.out, per_kind=args.per_kind, seed=args.seed, steps=args.steps,
-                      guidance=args.guidance, sampler=args.sampler, evaluator_path=args.evaluator)
+                      guidance=args.guidance, sampler=args.sampler, candidates=args.candidates,
+                      evaluator_path=args.evaluator)
     print(to_markdown(result))
     print(f"wrote {args.out / 'results.md'} and {args.out / 'results.json'}")
     return 0
@@ -364,8 +365,10 @@ def cmd_sample(args: argparse.Namespace) -> int:
     _print_understanding(readings)
     motions = model.generate(args.text, duration=args.duration, durations=args.durations, num_samples=args.num_samples,
                              seed=args.seed, fps=args.fps, guidance=args.guidance, steps=args.steps,
-                             sampler=args.sampler, allow_unknown=args.force)
+                             sampler=args.sampler, allow_unknown=args.force, candidates=args.candidates)
     meta = motions[0].metadata
+    if "lengthened" in meta:
+        print(f"note: {meta['lengthened']}")
     if "segments" in meta:  # "raise your arm, then step forward"
         for seg in meta["segments"]:
             held = f", the last {seg['held_s']:.2f} s holding its final pose" if seg["held_s"] > 0 else ""
@@ -384,6 +387,8 @@ def cmd_sample(args: argparse.Namespace) -> int:
         change = ("no change" if proj["frames_changed"] == 0 else
                   f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad")
         print(f"{path}: \"{m.text}\" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}")
+        if failed := m.metadata["checks"]["failed"]:
+            print(f"  warning: the best of {m.metadata['checks']['candidates']} draws still fails: {'; '.join(failed)}")
     _after_motion(args, motions)
     return 0
 
@@ -443,7 +448,7 @@ def cmd_edit(args: argparse.Namespace) -> int:
         raise TextMotionError("--keep and --end do not go together: --keep edits FILE in place, --end in-betweens after it")
     model = TextMotionModel(args.model)
     motion = Motion.load(args.file)
-    options = dict(guidance=args.guidance, steps=args.steps)
+    options = dict(guidance=args.guidance, steps=args.steps, sampler=args.sampler, candidates=args.candidates)
     if args.keep:
         out = model.edit(motion, args.text, keep=args.keep, seed=args.seed, **options)
         print(f"kept {', '.join(args.keep)} of {args.file}; generated the rest for \"{args.text}\"")
@@ -533,6 +538,22 @@ def _add_shard_size(p: argparse.ArgumentParser) -> None:
                    help="write shards of this many clips (one .npy each; training streams them) instead of a file per clip")
 
 
+def _add_sampling(p: argparse.ArgumentParser) -> None:
+    """The options of every command that samples the diffusion model."""
+    from .api import DEFAULT_CANDIDATES, DEFAULT_GUIDANCE, DEFAULT_SAMPLER, DEFAULT_STEPS, TRACK_GUIDANCE
+    from .diffusion.schedule import SAMPLERS
+
+    p.add_argument("--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model")
+    p.add_argument("--steps", type=_count, help=f"sampler steps (default {DEFAULT_STEPS})")
+    p.add_argument("--guidance", type=float, help=f"classifier-free guidance scale (default {DEFAULT_GUIDANCE:g}: none; "
+                                                  f"{TRACK_GUIDANCE:g} for actions at the same time)")
+    p.add_argument("--sampler", choices=sorted(SAMPLERS), default=DEFAULT_SAMPLER)
+    p.add_argument("--candidates", type=_count, default=DEFAULT_CANDIDATES,
+                   help="at most this many draws per motion: where a draw fails the rule checks of what the words "
+                        f"ask, more are drawn and the first that passes is kept (default {DEFAULT_CANDIDATES}; 1: the "
+                        "first draw as it is)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="textmotion", description="Offline text-to-motion for a 14-joint humanoid.",
                      epilog="exit codes: 0 done, 1 a --strict check failed, 2 bad input, 3 a refused prompt")
@@ -562,12 +583,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="generate even when the prompt names no known action or one this body cannot do")
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=_seed)
-    p.add_argument("--guidance", type=float, help="classifier-free guidance scale (default 1.0: none)")
-    p.add_argument("--steps", type=_count, help="sampler steps (default 8)")
-    p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
+    _add_sampling(p)
     p.add_argument("--fps", type=_fps, default=50.0)
     p.add_argument("--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1")
-    p.add_argument("--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model")
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     _add_viz(p)
     p.set_defaults(func=cmd_sample)
@@ -606,14 +624,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_validate)
 
     p = sub.add_parser("eval", help="score a model on a dataset's held-out captions")
-    p.add_argument("--model", type=Path, help="checkpoint (default: the shipped model)")
     p.add_argument("--data", type=Path, required=True)
     p.add_argument("--out", type=_folder_out, default=Path("runs/eval"), help="results folder (default runs/eval)")
     p.add_argument("--per-kind", type=_count, default=20)
     p.add_argument("--seed", type=_seed, default=0)
-    p.add_argument("--steps", type=_count)
-    p.add_argument("--guidance", type=float)
-    p.add_argument("--sampler", choices=["dpmpp", "ddim"], default="dpmpp")
+    _add_sampling(p)
     p.add_argument("--evaluator", type=Path, help="a trained evaluator to reuse (default: train one into --out)")
     p.set_defaults(func=cmd_eval)
 
@@ -625,9 +640,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=_positive, default=3.0, help="in-between length (s)")
     p.add_argument("--out", type=_out_path, required=True)
     p.add_argument("--seed", type=_seed)
-    p.add_argument("--guidance", type=float)
-    p.add_argument("--steps", type=_count)
-    p.add_argument("--model", type=Path)
+    _add_sampling(p)
     _add_viz(p)
     p.set_defaults(func=cmd_edit)
 

@@ -62,9 +62,10 @@ def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
 
 
 def sequence(model, text: str, segments: list[str], durations: list[float], seed: int | None = None,
-             fps: float = 50.0, **kwargs) -> Motion:
+             fps: float = 50.0, candidates: int = 1, **kwargs) -> Motion:
     """One motion for the ``segments`` of ``text``, segment after segment (``durations`` seconds
-    each, checked by the caller), projected onto the limits."""
+    each, checked by the caller), projected onto the limits. Each segment is the first of
+    ``candidates`` draws that passes the rule checks of its words (on its own frames)."""
     rng = np.random.default_rng(seed)
     mfps = model.model.config.fps
     seam = int(round(SEAM * mfps))
@@ -85,7 +86,8 @@ def sequence(model, text: str, segments: list[str], durations: list[float], seed
             rest = sorted(set(JOINT_NAMES) - moved_joints(seg))
             mask |= _mask(active + seam, rest)  # body parts this segment is not about keep their pose
         lead = seam if prev is not None else 0
-        raw = model.sample_raw(seg, active + lead, seed=int(rng.integers(2**31)), known=known, known_mask=mask, **kwargs)
+        raw = model.sample_raw(seg, active + lead, seed=int(rng.integers(2**31)), known=known, known_mask=mask,
+                               candidates=candidates, judge_from=lead, **kwargs)
         raw = hold_last(raw, frames + lead)
         if prev is not None:
             raw, caught = seam_blend(raw, seam, mfps)

@@ -27,11 +27,12 @@ def _jerk(m: Motion) -> float:
 
 def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, per_kind: int = 20, seed: int = 0,
              steps: int | None = None, guidance: float | None = None, sampler: str = "dpmpp",
-             evaluator_path: str | Path | None = None, progress: bool = True) -> dict:
+             candidates: int | None = None, evaluator_path: str | Path | None = None, progress: bool = True) -> dict:
     from tqdm import tqdm
 
-    from .api import TextMotionModel
+    from .api import DEFAULT_CANDIDATES, TextMotionModel
 
+    candidates = DEFAULT_CANDIDATES if candidates is None else candidates
     out = Path(out)
     model = TextMotionModel(model_path)
     heldout = load_dataset(data, split="heldout")
@@ -47,7 +48,8 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
         duration = float(np.clip(real.duration, 1.0, 10.0))
         # allow_unknown: a held-out caption the understanding would refuse is still scored (and counted as refused)
         gen = model.generate(texts[0], duration=duration, seed=seed + i, steps=steps, guidance=guidance,
-                             fps=real.fps, sampler=sampler, allow_unknown=True)[0]
+                             fps=real.fps, sampler=sampler, allow_unknown=True,
+                             candidates=candidates)[0]
         kind, side = tags["kind"], tags.get("side")
         count = tags["count"] if tags.get("count_named") else None
         failed = semantics.check(gen, kind, side, count)
@@ -87,14 +89,14 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
     groups = []
     for j, (real, texts, _) in enumerate(multi_cases):
         ms = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), num_samples=5, seed=10_000 + j,
-                            steps=steps, guidance=guidance, sampler=sampler, allow_unknown=True)
+                            steps=steps, guidance=guidance, sampler=sampler, allow_unknown=True, candidates=candidates)
         groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
     # the real data against itself, on a random halving (the cases are sorted by kind)
     perm = np.random.default_rng(seed).permutation(len(real_f))
     half_a, half_b = real_f[perm[: len(perm) // 2]], real_f[perm[len(perm) // 2:]]
     summary = {
         "model": str(model.path), "data": str(data), "cases": len(rows), "steps": steps, "guidance": guidance,
-        "sampler": sampler,
+        "sampler": sampler, "candidates": candidates,
         "semantic_accuracy": float(np.mean([r["passed"] for r in rows])),
         "real_semantic_accuracy": float(np.mean([r["real_passed"] for r in rows])),
         "side_error_rate": float(np.mean([r["side_error"] for r in rows if r["side"] is not None] or [0.0])),
@@ -156,5 +158,6 @@ def to_markdown(result: dict) -> str:
               f"| velocity-limit violations before projection (per clip) | {s['velocity_violations_per_clip']:.2f} | |",
               f"| mean jerk (rad/s^3) | {s['jerk']:.1f} | {s['real_jerk']:.1f} |",
               "", f"{s['cases']} held-out captions; sampler {s['sampler']}, steps {s['steps'] or 'default'}, "
-              f"guidance {s['guidance'] or 'default'}."]
+              f"guidance {s['guidance'] or 'default'}, at most {s.get('candidates', 1)} candidates per motion "
+              "(1: the model's first draw as it is)."]
     return "\n".join(lines) + "\n"

@@ -36,6 +36,9 @@ _FIRST = re.compile(r"^\s*(?:first(?:ly)?|to start|start by)\s*,?\s*", re.I)
 FILLER = re.compile(r"^(?:robot|hey robot|please|now|okay|ok|alright|for me|thanks|thank you|go ahead|right now|"
                     r"again)$", re.I)
 FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says
+# a piece after a comma that starts like this qualifies the clause before it ("take three steps,
+# leading with your left foot"), unless a sequencing word introduced it
+MODIFIER = re.compile(r"^(?:leading|using|with|keeping|like|as if|as though)\b", re.I)
 CONNECTIVE = re.compile(r"^(?:and|and now|then|so|also|and also)$", re.I)  # dropped where a split leaves them alone
 
 
@@ -69,7 +72,8 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
     """The prompt's segments: ``split_prompt``'s pieces, where a short piece that names no action
     (address words, politeness: "robot", "please", "for me") and that no sequencing word
     introduced joins the next piece, or the previous one at the end: "robot, wave hello" is one
-    segment. ``is_action`` tells which pieces name an action."""
+    segment; a piece that qualifies the one before it (``MODIFIER``: "..., leading with your left
+    foot") joins that one. ``is_action`` tells which pieces name an action."""
     pieces = _pieces(text)
     if not pieces:
         raise SegmentError("the prompt is empty")
@@ -79,8 +83,10 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
         flags[i] = ok
     out: list[str] = []
     pending = ""
-    for (part, _), action in zip(pieces, flags):
-        if action:
+    for (part, sequenced), action in zip(pieces, flags):
+        if out and not pending and not sequenced and MODIFIER.match(part):
+            out[-1] = f"{out[-1]}, {part}"
+        elif action:
             out.append(f"{pending}, {part}" if pending else part)
             pending = ""
         else:

@@ -1,0 +1,78 @@
+"""Judging draws by what the words asked, and keeping the one that passes."""
+
+import numpy as np
+import pytest
+
+from textmotion import choice, semantics
+from textmotion.synth import sample_clip
+from textmotion.understanding import Reading
+
+
+def _clip(kind, **modifiers):
+    return sample_clip(np.random.default_rng(0), kind=kind, speed=None, **modifiers)
+
+
+def test_a_count_is_exact_not_a_minimum():
+    four = _clip("clap", count=4).motion
+    assert semantics.check(four, "clap", None, 2) == []  # the rule checks ask for at least two
+    assert choice.failures(four, "clap", None, 2) == ["4 repetitions, not 2"]
+    assert choice.failures(four, "clap", None, 4) == []
+    assert choice.found(four, Reading("clap twice", "clap", 1.0, count=2)) == 4
+
+
+def test_an_unnamed_side_takes_either_side_and_a_named_one_only_that():
+    left = _clip("wave", side="left").motion
+    assert choice.failures(left, "wave") == []
+    assert choice.failures(left, "wave", "right") != []
+
+
+def test_a_track_is_judged_on_the_joints_it_drives():
+    walk = _clip("walk").motion
+    arms_elsewhere = ["l_hip_pitch", "r_hip_pitch", "l_knee_pitch", "r_knee_pitch", "l_ankle_pitch", "r_ankle_pitch"]
+    positions = walk.positions.copy()
+    positions[:, :] = positions[:1]  # a still pose: not a walk, on any joints
+    still = type(walk)(positions, walk.fps, "stand")
+    assert choice.failures(walk, "walk", joints=arms_elsewhere) == []
+    assert choice.failures(still, "walk", joints=arms_elsewhere) != []
+    reading = Reading("walk while waving", "walk", 1.0, tracks=[
+        {"text": "walk", "kind": "walk", "side": None, "joints": arms_elsewhere}])
+    assert all(f.startswith("walk: ") for f in choice.verdict(still, reading))
+
+
+def test_a_refusal_forced_through_has_nothing_to_judge_by():
+    assert choice.verdict(_clip("nod").motion, Reading("asdf", None, 0.9, reason="gibberish")) == []
+
+
+@pytest.fixture(scope="module")
+def model():
+    from textmotion.api import default_model
+
+    return default_model()
+
+
+def test_generate_reports_what_the_kept_draw_fails(model):
+    for text in ("clap your hands twice", "squat", "walk while waving with your right hand"):
+        reading = model.interpret(text)[0]
+        for m in model.generate(text, num_samples=2, seed=3):
+            assert m.metadata["checks"]["failed"] == choice.verdict(m, reading), text
+
+
+def test_more_candidates_keep_a_draw_that_passes_where_the_first_fails(model):
+    text = "clap your hands twice"
+    reading = model.interpret(text)[0]
+    first = model.generate(text, num_samples=6, seed=0, candidates=1)
+    failing = [i for i, m in enumerate(first) if choice.verdict(m, reading)]
+    assert failing, "the model's first draws all pass: pick a harder prompt for this test"
+    checked = model.generate(text, num_samples=6, seed=0, candidates=8)
+    assert sum(not m.metadata["checks"]["failed"] for m in checked) > sum(not choice.verdict(m, reading) for m in first)
+    # a first draw that passes is kept as it is
+    for i, (a, b) in enumerate(zip(first, checked)):
+        if i not in failing:
+            np.testing.assert_array_equal(a.positions, b.positions)
+
+
+def test_a_count_that_needs_more_time_than_asked_lengthens_the_clip_and_says_so(model):
+    m = model.generate("jump five times", duration=2.0, seed=0)[0]
+    assert m.duration > 2.0 and m.metadata["lengthened"].startswith("5 repetitions take")
+    assert choice.found(m, model.interpret("jump five times")[0]) == 5 and m.metadata["checks"]["failed"] == []
+    assert model.generate("jump five times", duration=2.0, seed=0, candidates=1)[0].duration == 2.0

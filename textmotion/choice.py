@@ -1,0 +1,64 @@
+"""Judging a sampled motion by what the words asked, to choose among candidates.
+
+A motion is judged by the rule checks of the kind the understanding read (``semantics``: side
+and count included; each track of "walk while waving" on the joints it drives). ``generate``
+keeps a first draw that passes; otherwise it draws more candidates in one batch and keeps the
+first that passes, or the one failing the fewest conditions, whose failures then travel in the
+motion's metadata, so a caller can tell a checked motion from a best effort.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from . import semantics
+from .motion import Motion
+from .synth import KINDS
+
+# conditions of a kind's check that are about joints a simultaneous track may leave to another
+# track ("walk while waving": the walk's "arms swing opposite" belongs to the wave's arm)
+ABOUT_ARMS = ("arms swing opposite", "arm stays down", "arms pump")
+ABOUT_LEGS = ("hips move", "hips still", "hips lean", "knee bounces")
+
+
+def failures(motion: Motion, kind: str, side: str | None = None, count: int | None = None,
+             joints: Sequence[str] | None = None) -> list[str]:
+    """The conditions of ``kind`` that ``motion`` fails, with exactly ``count`` repetitions where
+    the words name one. Where the words name no side of a sided kind ("wave hello") either side
+    will do; ``joints``: only the conditions about the joints a track drives."""
+    ignored: tuple[str, ...] = ()
+    if joints is not None:
+        arms = all(any(j.startswith(s) for j in joints) for s in ("l_shoulder", "r_shoulder"))
+        legs = any("hip" in j for j in joints)
+        ignored = (() if arms else ABOUT_ARMS) + (() if legs else ABOUT_LEGS)
+    sides = [side] if side is not None or KINDS[kind].sides == (None,) else list(KINDS[kind].sides)
+    best: list[str] | None = None
+    for s in sides:
+        failed = [f for f in semantics.check(motion, kind, s, count) if not any(w in f for w in ignored)]
+        # the checks ask for at least ``count``; "clap twice" is two claps, not four
+        if count is not None and kind in semantics.COUNTERS and (found := semantics.count(motion, kind, s)) > count:
+            failed.append(f"{found} repetitions, not {count}")
+        if best is None or len(failed) < len(best):
+            best = failed
+    return best or []
+
+
+def found(motion: Motion, reading) -> int | None:
+    """The repetitions ``motion`` shows of what ``reading`` asks, on the side nearest its count
+    (None where the words name no count or the kind has no counter)."""
+    if reading.kind is None or reading.tracks or reading.count is None or reading.kind not in semantics.COUNTERS:
+        return None
+    sides = [reading.side] if reading.side is not None else list(KINDS[reading.kind].sides)
+    return min((semantics.count(motion, reading.kind, s) for s in sides), key=lambda n: abs(n - reading.count))
+
+
+def verdict(motion: Motion, reading) -> list[str]:
+    """The conditions ``motion`` fails of what ``reading`` (an ``understanding.Reading``) asks:
+    its kind, side and count, or each of its tracks on its joints (prefixed with the track's kind).
+    A reading without a kind (a refusal overridden by ``allow_unknown``) has nothing to judge by."""
+    if reading.kind is None:
+        return []
+    if reading.tracks:
+        return [f"{t['kind']}: {f}" for t in reading.tracks
+                for f in failures(motion, t["kind"], t["side"], None, t["joints"])]
+    return failures(motion, reading.kind, reading.side, reading.count)
