@@ -1,15 +1,18 @@
 """Physics pass rates: every synthetic kind, and the default model's samples of every kind.
 
-    python eval/validation_rates.py --data data/synthetic [--per-kind 10] [--out eval/results/validation.md]
+    python eval/validation_rates.py --data data/synthetic [--per-kind 5] [--out eval/results/validation.md]
 
-Synthetic clips are checked kinematically (self-collision, ground); model samples of held-out
-captions get every check (limits, kinematic, dynamic, standing where it applies).
+Synthetic clips (after the joint-limit projection) and the default model's samples of held-out
+captions get every check (limits, kinematic, dynamic, and the standing replay where the motion's
+stance calls for it: not for locomotion). Per kind: the stance the validator decided, the share of
+standing-replay frames whose centre of pressure is at the support's edge, and foot skating.
 """
 
 from __future__ import annotations
 
 import argparse
-from collections import defaultdict
+import json
+from collections import Counter, defaultdict
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +20,9 @@ import numpy as np
 from textmotion import atomic
 from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
-from textmotion.sim.validate import check_kinematic, validate
+from textmotion.grounding import foot_skating
+from textmotion.motion import project
+from textmotion.sim.validate import validate
 from textmotion.synth import KINDS, sample_clip
 
 
@@ -25,7 +30,7 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", type=Path, required=True)
     p.add_argument("--model", type=Path)
-    p.add_argument("--per-kind", type=int, default=10)
+    p.add_argument("--per-kind", type=int, default=5)
     p.add_argument("--out", type=Path, default=Path("eval/results/validation.md"))
     args = p.parse_args()
 
@@ -34,29 +39,41 @@ def main() -> None:
     for clip in load_dataset(args.data, split="heldout"):
         if len(cases[clip[2]["kind"]]) < args.per_kind:
             cases[clip[2]["kind"]].append(clip)
-    lines = ["| kind | synthetic: kinematic pass | model: all checks pass | model: limits / kinematic / dynamic / standing |",
-             "|---|---|---|---|"]
+    checks = ("limits", "kinematic", "dynamic", "standing")
+    lines = ["| kind | stance (model) | synthetic: all checks | model: all checks | model: limits / kinematic / dynamic / "
+             "standing | model: centre of pressure at the edge | model: foot skating |", "|---|---|---|---|---|---|---|"]
     totals = defaultdict(list)
+    report: dict = {"kinds": {}}
     for kind in sorted(KINDS):
-        synth = [check_kinematic(sample_clip(np.random.default_rng(10_000 + i), kind=kind).motion).passed
+        synth = [validate(project(sample_clip(np.random.default_rng(10_000 + i), kind=kind).motion)[0]).passed
                  for i in range(args.per_kind)]
-        per_check = defaultdict(list)
-        passed = []
+        per_check, passed, stances, edge, skating = defaultdict(list), [], Counter(), [], []
         for i, (real, texts, tags) in enumerate(cases[kind]):
             m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i, allow_unknown=True)[0]
-            m.metadata["tags"] = {"kind": kind}
-            report = validate(m)
-            passed.append(report.passed)
-            for c in report.checks:
+            r = validate(m)
+            passed.append(r.passed)
+            stances[r.stance] += 1
+            skating.append(foot_skating(m))
+            for c in r.checks:
                 per_check[c.name].append(c.passed)
+                if c.name == "standing":
+                    edge.append(c.details["cop_at_edge_share"])
         totals["synth"] += synth
         totals["model"] += passed
-        shares = " / ".join(f"{100 * np.mean(per_check[n]):.0f}%" if per_check[n] else "-"
-                            for n in ("limits", "kinematic", "dynamic", "standing"))
-        lines.append(f"| {kind} | {100 * np.mean(synth):.0f}% | {100 * np.mean(passed):.0f}% | {shares} |")
+        shares = " / ".join(f"{100 * np.mean(per_check[n]):.0f}%" if per_check[n] else "-" for n in checks)
+        stance = ", ".join(f"{k} {v}" for k, v in stances.most_common())
+        lines.append(f"| {kind} | {stance} | {100 * np.mean(synth):.0f}% | {100 * np.mean(passed):.0f}% | {shares} | "
+                     + (f"{100 * np.mean(edge):.0f}% |" if edge else "- |") + f" {100 * np.mean(skating):.1f}% |")
+        report["kinds"][kind] = {"synthetic_passed": float(np.mean(synth)), "model_passed": float(np.mean(passed)),
+                                 "stances": dict(stances), "checks": {n: float(np.mean(v)) for n, v in per_check.items()},
+                                 "cop_at_edge": float(np.mean(edge)) if edge else None,
+                                 "foot_skating": float(np.mean(skating))}
         print(lines[-1], flush=True)
-    lines.append(f"| all | {100 * np.mean(totals['synth']):.1f}% | {100 * np.mean(totals['model']):.1f}% | |")
+    lines.append(f"| all | | {100 * np.mean(totals['synth']):.1f}% | {100 * np.mean(totals['model']):.1f}% | | | |")
+    report["summary"] = {"synthetic_passed": float(np.mean(totals["synth"])), "model_passed": float(np.mean(totals["model"])),
+                         "per_kind": args.per_kind}
     atomic.write_text(args.out, "\n".join(lines) + "\n")
+    atomic.write_text(args.out.with_suffix(".json"), json.dumps(report, indent=1))
     print(f"wrote {args.out}")
 
 

@@ -69,3 +69,25 @@ def test_cli_validate_json_strict_and_bad_input(tmp_path, capsys):
     np.savez(tmp_path / "j13.npz", positions=np.zeros((20, 13), np.float32), fps=50.0)
     assert main(["validate", str(tmp_path / "j13.npz")]) == 2
     assert main(["validate", str(tmp_path / "missing.npz")]) == 2
+
+
+def test_standing_on_one_leg_names_the_missing_hip_roll():
+    clip = sample_clip(np.random.default_rng(0), kind="balance")
+    report = validate(clip.motion)
+    assert report.stance == "one_leg"
+    standing = report.check("standing")
+    assert not standing.passed and "cannot shift its weight sideways" in standing.details["cause"]
+
+
+def test_a_walk_is_not_replayed_standing_whatever_its_text_says():
+    walk = sample_clip(np.random.default_rng(0), kind="walk").motion
+    report = validate(Motion(walk.positions, walk.fps, "wave with the right hand"))
+    assert report.stance == "locomotion" and "standing" not in [c.name for c in report.checks]
+
+
+def test_sitting_down_is_replayed_with_a_seat():
+    clip = sample_clip(np.random.default_rng(0), kind="sit_down")
+    report = validate(clip.motion)
+    standing = report.check("standing")
+    assert report.stance == "seated" and standing.details["seat"]["top_m"] > 0.2
+    assert not standing.details["fell"]

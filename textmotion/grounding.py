@@ -1,11 +1,13 @@
 """The floating base a motion implies: where the pelvis must be so that the feet stand on the ground.
 
 A ``Motion`` holds joint angles only. ``ground(motion)`` derives, in the sagittal plane the joints
-move in, the pelvis height that puts the lowest sole corner on the floor and the forward position
-that keeps the supporting foot from sliding: the foot lower in the body frame supports, and of
-two feet on the floor the one not swinging against the body. The pelvis stays upright (pitch 0):
-tipping it is what balance needs, not what the joint angles say. Vectorised over frames with the
-forward kinematics. Flight is not modelled: some
+move in, the pelvis pitch, the height that puts the lowest sole corner on the floor and the
+forward position that keeps the supporting foot from sliding: the foot lower in the body frame
+supports, and of two feet on the floor the one not swinging against the body. The pelvis pitches
+forward as far as it takes to put a supporting foot's heel down: a bow or a toe touch flexes the
+hips with the legs straight, and the body tips over the feet rather than the feet lifting their
+toes; a foot on its toes (tiptoe, a push-off) leaves the pelvis upright. Vectorised over frames
+with the forward kinematics. Flight is not modelled: some
 sole always touches the floor (a jump's push-off rises onto the toes, it does not leave the
 ground). ``foot_skating`` is the share of frames in which a foot within 5 cm of the floor slides
 faster than 0.5 m/s, the GMD figure.
@@ -18,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .motion import Motion
-from .robot import sole_corners
+from .robot import link_transforms, load_robot, sole_corners
 
 CONTACT_HEIGHT = 0.05  # m: a foot this close to the floor is in contact (for skating)
 SKATE_SPEED = 0.5  # m/s: a foot in contact sliding faster than this skates
@@ -57,11 +59,23 @@ def ground(motion: Motion) -> Grounded:
     lowness = np.clip(1.0 - (low - low.min(1, keepdims=True)) / SUPPORT_BLEND, 0.0, 1.0)
     weight = lowness / (1.0 + (speed / PLANTED_SPEED) ** 2) + 1e-9
     support = weight / weight.sum(1, keepdims=True)
-    pitch = np.zeros(n)  # the pelvis stays upright: its pitch is the balance projection's business
+    pitch = (support * np.maximum(0.0, -foot_pitch(q))).sum(1)  # tip forward onto a toes-up supporting foot
+    grounded = Grounded(np.zeros((n, 3)), pitch, support)
+    corners = sole_corners(q, zero, grounded.root_rotation)
     height = -corners[..., 2].min(axis=(1, 2))  # the lowest corner on the floor
+    centre = corners.mean(2)[..., 0]
     w = (support[1:] + support[:-1]) / 2
     x = np.concatenate([[0.0], -np.cumsum((w * np.diff(centre, axis=0)).sum(1))])
-    return Grounded(np.stack([x, np.zeros(n), height], axis=1), pitch, support)
+    grounded.root_position = np.stack([x, np.zeros(n), height], axis=1)
+    return grounded
+
+
+def foot_pitch(positions: np.ndarray) -> np.ndarray:
+    """[T, 2] pitch of the (left, right) sole against an upright pelvis, rad: positive toes down."""
+    robot = load_robot()
+    rot, _ = link_transforms(positions)
+    feet = rot[:, [robot.link_index("l_foot"), robot.link_index("r_foot")]]
+    return np.arctan2(feet[..., 0, 2], feet[..., 2, 2])
 
 
 def foot_skating(motion: Motion, grounded: Grounded | None = None) -> float:

@@ -7,9 +7,14 @@
                forearms in a clap), links below the ground (feet: beyond a tolerance);
 3. dynamic     pelvis fixed, PD torques in N m/rad within the URDF's effort limits: tracking RMSE,
                peak torque and share of time each motor saturates;
-4. standing    floating base on the ground, same controller: does the pelvis stay up and level,
-               and is the centre of mass over the feet's support polygon frame by frame
-               (skipped for locomotion, which is meant to leave static balance).
+4. standing    floating base on the ground from the grounded first pose, same controller: does
+               the pelvis stay up and level, is the centre of mass over the feet's support polygon
+               frame by frame, and how often is the centre of pressure (from the contact forces)
+               at the support's edge, where a foot starts to roll. Whether it runs, and with what,
+               ``stance`` decides from the motion: skipped for locomotion (the feet take turns;
+               balance is then a gait's business, see ``walk``), with a seat behind the robot for
+               a motion that starts or ends seated, and for a motion on one leg with the cause
+               named: this body has no hip roll, so it cannot bring its weight over one foot.
 
 Physics runs at 240 Hz (PyBullet's default, stable for these gains); the kinematic checks run at
 the motion's own frame rate. Thresholds are in ``THRESHOLDS``.
@@ -23,9 +28,21 @@ from pathlib import Path
 
 import numpy as np
 
+from ..grounding import ground
 from ..motion import Motion, MotionError
-from ..robot import (EFFORT_LIMIT, JOINT_NAMES, SOLE_CORNERS, LOWER, STANDING_PELVIS_HEIGHT, UPPER,
-                     VELOCITY_LIMIT, forward_kinematics, load_robot, sole_corners, urdf_path)
+from ..robot import (
+    EFFORT_LIMIT,
+    JOINT_NAMES,
+    LOWER,
+    SOLE_CORNERS,
+    STANDING_PELVIS_HEIGHT,
+    UPPER,
+    VELOCITY_LIMIT,
+    load_robot,
+    sole_corners,
+    urdf_path,
+)
+from ..stance import Stance, stance
 
 THRESHOLDS = {
     "velocity_slack": 1.02,  # velocity limit violations beyond 2% (finite differences are noisy)
@@ -37,11 +54,12 @@ THRESHOLDS = {
     "fall_pelvis_height_m": 0.55,  # below this the robot has fallen
     "fall_tilt_rad": 0.6,  # pelvis tilt beyond this is a fall
     "com_outside_share": 0.1,  # share of frames the CoM may be outside the support polygon
+    "cop_edge_m": 0.01,  # a centre of pressure this close to the support's edge: the foot starts to roll
 }
 # Contact meant by the motion: the forearms meet in a clap.
 ALLOWED_CONTACTS = {frozenset(("l_forearm", "r_forearm"))}
-LOCOMOTION_WORDS = ("walk", "march", "jump", "hop", "step", "run", "kick", "stride", "leap")
-LOCOMOTION_KINDS = {"walk", "march", "jump", "step", "kick", "balance", "squat", "dance"}
+SEAT_DEPTH, SEAT_WIDTH = 0.4, 0.5  # m: the seat box of seated motions (behind the robot)
+PELVIS_BELOW = 0.1  # m: how far the seat's top lies below the pelvis origin of the seated pose
 PHYSICS_HZ = 240
 # PyBullet's position motors (an implicit PD, stable even on the arms' tiny roll inertia, where an
 # explicit PD at 240 Hz is not), capped at the URDF's effort limits. Gains are PyBullet's
@@ -63,6 +81,8 @@ class ValidationReport:
     text: str
     duration_s: float
     checks: list[CheckResult]
+    stance: str = ""  # what ``stance`` decided: standing, seated, one_leg or locomotion
+    stance_why: str = ""
 
     @property
     def passed(self) -> bool:
@@ -72,14 +92,14 @@ class ValidationReport:
         return next(c for c in self.checks if c.name == name)
 
     def to_dict(self) -> dict:
-        return {"text": self.text, "duration_s": self.duration_s, "passed": self.passed,
-                "thresholds": THRESHOLDS, "checks": [asdict(c) for c in self.checks]}
+        return {"text": self.text, "duration_s": self.duration_s, "passed": self.passed, "stance": self.stance,
+                "stance_why": self.stance_why, "thresholds": THRESHOLDS, "checks": [asdict(c) for c in self.checks]}
 
 
 class _Sim:
     """A PyBullet DIRECT world with the robot and a ground plane; joints mapped by name."""
 
-    def __init__(self, fixed: bool, floor: bool = True):
+    def __init__(self, fixed: bool, floor: bool = True, seat: tuple[float, float] | None = None):
         from . import pybullet
 
         pb = pybullet()
@@ -91,6 +111,12 @@ class _Sim:
         pb.setTimeStep(1.0 / PHYSICS_HZ, physicsClientId=c)
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self.plane = pb.createMultiBody(0, plane, physicsClientId=c)
+        self.seat = None
+        if seat is not None:  # (front edge x, top height): a box behind the robot
+            front, top = seat
+            box = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[SEAT_DEPTH / 2, SEAT_WIDTH / 2, top / 2],
+                                          physicsClientId=c)
+            self.seat = pb.createMultiBody(0, box, basePosition=[front - SEAT_DEPTH / 2, 0, top / 2], physicsClientId=c)
         flags = pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
         self.body = pb.loadURDF(str(urdf_path()), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=fixed, flags=flags,
                                 physicsClientId=c)
@@ -198,17 +224,17 @@ def _targets(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
     return q, qd
 
 
-def _pd_replay(motion: Motion, fixed: bool):
+def _pd_replay(motion: Motion, fixed: bool, seat: tuple[float, float] | None = None):
     """Track the motion with the position motors; yields per physics step (sim, q_target, q, torque)."""
-    sim = _Sim(fixed=fixed, floor=not fixed)
+    sim = _Sim(fixed=fixed, floor=not fixed, seat=seat)
     pb, c = sim.pb, sim.client
     q_ref, qd_ref = _targets(motion)
     sim.set_pose(q_ref[0], qd_ref[0])
-    if not fixed:  # put the soles on the ground for the starting pose
-        fk = forward_kinematics(q_ref[0])
-        lowest = min(fk["l_foot"][0, 2], fk["r_foot"][0, 2])
-        pb.resetBasePositionAndOrientation(sim.body, [0, 0, STANDING_PELVIS_HEIGHT - lowest + 0.002], [0, 0, 0, 1],
-                                           physicsClientId=c)
+    if not fixed:  # start from the grounded pose: soles on the floor, the pelvis pitched as they need
+        g = ground(Motion(q_ref[:2].astype(np.float32), PHYSICS_HZ, motion.text))
+        pitch = float(g.root_pitch[0])
+        pb.resetBasePositionAndOrientation(sim.body, [0, 0, float(g.root_position[0, 2]) + 0.002],
+                                           [0, np.sin(pitch / 2), 0, np.cos(pitch / 2)], physicsClientId=c)
     try:
         for k in range(len(q_ref)):
             pb.setJointMotorControlArray(sim.body, sim.index, pb.POSITION_CONTROL, targetPositions=q_ref[k].tolist(),
@@ -255,24 +281,35 @@ def _hull(points: np.ndarray) -> np.ndarray:
     return points[ConvexHull(points).vertices]
 
 
-def is_locomotion(motion: Motion) -> bool:
-    kind = motion.metadata.get("tags", {}).get("kind")
-    if kind:
-        return kind in LOCOMOTION_KINDS
-    text = motion.text.lower()
-    return any(w in text for w in LOCOMOTION_WORDS)
+def seat_for(st: Stance) -> tuple[float, float]:
+    """(front edge x, top height) of a seat under the pelvis of a motion's seated frames, in the
+    frame of its first grounded pose (where the standing replay starts)."""
+    root = st.grounded.root_position
+    seated = root[st.on_seat]
+    return float(seated[:, 0].max() - root[0, 0] + 0.05), float(max(0.1, seated[:, 2].min() - PELVIS_BELOW))
 
 
-def check_standing(motion: Motion) -> CheckResult:
+def sideways(st: Stance) -> float:
+    """The most the centre of mass lies outside the support sideways while one foot bears the
+    weight alone (m, 0 where it never does)."""
+    alone = st.single.any(1)
+    if not alone.any():
+        return 0.0
+    y, (right, left) = st.com[alone, 1], st.support_y[alone].T
+    return float(np.maximum(0.0, np.maximum(right - y, y - left)).max())
+
+
+def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
     from . import pybullet
 
     pb = pybullet()
-
+    st = st or stance(motion)
+    seat = seat_for(st) if st.kind == "seated" else None
     heights, tilts, outside, fell_at = [], [], 0, None
-    samples = 0
+    samples, at_edge, pressed = 0, 0, 0
     every = max(1, PHYSICS_HZ // 50)
     dynamics = None
-    for k, (sim, _, _, _) in enumerate(_pd_replay(motion, fixed=False)):
+    for k, (sim, _, _, _) in enumerate(_pd_replay(motion, fixed=False, seat=seat)):
         if dynamics is None:  # masses and the base's inertial offset are constant: read them once
             dynamics = {j: pb.getDynamicsInfo(sim.body, j, physicsClientId=sim.client) for j in sim.links}
             masses = np.array([dynamics[j][0] for j in sim.links])
@@ -286,35 +323,65 @@ def check_standing(motion: Motion) -> CheckResult:
         if fell_at is None and (pos[2] < THRESHOLDS["fall_pelvis_height_m"] or tilt > THRESHOLDS["fall_tilt_rad"]):
             fell_at = k / PHYSICS_HZ
         # support polygon: sole corners of the feet touching the ground
-        support, inertials = [], []
+        support, inertials, forces = [], [], []
         for j, link in sim.links.items():
             if j == -1:
                 inertials.append(pb.multiplyTransforms(pos, orn, dynamics[j][3], dynamics[j][4])[0])
                 continue
             state = pb.getLinkState(sim.body, j, physicsClientId=sim.client)
             inertials.append(state[0])
-            if link in ("l_foot", "r_foot") and pb.getContactPoints(sim.body, sim.plane, j, -1, physicsClientId=sim.client):
+            contacts = pb.getContactPoints(sim.body, sim.plane, j, -1, physicsClientId=sim.client)
+            if link in ("l_foot", "r_foot") and contacts:
                 for corner in SOLE_CORNERS:
                     support.append(pb.multiplyTransforms(state[4], state[5], corner.tolist(), [0, 0, 0, 1])[0][:2])
+                forces += [(cp[9], cp[6][:2]) for cp in contacts]
         com = masses @ np.array(inertials) / masses.sum()
         samples += 1
-        if len(support) < 3 or not _inside(com[:2], _hull(np.array(support))):
+        on_seat = seat is not None and bool(pb.getContactPoints(sim.body, sim.seat, physicsClientId=sim.client))
+        hull = _hull(np.array(support)) if len(support) >= 3 else None
+        if not on_seat and (hull is None or not _inside(com[:2], hull)):
             outside += 1
+        total = sum(f for f, _ in forces)
+        if hull is not None and total > 0 and not on_seat:  # the centre of pressure of the feet's contact forces
+            pressed += 1
+            cop = sum(f * np.array(p) for f, p in forces) / total
+            at_edge += _edge_distance(cop, hull) < THRESHOLDS["cop_edge_m"]
     share = outside / max(1, samples)
+    edge = at_edge / max(1, pressed)
     fell = fell_at is not None
     ok = not fell and share <= THRESHOLDS["com_outside_share"]
     summary = (f"fell at {fell_at:.2f} s" if fell else "stayed upright") + \
-        f"; min pelvis height {min(heights):.2f} m, max tilt {max(tilts):.2f} rad; CoM outside support {100 * share:.0f}% of frames"
-    return CheckResult("standing", ok, summary, {"fell": fell, "fell_at_s": fell_at, "min_pelvis_height_m": float(min(heights)),
-                                                  "max_tilt_rad": float(max(tilts)), "com_outside_share": share})
+        (f"; min pelvis height {min(heights):.2f} m, max tilt {max(tilts):.2f} rad; CoM outside support {100 * share:.0f}% "
+         f"of frames; centre of pressure at the support's edge {100 * edge:.0f}% of frames")
+    if seat is not None:
+        summary += f"; seat {seat[1]:.2f} m high behind the robot"
+    details = {"fell": fell, "fell_at_s": fell_at, "min_pelvis_height_m": float(min(heights)),
+               "max_tilt_rad": float(max(tilts)), "com_outside_share": share, "cop_at_edge_share": edge,
+               "seat": None if seat is None else {"front_x_m": seat[0], "top_m": seat[1]}}
+    if st.kind == "one_leg" and (off := sideways(st)) > 0:
+        details["cause"] = (f"centre of mass {100 * off:.0f} cm outside the single-foot support, sideways: this body "
+                            "cannot shift its weight sideways (it has no hip roll)")
+        ok = False
+        summary = f"{details['cause']}; {summary}"
+    return CheckResult("standing", ok, summary, details)
+
+
+def _edge_distance(point: np.ndarray, polygon: np.ndarray) -> float:
+    """Distance from a point inside a convex polygon to its nearest edge (m)."""
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    edge = b - a
+    t = np.clip(((point - a) * edge).sum(1) / np.maximum((edge**2).sum(1), 1e-12), 0, 1)
+    return float(np.linalg.norm(a + t[:, None] * edge - point, axis=1).min())
 
 
 def validate(motion: Motion, standing: bool | None = None) -> ValidationReport:
-    """All checks; ``standing`` forces the floating-base check on or off (default: off for locomotion)."""
+    """All checks; ``standing`` forces the floating-base check on or off (default: what ``stance``
+    decides from the motion, off for locomotion)."""
+    st = stance(motion)
     checks = [check_limits(motion), check_kinematic(motion), check_dynamic(motion)]
-    if standing if standing is not None else not is_locomotion(motion):
-        checks.append(check_standing(motion))
-    return ValidationReport(motion.text, motion.duration, checks)
+    if standing if standing is not None else st.kind != "locomotion":
+        checks.append(check_standing(motion, st))
+    return ValidationReport(motion.text, motion.duration, checks, st.kind, st.why)
 
 
 def replay_gui(motion: Motion) -> None:
@@ -343,6 +410,10 @@ def replay_gui(motion: Motion) -> None:
 def format_report(report: ValidationReport, title: str | None = None) -> str:
     head = f"{title}: " if title else ""
     lines = [f"{head}\"{report.text}\" ({report.duration_s:.2f} s): {'PASS' if report.passed else 'FAIL'}"]
+    if report.stance:
+        skipped = "; standing replay skipped" if report.stance == "locomotion" and "standing" not in [
+            c.name for c in report.checks] else ""
+        lines.append(f"  stance     {report.stance}: {report.stance_why}{skipped}")
     for c in report.checks:
         lines.append(f"  {c.name:<10} {'ok  ' if c.passed else 'FAIL'}  {c.summary}")
     return "\n".join(lines)
