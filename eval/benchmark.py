@@ -23,6 +23,7 @@ import torch
 from textmotion import atomic, semantics
 from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
+from textmotion.timing import clip_duration
 
 
 def time_generate(model: TextMotionModel, batch: int, steps: int, repeats: int) -> float:
@@ -37,7 +38,7 @@ def time_generate(model: TextMotionModel, batch: int, steps: int, repeats: int) 
 def accuracy(model: TextMotionModel, cases: list, steps: int) -> float:
     ok = []
     for i, (real, texts, tags) in enumerate(cases):
-        m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i, steps=steps,
+        m = model.generate(texts[0], duration=clip_duration(real.duration), seed=i, steps=steps,
                            allow_unknown=True)[0]
         count = tags["count"] if tags.get("count_named") else None
         ok.append(not semantics.check(m, tags["kind"], tags.get("side"), count))

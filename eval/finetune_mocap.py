@@ -24,6 +24,7 @@ from textmotion.api import TextMotionModel, default_model_path
 from textmotion.dataset import load_dataset
 from textmotion.evaluation import evaluate
 from textmotion.mocap import import_deepmimic
+from textmotion.timing import clip_duration
 from textmotion.training import TrainConfig, train
 
 CLIPS = {"humanoid3d_walk": "walk like a person", "humanoid3d_kick": "kick like a person",
@@ -67,7 +68,7 @@ def main() -> None:
         real_f = evaluator.features(enc, [real.resample(evaluator.FPS).positions])[0]
         row = {"caption": text}
         for label, model in models.items():
-            gen = model.generate(text, duration=float(np.clip(real.duration, 1, 10)), num_samples=args.samples, seed=0,
+            gen = model.generate(text, duration=clip_duration(real.duration), num_samples=args.samples, seed=0,
                                  allow_unknown=True)
             f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in gen])
             cos = f @ real_f / (np.linalg.norm(f, axis=1) * np.linalg.norm(real_f))

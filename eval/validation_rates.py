@@ -24,6 +24,7 @@ from textmotion.grounding import foot_skating
 from textmotion.motion import project
 from textmotion.sim.validate import validate
 from textmotion.synth import KINDS, sample_clip
+from textmotion.timing import clip_duration
 
 
 def main() -> None:
@@ -49,7 +50,7 @@ def main() -> None:
                  for i in range(args.per_kind)]
         per_check, passed, stances, edge, skating = defaultdict(list), [], Counter(), [], []
         for i, (real, texts, tags) in enumerate(cases[kind]):
-            m = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), seed=i, allow_unknown=True)[0]
+            m = model.generate(texts[0], duration=clip_duration(real.duration), seed=i, allow_unknown=True)[0]
             r = validate(m)
             passed.append(r.passed)
             stances[r.stance] += 1

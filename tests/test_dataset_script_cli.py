@@ -103,3 +103,14 @@ def test_plot_writes_a_png(tmp_path):
     clip = next((tmp_path / "d/clips").glob("*.npz"))
     assert main(["plot", str(clip), "--out", str(tmp_path / "p.png")]) == 0
     assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_stale_temporaries_are_the_ones_atomic_writes_leave(tmp_path):
+    from textmotion import atomic
+
+    stale = tmp_path / ".model.safetensors.a1b2c3d4.safetensors"  # as mkstemp names it
+    for path in (stale, tmp_path / ".gitignore", tmp_path / "model.safetensors", tmp_path / ".notes.txt"):
+        path.write_text("x")
+    assert atomic.stale_temporaries(tmp_path) == [stale]
+    atomic.write_text(tmp_path / "config.json", "{}")
+    assert atomic.stale_temporaries(tmp_path) == [stale]  # a finished write leaves none

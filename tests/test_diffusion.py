@@ -79,6 +79,7 @@ def test_training_writes_a_safetensors_checkpoint_with_its_config(tiny_run):
     assert not list(out.glob(".*")), "temporary files left behind"
 
 
+@pytest.mark.slow
 def test_loss_falls(tmp_path):
     data = write_dataset(tmp_path / "d", 16, seed=2, workers=1, progress=False)
     cfg = TrainConfig.from_toml(TINY)
@@ -95,12 +96,15 @@ def test_training_is_reproducible(tiny_run, tmp_path):
     assert all(torch.equal(a[k], b[k]) for k in a)
 
 
+@pytest.mark.slow
 def test_killed_training_resumes_to_the_same_weights(tiny_run, tmp_path):
     """SIGKILL a run after its first checkpoint, resume it, and land where an uninterrupted run does."""
     import signal
     import subprocess
     import sys
     import time
+
+    from safetensors import safe_open
 
     data, _, _ = tiny_run
     config = tmp_path / "cfg.toml"
@@ -115,10 +119,17 @@ def test_killed_training_resumes_to_the_same_weights(tiny_run, tmp_path):
         time.sleep(0.05)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    assert state.exists()
+    assert proc.returncode == -signal.SIGKILL  # killed, not finished
+    with safe_open(str(state), "pt") as f:
+        assert int(f.metadata()["step"]) < 400  # the kill landed before the end
+    (tmp_path / "killed" / ".model.safetensors.abcd1234.safetensors").write_bytes(b"half")  # as a kill mid-write leaves
+    with open(tmp_path / "killed" / "log.jsonl", "a") as f:
+        f.write('{"step": 99')  # a line cut short
     MotionDiffusion.load(tmp_path / "killed")  # whatever was on disk at the kill is a whole checkpoint
     cfg = TrainConfig.from_toml(config)
     train(data, tmp_path / "killed", cfg, resume=True, progress=False)
+    assert not list((tmp_path / "killed").glob(".*.safetensors"))  # the stray temporary is gone
+    assert all(json.loads(line) for line in (tmp_path / "killed" / "log.jsonl").read_text().splitlines())
     train(data, tmp_path / "straight", TrainConfig.from_toml(config), progress=False)
     a = MotionDiffusion.load(tmp_path / "killed")[0].state_dict()
     b = MotionDiffusion.load(tmp_path / "straight")[0].state_dict()
@@ -209,20 +220,26 @@ def test_a_checkpoint_refuses_a_different_text_encoder(tiny_run, tmp_path):
         load_model(out, text_encoder=other)
 
 
+@pytest.mark.slow
 def test_two_process_torchrun_training(tiny_run, tmp_path):
     """DDP over gloo: both ranks train, the loss falls, and rank 0's checkpoint loads in one
     process with exactly the weights rank 0 ended with."""
     import re
+    import socket
     import subprocess
     import sys
 
     from textmotion.training import state_digest
 
+    with socket.socket() as sock:  # a port no other run holds
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+
     data, _, _ = tiny_run
     config = tmp_path / "cfg.toml"
     config.write_text(TINY.read_text().replace("steps = 30", "steps = 150").replace("checkpoint_every = 10", "checkpoint_every = 50"))
     out = tmp_path / "ddp"
-    proc = subprocess.run([sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_port", "29517",
+    proc = subprocess.run([sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_port", str(port),
                            "-m", "textmotion", "train", "--data", str(data), "--config", str(config), "--out", str(out)],
                           capture_output=True, text=True, timeout=600, env={**os.environ, "OMP_NUM_THREADS": "1"})
     assert proc.returncode == 0, proc.stderr[-2000:]

@@ -56,6 +56,7 @@ def test_faults_and_randomisation_run(tmp_path):
         assert np.isfinite(obs).all()
 
 
+@pytest.mark.slow
 def test_walk_cli_train_run_eval(tmp_path, capsys):
     assert main(["walk", "train", "--timesteps", "512", "--n-envs", "1", "--out", str(tmp_path / "w"),
                  "--model-walks", "2", "--validate-every", "256", "--validation-episodes", "2"]) == 0

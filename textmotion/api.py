@@ -16,6 +16,7 @@ import numpy as np
 from .choice import found, verdict
 from .errors import TextMotionError
 from .motion import Motion, project
+from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
 # eval/results/benchmark.md: 8 steps score what 10 do (87.6% of 129 held-out captions) in 4/5 of
 # the time; 1000 steps reach 92.3% at 110 times the cost. Without guidance a step is one UNet pass
@@ -31,19 +32,10 @@ DEFAULT_CANDIDATES = 8
 # one draw) 45% of tracks are right at guidance 1, 64% at 3, 66% at 4, 56% at 5.
 TRACK_GUIDANCE = 3.0
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
-MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
-MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
-MIN_FPS, MAX_FPS = 1.0, 1000.0  # frame rates a motion is written at
 # A clip this many times the predicted length of a counted action is longer than the action
 # itself: 95% of the training clips whose words name a count last at most 1.49x the prediction.
 # Within it the requested length is kept (it may be the action's true length).
 COUNT_SLACK = 1.5
-
-
-def hold_last(raw: np.ndarray, frames: int) -> np.ndarray:
-    """``raw`` ([..., T, J]) lengthened to ``frames`` by holding its last pose."""
-    tail = np.repeat(raw[..., -1:, :], frames - raw.shape[-2], axis=-2)
-    return np.concatenate([raw, tail], axis=-2)
 
 
 class GenerationError(TextMotionError):

@@ -4,6 +4,7 @@ never leaves a half-written file behind (write to a temporary file beside it, th
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -37,3 +38,14 @@ def write_with(path: str | os.PathLike, writer: Callable[[Path], None]) -> None:
     """Call ``writer(tmp_path)`` and move the result into place atomically."""
     with atomic_path(path) as tmp:
         writer(tmp)
+
+
+# mkstemp's names here: "." + the file's name + "." + 8 random characters + its suffix
+_TEMPORARY = re.compile(r"^\..+\.[a-z0-9_]{8}(\.[A-Za-z0-9]+)?$")
+
+
+def stale_temporaries(folder: str | os.PathLike) -> list[Path]:
+    """Temporary files that ``atomic_path`` left in ``folder`` when its process was killed
+    before it could rename or remove them."""
+    folder = Path(folder)
+    return sorted(p for p in folder.glob(".*") if p.is_file() and _TEMPORARY.match(p.name)) if folder.is_dir() else []

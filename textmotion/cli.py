@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from .errors import TextMotionError, UnknownActionError
+from .timing import MAX_DURATION, MAX_TOTAL, MIN_DURATION
 
 
 def _positive(text: str) -> float:
@@ -28,7 +29,15 @@ def _duration(text: str) -> float | None:
     try:
         return _positive(text)
     except argparse.ArgumentTypeError as e:
-        raise argparse.ArgumentTypeError(f"{e}; give seconds (1 to 10) or 'auto'") from None
+        raise argparse.ArgumentTypeError(f"{e}; give seconds ({MIN_DURATION:g} to {MAX_DURATION:g}) or 'auto'") from None
+
+
+def _action_seconds(text: str) -> float:
+    """Seconds of one action: ``timing.MIN_DURATION`` to ``MAX_DURATION``."""
+    value = _positive(text)
+    if not MIN_DURATION <= value <= MAX_DURATION:
+        raise argparse.ArgumentTypeError(f"one action lasts {MIN_DURATION:g} to {MAX_DURATION:g} s, got {text}")
+    return value
 
 
 def _at_least(minimum: int):
@@ -57,7 +66,7 @@ def _seed(text: str) -> int:
 
 
 def _fps(text: str) -> float:
-    from .api import MAX_FPS, MIN_FPS
+    from .timing import MAX_FPS, MIN_FPS
 
     value = _positive(text)
     if not MIN_FPS <= value <= MAX_FPS:
@@ -575,7 +584,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sample", help="generate motions from text")
     p.add_argument("text")
     p.add_argument("--duration", type=_duration, default=None,
-                   help="seconds (one action: 1 to 10; a multi-part prompt: the total, shared among its segments); "
+                   help=f"seconds (one action: {MIN_DURATION:g} to {MAX_DURATION:g}; a multi-part prompt: the total, "
+                        f"shared among its segments, at most {MAX_TOTAL:g}); "
                         "default or 'auto': as long as the text's motions last in the data")
     p.add_argument("--durations", type=_positive, nargs="+",
                    help="seconds per segment of a multi-part prompt (default: predicted per segment)")
@@ -637,7 +647,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("text")
     p.add_argument("--keep", nargs="+", help="body parts kept: arms, left_arm, right_arm, legs, waist, head, or joints")
     p.add_argument("--end", type=Path, help="without --keep: in-between from FILE's last pose to this file's first")
-    p.add_argument("--duration", type=_positive, default=3.0, help="in-between length (s)")
+    p.add_argument("--duration", type=_action_seconds, default=3.0,
+                   help=f"in-between length (s, {MIN_DURATION:g} to {MAX_DURATION:g})")
     p.add_argument("--out", type=_out_path, required=True)
     p.add_argument("--seed", type=_seed)
     _add_sampling(p)

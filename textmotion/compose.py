@@ -14,12 +14,14 @@
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import numpy as np
 
-from .api import MAX_DURATION, MIN_DURATION, hold_last
 from .errors import TextMotionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES, VELOCITY_LIMIT
+from .timing import MAX_DURATION, MIN_DURATION, hold_last
 from .understanding.segments import BODY_PARTS, moved_joints
 
 SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
@@ -30,6 +32,17 @@ SEAM_SPEED = 0.85
 
 class ComposeError(TextMotionError):
     pass
+
+
+class Sampler(Protocol):
+    """What composing needs of a model (``api.TextMotionModel`` is one): raw samples at the
+    model's frame rate, with parts of them fixed, and how long a counted action takes."""
+
+    model: object  # the diffusion model; ``model.config.fps`` is its frame rate
+
+    def sample_raw(self, text: str, frames: int, seed: int | None = None, **kwargs) -> np.ndarray: ...
+
+    def action_frames(self, text: str, duration: float, frames: int) -> int: ...
 
 
 def seam_blend(raw: np.ndarray, seam: int, fps: float) -> tuple[np.ndarray, float]:
@@ -61,7 +74,7 @@ def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
     return m
 
 
-def sequence(model, text: str, segments: list[str], durations: list[float], seed: int | None = None,
+def sequence(model: Sampler, text: str, segments: list[str], durations: list[float], seed: int | None = None,
              fps: float = 50.0, candidates: int = 1, **kwargs) -> Motion:
     """One motion for the ``segments`` of ``text``, segment after segment (``durations`` seconds
     each, checked by the caller), projected onto the limits. Each segment is the first of
@@ -108,7 +121,7 @@ def sequence(model, text: str, segments: list[str], durations: list[float], seed
     return out
 
 
-def edit(model, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None, **kwargs) -> Motion:
+def edit(model: Sampler, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None, **kwargs) -> Motion:
     """Keep the ``keep`` body parts (or joints) of ``motion`` and generate the rest from ``text``."""
     names = [keep] if isinstance(keep, str) else list(keep)
     joints: list[str] = []
@@ -133,7 +146,7 @@ def edit(model, motion: Motion, text: str, keep: str | list[str] = "legs", seed:
     return projected
 
 
-def inbetween(model, text: str, duration: float = 4.0, start: np.ndarray | None = None, end: np.ndarray | None = None,
+def inbetween(model: Sampler, text: str, duration: float = 4.0, start: np.ndarray | None = None, end: np.ndarray | None = None,
               keys: dict[float, np.ndarray] | None = None, seed: int | None = None, fps: float = 50.0, **kwargs) -> Motion:
     """A motion for ``text`` through fixed poses: ``start``/``end`` and ``keys`` {time s: pose [14]}."""
     mfps = model.model.config.fps

@@ -19,6 +19,7 @@ import numpy as np
 from . import atomic, evaluator, semantics
 from .dataset import load_dataset
 from .motion import Motion
+from .timing import clip_duration
 
 
 def _jerk(m: Motion) -> float:
@@ -45,7 +46,7 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
 
     rows, generated, reals, captions = [], [], [], []
     for i, (real, texts, tags) in enumerate(tqdm(cases, desc="eval", disable=not progress)):
-        duration = float(np.clip(real.duration, 1.0, 10.0))
+        duration = clip_duration(real.duration)
         # allow_unknown: a held-out caption the understanding would refuse is still scored (and counted as refused)
         gen = model.generate(texts[0], duration=duration, seed=seed + i, steps=steps, guidance=guidance,
                              fps=real.fps, sampler=sampler, allow_unknown=True,
@@ -88,7 +89,7 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
     multi_cases = [by_kind[k][0] for k in sorted(by_kind)][:10]
     groups = []
     for j, (real, texts, _) in enumerate(multi_cases):
-        ms = model.generate(texts[0], duration=float(np.clip(real.duration, 1, 10)), num_samples=5, seed=10_000 + j,
+        ms = model.generate(texts[0], duration=clip_duration(real.duration), num_samples=5, seed=10_000 + j,
                             steps=steps, guidance=guidance, sampler=sampler, allow_unknown=True, candidates=candidates)
         groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
     # the real data against itself, on a random halving (the cases are sorted by kind)

@@ -307,7 +307,8 @@ def _resume_step(out: Path) -> int:
         return int(f.metadata()["step"])
 
 
-def _lr(cfg: TrainConfig, step: int) -> float:
+def get_lr(cfg: TrainConfig, step: int) -> float:
+    """Linear warmup, then a cosine decay to 5% of ``cfg.lr``."""
     if step < cfg.warmup:
         return cfg.lr * (step + 1) / cfg.warmup
     progress = (step - cfg.warmup) / max(1, cfg.steps - cfg.warmup)
@@ -326,6 +327,8 @@ def _save_state(path: Path, model, ema, opt, step: int, rng: np.random.Generator
                 if torch.is_tensor(value):
                     tensors[f"opt.{names[id(p)]}.{key}"] = value.detach().cpu().contiguous().reshape(value.shape)
     tensors["torch_rng"] = torch.get_rng_state()
+    if torch.cuda.is_available() and torch.cuda.is_initialized():  # the diffusion noise on the GPU
+        tensors["cuda_rng"] = torch.cuda.get_rng_state()
     meta = {"step": str(step), "rng": json.dumps(rng.bit_generator.state), "train_config": json.dumps(asdict(cfg)),
             "extra": json.dumps(extra)}
     atomic.write_with(path, lambda tmp: save_file(tensors, str(tmp), metadata=meta))
@@ -338,6 +341,9 @@ def _load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
         meta = f.metadata()
         tensors = {k: f.get_tensor(k) for k in f.keys()}
     torch.set_rng_state(tensors.pop("torch_rng").cpu())
+    cuda_rng = tensors.pop("cuda_rng", None)
+    if cuda_rng is not None and torch.device(device).type == "cuda":
+        torch.cuda.set_rng_state(cuda_rng.cpu(), torch.device(device))
     model.load_state_dict({k[6:]: v for k, v in tensors.items() if k.startswith("model.")})
     ema.load_state_dict({k[4:]: v for k, v in tensors.items() if k.startswith("ema.")})
     params = dict(model.named_parameters())
@@ -354,10 +360,7 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     """Train (or fine-tune from ``init``) on one or more datasets; returns the run folder.
     ``mix`` (one share per dataset, default: by clip count) sets how often each dataset is drawn:
     a handful of motion-capture clips beside 18 000 synthetic ones would otherwise hardly be seen."""
-    from tqdm import tqdm
-
     import torch.distributed as dist
-    from torch.nn.parallel import DistributedDataParallel
 
     cfg = replace(config) if config else TrainConfig()  # the caller's config stays as it was
     cfg.model = replace(cfg.model)
@@ -371,34 +374,10 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     sources = [data] if isinstance(data, (str, Path)) else list(data)
     if mix is not None and (len(mix) != len(sources) or min(mix) < 0 or sum(mix) <= 0):
         raise ConfigError(f"--mix needs one non-negative share per dataset ({len(sources)}), not all zero; got {mix}")
-
-    if init is not None:
-        model, init_config = MotionDiffusion.load(init)
-        check_compatible(init_config["encoder"], encoder.info)
-        cfg.model = model.config
-    else:
-        cfg.model.encoder = encoder.info.to_dict()
-        cfg.model.text_dim = encoder.info.dim
-        classifier = None
-        if cfg.understanding:
-            from .understanding.classifier import KindClassifier
-
-            classifier, _ = KindClassifier.load(None if cfg.understanding == "default" else cfg.understanding, encoder)
-            cfg.model.kind_labels, cfg.model.kind_count = tuple(classifier.labels), len(classifier.kinds)
-        model = MotionDiffusion(cfg.model)
-        if classifier is not None:
-            model.use_classifier(classifier)
+    model = _new_model(cfg, encoder, init)
     progress = progress and rank == 0
-    banks = []
-    for d in sources:  # sharded datasets stream, the others are held in memory
-        if is_sharded(d):
-            # after a resume the stream starts a fresh order (seed, step): no epoch bookkeeping
-            banks.append(StreamBank(d, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, rank, world,
-                                    cfg.seed + (_resume_step(out) if resume else 0)))
-        else:
-            banks.append(ClipBank(load_dataset(d, split="train"), cfg.model.fps, encoder, cfg.model.max_tokens,
-                                  model.frame_multiple, progress))
-    bank = Mixture(banks, mix)
+    bank = _data(sources, cfg, encoder, model, rank, world, cfg.seed + (_resume_step(out) if resume else 0), mix,
+                 progress)
     if init is None:
         model.mean, model.std = bank.stats()
     model.to(dev).train()
@@ -406,10 +385,15 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
     ema.load_state_dict(model.state_dict())
     ema.requires_grad_(False)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    state_path = out / "train_state.safetensors"
     if world > 1:
         torch.manual_seed(cfg.seed + rank)  # each rank its own diffusion noise
     step = 0
+    if rank == 0:
+        out.mkdir(parents=True, exist_ok=True)
+        for stale in atomic.stale_temporaries(out):  # left by a run killed while writing
+            stale.unlink()
+        _repair_log(out / "log.jsonl")
+    state_path = out / "train_state.safetensors"
     if resume and state_path.exists():
         step, rng_state = _load_state(state_path, model, ema, opt, dev)
         if world == 1:
@@ -419,17 +403,83 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
             torch.manual_seed(cfg.seed + rank + step)
     extra = {"data": [str(d) for d in sources], "mix": mix, "clips": len(bank), "world_size": world,
              "train_config": asdict(cfg) | {"model": None}}
-    if rank == 0:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "log.jsonl").touch()
+    step, loss = _loop(model, ema, opt, bank, rng, cfg, step, dev, out, extra, rank, world, progress)
+    counted = fit_counted_head(ema, encoder, sources)  # on every rank, so that the replicas stay equal
+    if rank == 0 and counted is not None:
+        ema.save(out, extra | {"step": step, "counted_head": counted})
+        if progress:
+            print(f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
+                  f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out", flush=True)
+    if world > 1:
+        print(f"rank {rank}/{world}: {step} steps, loss {loss:.4f}, weights {state_digest(ema)}", flush=True)
+        dist.destroy_process_group()
+    return out
+
+
+def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) -> MotionDiffusion:
+    """The model to train: loaded from ``init`` (fine-tuning; ``cfg.model`` becomes its config)
+    or new from ``cfg.model``, with the understanding classifier's kind head where the recipe asks."""
+    if init is not None:
+        model, init_config = MotionDiffusion.load(init)
+        check_compatible(init_config["encoder"], encoder.info)
+        cfg.model = model.config
+        return model
+    cfg.model.encoder = encoder.info.to_dict()
+    cfg.model.text_dim = encoder.info.dim
+    classifier = None
+    if cfg.understanding:
+        from .understanding.classifier import KindClassifier
+
+        classifier, _ = KindClassifier.load(None if cfg.understanding == "default" else cfg.understanding, encoder)
+        cfg.model.kind_labels, cfg.model.kind_count = tuple(classifier.labels), len(classifier.kinds)
+    model = MotionDiffusion(cfg.model)
+    if classifier is not None:
+        model.use_classifier(classifier)
+    return model
+
+
+def _data(sources: list[str | Path], cfg: TrainConfig, encoder: TextEncoder, model: MotionDiffusion, rank: int,
+          world: int, stream_seed: int, mix: list[float] | None, progress: bool) -> Mixture:
+    """The training batches: sharded datasets stream, the others are held in memory."""
+    banks = []
+    for d in sources:
+        if is_sharded(d):
+            # after a resume the stream starts a fresh order (seed, step): no epoch bookkeeping
+            banks.append(StreamBank(d, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, rank, world,
+                                    stream_seed))
+        else:
+            banks.append(ClipBank(load_dataset(d, split="train"), cfg.model.fps, encoder, cfg.model.max_tokens,
+                                  model.frame_multiple, progress))
+    return Mixture(banks, mix)
+
+
+@torch.no_grad()
+def update_ema(ema: torch.nn.Module, model: torch.nn.Module, decay: float) -> None:
+    """Move the averaged weights towards the model's; buffers (the normalisation) are copied."""
+    for e, p in zip(ema.parameters(), model.parameters()):
+        e.lerp_(p, 1 - decay)
+    for e, b in zip(ema.buffers(), model.buffers()):
+        e.copy_(b)
+
+
+def _loop(model: MotionDiffusion, ema: MotionDiffusion, opt, bank: Mixture, rng: np.random.Generator,
+          cfg: TrainConfig, step: int, dev, out: Path, extra: dict, rank: int, world: int,
+          progress: bool) -> tuple[int, float]:
+    """The optimisation loop from ``step`` to ``cfg.steps``, with the EMA, the log and the
+    checkpoints; returns the last step and the smoothed loss."""
+    from tqdm import tqdm
+
+    import torch.distributed as dist
+    from torch.nn.parallel import DistributedDataParallel
+
     net = DistributedDataParallel(model) if world > 1 else model
     amp = torch.autocast("cuda", dtype=torch.bfloat16) if dev.type == "cuda" else _no_autocast()
-    started, smoothed = time.time(), None
+    started, smoothed = time.time(), float("nan")
     bar = tqdm(total=cfg.steps, initial=step, desc="train", unit="step", disable=not progress, dynamic_ncols=True)
     try:
         while step < cfg.steps:
             for group in opt.param_groups:
-                group["lr"] = _lr(cfg, step)
+                group["lr"] = get_lr(cfg, step)
             opt.zero_grad(set_to_none=True)
             value = 0.0
             for micro in range(cfg.grad_accum):
@@ -444,37 +494,33 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
                 value += loss.item()
             torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
             opt.step()
-            with torch.no_grad():
-                decay = min(cfg.ema_decay, (1 + step) / (10 + step))
-                for e, p in zip(ema.parameters(), model.parameters()):
-                    e.lerp_(p, 1 - decay)
-                for e, b in zip(ema.buffers(), model.buffers()):
-                    e.copy_(b)
+            update_ema(ema, model, min(cfg.ema_decay, (1 + step) / (10 + step)))
             step += 1
-            smoothed = value if smoothed is None else 0.98 * smoothed + 0.02 * value
-            bar.set_postfix(loss=f"{smoothed:.4f}", lr=f"{_lr(cfg, step):.1e}")
+            smoothed = value if math.isnan(smoothed) else 0.98 * smoothed + 0.02 * value
+            bar.set_postfix(loss=f"{smoothed:.4f}", lr=f"{get_lr(cfg, step):.1e}")
             bar.update(1)
-            if rank == 0 and step % 50 == 0:
+            if rank == 0 and step % 50 == 0:  # one line per write: a kill leaves at most a partial last line
                 with open(out / "log.jsonl", "a") as f:
                     f.write(json.dumps({"step": step, "loss": smoothed, "time_s": round(time.time() - started, 1)}) + "\n")
             if step % cfg.checkpoint_every == 0 or step == cfg.steps:
                 if rank == 0:  # one writer; the others wait for it
                     ema.save(out, extra | {"step": step})
-                    _save_state(state_path, model, ema, opt, step, rng, cfg, extra)
+                    _save_state(out / "train_state.safetensors", model, ema, opt, step, rng, cfg, extra)
                 if world > 1:
                     dist.barrier()
     finally:
         bar.close()
-    counted = fit_counted_head(ema, encoder, sources)  # on every rank, so that the replicas stay equal
-    if rank == 0 and counted is not None:
-        ema.save(out, extra | {"step": step, "counted_head": counted})
-        if progress:
-            print(f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
-                  f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out", flush=True)
-    if world > 1:
-        print(f"rank {rank}/{world}: {step} steps, loss {smoothed:.4f}, weights {state_digest(ema)}", flush=True)
-        dist.destroy_process_group()
-    return out
+    return step, smoothed
+
+
+def _repair_log(path: Path) -> None:
+    """Create the run's log, or cut a partial last line a killed run left in it."""
+    if not path.exists():
+        path.touch()
+        return
+    data = path.read_bytes()
+    if data and not data.endswith(b"\n"):
+        atomic.write_with(path, lambda tmp: tmp.write_bytes(data[:data.rfind(b"\n") + 1]))
 
 
 def fit_counted_head(model: MotionDiffusion, encoder: TextEncoder, sources: list[str | Path],

@@ -20,6 +20,8 @@ import math
 import torch
 from torch import nn
 
+from ..robot import NUM_JOINTS
+
 
 def timestep_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
     half = dim // 2
@@ -96,7 +98,7 @@ class MotionUNet(nn.Module):
     ``T`` must be a multiple of 2 ** (len(dims) - 1).
     """
 
-    def __init__(self, joints: int = 14, text_dim: int = 384, dims: tuple[int, ...] = (32, 64, 128),
+    def __init__(self, joints: int = NUM_JOINTS, text_dim: int = 384, dims: tuple[int, ...] = (32, 64, 128),
                  cond_dim: int = 128, kernel: int = 5, attention_levels: int = 2, clock_bands: int = 8):
         super().__init__()
         self.downsample = 2 ** (len(dims) - 1)

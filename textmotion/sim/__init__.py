@@ -6,6 +6,13 @@ import os
 import sys
 from functools import lru_cache
 
+# PyBullet's position motors (an implicit PD, stable even on the arms' tiny roll inertia, where an
+# explicit PD at these rates is not), capped at the URDF's effort limits, in the validator and
+# the walking environment alike. Gains are PyBullet's dimensionless error-reduction factors.
+POSITION_GAIN = 0.3
+VELOCITY_GAIN = 1.0
+FALL_HEIGHT = 0.55  # m: a pelvis below this has fallen
+
 
 @lru_cache(maxsize=1)
 def pybullet():

@@ -33,6 +33,7 @@ from ..motion import Motion, MotionError
 from ..robot import (
     EFFORT_LIMIT,
     JOINT_NAMES,
+    NUM_JOINTS,
     LOWER,
     SOLE_CORNERS,
     STANDING_PELVIS_HEIGHT,
@@ -43,6 +44,7 @@ from ..robot import (
     urdf_path,
 )
 from ..stance import Stance, stance
+from . import FALL_HEIGHT, POSITION_GAIN, VELOCITY_GAIN
 
 THRESHOLDS = {
     "velocity_slack": 1.02,  # velocity limit violations beyond 2% (finite differences are noisy)
@@ -51,7 +53,7 @@ THRESHOLDS = {
     "foot_penetration_m": 0.06,
     "tracking_rmse_rad": 0.15,  # per joint, dynamic replay
     "saturation_share": 0.2,  # share of time a motor may sit at its effort limit
-    "fall_pelvis_height_m": 0.55,  # below this the robot has fallen
+    "fall_pelvis_height_m": FALL_HEIGHT,  # below this the robot has fallen
     "fall_tilt_rad": 0.6,  # pelvis tilt beyond this is a fall
     "com_outside_share": 0.1,  # share of frames the CoM may be outside the support polygon
     "cop_edge_m": 0.01,  # a centre of pressure this close to the support's edge: the foot starts to roll
@@ -61,11 +63,6 @@ ALLOWED_CONTACTS = {frozenset(("l_forearm", "r_forearm"))}
 SEAT_DEPTH, SEAT_WIDTH = 0.4, 0.5  # m: the seat box of seated motions (behind the robot)
 PELVIS_BELOW = 0.1  # m: how far the seat's top lies below the pelvis origin of the seated pose
 PHYSICS_HZ = 240
-# PyBullet's position motors (an implicit PD, stable even on the arms' tiny roll inertia, where an
-# explicit PD at 240 Hz is not), capped at the URDF's effort limits. Gains are PyBullet's
-# dimensionless error-reduction factors.
-POSITION_GAIN = 0.3
-VELOCITY_GAIN = 1.0
 
 
 @dataclass
@@ -219,8 +216,8 @@ def _targets(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
     n = int(round(motion.duration * PHYSICS_HZ))
     t = np.arange(n) / PHYSICS_HZ
     velocities = motion.velocities()
-    q = np.stack([np.interp(t, motion.times, motion.positions[:, j]) for j in range(14)], axis=1)
-    qd = np.stack([np.interp(t, motion.times, velocities[:, j]) for j in range(14)], axis=1)
+    q = np.stack([np.interp(t, motion.times, motion.positions[:, j]) for j in range(NUM_JOINTS)], axis=1)
+    qd = np.stack([np.interp(t, motion.times, velocities[:, j]) for j in range(NUM_JOINTS)], axis=1)
     return q, qd
 
 
@@ -239,7 +236,7 @@ def _pd_replay(motion: Motion, fixed: bool, seat: tuple[float, float] | None = N
         for k in range(len(q_ref)):
             pb.setJointMotorControlArray(sim.body, sim.index, pb.POSITION_CONTROL, targetPositions=q_ref[k].tolist(),
                                          targetVelocities=qd_ref[k].tolist(), forces=EFFORT_LIMIT.tolist(),
-                                         positionGains=[POSITION_GAIN] * 14, velocityGains=[VELOCITY_GAIN] * 14,
+                                         positionGains=[POSITION_GAIN] * NUM_JOINTS, velocityGains=[VELOCITY_GAIN] * NUM_JOINTS,
                                          physicsClientId=c)
             pb.stepSimulation(physicsClientId=c)
             states = pb.getJointStates(sim.body, sim.index, physicsClientId=c)
@@ -257,7 +254,7 @@ def check_dynamic(motion: Motion) -> CheckResult:
     rmse = np.sqrt((err**2).mean(0))
     peak = np.abs(torque).max(0)
     saturated = (np.abs(torque) >= EFFORT_LIMIT * 0.999).mean(0)
-    bad = [JOINT_NAMES[j] for j in range(14)
+    bad = [JOINT_NAMES[j] for j in range(NUM_JOINTS)
            if rmse[j] > THRESHOLDS["tracking_rmse_rad"] or saturated[j] > THRESHOLDS["saturation_share"]]
     worst = int(np.argmax(rmse))
     summary = (f"tracking RMSE max {rmse[worst]:.3f} rad ({JOINT_NAMES[worst]}), peak torque "
@@ -397,7 +394,7 @@ def replay_gui(motion: Motion) -> None:
     client = pb.connect(pb.GUI)
     try:
         body = pb.loadURDF(str(urdf_path()), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=True, physicsClientId=client)
-        names = [pb.getJointInfo(body, i, physicsClientId=client)[1].decode() for i in range(14)]
+        names = [pb.getJointInfo(body, i, physicsClientId=client)[1].decode() for i in range(NUM_JOINTS)]
         index = [names.index(j) for j in JOINT_NAMES]
         for q in motion.positions:
             for k, j in enumerate(index):

@@ -30,14 +30,14 @@ import numpy as np
 from .. import atomic
 from ..errors import TextMotionError
 from ..motion import Motion
-from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, urdf_path
+from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, LOWER, NUM_JOINTS, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, urdf_path
 from ..semantics import zigzag
+from . import FALL_HEIGHT, POSITION_GAIN, VELOCITY_GAIN
 
 CONTROL_HZ = 50
 SUBSTEPS = 4  # physics at 200 Hz
 ACTION_SCALE = 0.3
-FALL_HEIGHT = 0.55
-FALL_PITCH = 0.8
+FALL_PITCH = 0.8  # rad: an episode ends when the pelvis pitches this far (looser than the validator's fall tilt)
 _ENDS = ("l_hand", "r_hand", "l_foot", "r_foot")
 
 
@@ -171,7 +171,7 @@ class WalkTrackEnv(gym.Env):
         self.rand = randomization or Randomization()
         self.obs_noise = obs_noise
         self.max_steps = int(episode_seconds * CONTROL_HZ)
-        self.fault = np.ones(14)
+        self.fault = np.ones(NUM_JOINTS)
         for name, scale in (motor_strength or {}).items():
             self.fault[JOINT_INDEX[name]] = scale
         self.render_mode = render_mode
@@ -188,10 +188,10 @@ class WalkTrackEnv(gym.Env):
         self.links = [pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(len(names))]
         self.base_mass = {i: pb.getDynamicsInfo(self.body, i, physicsClientId=c)[0] for i in range(len(names))}
         pb.setJointMotorControlArray(self.body, self.root, pb.VELOCITY_CONTROL, forces=[0, 0, 0], physicsClientId=c)
-        obs_dim = 2 + 6 + 14 * 3
+        obs_dim = 2 + 6 + NUM_JOINTS * 3
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (14,), np.float32)
-        self.strength = np.ones(14)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (NUM_JOINTS,), np.float32)
+        self.strength = np.ones(NUM_JOINTS)
         self.pending: list[np.ndarray] = []
 
     # -- state ---------------------------------------------------------------------------------
@@ -228,7 +228,7 @@ class WalkTrackEnv(gym.Env):
         for i, m in self.base_mass.items():
             scale = rng.uniform(*self.rand.mass_scale) if on.get("mass") else 1.0
             pb.changeDynamics(self.body, i, mass=m * scale, lateralFriction=friction, physicsClientId=c)
-        self.strength = (rng.uniform(*self.rand.motor_strength, 14) if on.get("motor") else np.ones(14)) * self.fault
+        self.strength = (rng.uniform(*self.rand.motor_strength, NUM_JOINTS) if on.get("motor") else np.ones(NUM_JOINTS)) * self.fault
         self.latency = int(rng.integers(self.rand.latency_steps[0], self.rand.latency_steps[1] + 1)) if on.get("latency") else 0
         self.push_every = int(3 * CONTROL_HZ) if on.get("push") else 0
         self.ref = self.refs[int(rng.integers(len(self.refs)))]
@@ -250,11 +250,11 @@ class WalkTrackEnv(gym.Env):
         k = self._frame()
         action = np.clip(np.asarray(action, dtype=np.float64), -1, 1)
         self.pending.append(action)
-        applied = self.pending.pop(0) if len(self.pending) > self.latency else np.zeros(14)
+        applied = self.pending.pop(0) if len(self.pending) > self.latency else np.zeros(NUM_JOINTS)
         target = np.clip(self.ref.q[k] + ACTION_SCALE * applied, LOWER, UPPER)
         pb.setJointMotorControlArray(self.body, self.index, pb.POSITION_CONTROL, targetPositions=target.tolist(),
                                      targetVelocities=self.ref.qd[k].tolist(), forces=(EFFORT_LIMIT * self.strength).tolist(),
-                                     positionGains=[0.3] * 14, velocityGains=[1.0] * 14, physicsClientId=c)
+                                     positionGains=[POSITION_GAIN] * NUM_JOINTS, velocityGains=[VELOCITY_GAIN] * NUM_JOINTS, physicsClientId=c)
         if self.push_every and self.steps % self.push_every == self.push_every // 2:
             self.push = self.np_random.uniform(*self.rand.push_force) * self.np_random.choice([-1.0, 1.0])
             self.push_left = CONTROL_HZ // 10  # 0.1 s
@@ -266,9 +266,13 @@ class WalkTrackEnv(gym.Env):
         self.steps += 1
         obs = self._obs()
         reward, info = self._reward(k)
-        (x, z, pitch), _ = self._root()
+        root, _ = self._root()
+        x, z, pitch = root
+        q, _ = self._joints()
         fallen = z + STANDING_PELVIS_HEIGHT < FALL_HEIGHT or abs(pitch) > FALL_PITCH
-        return obs, reward, bool(fallen), self.steps >= self.max_steps, info | {"x": x, "fallen": bool(fallen)}
+        # the state a rollout records travels in info, so that wrapped environments pass it on
+        state = {"x": x, "fallen": bool(fallen), "q": q, "root": root}
+        return obs, reward, bool(fallen), self.steps >= self.max_steps, info | state
 
     def _reward(self, k: int) -> tuple[float, dict]:
         q, qd = self._joints()

@@ -23,6 +23,7 @@ import numpy as np
 
 from .. import atomic
 from ..motion import Motion
+from ..robot import NUM_JOINTS
 from .walk_env import CONTROL_HZ, WalkTrackEnv, default_reference, stride, synthetic_walks
 
 LEARNING_RATE = 3e-4
@@ -230,10 +231,9 @@ def rollout(policy: Policy, env: WalkTrackEnv, seconds: float, seed: int = 0) ->
     fell = False
     for _ in range(steps):
         obs, _, terminated, truncated, info = env.step(policy(obs))
-        q, _ = env._joints()
-        joints.append(q)
-        root.append(env._root()[0])
-        sq.append(info["pose_error"] / 14)
+        joints.append(info["q"])
+        root.append(info["root"])
+        sq.append(info["pose_error"] / NUM_JOINTS)
         if terminated:
             fell = True
             break

@@ -16,14 +16,13 @@ import numpy as np
 from .. import atomic
 from ..dataset import existing_lines, write_part
 from ..motion import Motion
+from ..timing import MAX_DURATION, MIN_DURATION
 from . import everyday_kinds  # noqa: F401  (registers the everyday kinds beside the foundation's)
 from .kinds import KINDS, SPEED_FACTOR, Kind, Params
 from .phrasings import HELD_OUT, IMPLIED_SIDE
 from .timeline import Timeline, rest_pose
 
 FPS = 50.0
-MAX_DURATION = 10.0
-MIN_DURATION = 1.0
 
 SPEED_WORDS = {"slow": ["slowly", "in slow motion", "very slowly", "gently and slowly", "nice and slow", "at a slow pace"],
                "fast": ["quickly", "fast", "rapidly", "with speed", "as fast as you can", "at a quick pace"]}

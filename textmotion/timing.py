@@ -1,0 +1,26 @@
+"""How long motions may be and at what rates they are written: the rules every layer shares.
+
+One action (one segment of a prompt) lasts ``MIN_DURATION`` to ``MAX_DURATION`` seconds; a prompt
+of several takes at most ``MAX_SEGMENTS`` of them and ``MAX_TOTAL`` seconds in all; motions are
+written at ``MIN_FPS`` to ``MAX_FPS`` frames per second. ``hold_last`` lengthens a motion by
+holding its last pose (a counted action in a longer clip, a segment given more time).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
+MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
+MIN_FPS, MAX_FPS = 1.0, 1000.0  # frame rates a motion is written at
+
+
+def clip_duration(seconds: float) -> float:
+    """``seconds`` brought into the range of one action (``MIN_DURATION`` to ``MAX_DURATION``)."""
+    return float(np.clip(seconds, MIN_DURATION, MAX_DURATION))
+
+
+def hold_last(raw: np.ndarray, frames: int) -> np.ndarray:
+    """``raw`` ([..., T, J]) lengthened to ``frames`` by holding its last pose."""
+    tail = np.repeat(raw[..., -1:, :], frames - raw.shape[-2], axis=-2)
+    return np.concatenate([raw, tail], axis=-2)
