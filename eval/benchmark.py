@@ -38,8 +38,7 @@ def time_generate(model: TextMotionModel, batch: int, steps: int, repeats: int) 
 def accuracy(model: TextMotionModel, cases: list, steps: int) -> float:
     ok = []
     for i, (real, texts, tags) in enumerate(cases):
-        m = model.generate(texts[0], duration=clip_duration(real.duration), seed=i, steps=steps,
-                           allow_unknown=True)[0]
+        m = model.generate(texts[0], duration=clip_duration(real.duration), seed=i, steps=steps, allow_unknown=True)[0]
         count = tags["count"] if tags.get("count_named") else None
         ok.append(not semantics.check(m, tags["kind"], tags.get("side"), count))
     return float(np.mean(ok))
@@ -47,8 +46,20 @@ def accuracy(model: TextMotionModel, cases: list, steps: int) -> float:
 
 def cold_sample(env: dict) -> float:
     started = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "textmotion", "sample", "wave goodbye", "--out",
-                    str(Path(tempfile.mkdtemp()) / "w.npz")], check=True, env=env, capture_output=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "textmotion",
+            "sample",
+            "wave goodbye",
+            "--out",
+            str(Path(tempfile.mkdtemp()) / "w.npz"),
+        ],
+        check=True,
+        env=env,
+        capture_output=True,
+    )
     return time.perf_counter() - started
 
 
@@ -69,8 +80,13 @@ def main() -> None:
             by_kind[clip[2]["kind"]].append(clip)
     cases = [c for k in sorted(by_kind) for c in by_kind[k]]
     device = "GPU" if torch.cuda.is_available() else f"CPU ({torch.get_num_threads()} threads)"
-    lines = [f"Device: {device}. Model: {model.path}. Accuracy on {len(cases)} held-out captions ({args.per_kind} per kind).", "",
-             "| steps | ms per 4 s clip (batch 1) | clips/s (batch 64) | semantic accuracy |", "|---|---|---|---|"]
+    lines = [
+        f"Device: {device}. Model: {model.path}. "
+        f"Accuracy on {len(cases)} held-out captions ({args.per_kind} per kind).",
+        "",
+        "| steps | ms per 4 s clip (batch 1) | clips/s (batch 64) | semantic accuracy |",
+        "|---|---|---|---|",
+    ]
     for steps in args.steps:
         one = time_generate(model, 1, steps, repeats=50 if steps <= 50 else 2)
         many = time_generate(model, 64, steps, repeats=2 if steps <= 50 else 1)
@@ -81,8 +97,11 @@ def main() -> None:
         env = dict(os.environ, TEXTMOTION_CACHE=cache)
         uncached = cold_sample(env)
         cached = cold_sample(env)
-    lines += ["", f"Cold `textmotion sample \"wave goodbye\"` (new process): {uncached:.2f} s with the prompt's embedding "
-              f"uncached, {cached:.2f} s cached."]
+    lines += [
+        "",
+        f'Cold `textmotion sample "wave goodbye"` (new process): {uncached:.2f} s with the prompt\'s embedding '
+        f"uncached, {cached:.2f} s cached.",
+    ]
     print("\n".join(lines[-1:]))
     atomic.write_text(args.out, "\n".join(lines) + "\n")
     print(f"wrote {args.out}")

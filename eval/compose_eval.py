@@ -29,7 +29,10 @@ from textmotion.robot import VELOCITY_LIMIT
 from textmotion.synth import KINDS
 
 SEQUENCES = [
-    ("raise your right arm, then step forward with the left foot, then lower it", [("raise", "right"), ("step", "left"), ("lower", "right")]),
+    (
+        "raise your right arm, then step forward with the left foot, then lower it",
+        [("raise", "right"), ("step", "left"), ("lower", "right")],
+    ),
     ("wave with your left hand, then nod", [("wave", "left"), ("nod", None)]),
     ("turn to the left, then turn to the right", [("turn", "left"), ("turn", "right")]),
     ("squat, then jump", [("squat", None), ("jump", None)]),
@@ -40,13 +43,22 @@ SEQUENCES = [
     ("robot, wave hello, then take a bow", [("wave", None), ("bow", None)]),
     ("first march in place, then run in place", [("march", None), ("run", None)]),
     ("cross your arms, then nod", [("cross_arms", None), ("nod", None)]),
-    ("drink from a cup with your right hand, then scratch your head with your left hand", [("drink", "right"), ("scratch_head", "left")]),
-    ("throw a ball with your right hand, then point forward with your right hand", [("throw", "right"), ("point", "right")]),
+    (
+        "drink from a cup with your right hand, then scratch your head with your left hand",
+        [("drink", "right"), ("scratch_head", "left")],
+    ),
+    (
+        "throw a ball with your right hand, then point forward with your right hand",
+        [("throw", "right"), ("point", "right")],
+    ),
     ("do some boxing, then swim", [("box", None), ("swim", None)]),
     ("row the boat, then push the box away", [("row", None), ("push", None)]),
     ("stomp your left foot, then tap your right foot", [("stomp", "left"), ("tap_foot", "right")]),
     ("stand on your toes, then touch your toes", [("tiptoe", None), ("touch_toes", None)]),
-    ("do bicep curls with your left arm, then beckon with your right hand", [("bicep_curl", "left"), ("beckon", "right")]),
+    (
+        "do bicep curls with your left arm, then beckon with your right hand",
+        [("bicep_curl", "left"), ("beckon", "right")],
+    ),
     ("give me a hug, then bounce up and down", [("hug", None), ("bounce", None)]),
     ("lunge forward with your left leg, then stand still", [("lunge", "left"), ("idle", None)]),
     ("look up, then look down", [("look", "up"), ("look", "down")]),
@@ -58,17 +70,41 @@ SEQUENCES = [
     ("nod, then bow, then wave with your left hand", [("nod", None), ("bow", None), ("wave", "left")]),
     ("clap your hands, then jump, then sit down", [("clap", None), ("jump", None), ("sit_down", None)]),
     ("raise your left arm, then wave it, then lower it", [("raise", "left"), ("wave", "left"), ("lower", "left")]),
-    ("step forward with your right foot, then kick with your left foot, then stomp with your right foot", [("step", "right"), ("kick", "left"), ("stomp", "right")]),
-    ("punch with your right hand, then punch with your left hand, then box", [("punch", "right"), ("punch", "left"), ("box", None)]),
+    (
+        "step forward with your right foot, then kick with your left foot, then stomp with your right foot",
+        [("step", "right"), ("kick", "left"), ("stomp", "right")],
+    ),
+    (
+        "punch with your right hand, then punch with your left hand, then box",
+        [("punch", "right"), ("punch", "left"), ("box", None)],
+    ),
     ("turn to the right; next, nod; finally bow", [("turn", "right"), ("nod", None), ("bow", None)]),
-    ("please salute with your left hand, then cross your arms, then hug", [("salute", "left"), ("cross_arms", None), ("hug", None)]),
+    (
+        "please salute with your left hand, then cross your arms, then hug",
+        [("salute", "left"), ("cross_arms", None), ("hug", None)],
+    ),
     ("run in place, then walk forward, then stand still", [("run", None), ("walk", None), ("idle", None)]),
     ("squat, then jump, then squat, then jump", [("squat", None), ("jump", None), ("squat", None), ("jump", None)]),
-    ("tap your left foot, then tap your right foot, then stomp with your left foot, then stomp with your right foot", [("tap_foot", "left"), ("tap_foot", "right"), ("stomp", "left"), ("stomp", "right")]),
-    ("wave with your right hand, then point with your left hand, then clap, then bow", [("wave", "right"), ("point", "left"), ("clap", None), ("bow", None)]),
-    ("look down, then touch your toes, then stand on your toes, then reach up", [("look", "down"), ("touch_toes", None), ("tiptoe", None), ("reach_up", None)]),
-    ("drink with your left hand, then throw with your right hand, then swim, then row", [("drink", "left"), ("throw", "right"), ("swim", None), ("row", None)]),
-    ("sit down, then stand up, then walk forward, then wave goodbye", [("sit_down", None), ("stand_up", None), ("walk", None), ("wave", None)]),
+    (
+        "tap your left foot, then tap your right foot, then stomp with your left foot, then stomp with your right foot",
+        [("tap_foot", "left"), ("tap_foot", "right"), ("stomp", "left"), ("stomp", "right")],
+    ),
+    (
+        "wave with your right hand, then point with your left hand, then clap, then bow",
+        [("wave", "right"), ("point", "left"), ("clap", None), ("bow", None)],
+    ),
+    (
+        "look down, then touch your toes, then stand on your toes, then reach up",
+        [("look", "down"), ("touch_toes", None), ("tiptoe", None), ("reach_up", None)],
+    ),
+    (
+        "drink with your left hand, then throw with your right hand, then swim, then row",
+        [("drink", "left"), ("throw", "right"), ("swim", None), ("row", None)],
+    ),
+    (
+        "sit down, then stand up, then walk forward, then wave goodbye",
+        [("sit_down", None), ("stand_up", None), ("walk", None), ("wave", None)],
+    ),
 ]
 
 SIMULTANEOUS = [
@@ -96,22 +132,39 @@ SIMULTANEOUS = [
     ("twist your torso while nodding", [("twist", None), ("nod", None)]),
 ]
 
-REPEATING = {"nod": None, "clap": None, "wave": "right", "squat": None, "jump": None, "kick": "right", "punch": "right",
-             "bow": None, "stomp": "left", "step": "left", "bicep_curl": "right", "tap_foot": "right", "push": None,
-             "throw": "right"}
+REPEATING = {
+    "nod": None,
+    "clap": None,
+    "wave": "right",
+    "squat": None,
+    "jump": None,
+    "kick": "right",
+    "punch": "right",
+    "bow": None,
+    "stomp": "left",
+    "step": "left",
+    "bicep_curl": "right",
+    "tap_foot": "right",
+    "push": None,
+    "throw": "right",
+}
 NUMBER = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five"}
 TIMES = {1: "once", 2: "twice", 3: "three times", 4: "four times", 5: "five times"}
 COUNT_PROMPTS = {  # kind -> (with a count adverb, with a noun form); {n} a number word, {t} its "times" form
-    "nod": ("nod {t}", "give {n} nods"), "clap": ("clap your hands {t}", "give {n} claps"),
+    "nod": ("nod {t}", "give {n} nods"),
+    "clap": ("clap your hands {t}", "give {n} claps"),
     "wave": ("wave with your right hand {t}", "give {n} waves with your right hand"),
-    "squat": ("squat {t}", "do {n} squats"), "jump": ("jump {t}", "do {n} jumps"),
+    "squat": ("squat {t}", "do {n} squats"),
+    "jump": ("jump {t}", "do {n} jumps"),
     "kick": ("kick with your right foot {t}", "do {n} kicks with your right leg"),
     "punch": ("punch with your right hand {t}", "throw {n} punches with your right hand"),
-    "bow": ("bow {t}", "take {n} bows"), "stomp": ("stomp with your left foot {t}", "do {n} stomps with your left foot"),
+    "bow": ("bow {t}", "take {n} bows"),
+    "stomp": ("stomp with your left foot {t}", "do {n} stomps with your left foot"),
     "step": ("step forward with your left foot {t}", "take {n} steps forward, leading with your left foot"),
     "bicep_curl": ("curl your right arm {t}", "do {n} bicep curls with your right arm"),
     "tap_foot": ("tap your right foot {t}", "do {n} foot taps with your right foot"),
-    "push": ("push the box {t}", "do {n} pushes"), "throw": ("throw the ball with your right hand {t}", "make {n} throws with your right hand"),
+    "push": ("push the box {t}", "do {n} pushes"),
+    "throw": ("throw the ball with your right hand {t}", "make {n} throws with your right hand"),
 }
 # conditions of a kind's check that are about joints a track may leave to another track
 ABOUT_ARMS = ("arms swing opposite", "arm stays down", "arms pump")
@@ -131,7 +184,8 @@ def frequency(m: Motion, joint: str) -> float:
 def _raw_steps_ok(m: Motion) -> bool:
     """The composed clip before the projection (the projection would hide a jump by clamping it)."""
     return m.metadata["projection"]["velocity_clipped"] == 0 and bool(
-        (np.abs(np.diff(m.positions, axis=0)) * m.fps <= VELOCITY_LIMIT * 1.001).all())
+        (np.abs(np.diff(m.positions, axis=0)) * m.fps <= VELOCITY_LIMIT * 1.001).all()
+    )
 
 
 def _right(m: Motion, kind: str, side: str | None, ignored: tuple[str, ...] = ()) -> bool:
@@ -162,23 +216,27 @@ def main() -> None:
         right, smooth = [], []
         for s in range(n):
             m = model.generate(text, seed=s)[0]
-            for seg, (kind, side) in zip(m.metadata["segments"], expect):
-                part = Motion(m.positions[seg["start_frame"]:seg["end_frame"]], m.fps, seg["text"])
+            for seg, (kind, side) in zip(m.metadata["segments"], expect, strict=False):
+                part = Motion(m.positions[seg["start_frame"] : seg["end_frame"]], m.fps, seg["text"])
                 right.append(_right(part, kind, side))
             smooth.append(_raw_steps_ok(m))
         seg_ok += right
         seams += smooth
-        report["sequences"].append({"text": text, "segments_right": float(np.mean(right)), "seams_ok": float(np.mean(smooth))})
+        report["sequences"].append(
+            {"text": text, "segments_right": float(np.mean(right)), "seams_ok": float(np.mean(smooth))}
+        )
         lines.append(f"| {text} | {100 * np.mean(right):.0f}% | {100 * np.mean(smooth):.0f}% |")
         print(lines[-1], flush=True)
-    lines.append(f"| **all {len(SEQUENCES)} prompts** | **{100 * np.mean(seg_ok):.1f}%** of {len(seg_ok)} segments | "
-                 f"**{100 * np.mean(seams):.0f}%** of {len(seams)} clips |")
+    lines.append(
+        f"| **all {len(SEQUENCES)} prompts** | **{100 * np.mean(seg_ok):.1f}%** of {len(seg_ok)} segments | "
+        f"**{100 * np.mean(seams):.0f}%** of {len(seams)} clips |"
+    )
     lines += ["", "### Simultaneous actions", "", "| prompt | tracks right | within velocity limits |", "|---|---|---|"]
     track_ok, smooth_all = [], []
     for text, expect in SIMULTANEOUS:
         right, smooth = [], []
         for m in model.generate(text, duration=None, num_samples=n, seed=0):
-            for track, (kind, side) in zip(m.metadata["tracks"], expect):
+            for track, (kind, side) in zip(m.metadata["tracks"], expect, strict=False):
                 right.append(_track_ok(m, kind, side, track["joints"]))
             smooth.append(_raw_steps_ok(m))
         track_ok += right
@@ -186,10 +244,19 @@ def main() -> None:
         report["simultaneous"].append({"text": text, "tracks_right": float(np.mean(right))})
         lines.append(f"| {text} | {100 * np.mean(right):.0f}% | {100 * np.mean(smooth):.0f}% |")
         print(lines[-1], flush=True)
-    lines.append(f"| **all {len(SIMULTANEOUS)} prompts** | **{100 * np.mean(track_ok):.1f}%** of {len(track_ok)} tracks | "
-                 f"{100 * np.mean(smooth_all):.0f}% |")
-    lines += ["", "### Counts", "", f"{args.count_samples} samples per prompt; exact count by the semantics' counters.", "",
-              "| kind | 1 | 2 | 3 | 4 | 5 | at 10 s |", "|---|---|---|---|---|---|---|"]
+    lines.append(
+        f"| **all {len(SIMULTANEOUS)} prompts** | **{100 * np.mean(track_ok):.1f}%** of {len(track_ok)} tracks | "
+        f"{100 * np.mean(smooth_all):.0f}% |"
+    )
+    lines += [
+        "",
+        "### Counts",
+        "",
+        f"{args.count_samples} samples per prompt; exact count by the semantics' counters.",
+        "",
+        "| kind | 1 | 2 | 3 | 4 | 5 | at 10 s |",
+        "|---|---|---|---|---|---|---|",
+    ]
     exact, long_exact = [], []
     for kind, side in REPEATING.items():
         row = []
@@ -197,19 +264,27 @@ def main() -> None:
             hits = []
             for form in COUNT_PROMPTS[kind]:
                 text = form.format(n=NUMBER[count], t=TIMES[count])
-                found = [semantics.count(m, kind, side) for m in model.generate(text, num_samples=args.count_samples, seed=count)]
+                found = [
+                    semantics.count(m, kind, side)
+                    for m in model.generate(text, num_samples=args.count_samples, seed=count)
+                ]
                 hits += [f == count for f in found]
                 report["counts"].append({"text": text, "count": count, "found": found})
             exact += hits
             row.append(f"{100 * np.mean(hits):.0f}%")
         text = COUNT_PROMPTS[kind][0].format(t=TIMES[3])
-        found = [semantics.count(m, kind, side) for m in model.generate(text, duration=10.0, num_samples=args.count_samples, seed=9)]
+        found = [
+            semantics.count(m, kind, side)
+            for m in model.generate(text, duration=10.0, num_samples=args.count_samples, seed=9)
+        ]
         long_exact += [f == 3 for f in found]
         row.append(f"{100 * np.mean([f == 3 for f in found]):.0f}% (3)")
         lines.append(f"| {kind} | " + " | ".join(row) + " |")
         print(lines[-1], flush=True)
-    lines.append(f"| **all** | **{100 * np.mean(exact):.1f}%** exact of {len(exact)} samples at the predicted length | | | | "
-                 f"| {100 * np.mean(long_exact):.0f}% |")
+    lines.append(
+        f"| **all** | **{100 * np.mean(exact):.1f}%** exact of {len(exact)} samples at the predicted length | | | | "
+        f"| {100 * np.mean(long_exact):.0f}% |"
+    )
     lines += ["", "### Tempo and amplitude", "", "| modifier test | result |", "|---|---|"]
     m2 = args.count_samples * 2
     for duration in (None, 5.0):
@@ -217,21 +292,35 @@ def main() -> None:
         fast = model.generate("wave with your right hand quickly", duration=duration, num_samples=m2, seed=3)
         fs = [frequency(m, "r_shoulder_yaw") for m in slow]
         ff = [frequency(m, "r_shoulder_yaw") for m in fast]
-        when = (f"predicted {slow[0].duration:.1f} vs {fast[0].duration:.1f} s" if duration is None else f"both {duration:g} s")
-        share = float(np.mean([a < b for a, b in zip(fs, ff)]))
+        when = (
+            f"predicted {slow[0].duration:.1f} vs {fast[0].duration:.1f} s"
+            if duration is None
+            else f"both {duration:g} s"
+        )
+        share = float(np.mean([a < b for a, b in zip(fs, ff, strict=False)]))
         report["modifiers"].append({"test": f"wave slowly < quickly ({when})", "share": share})
-        lines.append(f"| \"wave slowly\" lower frequency than \"wave quickly\" ({when}) | {100 * share:.0f}% of {m2} pairs "
-                     f"(mean {np.mean(fs):.2f} vs {np.mean(ff):.2f} Hz) |")
+        lines.append(
+            f'| "wave slowly" lower frequency than "wave quickly" ({when}) | {100 * share:.0f}% of {m2} pairs '
+            f"(mean {np.mean(fs):.2f} vs {np.mean(ff):.2f} Hz) |"
+        )
         print(lines[-1], flush=True)
-    small = [np.ptp(m.joint("neck_pitch")) for m in model.generate("nod slightly", duration=3.0, num_samples=m2, seed=4)]
+    small = [
+        np.ptp(m.joint("neck_pitch")) for m in model.generate("nod slightly", duration=3.0, num_samples=m2, seed=4)
+    ]
     big = [np.ptp(m.joint("neck_pitch")) for m in model.generate("nod deeply", duration=3.0, num_samples=m2, seed=5)]
-    share = float(np.mean([a < b for a, b in zip(small, big)]))
+    share = float(np.mean([a < b for a, b in zip(small, big, strict=False)]))
     report["modifiers"].append({"test": "nod slightly < deeply", "share": share})
-    lines.append(f"| \"nod slightly\" smaller than \"nod deeply\" | {100 * share:.0f}% of {m2} pairs "
-                 f"(neck range {np.mean(small):.2f} vs {np.mean(big):.2f} rad) |")
-    report["summary"] = {"sequence_segments_right": float(np.mean(seg_ok)), "seams_ok": float(np.mean(seams)),
-                         "tracks_right": float(np.mean(track_ok)), "counts_exact": float(np.mean(exact)),
-                         "counts_exact_at_10s": float(np.mean(long_exact))}
+    lines.append(
+        f'| "nod slightly" smaller than "nod deeply" | {100 * share:.0f}% of {m2} pairs '
+        f"(neck range {np.mean(small):.2f} vs {np.mean(big):.2f} rad) |"
+    )
+    report["summary"] = {
+        "sequence_segments_right": float(np.mean(seg_ok)),
+        "seams_ok": float(np.mean(seams)),
+        "tracks_right": float(np.mean(track_ok)),
+        "counts_exact": float(np.mean(exact)),
+        "counts_exact_at_10s": float(np.mean(long_exact)),
+    }
     print(json.dumps(report["summary"]))
     atomic.write_text(args.out, "\n".join(lines) + "\n")
     atomic.write_text(args.out.with_suffix(".json"), json.dumps(report, indent=1))

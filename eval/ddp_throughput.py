@@ -24,11 +24,15 @@ def run(data: Path, procs: int, steps: int, threads: int) -> float:
     recipe = Path(__file__).parent.parent / "train" / "default.toml"
     with tempfile.TemporaryDirectory() as tmp:
         cfg = Path(tmp) / "cfg.toml"
-        cfg.write_text(recipe.read_text().replace("steps = 7000", f"steps = {steps}")
-                       .replace("checkpoint_every = 250", f"checkpoint_every = {steps}").replace("warmup = 300", "warmup = 10"))
+        cfg.write_text(
+            recipe.read_text()
+            .replace("steps = 7000", f"steps = {steps}")
+            .replace("checkpoint_every = 250", f"checkpoint_every = {steps}")
+            .replace("warmup = 300", "warmup = 10")
+        )
         cmd = ["-m", "textmotion", "train", "--data", str(data), "--config", str(cfg), "--out", str(Path(tmp) / "run")]
         if procs > 1:
-            cmd = ["-m", "torch.distributed.run", "--nproc_per_node", str(procs), "--master_port", "29531"] + cmd
+            cmd = ["-m", "torch.distributed.run", "--nproc_per_node", str(procs), "--master_port", "29531", *cmd]
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         subprocess.run([sys.executable, *cmd], check=True, env=env, capture_output=True)
         log = [json.loads(line) for line in (Path(tmp) / "run" / "log.jsonl").read_text().splitlines()]

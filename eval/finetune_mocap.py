@@ -27,8 +27,11 @@ from textmotion.mocap import import_deepmimic
 from textmotion.timing import clip_duration
 from textmotion.training import TrainConfig, train
 
-CLIPS = {"humanoid3d_walk": "walk like a person", "humanoid3d_kick": "kick like a person",
-         "humanoid3d_punch": "punch like a person"}
+CLIPS = {
+    "humanoid3d_walk": "walk like a person",
+    "humanoid3d_kick": "kick like a person",
+    "humanoid3d_punch": "punch like a person",
+}
 
 
 def profile(positions: np.ndarray) -> np.ndarray:
@@ -56,8 +59,9 @@ def main() -> None:
     cfg = TrainConfig(steps=args.steps, warmup=50, lr=3e-4, checkpoint_every=args.steps)
     started = time.time()
     shares = [args.mix[0] / len(CLIPS)] * len(CLIPS) + [args.mix[1]]
-    run = train([mocap / n for n in CLIPS] + [args.synthetic], args.work / "run", cfg, init=default_model_path(),
-                mix=shares)
+    run = train(
+        [mocap / n for n in CLIPS] + [args.synthetic], args.work / "run", cfg, init=default_model_path(), mix=shares
+    )
     train_s = time.time() - started
 
     enc = evaluator.load_evaluator(args.evaluator)
@@ -68,8 +72,9 @@ def main() -> None:
         real_f = evaluator.features(enc, [real.resample(evaluator.FPS).positions])[0]
         row = {"caption": text}
         for label, model in models.items():
-            gen = model.generate(text, duration=clip_duration(real.duration), num_samples=args.samples, seed=0,
-                                 allow_unknown=True)
+            gen = model.generate(
+                text, duration=clip_duration(real.duration), num_samples=args.samples, seed=0, allow_unknown=True
+            )
             f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in gen])
             cos = f @ real_f / (np.linalg.norm(f, axis=1) * np.linalg.norm(real_f))
             dist = [np.linalg.norm(profile(m.resample(real.fps).positions) - profile(real.positions)) for m in gen]
@@ -78,29 +83,53 @@ def main() -> None:
         print(row, flush=True)
     quality = {}
     for label, path in (("default", None), ("fine-tuned", run)):
-        res = evaluate(path, args.synthetic, args.work / f"eval_{label}", per_kind=args.per_kind,
-                       evaluator_path=args.evaluator, progress=False)["summary"]
+        res = evaluate(
+            path,
+            args.synthetic,
+            args.work / f"eval_{label}",
+            per_kind=args.per_kind,
+            evaluator_path=args.evaluator,
+            progress=False,
+        )["summary"]
         quality[label] = {k: res[k] for k in ("semantic_accuracy", "side_error_rate", "count_accuracy", "fid")}
         print(label, quality[label], flush=True)
 
-    lines = [f"Fine-tuned from the default model for {args.steps} steps ({train_s / 60:.1f} min on this machine's CPU), "
-             f"batches {args.mix[0]:.0%} motion capture / {args.mix[1]:.0%} synthetic. Measured by `python eval/finetune_mocap.py`.",
-             "", f"Samples of the new captions against the imported clip ({args.samples} each; cosine: higher is closer, "
-             "profile distance: lower is closer):", "",
-             "| caption | default: cosine | fine-tuned: cosine | default: profile distance | fine-tuned: profile distance |",
-             "|---|---|---|---|---|"]
+    lines = [
+        f"Fine-tuned from the default model for {args.steps} steps ({train_s / 60:.1f} min on this machine's CPU), "
+        f"batches {args.mix[0]:.0%} motion capture / {args.mix[1]:.0%} synthetic. "
+        "Measured by `python eval/finetune_mocap.py`.",
+        "",
+        f"Samples of the new captions against the imported clip ({args.samples} each; cosine: higher is closer, "
+        "profile distance: lower is closer):",
+        "",
+        "| caption | default: cosine | fine-tuned: cosine | default: profile distance | fine-tuned: profile distance |",
+        "|---|---|---|---|---|",
+    ]
     for r in rows:
         d, f = r["default"], r["fine-tuned"]
-        lines.append(f"| {r['caption']} | {d['cosine']:.3f} | {f['cosine']:.3f} | {d['profile_distance_rad']:.3f} | "
-                     f"{f['profile_distance_rad']:.3f} |")
-    lines += ["", f"Synthetic held-out captions ({args.per_kind} per kind):", "",
-              "| model | semantic accuracy | side errors | count accuracy | FID |", "|---|---|---|---|---|"]
+        lines.append(
+            f"| {r['caption']} | {d['cosine']:.3f} | {f['cosine']:.3f} | {d['profile_distance_rad']:.3f} | "
+            f"{f['profile_distance_rad']:.3f} |"
+        )
+    lines += [
+        "",
+        f"Synthetic held-out captions ({args.per_kind} per kind):",
+        "",
+        "| model | semantic accuracy | side errors | count accuracy | FID |",
+        "|---|---|---|---|---|",
+    ]
     for label, q in quality.items():
-        lines.append(f"| {label} | {100 * q['semantic_accuracy']:.1f}% | {100 * q['side_error_rate']:.1f}% | "
-                     f"{100 * q['count_accuracy']:.1f}% | {q['fid']:.3f} |")
+        lines.append(
+            f"| {label} | {100 * q['semantic_accuracy']:.1f}% | {100 * q['side_error_rate']:.1f}% | "
+            f"{100 * q['count_accuracy']:.1f}% | {q['fid']:.3f} |"
+        )
     atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_text(args.out.with_suffix(".json"), json.dumps({"rows": rows, "quality": quality, "train_s": train_s,
-                                                                "steps": args.steps, "mix": list(args.mix)}, indent=2))
+    atomic.write_text(
+        args.out.with_suffix(".json"),
+        json.dumps(
+            {"rows": rows, "quality": quality, "train_s": train_s, "steps": args.steps, "mix": list(args.mix)}, indent=2
+        ),
+    )
     print(f"wrote {args.out}")
 
 

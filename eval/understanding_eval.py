@@ -20,10 +20,28 @@ from textmotion.text import TextEncoder
 from textmotion.understanding import Interpreter
 from textmotion.understanding.classifier import FitConfig, embed, examples, measure
 
-EVERYDAY = ["sit down", "run in place", "salute", "scratch your head", "throw a ball", "shake your head no",
-            "shrug your shoulders", "do jumping jacks", "wiggle your fingers", "do a backflip", "make me a sandwich",
-            "asdf qwer", "wave goodbye", "robot, could you give me a hug?", "have a seat", "put your hands together",
-            "wave someone over", "do the splits", "spin around", "step to the side"]
+EVERYDAY = [
+    "sit down",
+    "run in place",
+    "salute",
+    "scratch your head",
+    "throw a ball",
+    "shake your head no",
+    "shrug your shoulders",
+    "do jumping jacks",
+    "wiggle your fingers",
+    "do a backflip",
+    "make me a sandwich",
+    "asdf qwer",
+    "wave goodbye",
+    "robot, could you give me a hug?",
+    "have a seat",
+    "put your hands together",
+    "wave someone over",
+    "do the splits",
+    "spin around",
+    "step to the side",
+]
 
 
 def main() -> None:
@@ -36,12 +54,18 @@ def main() -> None:
     texts, truth = examples("heldout", FitConfig(), np.random.default_rng(args.seed))
     result = measure(interpreter.classifier, embed(encoder, texts).numpy(), truth)
     everyday = [r.to_dict() | {"line": r.describe()} for r in interpreter.read(EVERYDAY)]
-    lines = [f"Held-out: {result['positives']} captions of unseen templates, {result['negatives']} prompts to refuse.", "",
-             "| figure | value | target |", "|---|---|---|",
-             f"| kind named right (held-out templates) | {100 * result['kind_accuracy']:.1f}% | |",
-             f"| action prompts refused | {100 * result['positives_refused']:.2f}% | <= 2% |",
-             f"| prompts to refuse that were refused | {100 * result['negatives_refused']:.1f}% | >= 90% |",
-             "", "| kind | right (and not refused) |", "|---|---|"]
+    lines = [
+        f"Held-out: {result['positives']} captions of unseen templates, {result['negatives']} prompts to refuse.",
+        "",
+        "| figure | value | target |",
+        "|---|---|---|",
+        f"| kind named right (held-out templates) | {100 * result['kind_accuracy']:.1f}% | |",
+        f"| action prompts refused | {100 * result['positives_refused']:.2f}% | <= 2% |",
+        f"| prompts to refuse that were refused | {100 * result['negatives_refused']:.1f}% | >= 90% |",
+        "",
+        "| kind | right (and not refused) |",
+        "|---|---|",
+    ]
     lines += [f"| {k} | {100 * v:.0f}% |" for k, v in result["per_kind"].items()]
     lines += ["", "Everyday prompts:", ""] + [f"- {e['line']}" for e in everyday]
     atomic.write_text(args.out, "\n".join(lines) + "\n")

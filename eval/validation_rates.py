@@ -41,15 +41,20 @@ def main() -> None:
         if len(cases[clip[2]["kind"]]) < args.per_kind:
             cases[clip[2]["kind"]].append(clip)
     checks = ("limits", "kinematic", "dynamic", "standing")
-    lines = ["| kind | stance (model) | synthetic: all checks | model: all checks | model: limits / kinematic / dynamic / "
-             "standing | model: centre of pressure at the edge | model: foot skating |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| kind | stance (model) | synthetic: all checks | model: all checks | model: limits / kinematic / dynamic / "
+        "standing | model: centre of pressure at the edge | model: foot skating |",
+        "|---|---|---|---|---|---|---|",
+    ]
     totals = defaultdict(list)
     report: dict = {"kinds": {}}
     for kind in sorted(KINDS):
-        synth = [validate(project(sample_clip(np.random.default_rng(10_000 + i), kind=kind).motion)[0]).passed
-                 for i in range(args.per_kind)]
+        synth = [
+            validate(project(sample_clip(np.random.default_rng(10_000 + i), kind=kind).motion)[0]).passed
+            for i in range(args.per_kind)
+        ]
         per_check, passed, stances, edge, skating = defaultdict(list), [], Counter(), [], []
-        for i, (real, texts, tags) in enumerate(cases[kind]):
+        for i, (real, texts, _tags) in enumerate(cases[kind]):
             m = model.generate(texts[0], duration=clip_duration(real.duration), seed=i, allow_unknown=True)[0]
             r = validate(m)
             passed.append(r.passed)
@@ -63,16 +68,26 @@ def main() -> None:
         totals["model"] += passed
         shares = " / ".join(f"{100 * np.mean(per_check[n]):.0f}%" if per_check[n] else "-" for n in checks)
         stance = ", ".join(f"{k} {v}" for k, v in stances.most_common())
-        lines.append(f"| {kind} | {stance} | {100 * np.mean(synth):.0f}% | {100 * np.mean(passed):.0f}% | {shares} | "
-                     + (f"{100 * np.mean(edge):.0f}% |" if edge else "- |") + f" {100 * np.mean(skating):.1f}% |")
-        report["kinds"][kind] = {"synthetic_passed": float(np.mean(synth)), "model_passed": float(np.mean(passed)),
-                                 "stances": dict(stances), "checks": {n: float(np.mean(v)) for n, v in per_check.items()},
-                                 "cop_at_edge": float(np.mean(edge)) if edge else None,
-                                 "foot_skating": float(np.mean(skating))}
+        lines.append(
+            f"| {kind} | {stance} | {100 * np.mean(synth):.0f}% | {100 * np.mean(passed):.0f}% | {shares} | "
+            + (f"{100 * np.mean(edge):.0f}% |" if edge else "- |")
+            + f" {100 * np.mean(skating):.1f}% |"
+        )
+        report["kinds"][kind] = {
+            "synthetic_passed": float(np.mean(synth)),
+            "model_passed": float(np.mean(passed)),
+            "stances": dict(stances),
+            "checks": {n: float(np.mean(v)) for n, v in per_check.items()},
+            "cop_at_edge": float(np.mean(edge)) if edge else None,
+            "foot_skating": float(np.mean(skating)),
+        }
         print(lines[-1], flush=True)
     lines.append(f"| all | | {100 * np.mean(totals['synth']):.1f}% | {100 * np.mean(totals['model']):.1f}% | | | |")
-    report["summary"] = {"synthetic_passed": float(np.mean(totals["synth"])), "model_passed": float(np.mean(totals["model"])),
-                         "per_kind": args.per_kind}
+    report["summary"] = {
+        "synthetic_passed": float(np.mean(totals["synth"])),
+        "model_passed": float(np.mean(totals["model"])),
+        "per_kind": args.per_kind,
+    }
     atomic.write_text(args.out, "\n".join(lines) + "\n")
     atomic.write_text(args.out.with_suffix(".json"), json.dumps(report, indent=1))
     print(f"wrote {args.out}")

@@ -34,10 +34,18 @@ def main() -> None:
             result = {"error": str(e), "falls": 1}
         runs.append(result)
         print(i, {k: result.get(k) for k in ("falls", "mean_speed_mps", "tracking_rmse_rad", "error")}, flush=True)
-    summary = {"text": args.text, "samples": args.samples, "without_fall": sum(r["falls"] == 0 for r in runs) / args.samples,
-               "mean_speed_mps": float(np.mean([r.get("mean_speed_mps", 0.0) for r in runs])), "runs": runs}
+    summary = {
+        "text": args.text,
+        "samples": args.samples,
+        "without_fall": sum(r["falls"] == 0 for r in runs) / args.samples,
+        "mean_speed_mps": float(np.mean([r.get("mean_speed_mps", 0.0) for r in runs])),
+        "runs": runs,
+    }
     atomic.write_text(args.out, json.dumps(summary, indent=2))
-    print(f"{100 * summary['without_fall']:.0f}% of {args.samples} sampled walks executed without a fall; wrote {args.out}")
+    print(
+        f"{100 * summary['without_fall']:.0f}% of {args.samples} sampled walks executed without a fall; "
+        f"wrote {args.out}"
+    )
 
 
 if __name__ == "__main__":

@@ -34,8 +34,12 @@ def test_a_track_is_judged_on_the_joints_it_drives():
     still = type(walk)(positions, walk.fps, "stand")
     assert choice.failures(walk, "walk", joints=arms_elsewhere) == []
     assert choice.failures(still, "walk", joints=arms_elsewhere) != []
-    reading = Reading("walk while waving", "walk", 1.0, tracks=[
-        {"text": "walk", "kind": "walk", "side": None, "joints": arms_elsewhere}])
+    reading = Reading(
+        "walk while waving",
+        "walk",
+        1.0,
+        tracks=[{"text": "walk", "kind": "walk", "side": None, "joints": arms_elsewhere}],
+    )
     assert all(f.startswith("walk: ") for f in choice.verdict(still, reading))
 
 
@@ -66,7 +70,7 @@ def test_more_candidates_keep_a_draw_that_passes_where_the_first_fails(model):
     checked = model.generate(text, num_samples=6, seed=0, candidates=8)
     assert sum(not m.metadata["checks"]["failed"] for m in checked) > sum(not choice.verdict(m, reading) for m in first)
     # a first draw that passes is kept as it is
-    for i, (a, b) in enumerate(zip(first, checked)):
+    for i, (a, b) in enumerate(zip(first, checked, strict=False)):
         if i not in failing:
             np.testing.assert_array_equal(a.positions, b.positions)
 

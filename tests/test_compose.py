@@ -1,14 +1,16 @@
+import itertools
+
 import numpy as np
 import pytest
 
-from textmotion.cli import main
 from textmotion import UnknownActionError
 from textmotion.api import GenerationError
+from textmotion.cli import main
 from textmotion.compose import ComposeError
-from textmotion.understanding.segments import BODY_PARTS, SegmentError, moved_joints, resolve_pronouns, split_prompt
 from textmotion.motion import Motion
 from textmotion.robot import JOINT_NAMES, VELOCITY_LIMIT
 from textmotion.synth import sample_clip
+from textmotion.understanding.segments import BODY_PARTS, SegmentError, moved_joints, resolve_pronouns, split_prompt
 
 
 @pytest.fixture(scope="module")
@@ -20,21 +22,35 @@ def model():
 
 def test_prompts_split_into_segments_and_pronouns_resolve():
     assert split_prompt("raise your right arm, then step forward with the left foot, then lower it") == [
-        "raise your right arm", "step forward with the left foot", "lower it"]
-    assert split_prompt("wave; and then nod twice, after that squat finally bow") == ["wave", "nod twice", "squat", "bow"]
-    assert resolve_pronouns(["raise your right arm", "step forward with the left foot", "lower it"])[-1] == "lower your right arm"
+        "raise your right arm",
+        "step forward with the left foot",
+        "lower it",
+    ]
+    assert split_prompt("wave; and then nod twice, after that squat finally bow") == [
+        "wave",
+        "nod twice",
+        "squat",
+        "bow",
+    ]
+    assert (
+        resolve_pronouns(["raise your right arm", "step forward with the left foot", "lower it"])[-1]
+        == "lower your right arm"
+    )
     with pytest.raises(SegmentError):
         split_prompt(" , ; ")
 
 
-@pytest.mark.parametrize("prompt, segments", [
-    ("robot, wave hello", ["robot, wave hello"]),
-    ("wave goodbye, please", ["wave goodbye, please"]),
-    ("raise both arms, and finally look down", ["raise both arms", "look down"]),
-    ("first squat, then jump", ["squat", "jump"]),
-    ("okay robot, nod, then bow for me", ["okay robot, nod", "bow for me"]),
-    ("wave; after that, sit down", ["wave", "sit down"]),
-])
+@pytest.mark.parametrize(
+    "prompt, segments",
+    [
+        ("robot, wave hello", ["robot, wave hello"]),
+        ("wave goodbye, please", ["wave goodbye, please"]),
+        ("raise both arms, and finally look down", ["raise both arms", "look down"]),
+        ("first squat, then jump", ["squat", "jump"]),
+        ("okay robot, nod, then bow for me", ["okay robot, nod", "bow for me"]),
+        ("wave; after that, sit down", ["wave", "sit down"]),
+    ],
+)
 def test_address_words_and_politeness_stay_with_their_clause(model, prompt, segments):
     assert model.segments(prompt) == segments
 
@@ -84,7 +100,7 @@ def test_a_counted_segment_keeps_its_length_and_then_holds(model):
     assert raised["held_s"] == 0.0
     assert nod["held_s"] == pytest.approx(6.0 - model.action_seconds("nod three times", 6.0), abs=0.05)
     held = int(nod["held_s"] * m.fps)
-    tail = m.positions[nod["end_frame"] - held + 10:nod["end_frame"]]
+    tail = m.positions[nod["end_frame"] - held + 10 : nod["end_frame"]]
     assert held > 50 and np.abs(tail - tail[-1]).max() < 1e-3
 
 
@@ -96,15 +112,19 @@ def test_body_parts():
 def test_sequence_joins_segments_without_jumps(model):
     m = model.sequence("raise your right arm, then step forward with the left foot, then lower it", seed=0)
     segs = m.metadata["segments"]
-    assert [s["text"] for s in segs] == ["raise your right arm", "step forward with the left foot", "lower your right arm"]
+    assert [s["text"] for s in segs] == [
+        "raise your right arm",
+        "step forward with the left foot",
+        "lower your right arm",
+    ]
     assert segs[0]["start_frame"] == 0 and segs[-1]["end_frame"] == m.num_frames
-    assert all(a["end_frame"] == b["start_frame"] for a, b in zip(segs, segs[1:]))
+    assert all(a["end_frame"] == b["start_frame"] for a, b in itertools.pairwise(segs))
     speed = np.abs(np.diff(m.positions, axis=0)) * m.fps
     assert (speed <= VELOCITY_LIMIT * 1.001).all()
     # the stepping segment is not about the arms: they hold the pose the first segment left
     a, b = segs[1]["start_frame"], segs[1]["end_frame"]
     arm = JOINT_NAMES.index("r_shoulder_pitch")
-    assert np.ptp(m.positions[a + 25:b - 15, arm]) < 0.05  # (the last frames blend into the next segment)
+    assert np.ptp(m.positions[a + 25 : b - 15, arm]) < 0.05  # (the last frames blend into the next segment)
     with pytest.raises(GenerationError, match="1 durations for 2 segments"):
         model.sequence("wave, then nod", durations=[2.0])
 
@@ -113,40 +133,71 @@ def test_edit_keeps_the_kept_joints_exactly(model):
     walk = sample_clip(np.random.default_rng(0), kind="walk").motion
     out = model.edit(walk, "wave with your right hand", keep="legs", seed=0)
     legs = [JOINT_NAMES.index(j) for j in BODY_PARTS["legs"]]
-    np.testing.assert_array_equal(out.positions[:, legs], walk.positions[:out.num_frames, legs])
+    np.testing.assert_array_equal(out.positions[:, legs], walk.positions[: out.num_frames, legs])
     with pytest.raises(ComposeError, match="unknown body part"):
         model.edit(walk, "wave", keep="tail")
 
 
 def test_inbetween_reaches_the_end_pose(model):
     start = np.zeros(14)
-    end = np.zeros(14); end[JOINT_NAMES.index("l_shoulder_pitch")] = -1.5
+    end = np.zeros(14)
+    end[JOINT_NAMES.index("l_shoulder_pitch")] = -1.5
     out = model.inbetween("raise your left arm", duration=3.0, start=start, end=end, seed=0)
     np.testing.assert_allclose(out.positions[0], start, atol=0.05)
     np.testing.assert_allclose(out.positions[-1], end, atol=0.1)
 
 
 def test_cli_sequence_and_edit(tmp_path, capsys):
-    assert main(["sample", "wave with your left hand, then nod", "--durations", "3", "2", "--seed", "0",
-                 "--out", str(tmp_path / "s.npz")]) == 0
+    assert (
+        main(
+            [
+                "sample",
+                "wave with your left hand, then nod",
+                "--durations",
+                "3",
+                "2",
+                "--seed",
+                "0",
+                "--out",
+                str(tmp_path / "s.npz"),
+            ]
+        )
+        == 0
+    )
     assert "segment 'nod'" in capsys.readouterr().out
     assert Motion.load(tmp_path / "s.npz").duration == pytest.approx(5.0, abs=0.05)
-    assert main(["edit", str(tmp_path / "s.npz"), "kick with your right foot", "--keep", "arms", "head",
-                 "--out", str(tmp_path / "e.npz")]) == 0
+    assert (
+        main(
+            [
+                "edit",
+                str(tmp_path / "s.npz"),
+                "kick with your right foot",
+                "--keep",
+                "arms",
+                "head",
+                "--out",
+                str(tmp_path / "e.npz"),
+            ]
+        )
+        == 0
+    )
     assert main(["edit", str(tmp_path / "s.npz"), "walk", "--out", str(tmp_path / "i.npz")]) == 0
     assert main(["edit", str(tmp_path / "s.npz"), "walk", "--keep", "wings", "--out", str(tmp_path / "x.npz")]) == 2
 
 
-@pytest.mark.parametrize("prompt, tracks", [
-    ("walk while waving", ["walk", "wave"]),
-    ("march and clap at the same time", ["march", "clap"]),
-    ("nod as you walk forward", ["nod", "walk forward"]),
-    ("walk forward whilst clapping your hands", ["walk forward", "clap your hands"]),
-    ("squat while looking up", ["squat", "look up"]),
-    ("wave goodbye", ["wave goodbye"]),
-    ("jump as high as you can", ["jump as high as you can"]),  # "as you" joins actions, not "as ... as you can"
-    ("nod as you are walking", ["nod", "walk"]),
-])
+@pytest.mark.parametrize(
+    "prompt, tracks",
+    [
+        ("walk while waving", ["walk", "wave"]),
+        ("march and clap at the same time", ["march", "clap"]),
+        ("nod as you walk forward", ["nod", "walk forward"]),
+        ("walk forward whilst clapping your hands", ["walk forward", "clap your hands"]),
+        ("squat while looking up", ["squat", "look up"]),
+        ("wave goodbye", ["wave goodbye"]),
+        ("jump as high as you can", ["jump as high as you can"]),  # "as you" joins actions, not "as ... as you can"
+        ("nod as you are walking", ["nod", "walk"]),
+    ],
+)
 def test_simultaneous_actions_split_into_tracks(prompt, tracks):
     from textmotion.understanding.tracks import split_tracks
 
@@ -156,7 +207,7 @@ def test_simultaneous_actions_split_into_tracks(prompt, tracks):
 def test_tracks_drive_their_own_joints_in_one_sample(model):
     from textmotion.understanding.tracks import TrackConflict, assign_joints
 
-    (walk, wave), = [r.tracks for r in model.interpret("walk while waving with your right hand")]
+    ((walk, wave),) = [r.tracks for r in model.interpret("walk while waving with your right hand")]
     assert set(BODY_PARTS["legs"]) <= set(walk["joints"]) and wave["joints"] == BODY_PARTS["right_arm"]
     assert "l_shoulder_pitch" in walk["joints"]  # the walk keeps swinging the arm the wave leaves free
     m = model.generate("walk while waving with your right hand", duration=4.0, seed=0)[0]

@@ -85,12 +85,12 @@ def test_loss_falls(tmp_path):
     cfg = TrainConfig.from_toml(TINY)
     cfg.steps, cfg.checkpoint_every, cfg.warmup = 300, 300, 20
     out = train(data, tmp_path / "run", cfg, progress=False)
-    log = [json.loads(l)["loss"] for l in (out / "log.jsonl").read_text().splitlines()]
+    log = [json.loads(line)["loss"] for line in (out / "log.jsonl").read_text().splitlines()]
     assert log[-1] < 0.7 * log[0]
 
 
 def test_training_is_reproducible(tiny_run, tmp_path):
-    data, out, cfg = tiny_run
+    data, out, _cfg = tiny_run
     again = train(data, tmp_path / "again", TrainConfig.from_toml(TINY), progress=False)
     a, b = MotionDiffusion.load(out)[0].state_dict(), MotionDiffusion.load(again)[0].state_dict()
     assert all(torch.equal(a[k], b[k]) for k in a)
@@ -111,8 +111,12 @@ def test_killed_training_resumes_to_the_same_weights(tiny_run, tmp_path):
     config.write_text(TINY.read_text().replace("steps = 30", "steps = 400"))
     cmd = [sys.executable, "-m", "textmotion", "train", "--data", str(data), "--config", str(config)]
     # one thread, as in this process: bit-identical weights need the same reduction order
-    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "killed")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            env={**os.environ, "OMP_NUM_THREADS": "1"})
+    proc = subprocess.Popen(
+        [*cmd, "--out", str(tmp_path / "killed")],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env={**os.environ, "OMP_NUM_THREADS": "1"},
+    )
     state = tmp_path / "killed" / "train_state.safetensors"
     deadline = time.time() + 120
     while not state.exists() and time.time() < deadline and proc.poll() is None:
@@ -146,9 +150,13 @@ def test_generate_from_a_checkpoint(tiny_run):
         assert project(m)[1].frames_changed == 0  # already projected
     same = model.generate("wave goodbye", duration=2.0, num_samples=3, seed=0)
     np.testing.assert_array_equal(motions[0].positions, same[0].positions)
-    for bad, match in [(dict(text=""), "empty"), (dict(text="wave", duration=11), "between 1 and 10"),
-                       (dict(text="wave", duration=0.5), "between"), (dict(text="wave", steps=0), "steps"),
-                       (dict(text="wave", guidance=-1), "guidance")]:
+    for bad, match in [
+        ({"text": ""}, "empty"),
+        ({"text": "wave", "duration": 11}, "between 1 and 10"),
+        ({"text": "wave", "duration": 0.5}, "between"),
+        ({"text": "wave", "steps": 0}, "steps"),
+        ({"text": "wave", "guidance": -1}, "guidance"),
+    ]:
         with pytest.raises(GenerationError, match=match):
             model.generate(**bad)
 
@@ -174,7 +182,7 @@ def test_the_counted_head_tells_named_counts_and_the_action_keeps_its_length(tin
     assert active == pytest.approx(natural)
     assert counted.metadata["held_s"] == pytest.approx(10.0 - active, abs=0.04)
     assert counted.num_frames == 500
-    tail = counted.positions[-int(counted.metadata["held_s"] * 50) + 10:]  # the spline resampling rings briefly
+    tail = counted.positions[-int(counted.metadata["held_s"] * 50) + 10 :]  # the spline resampling rings briefly
     np.testing.assert_allclose(tail, tail[-1:].repeat(len(tail), 0), atol=1e-3)
     # the predicted duration is the action's own: nothing to hold
     assert model.generate("nod three times", duration=None, seed=0)[0].metadata["held_s"] == 0.0
@@ -183,8 +191,25 @@ def test_the_counted_head_tells_named_counts_and_the_action_keeps_its_length(tin
 def test_cli_sample_and_its_errors(tiny_run, tmp_path, capsys):
     _, out, _ = tiny_run
     target = tmp_path / "wave.npz"
-    assert main(["sample", "wave goodbye", "--model", str(out), "--num-samples", "2", "--seed", "1",
-                 "--duration", "2", "--out", str(target)]) == 0
+    assert (
+        main(
+            [
+                "sample",
+                "wave goodbye",
+                "--model",
+                str(out),
+                "--num-samples",
+                "2",
+                "--seed",
+                "1",
+                "--duration",
+                "2",
+                "--out",
+                str(target),
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     assert "projection" in printed
     assert Motion.load(tmp_path / "wave_0.npz").num_frames == 100 and (tmp_path / "wave_1.npz").exists()
@@ -215,7 +240,8 @@ def test_a_checkpoint_refuses_a_different_text_encoder(tiny_run, tmp_path):
     other = tmp_path / "other-encoder"
     shutil.copytree(default_encoder_dir(), other)
     with open(other / "model.safetensors", "r+b") as f:
-        f.seek(-4, 2); f.write(b"\0\0\0\1")
+        f.seek(-4, 2)
+        f.write(b"\0\0\0\1")
     with pytest.raises(TextEncoderError, match="trained with text encoder"):
         load_model(out, text_encoder=other)
 
@@ -237,16 +263,39 @@ def test_two_process_torchrun_training(tiny_run, tmp_path):
 
     data, _, _ = tiny_run
     config = tmp_path / "cfg.toml"
-    config.write_text(TINY.read_text().replace("steps = 30", "steps = 150").replace("checkpoint_every = 10", "checkpoint_every = 50"))
+    config.write_text(
+        TINY.read_text().replace("steps = 30", "steps = 150").replace("checkpoint_every = 10", "checkpoint_every = 50")
+    )
     out = tmp_path / "ddp"
-    proc = subprocess.run([sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "--master_port", str(port),
-                           "-m", "textmotion", "train", "--data", str(data), "--config", str(config), "--out", str(out)],
-                          capture_output=True, text=True, timeout=600, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "torch.distributed.run",
+            "--nproc_per_node",
+            "2",
+            "--master_port",
+            str(port),
+            "-m",
+            "textmotion",
+            "train",
+            "--data",
+            str(data),
+            "--config",
+            str(config),
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env={**os.environ, "OMP_NUM_THREADS": "1"},
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     ranks = dict(re.findall(r"rank (\d)/2: 150 steps, loss [\d.]+, weights ([0-9a-f]{64})", proc.stdout))
     assert set(ranks) == {"0", "1"}, proc.stdout[-2000:]
     assert ranks["0"] == ranks["1"]  # DDP kept the replicas identical
-    log = [json.loads(l)["loss"] for l in (out / "log.jsonl").read_text().splitlines()]
+    log = [json.loads(line)["loss"] for line in (out / "log.jsonl").read_text().splitlines()]
     assert log[-1] < log[0]
     assert state_digest(MotionDiffusion.load(out)[0]) == ranks["0"]
     assert json.loads((out / "config.json").read_text())["world_size"] == 2

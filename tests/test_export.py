@@ -10,7 +10,7 @@ from textmotion.synth import sample_clip
 def _rot(axis: str, deg: np.ndarray) -> np.ndarray:
     a = np.radians(deg)
     c, s = np.cos(a), np.sin(a)
-    r = np.zeros(a.shape + (3, 3))
+    r = np.zeros((*a.shape, 3, 3))
     i, j = {"X": (1, 2), "Y": (2, 0), "Z": (0, 1)}[axis]
     k = 3 - i - j
     r[..., k, k] = 1
@@ -57,8 +57,13 @@ def test_bvh_round_trip_matches_the_forward_kinematics(tmp_path, kind):
     g = ground(motion)
     fk = forward_kinematics(motion.positions, g.root_position, g.root_rotation)
     sites = _bvh_end_sites(path)
-    for link, point in (("l_forearm", "l_hand"), ("r_forearm", "r_hand"), ("l_foot", "l_foot"), ("r_foot", "r_foot"),
-                        ("head", "head")):
+    for link, point in (
+        ("l_forearm", "l_hand"),
+        ("r_forearm", "r_hand"),
+        ("l_foot", "l_foot"),
+        ("r_foot", "r_foot"),
+        ("head", "head"),
+    ):
         assert np.abs(sites[link] - fk[point]).max() < 1e-3, point
     if kind == "walk":
         assert g.root_position[-1, 0] > 0.5  # the grounded root moves forward
@@ -125,8 +130,20 @@ def test_blender_imports_the_bvh_with_its_bones_where_our_links_are(tmp_path):
     motion = sample_clip(np.random.default_rng(0), kind="walk").motion
     write_bvh(motion, tmp_path / "walk.bvh")
     (tmp_path / "import.py").write_text(BLENDER_SCRIPT)
-    subprocess.run(["blender", "-b", "--python", str(tmp_path / "import.py"), "--", str(tmp_path / "walk.bvh"),
-                    str(tmp_path / "heads.json")], check=True, capture_output=True, timeout=300)
+    subprocess.run(
+        [
+            "blender",
+            "-b",
+            "--python",
+            str(tmp_path / "import.py"),
+            "--",
+            str(tmp_path / "walk.bvh"),
+            str(tmp_path / "heads.json"),
+        ],
+        check=True,
+        capture_output=True,
+        timeout=300,
+    )
     heads = json.loads((tmp_path / "heads.json").read_text())
     g = ground(motion)
     _, pos = link_transforms(motion.positions, g.root_position, g.root_rotation)

@@ -35,7 +35,9 @@ def test_the_kick_is_a_left_kick():
     assert fail == ["right hip moves < 0.4"]
     assert left.max() >= 0.9 and (np.diff(left) * m.fps).max() >= 2.5
     assert left.max() > right.max() + 0.3  # the left leg is the one kicking high
-    assert "left hip reaches >= 0.9" not in fail and semantics.check(m, "kick", "right")[0] == "right hip reaches >= 0.9"
+    assert (
+        "left hip reaches >= 0.9" not in fail and semantics.check(m, "kick", "right")[0] == "right hip reaches >= 0.9"
+    )
 
 
 def test_the_punch_is_a_right_punch():
@@ -45,8 +47,8 @@ def test_the_punch_is_a_right_punch():
     m = clip("punch")
     el, sp = m.joint("r_elbow_pitch"), m.joint("r_shoulder_pitch")
     window = int(0.4 * m.fps)
-    ends = [j for j in np.flatnonzero(el <= 0.4) if (el[max(0, j - window):j] >= 1.0).any()]
-    assert ends and sp[ends[0]:ends[0] + window].min() <= -1.0
+    ends = [j for j in np.flatnonzero(el <= 0.4) if (el[max(0, j - window) : j] >= 1.0).any()]
+    assert ends and sp[ends[0] : ends[0] + window].min() <= -1.0
     assert m.joint("l_elbow_pitch").min() > 0.9
 
 
@@ -77,7 +79,21 @@ def test_csv_import_with_a_joint_map(tmp_path):
     rows += [",".join([f"{i / m.fps:.6f}"] + [repr(float(v)) for v in r]) for i, r in enumerate(m.positions)]
     (tmp_path / "w.csv").write_text("\n".join(rows))
     (tmp_path / "map.json").write_text(json.dumps({v: k for k, v in names.items()}))
-    assert main(["data", "import-csv", str(tmp_path / "w.csv"), "--joint-map", str(tmp_path / "map.json"),
-                 "--text", "walk like me", "--out", str(tmp_path / "d")]) == 0
-    (motion, texts, _), = load_dataset(tmp_path / "d")
+    assert (
+        main(
+            [
+                "data",
+                "import-csv",
+                str(tmp_path / "w.csv"),
+                "--joint-map",
+                str(tmp_path / "map.json"),
+                "--text",
+                "walk like me",
+                "--out",
+                str(tmp_path / "d"),
+            ]
+        )
+        == 0
+    )
+    ((motion, texts, _),) = load_dataset(tmp_path / "d")
     assert texts == ["walk like me"] and semantics.check(motion, "walk") == []

@@ -10,7 +10,9 @@ from textmotion.robot import JOINT_NAMES, LOWER, UPPER, VELOCITY_LIMIT
 
 def _random_motion(seed=0, frames=120, fps=50.0):
     rng = np.random.default_rng(seed)
-    return Motion(rng.uniform(LOWER, UPPER, size=(frames, 14)), fps, "wave goodbye", {"tags": {"kind": "wave", "count": 2}})
+    return Motion(
+        rng.uniform(LOWER, UPPER, size=(frames, 14)), fps, "wave goodbye", {"tags": {"kind": "wave", "count": 2}}
+    )
 
 
 @pytest.mark.parametrize("suffix", [".npz", ".csv", ".json"])
@@ -32,7 +34,7 @@ def test_npz_keys(tmp_path):
 def test_csv_header_and_plain_csv_with_other_order(tmp_path):
     m = _random_motion(frames=20)
     text = m._to_csv()
-    header = [line for line in text.splitlines() if not line.startswith("#")][0]
+    header = next(line for line in text.splitlines() if not line.startswith("#"))
     assert header.split(",") == ["time", *JOINT_NAMES]
     # a plain CSV from elsewhere: joints in another order, no comments, fps from the time column
     order = list(reversed(JOINT_NAMES))
@@ -60,7 +62,8 @@ def test_joint_map_renames(tmp_path):
 def test_bad_motions_are_refused(tmp_path):
     with pytest.raises(MotionError, match=r"\[T, 14\]"):
         Motion(np.zeros((10, 13)), 50)
-    bad = np.zeros((10, 14)); bad[3, 5] = np.nan
+    bad = np.zeros((10, 14))
+    bad[3, 5] = np.nan
     with pytest.raises(MotionError, match="frame 3"):
         Motion(bad, 50)
     with pytest.raises(MotionError, match="fps"):
@@ -74,7 +77,8 @@ def test_bad_motions_are_refused(tmp_path):
 
 def test_resample_keeps_the_curve():
     t = np.arange(200) / 50
-    q = np.zeros((200, 14)); q[:, 0] = 0.5 * np.sin(2 * np.pi * 0.5 * t)
+    q = np.zeros((200, 14))
+    q[:, 0] = 0.5 * np.sin(2 * np.pi * 0.5 * t)
     m = Motion(q, 50)
     r = m.resample(20)
     assert r.num_frames == 80 and r.fps == 20
@@ -84,7 +88,9 @@ def test_resample_keeps_the_curve():
 
 
 def test_projection_clamps_and_limits_velocity_without_jumps():
-    q = np.zeros((50, 14)); q[25:, 1] = 1.0; q[:, 2] = -0.5  # a step in the hip, knee below its limit
+    q = np.zeros((50, 14))
+    q[25:, 1] = 1.0
+    q[:, 2] = -0.5  # a step in the hip, knee below its limit
     out, report = project(Motion(q, 50))
     v = np.abs(np.diff(out.positions, axis=0)) * 50
     assert (v <= VELOCITY_LIMIT * (1 + 1e-3)).all()

@@ -17,7 +17,9 @@ def _chunks(path):
 
 
 def _column(batches, name):
-    return np.concatenate([np.asarray(b.column(name).to_pylist(), dtype=object) for b in batches if name in b.schema.names])
+    return np.concatenate(
+        [np.asarray(b.column(name).to_pylist(), dtype=object) for b in batches if name in b.schema.names]
+    )
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +31,7 @@ def recording(tmp_path_factory):
 
 
 def test_recording_has_robot_joint_series_prompt_and_checks(recording):
-    _, motions, chunks = recording
+    _, _motions, chunks = recording
     assert "/prompt" in chunks and "/validation" in chunks
     for i in range(2):
         assert any(p.startswith(f"/sample_{i}/humanoid14/visual_geometries") for p in chunks), "URDF geometry"
@@ -55,7 +57,9 @@ def test_robot_transforms_change_over_time(recording):
     _, motions, chunks = recording
     moving = JOINT_NAMES[int(np.ptp(motions[0].positions, axis=0).argmax())]
     batches = chunks[f"/sample_0/transforms/{moving}"]
-    quats = [q for b in batches for q in b.column([n for n in b.schema.names if "quaternion" in n.lower()][0]).to_pylist()]
+    quats = [
+        q for b in batches for q in b.column(next(n for n in b.schema.names if "quaternion" in n.lower())).to_pylist()
+    ]
     assert len(quats) == motions[0].num_frames
     assert len({tuple(np.round(np.ravel(q), 4)) for q in quats}) > 10
 
@@ -64,7 +68,7 @@ def test_the_robot_goes_down_in_a_squat(tmp_path):
     squat = sample_clip(np.random.default_rng(0), kind="squat").motion
     log_motions([squat], path=tmp_path / "squat.rrd")
     batches = [b for b in _chunks(tmp_path / "squat.rrd")["/sample_0/root"] if "time" in b.schema.names]
-    name = [n for n in batches[0].schema.names if "translation" in n.lower()][0]
+    name = next(n for n in batches[0].schema.names if "translation" in n.lower())
     heights = np.array([np.ravel(t)[2] for b in batches for t in b.column(name).to_pylist()])
     assert len(heights) == squat.num_frames and heights.max() - heights.min() > 0.15
 

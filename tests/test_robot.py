@@ -62,7 +62,8 @@ def _load_in_pybullet_capturing_output():
         finally:
             os.dup2(saved[0], 1)
             os.dup2(saved[1], 2)
-            os.close(saved[0]); os.close(saved[1])
+            os.close(saved[0])
+            os.close(saved[1])
         capture.seek(0)
         return client, body, capture.read()
 
@@ -78,8 +79,12 @@ def test_pybullet_loads_without_warnings_and_fk_agrees():
         index = [names.index(n) for n in robot.JOINT_NAMES]
         for i, b in enumerate(index):
             info = pb.getJointInfo(body, b, physicsClientId=client)
-            assert info[8] == pytest.approx(robot.LOWER[i], abs=1e-6) and info[9] == pytest.approx(robot.UPPER[i], abs=1e-6)
-            assert info[10] == pytest.approx(robot.EFFORT_LIMIT[i]) and info[11] == pytest.approx(robot.VELOCITY_LIMIT[i])
+            assert info[8] == pytest.approx(robot.LOWER[i], abs=1e-6) and info[9] == pytest.approx(
+                robot.UPPER[i], abs=1e-6
+            )
+            assert info[10] == pytest.approx(robot.EFFORT_LIMIT[i]) and info[11] == pytest.approx(
+                robot.VELOCITY_LIMIT[i]
+            )
         rng = np.random.default_rng(0)
         poses = rng.uniform(robot.LOWER, robot.UPPER, size=(20, 14))
         root = np.array([0.3, -0.2, 0.9])
@@ -87,7 +92,7 @@ def test_pybullet_loads_without_warnings_and_fk_agrees():
         rot, pos = robot.link_transforms(poses, root_position=root)
         fk = robot.forward_kinematics(poses, root_position=root)
         model = robot.load_robot()
-        masses = np.array([l.mass for l in model.links])
+        masses = np.array([link.mass for link in model.links])
         for t, q in enumerate(poses):
             for i, b in enumerate(index):
                 pb.resetJointState(body, b, q[i], physicsClientId=client)
@@ -95,7 +100,9 @@ def test_pybullet_loads_without_warnings_and_fk_agrees():
             for i, b in enumerate(index):
                 state = pb.getLinkState(body, b, computeForwardKinematics=True, physicsClientId=client)
                 np.testing.assert_allclose(pos[t, i + 1], state[4], atol=1e-3)  # link frame
-                np.testing.assert_allclose(rot[t, i + 1], np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3), atol=1e-3)
+                np.testing.assert_allclose(
+                    rot[t, i + 1], np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3), atol=1e-3
+                )
                 com = com + masses[i + 1] * np.array(state[0])  # inertial frame = centre of mass
             np.testing.assert_allclose(fk["com"][t], com / masses.sum(), atol=1e-3)
     finally:
@@ -104,6 +111,7 @@ def test_pybullet_loads_without_warnings_and_fk_agrees():
 
 def test_sign_conventions():
     """Each joint's positive direction, as the contract states it."""
+
     def fk(**angles):
         q = np.zeros(14)
         for k, v in angles.items():

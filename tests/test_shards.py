@@ -26,7 +26,7 @@ def test_shards_hold_the_same_clips_as_files(sharded, tmp_path):
     assert sorted(p.name for p in (sharded / "shards").iterdir()) == [f"{i:08d}.npy" for i in range(0, 40, 8)]
     a, b = load_dataset(sharded), load_dataset(files)
     assert [t for _, t, _ in a] == [t for _, t, _ in b]
-    for (ma, _, _), (mb, _, _) in zip(a, b):
+    for (ma, _, _), (mb, _, _) in zip(a, b, strict=False):
         np.testing.assert_allclose(ma.positions, mb.positions, atol=1e-6)  # float32 shards
     report = check_dataset(sharded)
     assert report.ok() and report.clips == 40
@@ -54,7 +54,7 @@ def test_each_process_streams_its_own_shards_reshuffled_every_epoch(sharded):
         assert mine[0].isdisjoint(mine[1]) and len(mine[0]) == len(mine[1]) == 2  # 5 shards: one left out
     orders = [[s[0].file.name for s in streams[0].epoch_shards(e)] for e in range(6)]
     assert len({tuple(o) for o in orders}) > 1, "the shard order must change between epochs"
-    seen = [texts[0] for (_, texts, _), _ in zip(streams[0], range(train_clips * 2))]
+    seen = [texts[0] for (_, texts, _), _ in zip(streams[0], range(train_clips * 2), strict=False)]
     assert len(set(seen)) > train_clips // 3  # an endless stream over epochs
     with pytest.raises(DatasetError, match="shards for 6 processes"):
         ShardStream(sharded, 0, 6)
@@ -67,14 +67,37 @@ def test_training_streams_a_sharded_dataset_and_mixes_datasets(sharded, tmp_path
     config = json.loads((out / "config.json").read_text())
     assert config["step"] == 12 and config["clips"] == len(load_dataset(sharded, split="train"))
     files = write_dataset(tmp_path / "files", 12, seed=4, workers=1, progress=False)
-    assert main(["train", "--data", str(sharded), "--data", str(files), "--mix", "0.3", "0.7", "--config", str(TINY),
-                 "--steps", "6", "--out", str(tmp_path / "mixed")]) == 0
+    assert (
+        main(
+            [
+                "train",
+                "--data",
+                str(sharded),
+                "--data",
+                str(files),
+                "--mix",
+                "0.3",
+                "0.7",
+                "--config",
+                str(TINY),
+                "--steps",
+                "6",
+                "--out",
+                str(tmp_path / "mixed"),
+            ]
+        )
+        == 0
+    )
     assert json.loads((tmp_path / "mixed" / "config.json").read_text())["mix"] == [0.3, 0.7]
-    assert main(["train", "--data", str(files), "--mix", "1", "2", "--config", str(TINY), "--out",
-                 str(tmp_path / "x")]) == 2
+    assert (
+        main(["train", "--data", str(files), "--mix", "1", "2", "--config", str(TINY), "--out", str(tmp_path / "x")])
+        == 2
+    )
     assert "one share per --data" in capsys.readouterr().err
 
 
 def test_cli_writes_shards(tmp_path):
-    assert main(["data", "synth", "--out", str(tmp_path / "d"), "--num", "10", "--shard-size", "4", "--workers", "1"]) == 0
+    assert (
+        main(["data", "synth", "--out", str(tmp_path / "d"), "--num", "10", "--shard-size", "4", "--workers", "1"]) == 0
+    )
     assert len(list((tmp_path / "d" / "shards").glob("*.npy"))) == 3 and check_dataset(tmp_path / "d").ok()

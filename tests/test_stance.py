@@ -14,9 +14,19 @@ def _clip(kind, seed=0, **modifiers):
     return sample_clip(np.random.default_rng(seed), kind=kind, **modifiers).motion
 
 
-@pytest.mark.parametrize("kind, expected", [("walk", "locomotion"), ("run", "locomotion"), ("march", "locomotion"),
-                                            ("wave", "standing"), ("bow", "standing"), ("sit_down", "seated"),
-                                            ("stand_up", "seated"), ("balance", "one_leg")])
+@pytest.mark.parametrize(
+    "kind, expected",
+    [
+        ("walk", "locomotion"),
+        ("run", "locomotion"),
+        ("march", "locomotion"),
+        ("wave", "standing"),
+        ("bow", "standing"),
+        ("sit_down", "seated"),
+        ("stand_up", "seated"),
+        ("balance", "one_leg"),
+    ],
+)
 def test_the_stance_of_each_kind(kind, expected):
     assert [stance(_clip(kind, seed)).kind for seed in range(3)] == [expected] * 3
 
@@ -42,5 +52,5 @@ def test_a_bow_tips_the_pelvis_over_flat_feet_and_tiptoes_do_not():
     q[:, [JOINT_INDEX["l_knee_pitch"], JOINT_INDEX["r_knee_pitch"]]] = 0.0
     np.testing.assert_allclose(ground(Motion(q, bow.fps, "bow")).root_pitch, 0.8, atol=1e-6)
     tiptoe = _clip("tiptoe")
-    up = (tiptoe.positions[:, JOINT_INDEX["l_ankle_pitch"]] <= -0.3)
+    up = tiptoe.positions[:, JOINT_INDEX["l_ankle_pitch"]] <= -0.3
     assert up.any() and np.abs(ground(tiptoe).root_pitch[up]).max() < 1e-6

@@ -6,17 +6,70 @@ import pytest
 from textmotion import semantics
 from textmotion.motion import project
 from textmotion.synth import KINDS, names_side, sample_clip, template_pool, write_dataset
-from textmotion.synth.phrasings import HELD_OUT
-from textmotion.synth.phrasings import IMPLIED_SIDE
+from textmotion.synth.phrasings import HELD_OUT, IMPLIED_SIDE
 from textmotion.understanding import words
 
-TABLE_KINDS = {"wave", "raise", "point", "reach_up", "clap", "punch", "walk", "march", "squat", "kick", "step",
-               "balance", "nod", "look", "turn", "twist", "bow", "idle", "jump", "swing_arms", "lower"}
-EVERYDAY_KINDS = {"run", "sit_down", "stand_up", "lunge", "salute", "scratch_head", "cross_arms", "throw", "drink", "box",
-                  "swim", "row", "stomp", "tap_foot", "tiptoe", "touch_toes", "bicep_curl", "push", "beckon", "hug",
-                  "bounce"}
-REPEATING = {"nod", "clap", "wave", "squat", "jump", "kick", "punch", "stomp", "step", "bicep_curl", "tap_foot", "push",
-             "throw"}
+TABLE_KINDS = {
+    "wave",
+    "raise",
+    "point",
+    "reach_up",
+    "clap",
+    "punch",
+    "walk",
+    "march",
+    "squat",
+    "kick",
+    "step",
+    "balance",
+    "nod",
+    "look",
+    "turn",
+    "twist",
+    "bow",
+    "idle",
+    "jump",
+    "swing_arms",
+    "lower",
+}
+EVERYDAY_KINDS = {
+    "run",
+    "sit_down",
+    "stand_up",
+    "lunge",
+    "salute",
+    "scratch_head",
+    "cross_arms",
+    "throw",
+    "drink",
+    "box",
+    "swim",
+    "row",
+    "stomp",
+    "tap_foot",
+    "tiptoe",
+    "touch_toes",
+    "bicep_curl",
+    "push",
+    "beckon",
+    "hug",
+    "bounce",
+}
+REPEATING = {
+    "nod",
+    "clap",
+    "wave",
+    "squat",
+    "jump",
+    "kick",
+    "punch",
+    "stomp",
+    "step",
+    "bicep_curl",
+    "tap_foot",
+    "push",
+    "throw",
+}
 
 
 def test_all_43_kinds_exist_with_60_distinct_templates():
@@ -61,6 +114,7 @@ def test_a_wiggle_on_a_slow_rise_counts_against_its_neighbours():
     assert semantics.local_swings(x, 0.15, fps=50.0) >= 6  # against their neighbours they are there
     assert semantics.local_swings(rise, 0.15, fps=50.0) <= 1
 
+
 @pytest.mark.parametrize("kind", sorted(KINDS))
 def test_every_clip_means_its_kind_and_stays_in_limits(kind):
     for seed in range(40):
@@ -93,8 +147,17 @@ def test_the_checks_tell_kinds_apart():
         side = KINDS[kind].sides[0]
         assert semantics.check(idle, kind, side), kind
     # the pairs that are easy to confuse are kept apart
-    for kind, other in [("salute", "scratch_head"), ("scratch_head", "salute"), ("drink", "salute"), ("salute", "drink"),
-                        ("beckon", "wave"), ("wave", "beckon"), ("push", "row"), ("row", "push"), ("bow", "tiptoe")]:
+    for kind, other in [
+        ("salute", "scratch_head"),
+        ("scratch_head", "salute"),
+        ("drink", "salute"),
+        ("salute", "drink"),
+        ("beckon", "wave"),
+        ("wave", "beckon"),
+        ("push", "row"),
+        ("row", "push"),
+        ("bow", "tiptoe"),
+    ]:
         for seed in range(10):
             clip = sample_clip(np.random.default_rng(seed), kind=kind)
             side = clip.tags["side"] if clip.tags["side"] in KINDS[other].sides else KINDS[other].sides[0]
@@ -102,8 +165,12 @@ def test_the_checks_tell_kinds_apart():
 
 
 def test_modifiers_change_motion_and_text_together():
-    slow = [sample_clip(np.random.default_rng(s), kind="wave", speed="slow", count=2).motion.duration for s in range(10)]
-    fast = [sample_clip(np.random.default_rng(s), kind="wave", speed="fast", count=2).motion.duration for s in range(10)]
+    slow = [
+        sample_clip(np.random.default_rng(s), kind="wave", speed="slow", count=2).motion.duration for s in range(10)
+    ]
+    fast = [
+        sample_clip(np.random.default_rng(s), kind="wave", speed="fast", count=2).motion.duration for s in range(10)
+    ]
     assert min(slow) > max(fast)
     clip = sample_clip(np.random.default_rng(0), kind="nod", count=3, speed="slow")
     assert all(words.count(t) == 3 for t in clip.texts), clip.texts
@@ -124,7 +191,7 @@ def test_dataset_is_deterministic_and_tagged(tmp_path):
     a = write_dataset(tmp_path / "a", 40, seed=3, workers=1, progress=False)
     b = write_dataset(tmp_path / "b", 40, seed=3, workers=2, progress=False)
     assert (a / "manifest.jsonl").read_text() == (b / "manifest.jsonl").read_text()
-    lines = [json.loads(l) for l in (a / "manifest.jsonl").read_text().splitlines()]
+    lines = [json.loads(line) for line in (a / "manifest.jsonl").read_text().splitlines()]
     assert len(lines) == 40
     for line in lines:
         assert {"kind", "side", "count", "speed", "size", "split"} <= set(line["tags"])

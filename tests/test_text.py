@@ -16,7 +16,7 @@ def test_encoder_matches_sentence_transformers_and_the_measured_facts():
     ours = enc.encode(sentences, use_cache=False)
     ref = SentenceTransformer(str(enc.folder), device="cpu")
     theirs = ref.encode(sentences, normalize_embeddings=True)
-    for a, b in zip(ours, theirs):
+    for a, b in zip(ours, theirs, strict=False):
         assert cosine(a.pooled, b) > 0.99999
     tokens = ref.encode(sentences[:1], output_value="token_embeddings")[0].numpy()
     np.testing.assert_allclose(ours[0].tokens, tokens, atol=1e-4)

@@ -43,7 +43,8 @@ def test_a_foot_pushed_below_the_ground_is_caught():
 
 
 def test_beyond_the_limits_is_caught():
-    q = np.zeros((100, 14)); q[40:, JOINT_INDEX["r_knee_pitch"]] = 2.6
+    q = np.zeros((100, 14))
+    q[40:, JOINT_INDEX["r_knee_pitch"]] = 2.6
     lim = validate(Motion(q, 50, "x"), standing=False).check("limits")
     assert not lim.passed
     assert lim.details["position_violations"] == 60 and lim.details["velocity_violations"] >= 1

@@ -33,7 +33,7 @@ def test_the_pelvis_stays_in_the_sagittal_plane_and_falls_end_episodes():
     env = WalkTrackEnv()
     env.reset(seed=0)
     for _ in range(500):
-        _, reward, terminated, truncated, info = env.step(np.full(14, 1.0))  # push every joint to its extreme
+        _, reward, terminated, _truncated, info = env.step(np.full(14, 1.0))  # push every joint to its extreme
         assert 0.0 <= reward <= 1.0
         if terminated:
             break
@@ -58,8 +58,27 @@ def test_faults_and_randomisation_run(tmp_path):
 
 @pytest.mark.slow
 def test_walk_cli_train_run_eval(tmp_path, capsys):
-    assert main(["walk", "train", "--timesteps", "512", "--n-envs", "1", "--out", str(tmp_path / "w"),
-                 "--model-walks", "2", "--validate-every", "256", "--validation-episodes", "2"]) == 0
+    assert (
+        main(
+            [
+                "walk",
+                "train",
+                "--timesteps",
+                "512",
+                "--n-envs",
+                "1",
+                "--out",
+                str(tmp_path / "w"),
+                "--model-walks",
+                "2",
+                "--validate-every",
+                "256",
+                "--validation-episodes",
+                "2",
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "w" / "policy.zip").exists() and (tmp_path / "w" / "vecnormalize.json").exists()
     # the references were the synthetic walks and the model's, and the best validated policy is kept
     best = json.loads((tmp_path / "w" / "best" / "vecnormalize.json").read_text())["info"]
@@ -67,14 +86,52 @@ def test_walk_cli_train_run_eval(tmp_path, capsys):
     assert (tmp_path / "w" / "best" / "policy.zip").exists()
     assert json.loads((tmp_path / "w" / "vecnormalize.json").read_text())["info"]["references"] == 32 + 2
     # go on training it: the step count carries on and the observation statistics are kept
-    assert main(["walk", "train", "--init", str(tmp_path / "w"), "--timesteps", "256", "--n-envs", "1",
-                 "--out", str(tmp_path / "w2"), "--model-walks", "0", "--validation-episodes", "1"]) == 0
+    assert (
+        main(
+            [
+                "walk",
+                "train",
+                "--init",
+                str(tmp_path / "w"),
+                "--timesteps",
+                "256",
+                "--n-envs",
+                "1",
+                "--out",
+                str(tmp_path / "w2"),
+                "--model-walks",
+                "0",
+                "--validation-episodes",
+                "1",
+            ]
+        )
+        == 0
+    )
     stats = json.loads((tmp_path / "w2" / "vecnormalize.json").read_text())
     assert stats["info"]["timesteps"] == 512 + 256 and stats["info"]["init"] == str(tmp_path / "w")
-    assert main(["walk", "run", "--policy", str(tmp_path / "w"), "--seconds", "2", "--out", str(tmp_path / "run.npz")]) == 0
+    assert (
+        main(["walk", "run", "--policy", str(tmp_path / "w"), "--seconds", "2", "--out", str(tmp_path / "run.npz")])
+        == 0
+    )
     assert "walked" in capsys.readouterr().out
-    assert main(["walk", "eval", "--policy", str(tmp_path / "w"), "--episodes", "2", "--seconds", "2", "--randomize",
-                 "--json", str(tmp_path / "e.json")]) == 0
+    assert (
+        main(
+            [
+                "walk",
+                "eval",
+                "--policy",
+                str(tmp_path / "w"),
+                "--episodes",
+                "2",
+                "--seconds",
+                "2",
+                "--randomize",
+                "--json",
+                str(tmp_path / "e.json"),
+            ]
+        )
+        == 0
+    )
     result = json.loads((tmp_path / "e.json").read_text())
     assert {"episodes", "falls", "fall_rate", "mean_distance_m", "mean_speed_mps", "tracking_rmse_rad"} <= set(result)
     assert main(["walk", "run", "--policy", str(tmp_path / "nothing")]) == 2

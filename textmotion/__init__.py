@@ -8,8 +8,17 @@ from .errors import TextMotionError, UnknownActionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES
 
-__all__ = ["Motion", "project", "JOINT_NAMES", "TextMotionError", "UnknownActionError", "generate", "interpret",
-           "load_model", "default_model"]
+__all__ = [
+    "JOINT_NAMES",
+    "Motion",
+    "TextMotionError",
+    "UnknownActionError",
+    "default_model",
+    "generate",
+    "interpret",
+    "load_model",
+    "project",
+]
 
 
 def __getattr__(name: str):

@@ -97,8 +97,10 @@ class TextMotionModel:
         window = self.model.config.max_tokens
         for text in texts:
             if (n := self.encoder.count_tokens(text)) > window:
-                raise GenerationError(f"{text[:40]!r}...: {n} tokens, but the model reads at most {window} "
-                                      "per action: shorten it or split it into actions with 'then'")
+                raise GenerationError(
+                    f"{text[:40]!r}...: {n} tokens, but the model reads at most {window} "
+                    "per action: shorten it or split it into actions with 'then'"
+                )
         embs = self.encoder.encode(texts)
         n = min(window, max(len(e.tokens) for e in embs))
         tokens = torch.zeros(len(embs), n, embs[0].tokens.shape[1])
@@ -114,7 +116,7 @@ class TextMotionModel:
     def _nonempty(text: str) -> str:
         text = (text or "").strip()
         if not text:
-            raise GenerationError("text is empty: say what the robot should do, e.g. \"wave goodbye\"")
+            raise GenerationError('text is empty: say what the robot should do, e.g. "wave goodbye"')
         return text
 
     def _check(self, text: str, duration: float, steps: int | None, guidance: float | None) -> tuple[str, int, float]:
@@ -136,8 +138,18 @@ class TextMotionModel:
         generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
         return generator
 
-    def _sample(self, reading, frames: int, num_samples: int, generator, guidance: float, steps: int,
-                sampler: str, known: np.ndarray | None = None, known_mask: np.ndarray | None = None) -> np.ndarray:
+    def _sample(
+        self,
+        reading,
+        frames: int,
+        num_samples: int,
+        generator,
+        guidance: float,
+        steps: int,
+        sampler: str,
+        known: np.ndarray | None = None,
+        known_mask: np.ndarray | None = None,
+    ) -> np.ndarray:
         """Raw samples [N, frames, 14] at the model's frame rate (not projected) for the text of
         ``reading`` (an ``understanding.Reading``; with tracks, each track's text drives its joints)."""
         import torch
@@ -152,17 +164,45 @@ class TextMotionModel:
 
             pooled, tokens, pad = self._text_batch([t["text"] for t in reading.tracks])
             masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in reading.tracks], device=self.device)
-            raw = self.model.sample(pooled[:, None].expand(-1, b, -1), tokens[:, None].expand(-1, b, -1, -1),
-                                    pad[:, None].expand(-1, b, -1), frames, steps=steps, guidance=guidance,
-                                    sampler=sampler, generator=generator, known=k, known_mask=km, part_masks=masks)
+            raw = self.model.sample(
+                pooled[:, None].expand(-1, b, -1),
+                tokens[:, None].expand(-1, b, -1, -1),
+                pad[:, None].expand(-1, b, -1),
+                frames,
+                steps=steps,
+                guidance=guidance,
+                sampler=sampler,
+                generator=generator,
+                known=k,
+                known_mask=km,
+                part_masks=masks,
+            )
             return raw.cpu().numpy()
         pooled, tokens, pad = self._text_batch([reading.text])
-        raw = self.model.sample(pooled.expand(b, -1), tokens.expand(b, -1, -1), pad.expand(b, -1), frames,
-                                steps=steps, guidance=guidance, sampler=sampler, generator=generator, known=k, known_mask=km)
+        raw = self.model.sample(
+            pooled.expand(b, -1),
+            tokens.expand(b, -1, -1),
+            pad.expand(b, -1),
+            frames,
+            steps=steps,
+            guidance=guidance,
+            sampler=sampler,
+            generator=generator,
+            known=k,
+            known_mask=km,
+        )
         return raw.cpu().numpy()
 
-    def _draw(self, reading, frames: int, num_samples: int, candidates: int, seed: int | None,
-              judge: Callable[[np.ndarray], tuple[Any, list[str]]], **sampling) -> list[tuple[Any, list[str]]]:
+    def _draw(
+        self,
+        reading,
+        frames: int,
+        num_samples: int,
+        candidates: int,
+        seed: int | None,
+        judge: Callable[[np.ndarray], tuple[Any, list[str]]],
+        **sampling,
+    ) -> list[tuple[Any, list[str]]]:
         """``num_samples`` judged draws: ``judge`` turns a raw sample [frames, 14] into what is
         kept and the conditions it fails. A draw that fails is replaced by the first of
         ``candidates - 1`` more (drawn for all such at once) that passes, or else by the one
@@ -172,7 +212,7 @@ class TextMotionModel:
         again = [i for i, (_, failed) in enumerate(results) if failed]
         if again and candidates > 1:
             more = self._sample(reading, frames, len(again) * (candidates - 1), generator, **sampling)
-            for i, group in zip(again, more.reshape(len(again), candidates - 1, *more.shape[1:])):
+            for i, group in zip(again, more.reshape(len(again), candidates - 1, *more.shape[1:]), strict=False):
                 for r in group:
                     kept, failed = judge(r)
                     if len(failed) < len(results[i][1]):
@@ -181,9 +221,19 @@ class TextMotionModel:
                         break
         return results
 
-    def sample_raw(self, text: str, frames: int, seed: int | None = None, guidance: float | None = None,
-                   steps: int | None = None, sampler: str = DEFAULT_SAMPLER, known: np.ndarray | None = None,
-                   known_mask: np.ndarray | None = None, candidates: int = 1, judge_from: int = 0) -> np.ndarray:
+    def sample_raw(
+        self,
+        text: str,
+        frames: int,
+        seed: int | None = None,
+        guidance: float | None = None,
+        steps: int | None = None,
+        sampler: str = DEFAULT_SAMPLER,
+        known: np.ndarray | None = None,
+        known_mask: np.ndarray | None = None,
+        candidates: int = 1,
+        judge_from: int = 0,
+    ) -> np.ndarray:
         """One raw sample [frames, 14] at the model's frame rate; ``known``/``known_mask`` inpaint.
         With ``candidates`` > 1, draws until one whose frames from ``judge_from`` on pass the rule
         checks of what ``text`` asks (``_draw``)."""
@@ -195,8 +245,19 @@ class TextMotionModel:
         def judge(r: np.ndarray) -> tuple[np.ndarray, list[str]]:
             return r, verdict(Motion(r[judge_from:], fps, text), reading)
 
-        return self._draw(reading, frames, 1, candidates, seed, judge, guidance=guidance, steps=steps,
-                          sampler=sampler, known=known, known_mask=known_mask)[0][0]
+        return self._draw(
+            reading,
+            frames,
+            1,
+            candidates,
+            seed,
+            judge,
+            guidance=guidance,
+            steps=steps,
+            sampler=sampler,
+            known=known,
+            known_mask=known_mask,
+        )[0][0]
 
     def predict_duration(self, text: str) -> float:
         """Seconds that motions captioned like ``text`` last in the training data (1 to 10):
@@ -221,12 +282,22 @@ class TextMotionModel:
     def action_frames(self, text: str, duration: float, frames: int) -> int:
         """``action_seconds`` in model frames, within a clip of ``frames`` (``duration`` seconds)."""
         seconds = self.action_seconds(text, duration)
-        return min(frames, max(2, int(round(seconds * self.model.config.fps))))
+        return min(frames, max(2, round(seconds * self.model.config.fps)))
 
-    def generate(self, text: str, duration: float | None = None, num_samples: int = 1, seed: int | None = None,
-                 guidance: float | None = None, steps: int | None = None, fps: float = 50.0,
-                 sampler: str = DEFAULT_SAMPLER, durations: list[float] | None = None,
-                 allow_unknown: bool = False, candidates: int = DEFAULT_CANDIDATES) -> list[Motion]:
+    def generate(
+        self,
+        text: str,
+        duration: float | None = None,
+        num_samples: int = 1,
+        seed: int | None = None,
+        guidance: float | None = None,
+        steps: int | None = None,
+        fps: float = 50.0,
+        sampler: str = DEFAULT_SAMPLER,
+        durations: list[float] | None = None,
+        allow_unknown: bool = False,
+        candidates: int = DEFAULT_CANDIDATES,
+    ) -> list[Motion]:
         """``num_samples`` motions for ``text``, projected onto the limits.
 
         One action: ``duration`` seconds (None: as long as such motions last in the data,
@@ -251,21 +322,45 @@ class TextMotionModel:
 
             lengths = self._segment_durations(segments, duration, durations)
             seeds = [None] * num_samples if seed is None else [seed + i for i in range(num_samples)]
-            out = [sequence(self, text, segments, lengths, seed=s, fps=fps, guidance=guidance, steps=steps,
-                            sampler=sampler, candidates=candidates) for s in seeds]
+            out = [
+                sequence(
+                    self,
+                    text,
+                    segments,
+                    lengths,
+                    seed=s,
+                    fps=fps,
+                    guidance=guidance,
+                    steps=steps,
+                    sampler=sampler,
+                    candidates=candidates,
+                )
+                for s in seeds
+            ]
             for m in out:
-                m.metadata["checks"] = {"candidates": candidates, "failed": [
-                    f"segment {i + 1}: {f}" for i, (seg, r) in enumerate(zip(m.metadata["segments"], readings))
-                    for f in verdict(Motion(m.positions[seg["start_frame"]:seg["end_frame"]], fps, seg["text"]), r)]}
+                m.metadata["checks"] = {
+                    "candidates": candidates,
+                    "failed": [
+                        f"segment {i + 1}: {f}"
+                        for i, (seg, r) in enumerate(zip(m.metadata["segments"], readings, strict=False))
+                        for f in verdict(
+                            Motion(m.positions[seg["start_frame"] : seg["end_frame"]], fps, seg["text"]), r
+                        )
+                    ],
+                }
         else:
-            out = self._generate_one(readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates)
+            out = self._generate_one(
+                readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates
+            )
         for m in out:
             m.metadata["understanding"] = understanding
             if len(readings) == 1 and readings[0].tracks:
                 m.metadata["tracks"] = readings[0].tracks
         return out
 
-    def _segment_durations(self, segments: list[str], total: float | None, durations: list[float] | None) -> list[float]:
+    def _segment_durations(
+        self, segments: list[str], total: float | None, durations: list[float] | None
+    ) -> list[float]:
         """Seconds per segment: as given, or ``total`` shared in proportion to the predicted lengths."""
         if durations is not None:
             if len(durations) != len(segments):
@@ -276,18 +371,28 @@ class TextMotionModel:
             lengths = [self.predict_duration(s) for s in segments]
             if total is not None:
                 lengths = [total * d / sum(lengths) for d in lengths]
-        for seg, d in zip(segments, lengths):
+        for seg, d in zip(segments, lengths, strict=False):
             if not MIN_DURATION <= d <= MAX_DURATION:
                 why = f" (its share of {total:g} s)" if durations is None and total is not None else ""
-                raise GenerationError(f"segment {seg!r}: {d:.2f} s{why}; a segment lasts "
-                                      f"{MIN_DURATION:g} to {MAX_DURATION:g} s")
+                raise GenerationError(
+                    f"segment {seg!r}: {d:.2f} s{why}; a segment lasts {MIN_DURATION:g} to {MAX_DURATION:g} s"
+                )
         if sum(lengths) > MAX_TOTAL:
             raise GenerationError(f"the segments last {sum(lengths):.1f} s in all; at most {MAX_TOTAL:g} s")
         return lengths
 
-    def _generate_one(self, reading, duration: float | None, num_samples: int, seed: int | None,
-                      guidance: float | None, steps: int | None, fps: float, sampler: str,
-                      candidates: int) -> list[Motion]:
+    def _generate_one(
+        self,
+        reading,
+        duration: float | None,
+        num_samples: int,
+        seed: int | None,
+        guidance: float | None,
+        steps: int | None,
+        fps: float,
+        sampler: str,
+        candidates: int,
+    ) -> list[Motion]:
         text = reading.text
         predicted = duration is None
         if predicted:
@@ -297,8 +402,11 @@ class TextMotionModel:
         model_fps = self.model.config.fps
         frames = max(2, round(duration * model_fps))
         active = frames if predicted else self.action_frames(text, duration, frames)
-        sampling = {"guidance": TRACK_GUIDANCE if reading.tracks and guidance_default else guidance,
-                    "steps": steps, "sampler": sampler}
+        sampling = {
+            "guidance": TRACK_GUIDANCE if reading.tracks and guidance_default else guidance,
+            "steps": steps,
+            "sampler": sampler,
+        }
 
         def judge_at(active: int) -> Callable:
             # a predicted length is the action's; a requested one holds the last pose after it, or
@@ -308,27 +416,53 @@ class TextMotionModel:
             def judge(r: np.ndarray):
                 projected, report = project(Motion(hold_last(r, clip), model_fps, text).resample(fps))
                 return (projected, report, active), verdict(projected, reading)
+
             return judge
 
         drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
         for i in range(num_samples if candidates > 1 else 0):
-            drawn[i] = self._recount(drawn[i], reading, frames if not predicted else None, candidates,
-                                     None if seed is None else seed + 1 + RETIMES * i, judge_at, sampling)
+            drawn[i] = self._recount(
+                drawn[i],
+                reading,
+                frames if not predicted else None,
+                candidates,
+                None if seed is None else seed + 1 + RETIMES * i,
+                judge_at,
+                sampling,
+            )
         out = []
         for i, ((projected, report, action), failed) in enumerate(drawn):
             clip = projected.num_frames * model_fps / fps
-            projected.metadata = {"model": str(self.path), "seed": seed, "sample": i, "steps": steps,
-                                  "guidance": sampling["guidance"], "sampler": sampler, "duration_s": projected.duration,
-                                  "duration_predicted": predicted, "held_s": (clip - action) / model_fps,
-                                  "projection": report.to_dict(), "checks": {"candidates": candidates, "failed": failed}}
+            projected.metadata = {
+                "model": str(self.path),
+                "seed": seed,
+                "sample": i,
+                "steps": steps,
+                "guidance": sampling["guidance"],
+                "sampler": sampler,
+                "duration_s": projected.duration,
+                "duration_predicted": predicted,
+                "held_s": (clip - action) / model_fps,
+                "projection": report.to_dict(),
+                "checks": {"candidates": candidates, "failed": failed},
+            }
             if clip > frames and not predicted:
-                projected.metadata["lengthened"] = (f"{reading.count} repetitions take {clip / model_fps:.1f} s; "
-                                                    f"{duration:g} s were asked")
+                projected.metadata["lengthened"] = (
+                    f"{reading.count} repetitions take {clip / model_fps:.1f} s; {duration:g} s were asked"
+                )
             out.append(projected)
         return out
 
-    def _recount(self, drawn: tuple, reading, asked: int | None, candidates: int, seed: int | None,
-                 judge_at: Callable, sampling: dict) -> tuple:
+    def _recount(
+        self,
+        drawn: tuple,
+        reading,
+        asked: int | None,
+        candidates: int,
+        seed: int | None,
+        judge_at: Callable,
+        sampling: dict,
+    ) -> tuple:
         """A judged draw whose action shows the wrong number of repetitions ("jump five times" in
         the length predicted for it, two claps that came out as four) drawn again, up to
         ``RETIMES`` times, at the length the repetitions it shows ask for: within the ``asked``
@@ -344,22 +478,37 @@ class TextMotionModel:
                 retimed = asked
             if retimed == action or retimed < MIN_DURATION * fps / 2:
                 break
-            redrawn = self._draw(reading, retimed, 1, candidates, None if seed is None else seed + attempt,
-                                 judge_at(retimed), **sampling)[0]
+            redrawn = self._draw(
+                reading, retimed, 1, candidates, None if seed is None else seed + attempt, judge_at(retimed), **sampling
+            )[0]
             if len(redrawn[1]) < len(failed):
                 drawn = redrawn
         return drawn
 
-    def sequence(self, text: str, durations: list[float] | None = None, seed: int | None = None, fps: float = 50.0,
-                 duration: float | None = None, **kwargs) -> Motion:
+    def sequence(
+        self,
+        text: str,
+        durations: list[float] | None = None,
+        seed: int | None = None,
+        fps: float = 50.0,
+        duration: float | None = None,
+        **kwargs,
+    ) -> Motion:
         """A multi-part prompt ("raise your right arm, then step forward") as one motion: what
         ``generate`` returns for it, one sample."""
         if durations is None:
             durations = self._segment_durations(self.segments(text), duration, None)
         return self.generate(text, None, 1, seed, fps=fps, durations=durations, **kwargs)[0]
 
-    def edit(self, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None,
-             allow_unknown: bool = False, **kwargs) -> Motion:
+    def edit(
+        self,
+        motion: Motion,
+        text: str,
+        keep: str | list[str] = "legs",
+        seed: int | None = None,
+        allow_unknown: bool = False,
+        **kwargs,
+    ) -> Motion:
         """Keep body parts of ``motion`` (arms, left_arm, right_arm, legs, waist, head, or joint names)
         and generate the rest from ``text`` (refused like ``generate`` unless ``allow_unknown``)."""
         from .compose import edit
@@ -368,8 +517,17 @@ class TextMotionModel:
             self.interpreter.check([self._nonempty(text)])
         return edit(self, motion, text, keep=keep, seed=seed, **kwargs)
 
-    def inbetween(self, text: str, duration: float = 4.0, start=None, end=None, keys=None, seed: int | None = None,
-                  fps: float = 50.0, **kwargs) -> Motion:
+    def inbetween(
+        self,
+        text: str,
+        duration: float = 4.0,
+        start=None,
+        end=None,
+        keys=None,
+        seed: int | None = None,
+        fps: float = 50.0,
+        **kwargs,
+    ) -> Motion:
         """A motion for ``text`` through fixed poses ([14] arrays): start, end, and {time: pose} keys."""
         from .compose import inbetween
 
@@ -379,7 +537,9 @@ class TextMotionModel:
 _DEFAULT: TextMotionModel | None = None
 
 
-def load_model(path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu") -> TextMotionModel:
+def load_model(
+    path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu"
+) -> TextMotionModel:
     """Load a checkpoint (a run folder or its model.safetensors); the default model when ``path`` is None."""
     return TextMotionModel(path, text_encoder, device)
 
@@ -392,8 +552,9 @@ def default_model() -> TextMotionModel:
     return _DEFAULT
 
 
-def generate(text: str, duration: float | None = None, num_samples: int = 1, seed: int | None = None,
-             **kwargs) -> list[Motion]:
+def generate(
+    text: str, duration: float | None = None, num_samples: int = 1, seed: int | None = None, **kwargs
+) -> list[Motion]:
     """Motions for ``text`` from the shipped default model (see ``TextMotionModel.generate``)."""
     return default_model().generate(text, duration, num_samples, seed, **kwargs)
 

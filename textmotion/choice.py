@@ -21,8 +21,9 @@ ABOUT_ARMS = ("arms swing opposite", "arm stays down", "arms pump")
 ABOUT_LEGS = ("hips move", "hips still", "hips lean", "knee bounces")
 
 
-def failures(motion: Motion, kind: str, side: str | None = None, count: int | None = None,
-             joints: Sequence[str] | None = None) -> list[str]:
+def failures(
+    motion: Motion, kind: str, side: str | None = None, count: int | None = None, joints: Sequence[str] | None = None
+) -> list[str]:
     """The conditions of ``kind`` that ``motion`` fails, with exactly ``count`` repetitions where
     the words name one. Where the words name no side of a sided kind ("wave hello") either side
     will do; ``joints``: only the conditions about the joints a track drives."""
@@ -59,6 +60,9 @@ def verdict(motion: Motion, reading) -> list[str]:
     if reading.kind is None:
         return []
     if reading.tracks:
-        return [f"{t['kind']}: {f}" for t in reading.tracks
-                for f in failures(motion, t["kind"], t["side"], None, t["joints"])]
+        return [
+            f"{t['kind']}: {f}"
+            for t in reading.tracks
+            for f in failures(motion, t["kind"], t["side"], None, t["joints"])
+        ]
     return failures(motion, reading.kind, reading.side, reading.count)

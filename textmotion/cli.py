@@ -29,7 +29,9 @@ def _duration(text: str) -> float | None:
     try:
         return _positive(text)
     except argparse.ArgumentTypeError as e:
-        raise argparse.ArgumentTypeError(f"{e}; give seconds ({MIN_DURATION:g} to {MAX_DURATION:g}) or 'auto'") from None
+        raise argparse.ArgumentTypeError(
+            f"{e}; give seconds ({MIN_DURATION:g} to {MAX_DURATION:g}) or 'auto'"
+        ) from None
 
 
 def _action_seconds(text: str) -> float:
@@ -42,6 +44,7 @@ def _action_seconds(text: str) -> float:
 
 def _at_least(minimum: int):
     """An argparse type: an integer no smaller than ``minimum``."""
+
     def parse(text: str) -> int:
         try:
             value = int(text)
@@ -50,6 +53,7 @@ def _at_least(minimum: int):
         if value < minimum:
             raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {text}")
         return value
+
     return parse
 
 
@@ -104,11 +108,13 @@ def _writable(path: Path) -> Path:
 
 def _suffixed(*suffixes: str, what: str):
     """An argparse type: a writable file name ending in one of ``suffixes``."""
+
     def parse(text: str) -> Path:
         path = Path(text)
         if path.suffix.lower() not in suffixes:
             raise argparse.ArgumentTypeError(f"{text}: {what}")
         return _writable(path)
+
     return parse
 
 
@@ -161,11 +167,13 @@ class _Parser(argparse.ArgumentParser):
 
 # -- foundation commands ------------------------------------------------------------------------
 
+
 def cmd_data_synth(args: argparse.Namespace) -> int:
     from .synth import write_dataset
 
-    out = write_dataset(args.out, args.num, seed=args.seed, workers=args.workers, shard_size=args.shard_size,
-                        mode=args.mode)
+    out = write_dataset(
+        args.out, args.num, seed=args.seed, workers=args.workers, shard_size=args.shard_size, mode=args.mode
+    )
     shards = f" in shards of {args.shard_size}" if args.shard_size else ""
     print(f"wrote {args.num} clips{shards} to {out} (manifest: {out / 'manifest.jsonl'})")
     return 0
@@ -179,8 +187,10 @@ def cmd_data_check(args: argparse.Namespace) -> int:
         print(f"error: {line}")
     for line in report.out_of_limits:
         print(f"{'error' if args.strict else 'warning'}: {line}")
-    print(f"{report.clips} clips, {report.frames} frames; {len(report.errors)} errors, "
-          f"{len(report.out_of_limits)} clips with values outside the limits")
+    print(
+        f"{report.clips} clips, {report.frames} frames; {len(report.errors)} errors, "
+        f"{len(report.out_of_limits)} clips with values outside the limits"
+    )
     return 0 if report.ok(args.strict) else 1
 
 
@@ -188,16 +198,19 @@ def _print_import(out: Path, reports: list[dict]) -> None:
     for r in reports:
         clipped = {k: v["max_rad"] if isinstance(v, dict) else v for k, v in r["clipped"].items()}
         worst = {k: round(v, 3) for k, v in clipped.items() if v > 1e-3}
-        print(f"{r['file']}: {r['frames']} frames ({r['seconds']:.2f} s); clipped by the limits (max rad): "
-              + (", ".join(f"{k} {v}" for k, v in worst.items()) or "nothing"))
+        print(
+            f"{r['file']}: {r['frames']} frames ({r['seconds']:.2f} s); clipped by the limits (max rad): "
+            + (", ".join(f"{k} {v}" for k, v in worst.items()) or "nothing")
+        )
     print(f"wrote {len(reports)} clips to {out} (manifest: {out / 'manifest.jsonl'})")
 
 
 def cmd_import_deepmimic(args: argparse.Namespace) -> int:
     from .mocap import import_deepmimic
 
-    out, reports = import_deepmimic(args.files, args.out, text=args.text, fps=args.fps, shard_size=args.shard_size,
-                                    mode=args.mode)
+    out, reports = import_deepmimic(
+        args.files, args.out, text=args.text, fps=args.fps, shard_size=args.shard_size, mode=args.mode
+    )
     _print_import(out, reports)
     return 0
 
@@ -216,8 +229,9 @@ def cmd_import_csv(args: argparse.Namespace) -> int:
     from .mocap import import_csv
 
     joint_map = _joint_map(args.joint_map) if args.joint_map else None
-    out, reports = import_csv(args.files, args.out, joint_map, args.text, fps=args.fps, shard_size=args.shard_size,
-                              mode=args.mode)
+    out, reports = import_csv(
+        args.files, args.out, joint_map, args.text, fps=args.fps, shard_size=args.shard_size, mode=args.mode
+    )
     _print_import(out, reports)
     return 0
 
@@ -250,9 +264,18 @@ def cmd_plot(args: argparse.Namespace) -> int:
 def cmd_eval(args: argparse.Namespace) -> int:
     from .evaluation import evaluate, to_markdown
 
-    result = evaluate(args.model, args.data, args.out, per_kind=args.per_kind, seed=args.seed, steps=args.steps,
-                      guidance=args.guidance, sampler=args.sampler, candidates=args.candidates,
-                      evaluator_path=args.evaluator)
+    result = evaluate(
+        args.model,
+        args.data,
+        args.out,
+        per_kind=args.per_kind,
+        seed=args.seed,
+        steps=args.steps,
+        guidance=args.guidance,
+        sampler=args.sampler,
+        candidates=args.candidates,
+        evaluator_path=args.evaluator,
+    )
     print(to_markdown(result))
     print(f"wrote {args.out / 'results.md'} and {args.out / 'results.json'}")
     return 0
@@ -265,7 +288,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     motions = [Motion.load(f) for f in args.files]
     standing = {"auto": None, "on": True, "off": False}[args.standing]
     reports = []
-    for path, motion in zip(args.files, motions):
+    for path, motion in zip(args.files, motions, strict=False):
         report = validate(motion, standing=standing)
         reports.append(report)
         print(format_report(report, title=str(path)))
@@ -306,18 +329,32 @@ def _reference(path: Path | None):
 def cmd_walk_train(args: argparse.Namespace) -> int:
     from .sim.walk_ppo import train_walk
 
-    out = train_walk(args.out, timesteps=args.timesteps, n_envs=args.n_envs, reference=_reference(args.reference),
-                     randomize=not args.no_randomize, seed=args.seed, init=args.init, num_model_walks=args.model_walks,
-                     validate_every=args.validate_every, validation_episodes=args.validation_episodes)
-    print(f"policy written to {out / 'policy.zip'} (normalisation: {out / 'vecnormalize.json'}; TensorBoard: {out / 'tb'}); "
-          f"fewest validation falls: {out / 'best'}")
+    out = train_walk(
+        args.out,
+        timesteps=args.timesteps,
+        n_envs=args.n_envs,
+        reference=_reference(args.reference),
+        randomize=not args.no_randomize,
+        seed=args.seed,
+        init=args.init,
+        num_model_walks=args.model_walks,
+        validate_every=args.validate_every,
+        validation_episodes=args.validation_episodes,
+    )
+    print(
+        f"policy written to {out / 'policy.zip'} (normalisation: {out / 'vecnormalize.json'}; "
+        f"TensorBoard: {out / 'tb'}); "
+        f"fewest validation falls: {out / 'best'}"
+    )
     return 0
 
 
 def _print_walk(result: dict) -> None:
-    print(f"episodes {result['episodes']}: falls {result['falls']} ({100 * result['fall_rate']:.0f}%), "
-          f"distance {result['mean_distance_m']:.2f} m, speed {result['mean_speed_mps']:.2f} m/s, "
-          f"tracking RMSE {result['tracking_rmse_rad']:.3f} rad")
+    print(
+        f"episodes {result['episodes']}: falls {result['falls']} ({100 * result['fall_rate']:.0f}%), "
+        f"distance {result['mean_distance_m']:.2f} m, speed {result['mean_speed_mps']:.2f} m/s, "
+        f"tracking RMSE {result['tracking_rmse_rad']:.3f} rad"
+    )
 
 
 def cmd_walk_run(args: argparse.Namespace) -> int:
@@ -325,13 +362,17 @@ def cmd_walk_run(args: argparse.Namespace) -> int:
     from .sim.walk_ppo import load_policy, rollout
 
     policy = load_policy(args.policy)
-    env = WalkTrackEnv(_reference(args.reference), episode_seconds=args.seconds, render_mode="human" if args.gui else None)
+    env = WalkTrackEnv(
+        _reference(args.reference), episode_seconds=args.seconds, render_mode="human" if args.gui else None
+    )
     try:
         run = rollout(policy, env, args.seconds, seed=args.seed)
     finally:
         env.close()
-    print(f"walked {run['distance_m']:.2f} m in {run['seconds']:.1f} s ({run['speed_mps']:.2f} m/s), "
-          f"{'fell' if run['fell'] else 'no fall'}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad")
+    print(
+        f"walked {run['distance_m']:.2f} m in {run['seconds']:.1f} s ({run['speed_mps']:.2f} m/s), "
+        f"{'fell' if run['fell'] else 'no fall'}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad"
+    )
     if args.out:
         run["motion"].save(args.out)
         print(f"wrote the executed joint angles to {args.out}")
@@ -344,9 +385,16 @@ def cmd_walk_eval(args: argparse.Namespace) -> int:
     from .sim.walk_ppo import evaluate_walk, load_policy
 
     faults = dict(args.motor_strength or [])
-    result = evaluate_walk(load_policy(args.policy), episodes=args.episodes, seconds=args.seconds, randomize=args.randomize,
-                           reference=_reference(args.reference), obs_noise=args.obs_noise,
-                           motor_strength=faults, seed=args.seed)
+    result = evaluate_walk(
+        load_policy(args.policy),
+        episodes=args.episodes,
+        seconds=args.seconds,
+        randomize=args.randomize,
+        reference=_reference(args.reference),
+        obs_noise=args.obs_noise,
+        motor_strength=faults,
+        seed=args.seed,
+    )
     _print_walk(result)
     if args.json:
         import json
@@ -372,30 +420,48 @@ def cmd_sample(args: argparse.Namespace) -> int:
     model = TextMotionModel(args.model, args.text_encoder)
     readings = model.interpret(args.text)
     _print_understanding(readings)
-    motions = model.generate(args.text, duration=args.duration, durations=args.durations, num_samples=args.num_samples,
-                             seed=args.seed, fps=args.fps, guidance=args.guidance, steps=args.steps,
-                             sampler=args.sampler, allow_unknown=args.force, candidates=args.candidates)
+    motions = model.generate(
+        args.text,
+        duration=args.duration,
+        durations=args.durations,
+        num_samples=args.num_samples,
+        seed=args.seed,
+        fps=args.fps,
+        guidance=args.guidance,
+        steps=args.steps,
+        sampler=args.sampler,
+        allow_unknown=args.force,
+        candidates=args.candidates,
+    )
     meta = motions[0].metadata
     if "lengthened" in meta:
         print(f"note: {meta['lengthened']}")
     if "segments" in meta:  # "raise your arm, then step forward"
         for seg in meta["segments"]:
             held = f", the last {seg['held_s']:.2f} s holding its final pose" if seg["held_s"] > 0 else ""
-            print(f"segment {seg['text']!r}: {seg['duration_s']:.1f} s (frames {seg['start_frame']}-{seg['end_frame']}){held}")
+            print(
+                f"segment {seg['text']!r}: {seg['duration_s']:.1f} s "
+                f"(frames {seg['start_frame']}-{seg['end_frame']}){held}"
+            )
     else:
         if meta["duration_predicted"]:
             print(f"duration: {meta['duration_s']:.2f} s (predicted from the text)")
         if meta["held_s"] > 0:
-            print(f"the words name a count: {meta['duration_s'] - meta['held_s']:.2f} s of motion, "
-                  f"then the last pose held for {meta['held_s']:.2f} s")
+            print(
+                f"the words name a count: {meta['duration_s'] - meta['held_s']:.2f} s of motion, "
+                f"then the last pose held for {meta['held_s']:.2f} s"
+            )
     out = args.out or Path(f"{_slug(args.text)}.npz")
     paths = [out] if len(motions) == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(len(motions))]
-    for i, (m, path) in enumerate(zip(motions, paths)):
+    for _i, (m, path) in enumerate(zip(motions, paths, strict=False)):
         m.save(path)
         proj = m.metadata["projection"]
-        change = ("no change" if proj["frames_changed"] == 0 else
-                  f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad")
-        print(f"{path}: \"{m.text}\" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}")
+        change = (
+            "no change"
+            if proj["frames_changed"] == 0
+            else f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad"
+        )
+        print(f'{path}: "{m.text}" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}')
         if failed := m.metadata["checks"]["failed"]:
             print(f"  warning: the best of {m.metadata['checks']['candidates']} draws still fails: {'; '.join(failed)}")
     _after_motion(args, motions)
@@ -442,9 +508,11 @@ def cmd_understanding_fit(args: argparse.Namespace) -> int:
     model.save(args.out, {"encoder": encoder.info.to_dict(), "report": report})
     for part in ("train", "heldout"):
         r = report[part]
-        print(f"{part}: kind accuracy {100 * r['kind_accuracy']:.1f}% of {r['positives']} action prompts, "
-              f"{100 * r['positives_refused']:.2f}% of them refused; {100 * r['negatives_refused']:.1f}% of "
-              f"{r['negatives']} prompts to refuse refused")
+        print(
+            f"{part}: kind accuracy {100 * r['kind_accuracy']:.1f}% of {r['positives']} action prompts, "
+            f"{100 * r['positives_refused']:.2f}% of them refused; {100 * r['negatives_refused']:.1f}% of "
+            f"{r['negatives']} prompts to refuse refused"
+        )
     print(f"wrote {args.out}")
     return 0
 
@@ -454,22 +522,27 @@ def cmd_edit(args: argparse.Namespace) -> int:
     from .motion import Motion
 
     if args.keep and args.end:
-        raise TextMotionError("--keep and --end do not go together: --keep edits FILE in place, --end in-betweens after it")
+        raise TextMotionError(
+            "--keep and --end do not go together: --keep edits FILE in place, --end in-betweens after it"
+        )
     model = TextMotionModel(args.model)
     motion = Motion.load(args.file)
-    options = dict(guidance=args.guidance, steps=args.steps, sampler=args.sampler, candidates=args.candidates)
+    options = {"guidance": args.guidance, "steps": args.steps, "sampler": args.sampler, "candidates": args.candidates}
     if args.keep:
         out = model.edit(motion, args.text, keep=args.keep, seed=args.seed, **options)
-        print(f"kept {', '.join(args.keep)} of {args.file}; generated the rest for \"{args.text}\"")
+        print(f'kept {", ".join(args.keep)} of {args.file}; generated the rest for "{args.text}"')
     else:  # in-betweening from the motion's last pose to the end pose
         end = Motion.load(args.end).positions[0] if args.end else None
-        out = model.inbetween(args.text, args.duration, start=motion.positions[-1], end=end, seed=args.seed,
-                              fps=motion.fps, **options)
+        out = model.inbetween(
+            args.text, args.duration, start=motion.positions[-1], end=end, seed=args.seed, fps=motion.fps, **options
+        )
         print(f"in-between from the last pose of {args.file}" + (f" to the first of {args.end}" if args.end else ""))
     out.save(args.out)
     proj = out.metadata["projection"]
-    print(f"wrote {args.out}: {out.num_frames} frames ({out.duration:.2f} s); projection changed "
-          f"{100 * proj['share_changed']:.1f}% of frames")
+    print(
+        f"wrote {args.out}: {out.num_frames} frames ({out.duration:.2f} s); projection changed "
+        f"{100 * proj['share_changed']:.1f}% of frames"
+    )
     _after_motion(args, [out])
     return 0
 
@@ -494,8 +567,16 @@ def cmd_train(args: argparse.Namespace) -> int:
         init = default_model_path() if args.init == "default" else Path(args.init)
     if args.mix is not None and len(args.mix) != len(args.data):
         raise TextMotionError(f"--mix needs one share per --data ({len(args.data)}), got {len(args.mix)}")
-    out = train(args.data, args.out, config, resume=args.resume, init=init, text_encoder=args.text_encoder,
-                device=args.device, mix=args.mix)
+    out = train(
+        args.data,
+        args.out,
+        config,
+        resume=args.resume,
+        init=init,
+        text_encoder=args.text_encoder,
+        device=args.device,
+        mix=args.mix,
+    )
     print(f"model written to {out / 'model.safetensors'} (config: {out / 'config.json'})")
     return 0
 
@@ -535,16 +616,27 @@ def _add_viz(p: argparse.ArgumentParser, validate: bool = True) -> None:
 def _add_dataset_out(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=_folder_out, required=True, help="the dataset folder")
     mode = p.add_mutually_exclusive_group()
-    mode.add_argument("--overwrite", dest="mode", action="store_const", const="overwrite", default="new",
-                      help="replace the dataset already in --out")
-    mode.add_argument("--append", dest="mode", action="store_const", const="append",
-                      help="add to the dataset already in --out")
+    mode.add_argument(
+        "--overwrite",
+        dest="mode",
+        action="store_const",
+        const="overwrite",
+        default="new",
+        help="replace the dataset already in --out",
+    )
+    mode.add_argument(
+        "--append", dest="mode", action="store_const", const="append", help="add to the dataset already in --out"
+    )
     _add_shard_size(p)
 
 
 def _add_shard_size(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--shard-size", type=_count, metavar="CLIPS",
-                   help="write shards of this many clips (one .npy each; training streams them) instead of a file per clip")
+    p.add_argument(
+        "--shard-size",
+        type=_count,
+        metavar="CLIPS",
+        help="write shards of this many clips (one .npy each; training streams them) instead of a file per clip",
+    )
 
 
 def _add_sampling(p: argparse.ArgumentParser) -> None:
@@ -552,24 +644,39 @@ def _add_sampling(p: argparse.ArgumentParser) -> None:
     from .api import DEFAULT_CANDIDATES, DEFAULT_GUIDANCE, DEFAULT_SAMPLER, DEFAULT_STEPS, TRACK_GUIDANCE
     from .diffusion.schedule import SAMPLERS
 
-    p.add_argument("--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model")
+    p.add_argument(
+        "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
+    )
     p.add_argument("--steps", type=_count, help=f"sampler steps (default {DEFAULT_STEPS})")
-    p.add_argument("--guidance", type=float, help=f"classifier-free guidance scale (default {DEFAULT_GUIDANCE:g}: none; "
-                                                  f"{TRACK_GUIDANCE:g} for actions at the same time)")
+    p.add_argument(
+        "--guidance",
+        type=float,
+        help=f"classifier-free guidance scale (default {DEFAULT_GUIDANCE:g}: none; "
+        f"{TRACK_GUIDANCE:g} for actions at the same time)",
+    )
     p.add_argument("--sampler", choices=sorted(SAMPLERS), default=DEFAULT_SAMPLER)
-    p.add_argument("--candidates", type=_count, default=DEFAULT_CANDIDATES,
-                   help="at most this many draws per motion: where a draw fails the rule checks of what the words "
-                        f"ask, more are drawn and the first that passes is kept (default {DEFAULT_CANDIDATES}; 1: the "
-                        "first draw as it is)")
+    p.add_argument(
+        "--candidates",
+        type=_count,
+        default=DEFAULT_CANDIDATES,
+        help="at most this many draws per motion: where a draw fails the rule checks of what the words "
+        f"ask, more are drawn and the first that passes is kept (default {DEFAULT_CANDIDATES}; 1: the "
+        "first draw as it is)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="textmotion", description="Offline text-to-motion for a 14-joint humanoid.",
-                     epilog="exit codes: 0 done, 1 a --strict check failed, 2 bad input, 3 a refused prompt")
+    parser = _Parser(
+        prog="textmotion",
+        description="Offline text-to-motion for a 14-joint humanoid.",
+        epilog="exit codes: 0 done, 1 a --strict check failed, 2 bad input, 3 a refused prompt",
+    )
     parser.add_argument("--version", action="version", version=f"textmotion {_version()}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
-    data = sub.add_parser("data", help="make, import and check datasets").add_subparsers(dest="data_command", required=True, metavar="ACTION")
+    data = sub.add_parser("data", help="make, import and check datasets").add_subparsers(
+        dest="data_command", required=True, metavar="ACTION"
+    )
     p = data.add_parser("synth", help="write a scripted-synthetic dataset")
     p.add_argument("--num", type=_count, default=20000)
     p.add_argument("--seed", type=_seed, default=0)
@@ -583,35 +690,57 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("sample", help="generate motions from text")
     p.add_argument("text")
-    p.add_argument("--duration", type=_duration, default=None,
-                   help=f"seconds (one action: {MIN_DURATION:g} to {MAX_DURATION:g}; a multi-part prompt: the total, "
-                        f"shared among its segments, at most {MAX_TOTAL:g}); "
-                        "default or 'auto': as long as the text's motions last in the data")
-    p.add_argument("--durations", type=_positive, nargs="+",
-                   help="seconds per segment of a multi-part prompt (default: predicted per segment)")
-    p.add_argument("--force", action="store_true",
-                   help="generate even when the prompt names no known action or one this body cannot do")
+    p.add_argument(
+        "--duration",
+        type=_duration,
+        default=None,
+        help=f"seconds (one action: {MIN_DURATION:g} to {MAX_DURATION:g}; a multi-part prompt: the total, "
+        f"shared among its segments, at most {MAX_TOTAL:g}); "
+        "default or 'auto': as long as the text's motions last in the data",
+    )
+    p.add_argument(
+        "--durations",
+        type=_positive,
+        nargs="+",
+        help="seconds per segment of a multi-part prompt (default: predicted per segment)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="generate even when the prompt names no known action or one this body cannot do",
+    )
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=_seed)
     _add_sampling(p)
     p.add_argument("--fps", type=_fps, default=50.0)
-    p.add_argument("--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1")
+    p.add_argument(
+        "--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1"
+    )
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     _add_viz(p)
     p.set_defaults(func=cmd_sample)
 
-    p = sub.add_parser("explain", help="print what a prompt is understood as: segments, kind, side, count, tempo, "
-                                       "size, or the refusal and why (exit 3 when refused)")
+    p = sub.add_parser(
+        "explain",
+        help="print what a prompt is understood as: segments, kind, side, count, tempo, "
+        "size, or the refusal and why (exit 3 when refused)",
+    )
     p.add_argument("text")
     p.add_argument("--json", action="store_true", help="print the understanding as JSON")
-    p.add_argument("--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model")
+    p.add_argument(
+        "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
+    )
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     p.set_defaults(func=cmd_explain)
 
     understanding = sub.add_parser("understanding", help="the prompt classifier (kinds and refusals)").add_subparsers(
-        dest="understanding_command", required=True, metavar="ACTION")
-    p = understanding.add_parser("fit", help="train the classifier on the synthetic library's templates and the "
-                                             "refusal phrasings; prints held-out figures")
+        dest="understanding_command", required=True, metavar="ACTION"
+    )
+    p = understanding.add_parser(
+        "fit",
+        help="train the classifier on the synthetic library's templates and the "
+        "refusal phrasings; prints held-out figures",
+    )
     p.add_argument("--out", type=_safetensors_path, required=True, help="the classifier file (.safetensors)")
     p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
@@ -620,15 +749,21 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("export", help="write a motion for other tools: BVH (Blender) or MuJoCo (MJCF + qpos)")
     p.add_argument("file", type=Path)
     p.add_argument("--format", choices=["bvh", "mujoco"], required=True)
-    p.add_argument("--out", type=lambda t: _writable(Path(t)), required=True, help="a .bvh file, or a folder for mujoco")
+    p.add_argument(
+        "--out", type=lambda t: _writable(Path(t)), required=True, help="a .bvh file, or a folder for mujoco"
+    )
     p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("validate", help="check motions in PyBullet: limits, self-collision, ground, torque, balance")
     p.add_argument("files", type=Path, nargs="+")
     p.add_argument("--json", type=Path, help="write the machine-readable report here")
     p.add_argument("--strict", action="store_true", help="exit 1 when any check fails")
-    p.add_argument("--standing", choices=["auto", "on", "off"], default="auto",
-                   help="floating-base balance check (auto: skipped for locomotion)")
+    p.add_argument(
+        "--standing",
+        choices=["auto", "on", "off"],
+        default="auto",
+        help="floating-base balance check (auto: skipped for locomotion)",
+    )
     p.add_argument("--gui", action="store_true", help="replay in the PyBullet GUI (needs a display)")
     _add_viz(p, validate=False)
     p.set_defaults(func=cmd_validate)
@@ -647,8 +782,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("text")
     p.add_argument("--keep", nargs="+", help="body parts kept: arms, left_arm, right_arm, legs, waist, head, or joints")
     p.add_argument("--end", type=Path, help="without --keep: in-between from FILE's last pose to this file's first")
-    p.add_argument("--duration", type=_action_seconds, default=3.0,
-                   help=f"in-between length (s, {MIN_DURATION:g} to {MAX_DURATION:g})")
+    p.add_argument(
+        "--duration",
+        type=_action_seconds,
+        default=3.0,
+        help=f"in-between length (s, {MIN_DURATION:g} to {MAX_DURATION:g})",
+    )
     p.add_argument("--out", type=_out_path, required=True)
     p.add_argument("--seed", type=_seed)
     _add_sampling(p)
@@ -657,8 +796,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("train", help="train (or fine-tune) the diffusion model on datasets")
     p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")
-    p.add_argument("--mix", type=float, nargs="+", metavar="SHARE",
-                   help="how often each --data is drawn, in order (default: by clip count)")
+    p.add_argument(
+        "--mix",
+        type=float,
+        nargs="+",
+        metavar="SHARE",
+        help="how often each --data is drawn, in order (default: by clip count)",
+    )
     p.add_argument("--out", type=_folder_out, required=True, help="run folder, e.g. runs/NAME")
     p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
     p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
@@ -670,18 +814,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_train)
 
     walk = sub.add_parser("walk", help="the PPO walking policy: train, run, evaluate").add_subparsers(
-        dest="walk_command", required=True, metavar="ACTION")
+        dest="walk_command", required=True, metavar="ACTION"
+    )
     p = walk.add_parser("train", help="train a tracking policy with PPO")
-    p.add_argument("--timesteps", type=_count, default=2_200_000, help="environment steps (default: the shipped recipe's)")
+    p.add_argument(
+        "--timesteps", type=_count, default=2_200_000, help="environment steps (default: the shipped recipe's)"
+    )
     p.add_argument("--n-envs", type=_count, help="environment processes (SubprocVecEnv; default: one per core)")
     p.add_argument("--out", type=_folder_out, default=Path("runs/walk"))
-    p.add_argument("--reference", type=Path, help="a walking motion file (default: synthetic and diffusion-model walks)")
-    p.add_argument("--model-walks", type=_natural, default=32, help="walks sampled from the default diffusion model "
-                   "to train on beside the synthetic ones (default 32; 0: none)")
+    p.add_argument(
+        "--reference", type=Path, help="a walking motion file (default: synthetic and diffusion-model walks)"
+    )
+    p.add_argument(
+        "--model-walks",
+        type=_natural,
+        default=32,
+        help="walks sampled from the default diffusion model "
+        "to train on beside the synthetic ones (default 32; 0: none)",
+    )
     p.add_argument("--validate-every", type=_count, default=200_000, help="environment steps between validations")
     p.add_argument("--validation-episodes", type=_count, default=10, help="randomised episodes per validation")
     p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
-    p.add_argument("--init", type=Path, metavar="POLICY", help="go on training this policy (folder or .zip) for --timesteps more")
+    p.add_argument(
+        "--init", type=Path, metavar="POLICY", help="go on training this policy (folder or .zip) for --timesteps more"
+    )
     p.add_argument("--seed", type=_seed, default=0)
     p.set_defaults(func=cmd_walk_train)
     for name, helptext in (("run", "run the policy once and report"), ("eval", "evaluate the policy over episodes")):
@@ -699,8 +855,13 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--episodes", type=_count, default=20)
             p.add_argument("--randomize", action="store_true", help="domain randomisation on")
             p.add_argument("--obs-noise", type=_scale, default=0.0, help="observation noise (std)")
-            p.add_argument("--motor-strength", type=_motor, nargs="*", metavar="JOINT=SCALE",
-                           help="weaken motors, e.g. l_knee_pitch=0.5")
+            p.add_argument(
+                "--motor-strength",
+                type=_motor,
+                nargs="*",
+                metavar="JOINT=SCALE",
+                help="weaken motors, e.g. l_knee_pitch=0.5",
+            )
             p.add_argument("--json", type=Path)
             p.set_defaults(func=cmd_walk_eval)
 
@@ -728,8 +889,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("view", help="open a motion file or .rrd recording in the Rerun viewer, or save a screenshot")
     p.add_argument("file", type=Path)
-    p.add_argument("--screenshot", type=_suffixed(".png", what="a screenshot is a .png file"),
-                   help="render the viewer headless (Rerun's web viewer in Chromium) and save it here")
+    p.add_argument(
+        "--screenshot",
+        type=_suffixed(".png", what="a screenshot is a .png file"),
+        help="render the viewer headless (Rerun's web viewer in Chromium) and save it here",
+    )
     p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")

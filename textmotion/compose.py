@@ -74,19 +74,27 @@ def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
     return m
 
 
-def sequence(model: Sampler, text: str, segments: list[str], durations: list[float], seed: int | None = None,
-             fps: float = 50.0, candidates: int = 1, **kwargs) -> Motion:
+def sequence(
+    model: Sampler,
+    text: str,
+    segments: list[str],
+    durations: list[float],
+    seed: int | None = None,
+    fps: float = 50.0,
+    candidates: int = 1,
+    **kwargs,
+) -> Motion:
     """One motion for the ``segments`` of ``text``, segment after segment (``durations`` seconds
     each, checked by the caller), projected onto the limits. Each segment is the first of
     ``candidates`` draws that passes the rule checks of its words (on its own frames)."""
     rng = np.random.default_rng(seed)
     mfps = model.model.config.fps
-    seam = int(round(SEAM * mfps))
+    seam = round(SEAM * mfps)
     pieces, bounds, held, catch_up = [], [], [], []
     prev = None
     total = 0
-    for seg, dur in zip(segments, durations):
-        frames = int(round(dur * mfps))
+    for seg, dur in zip(segments, durations, strict=False):
+        frames = round(dur * mfps)
         # a named count keeps its own length within a longer segment; the pose is then held
         active = model.action_frames(seg, dur, frames)
         held.append((frames - active) / mfps)
@@ -99,8 +107,16 @@ def sequence(model: Sampler, text: str, segments: list[str], durations: list[flo
             rest = sorted(set(JOINT_NAMES) - moved_joints(seg))
             mask |= _mask(active + seam, rest)  # body parts this segment is not about keep their pose
         lead = seam if prev is not None else 0
-        raw = model.sample_raw(seg, active + lead, seed=int(rng.integers(2**31)), known=known, known_mask=mask,
-                               candidates=candidates, judge_from=lead, **kwargs)
+        raw = model.sample_raw(
+            seg,
+            active + lead,
+            seed=int(rng.integers(2**31)),
+            known=known,
+            known_mask=mask,
+            candidates=candidates,
+            judge_from=lead,
+            **kwargs,
+        )
         raw = hold_last(raw, frames + lead)
         if prev is not None:
             raw, caught = seam_blend(raw, seam, mfps)
@@ -113,15 +129,27 @@ def sequence(model: Sampler, text: str, segments: list[str], durations: list[flo
     joined = Motion(np.concatenate(pieces), mfps, text).resample(fps)
     out, report = project(joined)
     scale = fps / mfps
-    blends = [0.0] + catch_up
-    out.metadata = {"segments": [{"text": s, "duration_s": d, "held_s": h, "start_frame": int(round(a * scale)),
-                                  "end_frame": int(round(b * scale)), "seam_blend_s": c}
-                                 for s, d, h, (a, b), c in zip(segments, durations, held, bounds, blends)],
-                    "projection": report.to_dict()}
+    blends = [0.0, *catch_up]
+    out.metadata = {
+        "segments": [
+            {
+                "text": s,
+                "duration_s": d,
+                "held_s": h,
+                "start_frame": round(a * scale),
+                "end_frame": round(b * scale),
+                "seam_blend_s": c,
+            }
+            for s, d, h, (a, b), c in zip(segments, durations, held, bounds, blends, strict=False)
+        ],
+        "projection": report.to_dict(),
+    }
     return out
 
 
-def edit(model: Sampler, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None, **kwargs) -> Motion:
+def edit(
+    model: Sampler, motion: Motion, text: str, keep: str | list[str] = "legs", seed: int | None = None, **kwargs
+) -> Motion:
     """Keep the ``keep`` body parts (or joints) of ``motion`` and generate the rest from ``text``."""
     names = [keep] if isinstance(keep, str) else list(keep)
     joints: list[str] = []
@@ -135,22 +163,34 @@ def edit(model: Sampler, motion: Motion, text: str, keep: str | list[str] = "leg
     mfps = model.model.config.fps
     src = motion.resample(mfps)
     if not MIN_DURATION <= src.duration <= MAX_DURATION:
-        raise ComposeError(f"the motion lasts {src.duration:.2f} s; editing takes {MIN_DURATION:g} to {MAX_DURATION:g} s")
-    raw = model.sample_raw(text, src.num_frames, seed=seed, known=src.positions, known_mask=_mask(src.num_frames, joints),
-                           **kwargs)
+        raise ComposeError(
+            f"the motion lasts {src.duration:.2f} s; editing takes {MIN_DURATION:g} to {MAX_DURATION:g} s"
+        )
+    raw = model.sample_raw(
+        text, src.num_frames, seed=seed, known=src.positions, known_mask=_mask(src.num_frames, joints), **kwargs
+    )
     out = Motion(raw, mfps, text).resample(motion.fps)
     keep_idx = [JOINT_NAMES.index(j) for j in joints]
-    out.positions[:, keep_idx] = motion.positions[:out.num_frames, keep_idx]  # bit-exact, not resampled twice
+    out.positions[:, keep_idx] = motion.positions[: out.num_frames, keep_idx]  # bit-exact, not resampled twice
     projected, report = project(out)
     projected.metadata = {"edited_from": motion.text, "kept": joints, "projection": report.to_dict()}
     return projected
 
 
-def inbetween(model: Sampler, text: str, duration: float = 4.0, start: np.ndarray | None = None, end: np.ndarray | None = None,
-              keys: dict[float, np.ndarray] | None = None, seed: int | None = None, fps: float = 50.0, **kwargs) -> Motion:
+def inbetween(
+    model: Sampler,
+    text: str,
+    duration: float = 4.0,
+    start: np.ndarray | None = None,
+    end: np.ndarray | None = None,
+    keys: dict[float, np.ndarray] | None = None,
+    seed: int | None = None,
+    fps: float = 50.0,
+    **kwargs,
+) -> Motion:
     """A motion for ``text`` through fixed poses: ``start``/``end`` and ``keys`` {time s: pose [14]}."""
     mfps = model.model.config.fps
-    frames = int(round(duration * mfps))
+    frames = round(duration * mfps)
     known = np.zeros((frames, len(JOINT_NAMES)), dtype=np.float32)
     mask = np.zeros_like(known, dtype=bool)
     poses = dict(keys or {})

@@ -20,6 +20,7 @@ Datasets larger than memory are sharded: many clips' frames in one ``[frames, 14
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -125,7 +126,7 @@ def write_shard(root: str | Path, name: str, motions: list[Motion]) -> list[dict
 
     atomic.write_with(Path(root) / rel, save)
     bounds = np.cumsum([0] + [m.num_frames for m in motions])
-    return [{"shard": rel, "start": int(a), "stop": int(b)} for a, b in zip(bounds[:-1], bounds[1:])]
+    return [{"shard": rel, "start": int(a), "stop": int(b)} for a, b in itertools.pairwise(bounds)]
 
 
 def write_part(root: str | Path, start: int, clips: list[tuple[Motion, list[str], dict]], shard: bool) -> list[str]:
@@ -136,9 +137,12 @@ def write_part(root: str | Path, start: int, clips: list[tuple[Motion, list[str]
         where = write_shard(root, f"{start:08d}", [m for m, _, _ in clips])
     else:
         where = [{"file": f"clips/{start + i:06d}.npz"} for i in range(len(clips))]
-        for (m, _, _), w in zip(clips, where):
+        for (m, _, _), w in zip(clips, where, strict=False):
             m.save(root / w["file"])
-    return [json.dumps(w | {"text": texts, "fps": m.fps, "tags": tags}) for (m, texts, tags), w in zip(clips, where)]
+    return [
+        json.dumps(w | {"text": texts, "fps": m.fps, "tags": tags})
+        for (m, texts, tags), w in zip(clips, where, strict=True)
+    ]
 
 
 WRITE_MODES = ("new", "overwrite", "append")
@@ -158,8 +162,9 @@ def existing_lines(root: str | Path, mode: str = "new") -> list[str]:
         return []
     lines = [line for line in manifest.read_text(encoding="utf-8").splitlines() if line.strip()]
     if mode == "new":
-        raise DatasetError(f"{root} already holds a dataset ({len(lines)} clips): --overwrite replaces it, "
-                           "--append adds to it")
+        raise DatasetError(
+            f"{root} already holds a dataset ({len(lines)} clips): --overwrite replaces it, --append adds to it"
+        )
     if mode == "overwrite":
         import shutil
 
@@ -170,14 +175,18 @@ def existing_lines(root: str | Path, mode: str = "new") -> list[str]:
     return lines
 
 
-def write_clips(clips: list[tuple[Motion, list[str], dict]], root: str | Path, shard_size: int | None = None,
-                mode: str = "new") -> Path:
+def write_clips(
+    clips: list[tuple[Motion, list[str], dict]], root: str | Path, shard_size: int | None = None, mode: str = "new"
+) -> Path:
     """A dataset folder from (motion, captions, tags): one file per clip, or shards of
     ``shard_size`` clips; the manifest is written last. ``mode``: see ``existing_lines``."""
     kept = existing_lines(root, mode)
     step = shard_size or max(1, len(clips))
-    lines = [line for s in range(0, len(clips), step)
-             for line in write_part(root, len(kept) + s, clips[s:s + step], bool(shard_size))]
+    lines = [
+        line
+        for s in range(0, len(clips), step)
+        for line in write_part(root, len(kept) + s, clips[s : s + step], bool(shard_size))
+    ]
     atomic.write_text(Path(root) / "manifest.jsonl", "\n".join(kept + lines) + "\n")
     return Path(root)
 
@@ -220,12 +229,16 @@ def check_dataset(root: str | Path) -> CheckReport:
         if abs(motion.fps - entry.fps) > 1e-3 * entry.fps:
             report.errors.append(f"{where}: fps {entry.fps:g} in the manifest but {motion.fps:g} in the file")
         if motion.num_frames < MIN_FRAMES or motion.duration < MIN_DURATION:
-            report.errors.append(f"{where}: too short ({motion.num_frames} frames, {motion.duration:.2f} s; "
-                                 f"need {MIN_FRAMES} frames and {MIN_DURATION} s)")
+            report.errors.append(
+                f"{where}: too short ({motion.num_frames} frames, {motion.duration:.2f} s; "
+                f"need {MIN_FRAMES} frames and {MIN_DURATION} s)"
+            )
         outside = (motion.positions < LOWER - 1e-6) | (motion.positions > UPPER + 1e-6)
         if outside.any():
             joints = sorted({JOINT_NAMES[j] for j in np.flatnonzero(outside.any(axis=0))})
-            report.out_of_limits.append(f"{where}: {int(outside.sum())} values outside the limits ({', '.join(joints)})")
+            report.out_of_limits.append(
+                f"{where}: {int(outside.sum())} values outside the limits ({', '.join(joints)})"
+            )
     if report.clips == 0 and not report.errors:
         report.errors.append(f"{manifest}: no clips")
     return report
@@ -272,8 +285,9 @@ class ShardStream:
             shards.setdefault(e.file, []).append(e)
         self.shards = [shards[k] for k in sorted(shards)]
         if len(self.shards) < world:
-            raise DatasetError(f"{self.root}: {len(self.shards)} shards for {world} processes; "
-                               f"write at least one shard per process")
+            raise DatasetError(
+                f"{self.root}: {len(self.shards)} shards for {world} processes; write at least one shard per process"
+            )
         self.rank, self.world, self.seed = rank, world, seed
         self.epoch = 0
 
@@ -281,7 +295,7 @@ class ShardStream:
         order = np.random.default_rng([self.seed, epoch]).permutation(len(self.shards))
         # drop the remainder so that every process reads the same number of shards per epoch
         usable = len(order) - len(order) % self.world
-        return [self.shards[i] for i in order[self.rank:usable:self.world]]
+        return [self.shards[i] for i in order[self.rank : usable : self.world]]
 
     def __iter__(self) -> Iterator[tuple[Motion, list[str], dict]]:
         while True:

@@ -26,9 +26,19 @@ def _jerk(m: Motion) -> float:
     return float(np.abs(np.diff(m.positions, n=3, axis=0)).mean() * m.fps**3)
 
 
-def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, per_kind: int = 20, seed: int = 0,
-             steps: int | None = None, guidance: float | None = None, sampler: str = "dpmpp",
-             candidates: int | None = None, evaluator_path: str | Path | None = None, progress: bool = True) -> dict:
+def evaluate(
+    model_path: str | Path | None,
+    data: str | Path,
+    out: str | Path,
+    per_kind: int = 20,
+    seed: int = 0,
+    steps: int | None = None,
+    guidance: float | None = None,
+    sampler: str = "dpmpp",
+    candidates: int | None = None,
+    evaluator_path: str | Path | None = None,
+    progress: bool = True,
+) -> dict:
     from tqdm import tqdm
 
     from .api import DEFAULT_CANDIDATES, TextMotionModel
@@ -48,22 +58,38 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
     for i, (real, texts, tags) in enumerate(tqdm(cases, desc="eval", disable=not progress)):
         duration = clip_duration(real.duration)
         # allow_unknown: a held-out caption the understanding would refuse is still scored (and counted as refused)
-        gen = model.generate(texts[0], duration=duration, seed=seed + i, steps=steps, guidance=guidance,
-                             fps=real.fps, sampler=sampler, allow_unknown=True,
-                             candidates=candidates)[0]
+        gen = model.generate(
+            texts[0],
+            duration=duration,
+            seed=seed + i,
+            steps=steps,
+            guidance=guidance,
+            fps=real.fps,
+            sampler=sampler,
+            allow_unknown=True,
+            candidates=candidates,
+        )[0]
         kind, side = tags["kind"], tags.get("side")
         count = tags["count"] if tags.get("count_named") else None
         failed = semantics.check(gen, kind, side, count)
         other = semantics.opposite_side(kind, side)
         side_error = bool(failed) and other is not None and not semantics.check(gen, kind, other, count)
         understood = gen.metadata["understanding"]
-        row = {"kind": kind, "side": side, "text": texts[0], "passed": not failed, "failed": failed,
-               "refused": any(u["kind"] is None for u in understood),
-               "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
-               "side_error": side_error, "real_passed": not semantics.check(real, kind, side, count),
-               "projection_share": gen.metadata["projection"]["share_changed"],
-               "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
-               "jerk": _jerk(gen), "real_jerk": _jerk(real)}
+        row = {
+            "kind": kind,
+            "side": side,
+            "text": texts[0],
+            "passed": not failed,
+            "failed": failed,
+            "refused": any(u["kind"] is None for u in understood),
+            "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
+            "side_error": side_error,
+            "real_passed": not semantics.check(real, kind, side, count),
+            "projection_share": gen.metadata["projection"]["share_changed"],
+            "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
+            "jerk": _jerk(gen),
+            "real_jerk": _jerk(real),
+        }
         if tags.get("count_named") and kind in semantics.COUNTERS:
             row["count"], row["count_found"] = tags["count"], semantics.count(gen, kind, side)
         rows.append(row)
@@ -79,8 +105,12 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
         train = load_dataset(data, split="train")
         train_texts = [t[0] for _, t, _ in train]
         train_pooled = np.stack([e.pooled for e in model.encoder.encode(train_texts)])
-        enc = evaluator.train_evaluator([m.resample(evaluator.FPS).positions for m, _, _ in train], train_pooled,
-                                        [t.get("kind", "") for _, _, t in train], progress=progress)
+        enc = evaluator.train_evaluator(
+            [m.resample(evaluator.FPS).positions for m, _, _ in train],
+            train_pooled,
+            [t.get("kind", "") for _, _, t in train],
+            progress=progress,
+        )
         evaluator_path = evaluator_path or out / "evaluator.safetensors"
         evaluator.save_evaluator(enc, evaluator_path)
     real_f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in reals])
@@ -89,38 +119,57 @@ def evaluate(model_path: str | Path | None, data: str | Path, out: str | Path, p
     multi_cases = [by_kind[k][0] for k in sorted(by_kind)][:10]
     groups = []
     for j, (real, texts, _) in enumerate(multi_cases):
-        ms = model.generate(texts[0], duration=clip_duration(real.duration), num_samples=5, seed=10_000 + j,
-                            steps=steps, guidance=guidance, sampler=sampler, allow_unknown=True, candidates=candidates)
+        ms = model.generate(
+            texts[0],
+            duration=clip_duration(real.duration),
+            num_samples=5,
+            seed=10_000 + j,
+            steps=steps,
+            guidance=guidance,
+            sampler=sampler,
+            allow_unknown=True,
+            candidates=candidates,
+        )
         groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
     # the real data against itself, on a random halving (the cases are sorted by kind)
     perm = np.random.default_rng(seed).permutation(len(real_f))
-    half_a, half_b = real_f[perm[: len(perm) // 2]], real_f[perm[len(perm) // 2:]]
+    half_a, half_b = real_f[perm[: len(perm) // 2]], real_f[perm[len(perm) // 2 :]]
     summary = {
-        "model": str(model.path), "data": str(data), "cases": len(rows), "steps": steps, "guidance": guidance,
-        "sampler": sampler, "candidates": candidates,
+        "model": str(model.path),
+        "data": str(data),
+        "cases": len(rows),
+        "steps": steps,
+        "guidance": guidance,
+        "sampler": sampler,
+        "candidates": candidates,
         "semantic_accuracy": float(np.mean([r["passed"] for r in rows])),
         "real_semantic_accuracy": float(np.mean([r["real_passed"] for r in rows])),
         "side_error_rate": float(np.mean([r["side_error"] for r in rows if r["side"] is not None] or [0.0])),
         "count_accuracy": _mean([r["count"] == r["count_found"] for r in rows if "count" in r]),
         "refused": float(np.mean([r["refused"] for r in rows])),
         "understood_kind": float(np.mean([r["understood_kind"] == r["kind"] for r in rows])),
-        "r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, gen_f, pooled))),
-        "real_r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, real_f, pooled))),
+        "r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, gen_f, pooled), strict=False)),
+        "real_r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, real_f, pooled), strict=False)),
         "fid": evaluator.fid(real_f, gen_f),
         "real_fid_half_vs_half": evaluator.fid(half_a, half_b),
-        "diversity": evaluator.diversity(gen_f), "real_diversity": evaluator.diversity(real_f),
+        "diversity": evaluator.diversity(gen_f),
+        "real_diversity": evaluator.diversity(real_f),
         "multimodality": evaluator.multimodality(groups),
         "projection_share_changed": float(np.mean([r["projection_share"] for r in rows])),
         "velocity_violations_per_clip": float(np.mean([r["velocity_clips"] for r in rows])),
-        "jerk": float(np.mean([r["jerk"] for r in rows])), "real_jerk": float(np.mean([r["real_jerk"] for r in rows])),
+        "jerk": float(np.mean([r["jerk"] for r in rows])),
+        "real_jerk": float(np.mean([r["real_jerk"] for r in rows])),
     }
     kinds = {}
     for k in sorted(by_kind):
         rs = [r for r in rows if r["kind"] == k]
-        kinds[k] = {"n": len(rs), "accuracy": float(np.mean([r["passed"] for r in rs])),
-                    "side_errors": int(sum(r["side_error"] for r in rs)),
-                    "understood": float(np.mean([r["understood_kind"] == k for r in rs])),
-                    "real_accuracy": float(np.mean([r["real_passed"] for r in rs]))}
+        kinds[k] = {
+            "n": len(rs),
+            "accuracy": float(np.mean([r["passed"] for r in rs])),
+            "side_errors": int(sum(r["side_error"] for r in rs)),
+            "understood": float(np.mean([r["understood_kind"] == k for r in rs])),
+            "real_accuracy": float(np.mean([r["real_passed"] for r in rs])),
+        }
     result = {"summary": summary, "kinds": kinds, "rows": rows}
     out.mkdir(parents=True, exist_ok=True)
     atomic.write_text(out / "results.json", json.dumps(result, indent=2))
@@ -139,26 +188,35 @@ def _pct(value: float | None, digits: int = 1) -> str:
 
 def to_markdown(result: dict) -> str:
     s = result["summary"]
-    lines = ["| kind | n | semantic accuracy | side errors | understood as the kind | real data |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "| kind | n | semantic accuracy | side errors | understood as the kind | real data |",
+        "|---|---|---|---|---|---|",
+    ]
     for k, v in result["kinds"].items():
-        lines.append(f"| {k} | {v['n']} | {100 * v['accuracy']:.0f}% | {v['side_errors']} | {100 * v['understood']:.0f}% "
-                     f"| {100 * v['real_accuracy']:.0f}% |")
-    lines += ["", "| metric | generated | real held-out |", "|---|---|---|",
-              f"| semantic accuracy | {100 * s['semantic_accuracy']:.1f}% | {100 * s['real_semantic_accuracy']:.1f}% |",
-              f"| side errors | {100 * s['side_error_rate']:.1f}% | |",
-              f"| count accuracy (captions naming a count) | {_pct(s['count_accuracy'])} | |",
-              f"| held-out captions refused by the understanding | {_pct(s['refused'], 2)} | |",
-              f"| held-out captions understood as their kind | {_pct(s['understood_kind'])} | |",
-              f"| R-precision top-1 / top-3 | {s['r_precision']['top1']:.3f} / {s['r_precision']['top3']:.3f} | "
-              f"{s['real_r_precision']['top1']:.3f} / {s['real_r_precision']['top3']:.3f} |",
-              f"| FID (vs real held-out) | {s['fid']:.3f} | {s['real_fid_half_vs_half']:.3f} (half vs half) |",
-              f"| diversity | {s['diversity']:.3f} | {s['real_diversity']:.3f} |",
-              f"| multimodality | {s['multimodality']:.3f} | |",
-              f"| frames changed by the projection | {100 * s['projection_share_changed']:.2f}% | |",
-              f"| velocity-limit violations before projection (per clip) | {s['velocity_violations_per_clip']:.2f} | |",
-              f"| mean jerk (rad/s^3) | {s['jerk']:.1f} | {s['real_jerk']:.1f} |",
-              "", f"{s['cases']} held-out captions; sampler {s['sampler']}, steps {s['steps'] or 'default'}, "
-              f"guidance {s['guidance'] or 'default'}, at most {s.get('candidates', 1)} candidates per motion "
-              "(1: the model's first draw as it is)."]
+        lines.append(
+            f"| {k} | {v['n']} | {100 * v['accuracy']:.0f}% | {v['side_errors']} | {100 * v['understood']:.0f}% "
+            f"| {100 * v['real_accuracy']:.0f}% |"
+        )
+    lines += [
+        "",
+        "| metric | generated | real held-out |",
+        "|---|---|---|",
+        f"| semantic accuracy | {100 * s['semantic_accuracy']:.1f}% | {100 * s['real_semantic_accuracy']:.1f}% |",
+        f"| side errors | {100 * s['side_error_rate']:.1f}% | |",
+        f"| count accuracy (captions naming a count) | {_pct(s['count_accuracy'])} | |",
+        f"| held-out captions refused by the understanding | {_pct(s['refused'], 2)} | |",
+        f"| held-out captions understood as their kind | {_pct(s['understood_kind'])} | |",
+        f"| R-precision top-1 / top-3 | {s['r_precision']['top1']:.3f} / {s['r_precision']['top3']:.3f} | "
+        f"{s['real_r_precision']['top1']:.3f} / {s['real_r_precision']['top3']:.3f} |",
+        f"| FID (vs real held-out) | {s['fid']:.3f} | {s['real_fid_half_vs_half']:.3f} (half vs half) |",
+        f"| diversity | {s['diversity']:.3f} | {s['real_diversity']:.3f} |",
+        f"| multimodality | {s['multimodality']:.3f} | |",
+        f"| frames changed by the projection | {100 * s['projection_share_changed']:.2f}% | |",
+        f"| velocity-limit violations before projection (per clip) | {s['velocity_violations_per_clip']:.2f} | |",
+        f"| mean jerk (rad/s^3) | {s['jerk']:.1f} | {s['real_jerk']:.1f} |",
+        "",
+        f"{s['cases']} held-out captions; sampler {s['sampler']}, steps {s['steps'] or 'default'}, "
+        f"guidance {s['guidance'] or 'default'}, at most {s.get('candidates', 1)} candidates per motion "
+        "(1: the model's first draw as it is).",
+    ]
     return "\n".join(lines) + "\n"

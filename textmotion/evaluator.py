@@ -26,10 +26,15 @@ class MotionEncoder(nn.Module):
     def __init__(self, text_dim: int = 384, width: int = 128):
         super().__init__()
         self.conv = nn.Sequential(
-            nn.Conv1d(2 * NUM_JOINTS, width, 5, padding=2), nn.GELU(),
-            nn.Conv1d(width, width, 5, padding=2, stride=2), nn.GELU(),
-            nn.Conv1d(width, width, 5, padding=2, stride=2), nn.GELU(),
-            nn.Conv1d(width, width, 3, padding=1), nn.GELU())
+            nn.Conv1d(2 * NUM_JOINTS, width, 5, padding=2),
+            nn.GELU(),
+            nn.Conv1d(width, width, 5, padding=2, stride=2),
+            nn.GELU(),
+            nn.Conv1d(width, width, 5, padding=2, stride=2),
+            nn.GELU(),
+            nn.Conv1d(width, width, 3, padding=1),
+            nn.GELU(),
+        )
         self.motion_head = nn.Linear(2 * width, FEATURE_DIM)
         self.text_head = nn.Sequential(nn.Linear(text_dim, 256), nn.GELU(), nn.Linear(256, FEATURE_DIM))
         self.log_temp = nn.Parameter(torch.tensor(np.log(1 / 0.07), dtype=torch.float32))
@@ -38,7 +43,7 @@ class MotionEncoder(nn.Module):
         """Unit features [B, F] of motions [B, T, J] (radians) with validity mask [B, T]."""
         vel = torch.cat([torch.zeros_like(x[:, :1]), x[:, 1:] - x[:, :-1]], dim=1) * FPS
         h = self.conv(torch.cat([x, vel * 0.1], dim=-1).transpose(1, 2))
-        m = F.max_pool1d(mask[:, None].float(), 4, 4, ceil_mode=True)[:, :, :h.shape[-1]]
+        m = F.max_pool1d(mask[:, None].float(), 4, 4, ceil_mode=True)[:, :, : h.shape[-1]]
         mean = (h * m).sum(-1) / m.sum(-1).clamp(min=1)
         peak = (h + (m - 1) * 1e4).amax(-1)
         return F.normalize(self.motion_head(torch.cat([mean, peak], dim=-1)), dim=-1)
@@ -52,14 +57,21 @@ def pad_batch(motions: list[np.ndarray]) -> tuple[torch.Tensor, torch.Tensor]:
     x = np.zeros((len(motions), n, NUM_JOINTS), np.float32)
     mask = np.zeros((len(motions), n), bool)
     for i, m in enumerate(motions):
-        x[i, :len(m)] = m
-        x[i, len(m):] = m[-1]
-        mask[i, :len(m)] = True
+        x[i, : len(m)] = m
+        x[i, len(m) :] = m[-1]
+        mask[i, : len(m)] = True
     return torch.from_numpy(x), torch.from_numpy(mask)
 
 
-def train_evaluator(motions: list[np.ndarray], pooled: np.ndarray, kinds: list[str], steps: int = 1500,
-                    batch: int = 128, seed: int = 0, progress: bool = True) -> MotionEncoder:
+def train_evaluator(
+    motions: list[np.ndarray],
+    pooled: np.ndarray,
+    kinds: list[str],
+    steps: int = 1500,
+    batch: int = 128,
+    seed: int = 0,
+    progress: bool = True,
+) -> MotionEncoder:
     """Contrastive training (symmetric InfoNCE). Captions of the same kind count as positives'
     equals: their logits are masked out of the negatives, so paraphrases are not pushed apart."""
     from tqdm import tqdm
@@ -91,7 +103,9 @@ def save_evaluator(model: MotionEncoder, path: str | Path) -> None:
     from . import atomic
 
     state = {k: v.contiguous() for k, v in model.state_dict().items()}
-    atomic.write_with(path, lambda tmp: save_file(state, str(tmp), metadata={"text_dim": str(model.text_head[0].in_features)}))
+    atomic.write_with(
+        path, lambda tmp: save_file(state, str(tmp), metadata={"text_dim": str(model.text_head[0].in_features)})
+    )
 
 
 def load_evaluator(path: str | Path) -> MotionEncoder:
@@ -112,21 +126,22 @@ def load_evaluator(path: str | Path) -> MotionEncoder:
 def features(model: MotionEncoder, motions: list[np.ndarray], chunk: int = 256) -> np.ndarray:
     out = []
     for s in range(0, len(motions), chunk):
-        x, mask = pad_batch(motions[s:s + chunk])
+        x, mask = pad_batch(motions[s : s + chunk])
         out.append(model.motion_features(x, mask).numpy())
     return np.concatenate(out)
 
 
 @torch.inference_mode()
-def r_precision(model: MotionEncoder, motion_feats: np.ndarray, pooled: np.ndarray, pool: int = 32,
-                seed: int = 0) -> tuple[float, float]:
+def r_precision(
+    model: MotionEncoder, motion_feats: np.ndarray, pooled: np.ndarray, pool: int = 32, seed: int = 0
+) -> tuple[float, float]:
     """Share of motions whose own caption ranks first / in the top 3 among ``pool`` captions."""
     text = model.text_features(torch.from_numpy(pooled)).numpy()
     rng = np.random.default_rng(seed)
     order = rng.permutation(len(motion_feats))
     top1 = top3 = total = 0
     for s in range(0, len(order) - pool + 1, pool):
-        idx = order[s:s + pool]
+        idx = order[s : s + pool]
         sims = motion_feats[idx] @ text[idx].T
         rank = (sims > np.diag(sims)[:, None]).sum(1)
         top1 += int((rank < 1).sum())
@@ -160,5 +175,14 @@ def multimodality(groups: list[np.ndarray]) -> float:
     return float(np.mean(d))
 
 
-__all__ = ["MotionEncoder", "train_evaluator", "save_evaluator", "load_evaluator", "features", "r_precision", "fid",
-           "diversity", "multimodality"]
+__all__ = [
+    "MotionEncoder",
+    "diversity",
+    "features",
+    "fid",
+    "load_evaluator",
+    "multimodality",
+    "r_precision",
+    "save_evaluator",
+    "train_evaluator",
+]

@@ -17,8 +17,8 @@ run) are one cycle and are repeated to at least ``MIN_LOOP_SECONDS``.
 | hip_pitch | thigh direction about z | + | rotating the leg about z (right) swings it forward |
 | knee_pitch | knee | - | DeepMimic knees are negative when bent |
 | ankle_pitch | foot direction about z | + | +z lifts the toes (dorsiflexion), as ours |
-| shoulder_pitch | arm elevation from hanging | - forward or sideways, + backward | the robot cannot abduct: a side raise keeps its height in front |
-| shoulder_yaw | twist about the arm (y) | + left, - right | +y turns a forearm to the character's left: outward for the left arm |
+| shoulder_pitch | arm elevation from hanging | - forward or sideways, + back | no abduction: side raises go in front |
+| shoulder_yaw | twist about the arm (y) | + left, - right | +y turns a forearm to the left: outward for the left arm |
 | elbow_pitch | elbow | + | both positive when bent |
 | waist_yaw | chest twist about y | + | +y turns the chest to the left |
 | neck_pitch | head direction about z | - | +z tilts the head back; ours tilts it down |
@@ -37,8 +37,22 @@ from .motion import Motion, project
 from .robot import JOINT_NAMES
 
 # (name, number of values) in a DeepMimic frame, after the duration
-_LAYOUT = [("root_pos", 3), ("root_rot", 4), ("chest", 4), ("neck", 4), ("r_hip", 4), ("r_knee", 1), ("r_ankle", 4),
-           ("r_shoulder", 4), ("r_elbow", 1), ("l_hip", 4), ("l_knee", 1), ("l_ankle", 4), ("l_shoulder", 4), ("l_elbow", 1)]
+_LAYOUT = [
+    ("root_pos", 3),
+    ("root_rot", 4),
+    ("chest", 4),
+    ("neck", 4),
+    ("r_hip", 4),
+    ("r_knee", 1),
+    ("r_ankle", 4),
+    ("r_shoulder", 4),
+    ("r_elbow", 1),
+    ("l_hip", 4),
+    ("l_knee", 1),
+    ("l_ankle", 4),
+    ("l_shoulder", 4),
+    ("l_elbow", 1),
+]
 FRAME_SIZE = 1 + sum(n for _, n in _LAYOUT)
 MIN_LOOP_SECONDS = 4.0
 
@@ -56,12 +70,14 @@ def read_deepmimic(path: str | Path) -> tuple[dict[str, np.ndarray], np.ndarray,
     except (OSError, json.JSONDecodeError, KeyError, ValueError, TypeError) as e:
         raise MocapError(f"{path}: not a DeepMimic motion file ({e})") from None
     if frames.ndim != 2 or frames.shape[1] != FRAME_SIZE:
-        raise MocapError(f"{path}: frames must have {FRAME_SIZE} values (humanoid3d layout), got shape {list(frames.shape)}")
+        raise MocapError(
+            f"{path}: frames must have {FRAME_SIZE} values (humanoid3d layout), got shape {list(frames.shape)}"
+        )
     if len(frames) < 2 or not np.isfinite(frames).all() or (frames[:-1, 0] <= 0).any():
         raise MocapError(f"{path}: need at least 2 finite frames with positive durations")
     fields, col = {}, 1
     for name, n in _LAYOUT:
-        fields[name] = frames[:, col:col + n]
+        fields[name] = frames[:, col : col + n]
         col += n
     times = np.concatenate([[0.0], np.cumsum(frames[:-1, 0])])
     return fields, times, data.get("Loop") == "wrap"
@@ -122,21 +138,34 @@ def retarget_deepmimic(path: str | Path, fps: float = 50.0, text: str = "") -> t
         shift = root_pos[-1] - root_pos[0]
         shift[1] = 0.0  # height does not accumulate
         q = np.concatenate([q[:-1]] * reps + [q[-1:]])
-        root_pos = np.concatenate([root_pos[:-1] + k * shift for k in range(reps)] + [root_pos[-1:] + (reps - 1) * shift])
-        times = np.concatenate([times[:-1] + k * times[-1] for k in range(reps)] + [times[-1:] + (reps - 1) * times[-1]])
+        root_pos = np.concatenate(
+            [root_pos[:-1] + k * shift for k in range(reps)] + [root_pos[-1:] + (reps - 1) * shift]
+        )
+        times = np.concatenate(
+            [times[:-1] + k * times[-1] for k in range(reps)] + [times[-1:] + (reps - 1) * times[-1]]
+        )
     # the file's frames may be unevenly spaced: interpolate to an even grid first
     native = 1.0 / float(np.median(np.diff(times)))
-    grid = np.arange(int(round(times[-1] * native)) + 1) / native
+    grid = np.arange(round(times[-1] * native) + 1) / native
     even = np.stack([np.interp(grid, times, q[:, j]) for j in range(q.shape[1])], axis=1)
     root = np.stack([np.interp(grid, times, root_pos[:, j]) for j in range(3)], axis=1)
-    meta = {"source": str(Path(path).name), "format": "deepmimic",
-            # root in the robot's frame (x forward, y left, z up) for walking references
-            "root_position": np.stack([root[:, 0], -root[:, 2], root[:, 1]], axis=1)[::max(1, int(native // 10))].round(4).tolist()}
+    meta = {
+        "source": str(Path(path).name),
+        "format": "deepmimic",
+        # root in the robot's frame (x forward, y left, z up) for walking references
+        "root_position": np.stack([root[:, 0], -root[:, 2], root[:, 1]], axis=1)[:: max(1, int(native // 10))]
+        .round(4)
+        .tolist(),
+    }
     motion = Motion(even, native, text, meta).resample(fps)
     projected, report = project(motion)
-    clipped = {n: {"max_rad": report.per_joint_max_change[n],
-                   "share_frames": float((np.abs(projected.positions[:, i] - motion.positions[:, i]) > 1e-6).mean())}
-               for i, n in enumerate(JOINT_NAMES)}
+    clipped = {
+        n: {
+            "max_rad": report.per_joint_max_change[n],
+            "share_frames": float((np.abs(projected.positions[:, i] - motion.positions[:, i]) > 1e-6).mean()),
+        }
+        for i, n in enumerate(JOINT_NAMES)
+    }
     projected.metadata["clipped"] = clipped
     return projected, clipped
 
@@ -147,8 +176,14 @@ def default_caption(path: Path) -> str:
     return f"{word} like a person"
 
 
-def import_deepmimic(files: list[str | Path], out: str | Path, text: str | None = None, fps: float = 50.0,
-                     shard_size: int | None = None, mode: str = "new") -> tuple[Path, list[dict]]:
+def import_deepmimic(
+    files: list[str | Path],
+    out: str | Path,
+    text: str | None = None,
+    fps: float = 50.0,
+    shard_size: int | None = None,
+    mode: str = "new",
+) -> tuple[Path, list[dict]]:
     clips, reports = [], []
     for f in files:
         f = Path(f)
@@ -159,8 +194,15 @@ def import_deepmimic(files: list[str | Path], out: str | Path, text: str | None 
     return write_clips(clips, out, shard_size, mode), reports
 
 
-def import_csv(files: list[str | Path], out: str | Path, joint_map: dict[str, str] | None, text: str,
-               fps: float = 50.0, shard_size: int | None = None, mode: str = "new") -> tuple[Path, list[dict]]:
+def import_csv(
+    files: list[str | Path],
+    out: str | Path,
+    joint_map: dict[str, str] | None,
+    text: str,
+    fps: float = 50.0,
+    shard_size: int | None = None,
+    mode: str = "new",
+) -> tuple[Path, list[dict]]:
     """CSV clips (a ``time`` column, then joint columns named as in ``joint_map`` or as the robot's)."""
     clips, reports = [], []
     for f in files:
@@ -168,6 +210,12 @@ def import_csv(files: list[str | Path], out: str | Path, joint_map: dict[str, st
         motion.text = text
         projected, report = project(motion)
         clips.append((projected, [text], {"source": Path(f).name, "split": "train"}))
-        reports.append({"file": str(f), "frames": projected.num_frames, "seconds": projected.duration,
-                        "clipped": report.per_joint_max_change})
+        reports.append(
+            {
+                "file": str(f),
+                "frames": projected.num_frames,
+                "seconds": projected.duration,
+                "clipped": report.per_joint_max_change,
+            }
+        )
     return write_clips(clips, out, shard_size, mode), reports

@@ -74,7 +74,7 @@ class Motion:
 
         if fps == self.fps:
             return Motion(self.positions.copy(), self.fps, self.text, dict(self.metadata))
-        n = max(2, int(round(self.num_frames * fps / self.fps)))
+        n = max(2, round(self.num_frames * fps / self.fps))
         t_new = np.minimum(np.arange(n) / fps, self.times[-1])
         spline = CubicSpline(self.times, self.positions.astype(np.float64), axis=0, bc_type="natural")
         return Motion(spline(t_new), fps, self.text, dict(self.metadata))
@@ -88,19 +88,34 @@ class Motion:
         if suffix not in FORMATS:
             raise MotionError(f"{path}: unknown motion format {suffix!r}; use one of {', '.join(FORMATS)}")
         if suffix == ".npz":
+
             def write(tmp: Path) -> None:
                 with open(tmp, "wb") as f:
-                    np.savez(f, positions=self.positions, fps=np.float64(self.fps),
-                             joint_names=np.array(JOINT_NAMES), text=np.array(self.text),
-                             metadata=np.array(json.dumps(self.metadata)))
+                    np.savez(
+                        f,
+                        positions=self.positions,
+                        fps=np.float64(self.fps),
+                        joint_names=np.array(JOINT_NAMES),
+                        text=np.array(self.text),
+                        metadata=np.array(json.dumps(self.metadata)),
+                    )
+
             atomic.write_with(path, write)
         elif suffix == ".csv":
             atomic.write_text(path, self._to_csv())
         else:
-            atomic.write_text(path, json.dumps({
-                "fps": self.fps, "text": self.text, "joint_names": list(JOINT_NAMES),
-                "metadata": self.metadata, "positions": self.positions.tolist(),
-            }))
+            atomic.write_text(
+                path,
+                json.dumps(
+                    {
+                        "fps": self.fps,
+                        "text": self.text,
+                        "joint_names": list(JOINT_NAMES),
+                        "metadata": self.metadata,
+                        "positions": self.positions.tolist(),
+                    }
+                ),
+            )
         return path
 
     def _to_csv(self) -> str:
@@ -110,8 +125,8 @@ class Motion:
         if self.metadata:
             out.write(f"# metadata: {json.dumps(self.metadata)}\n")
         writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(("time",) + JOINT_NAMES)
-        for t, row in zip(self.times, self.positions):
+        writer.writerow(("time", *JOINT_NAMES))
+        for t, row in zip(self.times, self.positions, strict=False):
             # float32 -> repr of the float is exact, so the round trip is lossless
             writer.writerow([repr(float(t))] + [repr(float(v)) for v in row])
         return out.getvalue()
@@ -131,15 +146,18 @@ class Motion:
                     if "fps" not in z:
                         raise MotionError(f"{path}: missing key 'fps'")
                     if z["fps"].shape != ():
-                        raise MotionError(f"{path}: 'fps' must be one number, got an array of shape {list(z['fps'].shape)}")
+                        raise MotionError(
+                            f"{path}: 'fps' must be one number, got an array of shape {list(z['fps'].shape)}"
+                        )
                     positions, fps = z["positions"], float(z["fps"])
                     text = str(z["text"]) if "text" in z else ""
                     metadata = json.loads(str(z["metadata"])) if "metadata" in z else {}
             elif suffix == ".json":
                 d = json.loads(path.read_text(encoding="utf-8"))
                 if not isinstance(d, dict):
-                    raise MotionError(f"{path}: a motion .json holds an object with 'fps' and 'positions', "
-                                      f"not a {type(d).__name__}")
+                    raise MotionError(
+                        f"{path}: a motion .json holds an object with 'fps' and 'positions', not a {type(d).__name__}"
+                    )
                 names = d.get("joint_names", list(JOINT_NAMES))
                 positions, fps = np.asarray(d["positions"], dtype=np.float64), d["fps"]
                 text, metadata = d.get("text", ""), d.get("metadata", {})
@@ -207,11 +225,15 @@ def _reorder(positions: np.ndarray, names: list[str], joint_map: dict[str, str] 
     missing = [n for n in JOINT_NAMES if n not in names]
     if missing:
         unknown = [n for n in names if n not in JOINT_NAMES]
-        raise MotionError(f"{path}: missing joints {missing}" + (f"; unknown joints {unknown} (map them with a joint map)" if unknown else ""))
+        raise MotionError(
+            f"{path}: missing joints {missing}"
+            + (f"; unknown joints {unknown} (map them with a joint map)" if unknown else "")
+        )
     return positions[:, [names.index(n) for n in JOINT_NAMES]]
 
 
 # -- joint-limit projection ---------------------------------------------------------------------
+
 
 @dataclass
 class ProjectionReport:
@@ -232,15 +254,22 @@ class ProjectionReport:
         if self.frames_changed == 0:
             return "projection: no change (already within limits)"
         worst = max(self.per_joint_max_change, key=self.per_joint_max_change.get)
-        return (f"projection: changed {self.frames_changed}/{self.num_frames} frames "
-                f"({100 * self.share_changed:.1f}%), max {self.max_change:.3f} rad ({worst}); "
-                f"{self.position_clipped} position and {self.velocity_clipped} velocity clips")
+        return (
+            f"projection: changed {self.frames_changed}/{self.num_frames} frames "
+            f"({100 * self.share_changed:.1f}%), max {self.max_change:.3f} rad ({worst}); "
+            f"{self.position_clipped} position and {self.velocity_clipped} velocity clips"
+        )
 
     def to_dict(self) -> dict[str, Any]:
-        return {"frames_changed": self.frames_changed, "num_frames": self.num_frames,
-                "share_changed": self.share_changed, "max_change_rad": self.max_change,
-                "position_clipped": self.position_clipped, "velocity_clipped": self.velocity_clipped,
-                "per_joint_max_change_rad": self.per_joint_max_change}
+        return {
+            "frames_changed": self.frames_changed,
+            "num_frames": self.num_frames,
+            "share_changed": self.share_changed,
+            "max_change_rad": self.max_change,
+            "position_clipped": self.position_clipped,
+            "velocity_clipped": self.velocity_clipped,
+            "per_joint_max_change_rad": self.per_joint_max_change,
+        }
 
 
 # Relative slack on the velocity bound: a step that was clipped to the bound in float64 and then

@@ -26,10 +26,18 @@ import numpy as np
 
 JOINT_NAMES: tuple[str, ...] = (
     "waist_yaw",
-    "l_hip_pitch", "l_knee_pitch", "l_ankle_pitch",
-    "r_hip_pitch", "r_knee_pitch", "r_ankle_pitch",
-    "l_shoulder_pitch", "l_shoulder_yaw", "l_elbow_pitch",
-    "r_shoulder_pitch", "r_shoulder_yaw", "r_elbow_pitch",
+    "l_hip_pitch",
+    "l_knee_pitch",
+    "l_ankle_pitch",
+    "r_hip_pitch",
+    "r_knee_pitch",
+    "r_ankle_pitch",
+    "l_shoulder_pitch",
+    "l_shoulder_yaw",
+    "l_elbow_pitch",
+    "r_shoulder_pitch",
+    "r_shoulder_yaw",
+    "r_elbow_pitch",
     "neck_pitch",
 )
 NUM_JOINTS = len(JOINT_NAMES)
@@ -48,10 +56,26 @@ _TYPE_LIMITS = {
 }
 # Velocity (rad/s) and effort (N m) limits, sized for a 49 kg, 1.5 m humanoid with
 # harmonic-drive actuators of the class found on research humanoids of that size.
-_TYPE_VELOCITY = {"waist_yaw": 4.0, "hip_pitch": 8.0, "knee_pitch": 10.0, "ankle_pitch": 8.0,
-                  "shoulder_pitch": 8.0, "shoulder_yaw": 8.0, "elbow_pitch": 10.0, "neck_pitch": 6.0}
-_TYPE_EFFORT = {"waist_yaw": 80.0, "hip_pitch": 150.0, "knee_pitch": 150.0, "ankle_pitch": 60.0,
-                "shoulder_pitch": 40.0, "shoulder_yaw": 25.0, "elbow_pitch": 25.0, "neck_pitch": 15.0}
+_TYPE_VELOCITY = {
+    "waist_yaw": 4.0,
+    "hip_pitch": 8.0,
+    "knee_pitch": 10.0,
+    "ankle_pitch": 8.0,
+    "shoulder_pitch": 8.0,
+    "shoulder_yaw": 8.0,
+    "elbow_pitch": 10.0,
+    "neck_pitch": 6.0,
+}
+_TYPE_EFFORT = {
+    "waist_yaw": 80.0,
+    "hip_pitch": 150.0,
+    "knee_pitch": 150.0,
+    "ankle_pitch": 60.0,
+    "shoulder_pitch": 40.0,
+    "shoulder_yaw": 25.0,
+    "elbow_pitch": 25.0,
+    "neck_pitch": 15.0,
+}
 
 
 def _joint_type(name: str) -> str:
@@ -77,8 +101,9 @@ POINTS: dict[str, tuple[str, tuple[float, float, float]]] = {
 FOOT_SIZE = (0.22, 0.10)  # sole length (x) and width (y), metres
 FOOT_SOLE_CENTER = (0.04, 0.0, -0.06)  # in the foot link frame
 # the sole's corners in the foot link frame, counter-clockwise seen from above
-SOLE_CORNERS = np.array([[sx * FOOT_SIZE[0] / 2, sy * FOOT_SIZE[1] / 2, 0.0]
-                         for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]) + np.array(FOOT_SOLE_CENTER)
+SOLE_CORNERS = np.array(
+    [[sx * FOOT_SIZE[0] / 2, sy * FOOT_SIZE[1] / 2, 0.0] for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+) + np.array(FOOT_SOLE_CENTER)
 
 
 def urdf_path() -> Path:
@@ -135,8 +160,7 @@ def load_robot(path: str | None = None) -> RobotModel:
     for el in root.findall("link"):
         inertial = el.find("inertial")
         geom = el.find("visual/geometry")[0]
-        dims = tuple(float(v) for k in ("size", "radius", "length") if k in geom.attrib
-                     for v in geom.attrib[k].split())
+        dims = tuple(float(v) for k in ("size", "radius", "length") if k in geom.attrib for v in geom.attrib[k].split())
         inertia = inertial.find("inertia").attrib
         links[el.get("name")] = UrdfLink(
             name=el.get("name"),
@@ -148,15 +172,22 @@ def load_robot(path: str | None = None) -> RobotModel:
     joints = []
     for el in root.findall("joint"):
         limit = el.find("limit").attrib
-        joints.append(UrdfJoint(
-            name=el.get("name"), parent=el.find("parent").get("link"), child=el.find("child").get("link"),
-            origin=_vec(el.find("origin").get("xyz")), axis=_vec(el.find("axis").get("xyz")),
-            lower=float(limit["lower"]), upper=float(limit["upper"]),
-            effort=float(limit["effort"]), velocity=float(limit["velocity"]),
-        ))
+        joints.append(
+            UrdfJoint(
+                name=el.get("name"),
+                parent=el.find("parent").get("link"),
+                child=el.find("child").get("link"),
+                origin=_vec(el.find("origin").get("xyz")),
+                axis=_vec(el.find("axis").get("xyz")),
+                lower=float(limit["lower"]),
+                upper=float(limit["upper"]),
+                effort=float(limit["effort"]),
+                velocity=float(limit["velocity"]),
+            )
+        )
     children = {j.child for j in joints}
     (base,) = [name for name in links if name not in children]
-    return RobotModel(links=(links[base],) + tuple(links[j.child] for j in joints), joints=tuple(joints))
+    return RobotModel(links=(links[base], *tuple(links[j.child] for j in joints)), joints=tuple(joints))
 
 
 def _axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -187,7 +218,7 @@ def link_transforms(
     rot[:, 0] = np.eye(3) if root_rotation is None else root_rotation
     pos[:, 0] = (0.0, 0.0, STANDING_PELVIS_HEIGHT) if root_position is None else root_position
     index = {link.name: i for i, link in enumerate(robot.links)}
-    for j, joint in enumerate(robot.joints):
+    for _j, joint in enumerate(robot.joints):
         p, c = index[joint.parent], index[joint.child]
         angle = q[:, JOINT_INDEX[joint.name]]
         pos[:, c] = pos[:, p] + rot[:, p] @ joint.origin
@@ -213,8 +244,9 @@ def forward_kinematics(
     return out
 
 
-def sole_corners(positions: np.ndarray, root_position: np.ndarray | None = None,
-                 root_rotation: np.ndarray | None = None) -> np.ndarray:
+def sole_corners(
+    positions: np.ndarray, root_position: np.ndarray | None = None, root_rotation: np.ndarray | None = None
+) -> np.ndarray:
     """World positions [T, 2, 4, 3] of the sole corners of (left, right) foot, the pelvis at
     ``root_position`` / ``root_rotation`` (default: standing height, upright)."""
     robot = load_robot()

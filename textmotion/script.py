@@ -3,7 +3,8 @@
 A script is a JSON list of actions, run one after another::
 
     [{"action": "MoveJoint", "params": {"joint_name": "r_shoulder_pitch", "target_angle": -1.5, "duration": 1.0}},
-     {"action": "MoveMultipleJoints", "params": {"joint_angles": {"r_elbow_pitch": 1.2, "neck_pitch": 0.3}, "duration": 0.8}}]
+     {"action": "MoveMultipleJoints",
+      "params": {"joint_angles": {"r_elbow_pitch": 1.2, "neck_pitch": 0.3}, "duration": 0.8}}]
 
 Each move follows a minimum-jerk profile from where the joints are; the result is projected onto
 the joint limits. Any problem raises :class:`ScriptError` naming the action's position.

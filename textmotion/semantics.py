@@ -72,7 +72,7 @@ def local_swings(x: np.ndarray, threshold: float, fps: float, window: float = 1.
     ``window`` seconds either side: a swing is judged against its neighbours, so a small wiggle
     riding on a slow rise counts where it stands out, and the half swings into and out of an
     oscillation do not count, wherever in the clip they are."""
-    w = int(round(window * fps))
+    w = round(window * fps)
     n = 0
     for start, end, size in zigzag(x, threshold):
         lo, hi = max(0, start - w), min(len(x), end + w + 1)
@@ -111,7 +111,7 @@ class _Q:
         return default if self.count is None else self.count
 
     def frames(self, seconds: float) -> int:
-        return int(round(seconds * self.fps))
+        return round(seconds * self.fps)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.p[:, JOINT_INDEX[name]]
@@ -141,6 +141,7 @@ def _check(name: str):
     def register(fn):
         CHECKS[name] = fn
         return fn
+
     return register
 
 
@@ -177,7 +178,7 @@ def _raise(q: _Q, side: str | None) -> list[str]:
 def _lower(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
     tail = slice(int(0.6 * len(q.p)), None)
-    for s in (["left", "right"] if side == "both" else [side]):
+    for s in ["left", "right"] if side == "both" else [side]:
         _need(f, q.arm(s)[0][tail].min() >= -0.45, f"{s} arm at the side over the last 40%")
     return f
 
@@ -186,8 +187,11 @@ def _lower(q: _Q, side: str | None) -> list[str]:
 def _point(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
     sp, _, el = q.arm(side)
-    _need(f, ((sp >= -1.95) & (sp <= -1.15) & (el <= 0.45)).mean() >= HELD,
-          f"{side} shoulder_pitch in [-1.95, -1.15] with elbow <= 0.45, held")
+    _need(
+        f,
+        ((sp >= -1.95) & (sp <= -1.15) & (el <= 0.45)).mean() >= HELD,
+        f"{side} shoulder_pitch in [-1.95, -1.15] with elbow <= 0.45, held",
+    )
     _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down")
     return f
 
@@ -209,20 +213,23 @@ def _clap(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
     lp, rp = q.arm("left")[0], q.arm("right")[0]
     _need(f, ((lp <= -0.9) & (rp <= -0.9)).mean() >= HELD, "both shoulder_pitch <= -0.9 held")
-    _need(f, min(_clap_cycles(q, "left"), _clap_cycles(q, "right")) >= q.reps(3),
-          f">= {q.reps(3)} closing/opening cycles of both arms")
+    _need(
+        f,
+        min(_clap_cycles(q, "left"), _clap_cycles(q, "right")) >= q.reps(3),
+        f">= {q.reps(3)} closing/opening cycles of both arms",
+    )
     return f
 
 
 def _punches(q: _Q, side: str) -> int:
     """Elbow extensions from >= 1.0 to <= 0.4 within 0.4 s with the shoulder at <= -1.0."""
     sp, _, el = q.arm(side)
-    window = int(round(0.4 * q.fps))
+    window = round(0.4 * q.fps)
     count, last = 0, -window
     for j in np.flatnonzero((el <= 0.4) & (sp <= -1.0)):
         i0 = max(0, j - window)
         bent = np.flatnonzero(el[i0:j] >= 1.0)
-        if len(bent) and (sp[i0 + bent[-1]:j + 1] <= -1.0).all() and i0 + bent[-1] > last:
+        if len(bent) and (sp[i0 + bent[-1] : j + 1] <= -1.0).all() and i0 + bent[-1] > last:
             count += 1
             last = j
     return count
@@ -231,7 +238,11 @@ def _punches(q: _Q, side: str) -> int:
 @_check("punch")
 def _punch(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
-    _need(f, _punches(q, side) >= q.reps(1), f"{q.reps(1)} x {side} elbow from >= 1.0 to <= 0.4 within 0.4 s, shoulder <= -1.0")
+    _need(
+        f,
+        _punches(q, side) >= q.reps(1),
+        f"{q.reps(1)} x {side} elbow from >= 1.0 to <= 0.4 within 0.4 s, shoulder <= -1.0",
+    )
     _need(f, _punches(q, _other(side)) == 0, f"no {_other(side)} punch")
     return f
 
@@ -242,8 +253,11 @@ def _gait(q: _Q, f: list[str]) -> None:
     for s, h in (("left", lh), ("right", rh)):
         _need(f, oscillations(h, 0.35) >= 2, f"{s} hip >= 2 strides of range >= 0.35")
     _need(f, min(lk.max(), rk.max()) >= 0.4, "knees >= 0.4 in swing")
-    _need(f, _corr(lh, q["l_shoulder_pitch"]) >= 0.3 and _corr(rh, q["r_shoulder_pitch"]) >= 0.3,
-          "arms swing opposite to the legs")
+    _need(
+        f,
+        _corr(lh, q["l_shoulder_pitch"]) >= 0.3 and _corr(rh, q["r_shoulder_pitch"]) >= 0.3,
+        "arms swing opposite to the legs",
+    )
 
 
 @_check("walk")
@@ -303,8 +317,12 @@ def _first_above(x: np.ndarray, value: float) -> float:
 
 def _steps(q: _Q) -> int:
     """Forward swings of either hip of >= 0.4 that end in front (>= 0.3)."""
-    return sum(1 for s in ("left", "right") for _, end, size in zigzag(q.leg(s)[0], 0.4)
-               if size > 0 and q.leg(s)[0][end] >= 0.3)
+    return sum(
+        1
+        for s in ("left", "right")
+        for _, end, size in zigzag(q.leg(s)[0], 0.4)
+        if size > 0 and q.leg(s)[0][end] >= 0.3
+    )
 
 
 @_check("step")
@@ -432,7 +450,9 @@ def _dance(q: _Q, side: str | None) -> list[str]:
     _need(f, _corr(q["l_shoulder_pitch"], q["r_shoulder_pitch"]) <= -0.2, "arms pump in anti-phase")
     return f
 
+
 # -- the everyday kinds -------------------------------------------------------------------------
+
 
 def _arm_down(q: _Q, side: str) -> bool:
     return bool(q.arm(side)[0].min() > -0.8)
@@ -461,8 +481,10 @@ def _standing(q: _Q, frames: slice) -> bool:
 
 
 def _seated(q: _Q, frames: slice) -> bool:
-    return bool(min(q["l_hip_pitch"][frames].min(), q["r_hip_pitch"][frames].min()) >= 1.0
-                and min(q["l_knee_pitch"][frames].min(), q["r_knee_pitch"][frames].min()) >= 1.2)
+    return bool(
+        min(q["l_hip_pitch"][frames].min(), q["r_hip_pitch"][frames].min()) >= 1.0
+        and min(q["l_knee_pitch"][frames].min(), q["r_knee_pitch"][frames].min()) >= 1.2
+    )
 
 
 @_check("sit_down")
@@ -488,8 +510,11 @@ def _lunge(q: _Q, side: str | None) -> list[str]:
     fh, fk, _ = q.leg(side)
     bh, bk, _ = q.leg(_other(side))
     held = (fh >= 0.7) & (fk >= 0.8) & (bh <= -0.1) & (bk >= 0.5)
-    return [] if held.mean() >= 0.2 else [f"{side} leg in front (hip >= 0.7, knee >= 0.8), the other behind "
-                                          "(hip <= -0.1, knee >= 0.5), for >= 20%"]
+    return (
+        []
+        if held.mean() >= 0.2
+        else [f"{side} leg in front (hip >= 0.7, knee >= 0.8), the other behind (hip <= -0.1, knee >= 0.5), for >= 20%"]
+    )
 
 
 def _wiggles(q: _Q, side: str, held: np.ndarray, threshold: float) -> int:
@@ -529,7 +554,11 @@ def _cross_arms(q: _Q, side: str | None) -> list[str]:
     for s in ("left", "right"):
         sp, sy, el = q.arm(s)
         held &= (el >= 1.7) & (sp >= -1.3) & (sp <= -0.1) & (sy <= -0.3)
-    return [] if held.mean() >= HELD else ["both elbows >= 1.7, shoulder_pitch in [-1.3, -0.1], shoulder_yaw <= -0.3, held"]
+    return (
+        []
+        if held.mean() >= HELD
+        else ["both elbows >= 1.7, shoulder_pitch in [-1.3, -0.1], shoulder_yaw <= -0.3, held"]
+    )
 
 
 def _throws(q: _Q, side: str) -> int:
@@ -553,8 +582,11 @@ def _throw(q: _Q, side: str | None) -> list[str]:
 def _drink(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
     sp, _, el = q.arm(side)
-    _need(f, ((sp >= -1.2) & (sp <= -0.2) & (el >= 2.0)).mean() >= 0.3,
-          f"{side} shoulder_pitch in [-1.2, -0.2] with elbow >= 2.0 for >= 30%")
+    _need(
+        f,
+        ((sp >= -1.2) & (sp <= -0.2) & (el >= 2.0)).mean() >= 0.3,
+        f"{side} shoulder_pitch in [-1.2, -0.2] with elbow >= 2.0 for >= 30%",
+    )
     osp, _, oel = q.arm(_other(side))
     _need(f, osp.min() > -0.8 and oel.max() <= 1.2, f"{_other(side)} arm down with its elbow <= 1.2")
     return f
@@ -620,7 +652,11 @@ def _stomps(q: _Q, side: str) -> int:
 @_check("stomp")
 def _stomp(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
-    _need(f, _stomps(q, side) >= q.reps(1), f"{q.reps(1)} x {side} hip >= 0.45 with knee >= 0.7, then knee <= 0.3 within 0.35 s")
+    _need(
+        f,
+        _stomps(q, side) >= q.reps(1),
+        f"{q.reps(1)} x {side} hip >= 0.45 with knee >= 0.7, then knee <= 0.3 within 0.35 s",
+    )
     _need(f, np.ptp(q.leg(_other(side))[0]) < 0.3, f"{_other(side)} hip moves < 0.3")
     return f
 
@@ -642,8 +678,14 @@ def _tap_foot(q: _Q, side: str | None) -> list[str]:
 @_check("tiptoe")
 def _tiptoe(q: _Q, side: str | None) -> list[str]:
     # upright (hips <= 0.3) as well: a bow's flat feet also tip the ankles back past -0.3
-    held = ((q["l_ankle_pitch"] <= -0.3) & (q["r_ankle_pitch"] <= -0.3) & (q["l_knee_pitch"] <= 0.35)
-            & (q["r_knee_pitch"] <= 0.35) & (q["l_hip_pitch"] <= 0.3) & (q["r_hip_pitch"] <= 0.3))
+    held = (
+        (q["l_ankle_pitch"] <= -0.3)
+        & (q["r_ankle_pitch"] <= -0.3)
+        & (q["l_knee_pitch"] <= 0.35)
+        & (q["r_knee_pitch"] <= 0.35)
+        & (q["l_hip_pitch"] <= 0.3)
+        & (q["r_hip_pitch"] <= 0.3)
+    )
     return [] if held.mean() >= HELD else ["both ankles <= -0.3 with knees <= 0.35 and hips <= 0.3, held"]
 
 
@@ -655,8 +697,14 @@ def _toe_touches(q: _Q) -> int:
 @_check("touch_toes")
 def _touch_toes(q: _Q, side: str | None) -> list[str]:
     f: list[str] = []
-    down = ((q["l_hip_pitch"] >= 1.0) & (q["r_hip_pitch"] >= 1.0) & (q["l_knee_pitch"] <= 0.35) & (q["r_knee_pitch"] <= 0.35)
-            & (q["l_shoulder_pitch"] <= -1.0) & (q["r_shoulder_pitch"] <= -1.0))
+    down = (
+        (q["l_hip_pitch"] >= 1.0)
+        & (q["r_hip_pitch"] >= 1.0)
+        & (q["l_knee_pitch"] <= 0.35)
+        & (q["r_knee_pitch"] <= 0.35)
+        & (q["l_shoulder_pitch"] <= -1.0)
+        & (q["r_shoulder_pitch"] <= -1.0)
+    )
     _need(f, down.mean() >= 0.2, "hips >= 1.0, knees <= 0.35 and shoulder_pitch <= -1.0 together for >= 20%")
     _need(f, _toe_touches(q) >= q.reps(1), f">= {q.reps(1)} reaches down")
     return f
@@ -720,7 +768,11 @@ def _hug(q: _Q, side: str | None) -> list[str]:
     for s in ("left", "right"):
         sp, sy, el = q.arm(s)
         held &= (sp >= -1.8) & (sp <= -0.9) & (el >= 0.5) & (el <= 1.7) & (sy <= -0.2)
-    return [] if held.mean() >= HELD else ["both shoulder_pitch in [-1.8, -0.9], elbows in [0.5, 1.7], shoulder_yaw <= -0.2, held"]
+    return (
+        []
+        if held.mean() >= HELD
+        else ["both shoulder_pitch in [-1.8, -0.9], elbows in [0.5, 1.7], shoulder_yaw <= -0.2, held"]
+    )
 
 
 def _bounces(q: _Q) -> int:
@@ -777,4 +829,4 @@ def count(motion: Motion, kind: str, side: str | None = None) -> int:
 
 
 def opposite_side(kind: str, side: str | None) -> str | None:
-    return {"left": "right", "right": "left", "up": "down", "down": "up"}.get(side or "", None)
+    return {"left": "right", "right": "left", "up": "down", "down": "up"}.get(side or "")

@@ -9,6 +9,7 @@ edit that keeps a walk's legs is a walk whatever its text says.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,7 +65,7 @@ def _run_from_start(flags: np.ndarray) -> np.ndarray:
 def _changes(single: np.ndarray) -> int:
     """How often the foot that stands alone changes (left alone, then right alone: one change)."""
     alone = [int(np.argmax(s)) for s in single if s.any()]
-    return sum(a != b for a, b in zip(alone, alone[1:]))
+    return sum(a != b for a, b in itertools.pairwise(alone))
 
 
 def stance(motion: Motion, grounded: Grounded | None = None) -> Stance:
@@ -86,8 +87,10 @@ def stance(motion: Motion, grounded: Grounded | None = None) -> Stance:
     if (single >= SINGLE_SHARE / 2).all() and changes >= GAIT_CHANGES:
         s.kind, s.why = "locomotion", f"the feet take turns bearing the weight ({alone}, {changes} changes)"
     elif on_seat.mean() >= SEATED_SHARE:
-        s.kind, s.why = "seated", (f"seated {'at the start' if on_seat[0] else 'at the end'} "
-                                   f"({100 * on_seat.mean():.0f}% of frames)")
+        s.kind, s.why = (
+            "seated",
+            (f"seated {'at the start' if on_seat[0] else 'at the end'} ({100 * on_seat.mean():.0f}% of frames)"),
+        )
     elif single.max() >= SINGLE_SHARE:
         s.kind, s.why = "one_leg", f"one foot bears the weight alone ({alone})"
     else:

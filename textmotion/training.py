@@ -67,13 +67,22 @@ class TrainConfig:
             raise ConfigError(f"{where}: [model] must be a table")
         settings = {k: v for k, v in d.items() if k != "model"}
         _check_fields(cls, settings, where, exclude={"model"})
-        _check_fields(ModelConfig, model, f"{where} [model]", exclude={"encoder", "kind_labels", "kind_count", "text_dim"})
+        _check_fields(
+            ModelConfig, model, f"{where} [model]", exclude={"encoder", "kind_labels", "kind_count", "text_dim"}
+        )
         cfg = cls(**settings, model=ModelConfig.from_dict(model))
-        for name, ok in (("steps", cfg.steps >= 1), ("batch_size", cfg.batch_size >= 1), ("lr", cfg.lr > 0),
-                         ("warmup", cfg.warmup >= 0), ("grad_accum", cfg.grad_accum >= 1),
-                         ("checkpoint_every", cfg.checkpoint_every >= 1), ("ema_decay", 0 <= cfg.ema_decay < 1),
-                         ("cond_drop", 0 <= cfg.cond_drop < 1), ("weight_decay", cfg.weight_decay >= 0),
-                         ("grad_clip", cfg.grad_clip > 0)):
+        for name, ok in (
+            ("steps", cfg.steps >= 1),
+            ("batch_size", cfg.batch_size >= 1),
+            ("lr", cfg.lr > 0),
+            ("warmup", cfg.warmup >= 0),
+            ("grad_accum", cfg.grad_accum >= 1),
+            ("checkpoint_every", cfg.checkpoint_every >= 1),
+            ("ema_decay", 0 <= cfg.ema_decay < 1),
+            ("cond_drop", 0 <= cfg.cond_drop < 1),
+            ("weight_decay", cfg.weight_decay >= 0),
+            ("grad_clip", cfg.grad_clip > 0),
+        ):
             if not ok:
                 raise ConfigError(f"{where}: {name} = {getattr(cfg, name)!r} is out of range")
         if not cfg.model.dims or not all(isinstance(c, int) and c > 0 for c in cfg.model.dims):
@@ -125,8 +134,9 @@ class ClipBank:
     """Training clips held in memory at the model's frame rate with their caption embeddings,
     batched by length."""
 
-    def __init__(self, clips: list, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int,
-                 progress: bool = True):
+    def __init__(
+        self, clips: list, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int, progress: bool = True
+    ):
         self.motions = [m.resample(fps).positions for m, _, _ in clips]
         self.captions = [texts for _, texts, _ in clips]
         unique = sorted({t for texts in self.captions for t in texts})
@@ -173,9 +183,9 @@ def _pad_batch(motions: list[np.ndarray], multiple: int) -> tuple[torch.Tensor, 
     x = np.empty((len(motions), n, motions[0].shape[1]), dtype=np.float32)
     mask = np.zeros((len(motions), n), dtype=bool)
     for k, m in enumerate(motions):
-        x[k, :len(m)] = m
-        x[k, len(m):] = m[-1]  # pad by holding the last pose: natural content, masked out of the loss
-        mask[k, :len(m)] = True
+        x[k, : len(m)] = m
+        x[k, len(m) :] = m[-1]  # pad by holding the last pose: natural content, masked out of the loss
+        mask[k, : len(m)] = True
     return torch.from_numpy(x), torch.from_numpy(mask)
 
 
@@ -184,8 +194,19 @@ class StreamBank:
     by length like ``ClipBank``; captions are embedded as they come (from the on-disk cache after
     the first epoch) and the most recent ones kept in memory."""
 
-    def __init__(self, root: str | Path, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int,
-                 rank: int, world: int, seed: int, buffer: int = 2048, keep_captions: int = 20000):
+    def __init__(
+        self,
+        root: str | Path,
+        fps: float,
+        encoder: TextEncoder,
+        max_tokens: int,
+        frame_multiple: int,
+        rank: int,
+        world: int,
+        seed: int,
+        buffer: int = 2048,
+        keep_captions: int = 20000,
+    ):
         self.stream = ShardStream(root, rank, world, seed)
         self.clips = iter(self.stream)
         self.fps, self.encoder, self.max_tokens, self.multiple = fps, encoder, max_tokens, frame_multiple
@@ -208,17 +229,17 @@ class StreamBank:
 
     def _embed(self, texts: list[str]):
         new = [t for t in dict.fromkeys(texts) if t not in self.captions]
-        for t, e in zip(new, self.encoder.encode(new) if new else []):
+        for t, e in zip(new, self.encoder.encode(new) if new else [], strict=False):
             if len(self.captions) >= self.keep:
                 self.captions.pop(next(iter(self.captions)))  # the oldest
-            self.captions[t] = (torch.from_numpy(e.pooled), torch.from_numpy(e.tokens[:self.max_tokens]).half())
+            self.captions[t] = (torch.from_numpy(e.pooled), torch.from_numpy(e.tokens[: self.max_tokens]).half())
         pooled = torch.stack([self.captions[t][0] for t in texts])
         n = max(len(self.captions[t][1]) for t in texts)
         tokens = torch.zeros(len(texts), n, pooled.shape[1])
         pad = torch.ones(len(texts), n, dtype=torch.bool)
         for k, t in enumerate(texts):
             tok = self.captions[t][1]
-            tokens[k, :len(tok)], pad[k, :len(tok)] = tok.float(), False
+            tokens[k, : len(tok)], pad[k, : len(tok)] = tok.float(), False
         return pooled, tokens, pad
 
     def batch(self, rng: np.random.Generator, size: int):
@@ -252,7 +273,7 @@ class Mixture:
 
     def stats(self) -> tuple[torch.Tensor, torch.Tensor]:
         """Per-joint mean and std over all datasets' frames (std at least 0.02 rad)."""
-        n, mean, var = (np.array(v, dtype=np.float64) for v in zip(*(b.moments() for b in self.banks)))
+        n, mean, var = (np.array(v, dtype=np.float64) for v in zip(*(b.moments() for b in self.banks), strict=False))
         w = n / n.sum()
         mu = (w[:, None] * mean).sum(0)
         total = (w[:, None] * (var + (mean - mu) ** 2)).sum(0)
@@ -279,7 +300,9 @@ def _device(name: str | None) -> torch.device:
     if name:
         device = torch.device(name)
         if device.type == "cuda" and not torch.cuda.is_available():
-            raise ConfigError(f"--device {name}: this machine has no CUDA device (this torch build: {torch.__version__})")
+            raise ConfigError(
+                f"--device {name}: this machine has no CUDA device (this torch build: {torch.__version__})"
+            )
         if device.type == "mps" and not torch.backends.mps.is_available():
             raise ConfigError(f"--device {name}: MPS is not available here")
         return device
@@ -315,7 +338,9 @@ def get_lr(cfg: TrainConfig, step: int) -> float:
     return cfg.lr * (0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * min(1.0, progress))))
 
 
-def _save_state(path: Path, model, ema, opt, step: int, rng: np.random.Generator, cfg: TrainConfig, extra: dict) -> None:
+def _save_state(
+    path: Path, model, ema, opt, step: int, rng: np.random.Generator, cfg: TrainConfig, extra: dict
+) -> None:
     from safetensors.torch import save_file
 
     tensors = {f"model.{k}": v.detach().cpu().contiguous() for k, v in model.state_dict().items()}
@@ -329,8 +354,12 @@ def _save_state(path: Path, model, ema, opt, step: int, rng: np.random.Generator
     tensors["torch_rng"] = torch.get_rng_state()
     if torch.cuda.is_available() and torch.cuda.is_initialized():  # the diffusion noise on the GPU
         tensors["cuda_rng"] = torch.cuda.get_rng_state()
-    meta = {"step": str(step), "rng": json.dumps(rng.bit_generator.state), "train_config": json.dumps(asdict(cfg)),
-            "extra": json.dumps(extra)}
+    meta = {
+        "step": str(step),
+        "rng": json.dumps(rng.bit_generator.state),
+        "train_config": json.dumps(asdict(cfg)),
+        "extra": json.dumps(extra),
+    }
     atomic.write_with(path, lambda tmp: save_file(tensors, str(tmp), metadata=meta))
 
 
@@ -339,7 +368,7 @@ def _load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
 
     with safe_open(str(path), "pt", device=str(device)) as f:
         meta = f.metadata()
-        tensors = {k: f.get_tensor(k) for k in f.keys()}
+        tensors = {k: f.get_tensor(k) for k in f.keys()}  # noqa: SIM118 (safe_open is not iterable)
     torch.set_rng_state(tensors.pop("torch_rng").cpu())
     cuda_rng = tensors.pop("cuda_rng", None)
     if cuda_rng is not None and torch.device(device).type == "cuda":
@@ -354,9 +383,17 @@ def _load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
     return int(meta["step"]), json.loads(meta["rng"])
 
 
-def train(data: str | Path | list[str | Path], out: str | Path, config: TrainConfig | None = None, resume: bool = False,
-          init: str | Path | None = None, text_encoder: str | Path | None = None, device: str | None = None,
-          progress: bool = True, mix: list[float] | None = None) -> Path:
+def train(
+    data: str | Path | list[str | Path],
+    out: str | Path,
+    config: TrainConfig | None = None,
+    resume: bool = False,
+    init: str | Path | None = None,
+    text_encoder: str | Path | None = None,
+    device: str | None = None,
+    progress: bool = True,
+    mix: list[float] | None = None,
+) -> Path:
     """Train (or fine-tune from ``init``) on one or more datasets; returns the run folder.
     ``mix`` (one share per dataset, default: by clip count) sets how often each dataset is drawn:
     a handful of motion-capture clips beside 18 000 synthetic ones would otherwise hardly be seen."""
@@ -376,8 +413,9 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
         raise ConfigError(f"--mix needs one non-negative share per dataset ({len(sources)}), not all zero; got {mix}")
     model = _new_model(cfg, encoder, init)
     progress = progress and rank == 0
-    bank = _data(sources, cfg, encoder, model, rank, world, cfg.seed + (_resume_step(out) if resume else 0), mix,
-                 progress)
+    bank = _data(
+        sources, cfg, encoder, model, rank, world, cfg.seed + (_resume_step(out) if resume else 0), mix, progress
+    )
     if init is None:
         model.mean, model.std = bank.stats()
     model.to(dev).train()
@@ -401,15 +439,23 @@ def train(data: str | Path | list[str | Path], out: str | Path, config: TrainCon
         else:  # any world size can resume: each rank starts a fresh stream from (seed, rank, step)
             rng = np.random.default_rng([cfg.seed, rank, step])
             torch.manual_seed(cfg.seed + rank + step)
-    extra = {"data": [str(d) for d in sources], "mix": mix, "clips": len(bank), "world_size": world,
-             "train_config": asdict(cfg) | {"model": None}}
+    extra = {
+        "data": [str(d) for d in sources],
+        "mix": mix,
+        "clips": len(bank),
+        "world_size": world,
+        "train_config": asdict(cfg) | {"model": None},
+    }
     step, loss = _loop(model, ema, opt, bank, rng, cfg, step, dev, out, extra, rank, world, progress)
     counted = fit_counted_head(ema, encoder, sources)  # on every rank, so that the replicas stay equal
     if rank == 0 and counted is not None:
         ema.save(out, extra | {"step": step, "counted_head": counted})
         if progress:
-            print(f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
-                  f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out", flush=True)
+            print(
+                f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
+                f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out",
+                flush=True,
+            )
     if world > 1:
         print(f"rank {rank}/{world}: {step} steps, loss {loss:.4f}, weights {state_digest(ema)}", flush=True)
         dist.destroy_process_group()
@@ -438,39 +484,70 @@ def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) 
     return model
 
 
-def _data(sources: list[str | Path], cfg: TrainConfig, encoder: TextEncoder, model: MotionDiffusion, rank: int,
-          world: int, stream_seed: int, mix: list[float] | None, progress: bool) -> Mixture:
+def _data(
+    sources: list[str | Path],
+    cfg: TrainConfig,
+    encoder: TextEncoder,
+    model: MotionDiffusion,
+    rank: int,
+    world: int,
+    stream_seed: int,
+    mix: list[float] | None,
+    progress: bool,
+) -> Mixture:
     """The training batches: sharded datasets stream, the others are held in memory."""
     banks = []
     for d in sources:
         if is_sharded(d):
             # after a resume the stream starts a fresh order (seed, step): no epoch bookkeeping
-            banks.append(StreamBank(d, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, rank, world,
-                                    stream_seed))
+            banks.append(
+                StreamBank(
+                    d, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, rank, world, stream_seed
+                )
+            )
         else:
-            banks.append(ClipBank(load_dataset(d, split="train"), cfg.model.fps, encoder, cfg.model.max_tokens,
-                                  model.frame_multiple, progress))
+            banks.append(
+                ClipBank(
+                    load_dataset(d, split="train"),
+                    cfg.model.fps,
+                    encoder,
+                    cfg.model.max_tokens,
+                    model.frame_multiple,
+                    progress,
+                )
+            )
     return Mixture(banks, mix)
 
 
 @torch.no_grad()
 def update_ema(ema: torch.nn.Module, model: torch.nn.Module, decay: float) -> None:
     """Move the averaged weights towards the model's; buffers (the normalisation) are copied."""
-    for e, p in zip(ema.parameters(), model.parameters()):
+    for e, p in zip(ema.parameters(), model.parameters(), strict=False):
         e.lerp_(p, 1 - decay)
-    for e, b in zip(ema.buffers(), model.buffers()):
+    for e, b in zip(ema.buffers(), model.buffers(), strict=False):
         e.copy_(b)
 
 
-def _loop(model: MotionDiffusion, ema: MotionDiffusion, opt, bank: Mixture, rng: np.random.Generator,
-          cfg: TrainConfig, step: int, dev, out: Path, extra: dict, rank: int, world: int,
-          progress: bool) -> tuple[int, float]:
+def _loop(
+    model: MotionDiffusion,
+    ema: MotionDiffusion,
+    opt,
+    bank: Mixture,
+    rng: np.random.Generator,
+    cfg: TrainConfig,
+    step: int,
+    dev,
+    out: Path,
+    extra: dict,
+    rank: int,
+    world: int,
+    progress: bool,
+) -> tuple[int, float]:
     """The optimisation loop from ``step`` to ``cfg.steps``, with the EMA, the log and the
     checkpoints; returns the last step and the smoothed loss."""
-    from tqdm import tqdm
-
     import torch.distributed as dist
     from torch.nn.parallel import DistributedDataParallel
+    from tqdm import tqdm
 
     net = DistributedDataParallel(model) if world > 1 else model
     amp = torch.autocast("cuda", dtype=torch.bfloat16) if dev.type == "cuda" else _no_autocast()
@@ -489,7 +566,10 @@ def _loop(model: MotionDiffusion, ema: MotionDiffusion, opt, bank: Mixture, rng:
                 sync = net.no_sync() if world > 1 and not last else _no_autocast()
                 with sync:
                     with amp:
-                        loss = net(x, mask, pooled, tokens, pad, cfg.cond_drop, cfg.text_noise, cfg.token_drop) / cfg.grad_accum
+                        loss = (
+                            net(x, mask, pooled, tokens, pad, cfg.cond_drop, cfg.text_noise, cfg.token_drop)
+                            / cfg.grad_accum
+                        )
                     loss.backward()
                 value += loss.item()
             torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
@@ -501,7 +581,9 @@ def _loop(model: MotionDiffusion, ema: MotionDiffusion, opt, bank: Mixture, rng:
             bar.update(1)
             if rank == 0 and step % 50 == 0:  # one line per write: a kill leaves at most a partial last line
                 with open(out / "log.jsonl", "a") as f:
-                    f.write(json.dumps({"step": step, "loss": smoothed, "time_s": round(time.time() - started, 1)}) + "\n")
+                    f.write(
+                        json.dumps({"step": step, "loss": smoothed, "time_s": round(time.time() - started, 1)}) + "\n"
+                    )
             if step % cfg.checkpoint_every == 0 or step == cfg.steps:
                 if rank == 0:  # one writer; the others wait for it
                     ema.save(out, extra | {"step": step})
@@ -520,11 +602,12 @@ def _repair_log(path: Path) -> None:
         return
     data = path.read_bytes()
     if data and not data.endswith(b"\n"):
-        atomic.write_with(path, lambda tmp: tmp.write_bytes(data[:data.rfind(b"\n") + 1]))
+        atomic.write_with(path, lambda tmp: tmp.write_bytes(data[: data.rfind(b"\n") + 1]))
 
 
-def fit_counted_head(model: MotionDiffusion, encoder: TextEncoder, sources: list[str | Path],
-                     steps: int = 300) -> dict | None:
+def fit_counted_head(
+    model: MotionDiffusion, encoder: TextEncoder, sources: list[str | Path], steps: int = 300
+) -> dict | None:
     """Fit ``model.counted_head``, a logistic probe on the pooled text embedding, to whether each
     caption names its repetition count (the ``count_named`` tag of the synthetic data; clips
     without tags count as not named). Returns its accuracy on the training and held-out captions,
@@ -541,7 +624,11 @@ def fit_counted_head(model: MotionDiffusion, encoder: TextEncoder, sources: list
         return None
 
     def embed(texts: list[str]) -> torch.Tensor:
-        return torch.from_numpy(np.stack([e.pooled for e in encoder.encode(texts)])) if texts else torch.zeros(0, model.config.text_dim)
+        return (
+            torch.from_numpy(np.stack([e.pooled for e in encoder.encode(texts)]))
+            if texts
+            else torch.zeros(0, model.config.text_dim)
+        )
 
     x = embed(train_texts)
     head = torch.nn.Linear(x.shape[1], 1)
@@ -559,12 +646,18 @@ def fit_counted_head(model: MotionDiffusion, encoder: TextEncoder, sources: list
     def accuracy(x: torch.Tensor, truth: torch.Tensor) -> float:
         if not len(x):
             return float("nan")
-        return float(((model.counted(x.to(model.counted_head.weight.device)).cpu() > 0.5) == truth.bool()).float().mean())
+        return float(
+            ((model.counted(x.to(model.counted_head.weight.device)).cpu() > 0.5) == truth.bool()).float().mean()
+        )
 
     heldout = sorted(labels["heldout"])
     truth = torch.tensor([labels["heldout"][t] for t in heldout])
-    return {"train_captions": len(train_texts), "train_accuracy": accuracy(x, y),
-            "heldout_captions": len(heldout), "heldout_accuracy": accuracy(embed(heldout), truth)}
+    return {
+        "train_captions": len(train_texts),
+        "train_accuracy": accuracy(x, y),
+        "heldout_captions": len(heldout),
+        "heldout_accuracy": accuracy(embed(heldout), truth),
+    }
 
 
 class _no_autocast:

@@ -63,7 +63,9 @@ def _blur(pooled, pad, noise: float, drop: float, generator=None):
     dropped tokens (the first one is always kept) make the UNet answer a neighbourhood of each
     training caption instead of the exact vector, and not lean on any single word."""
     if noise:
-        pooled = F.normalize(pooled + noise * torch.randn(pooled.shape, device=pooled.device, generator=generator), dim=-1)
+        pooled = F.normalize(
+            pooled + noise * torch.randn(pooled.shape, device=pooled.device, generator=generator), dim=-1
+        )
     if drop:
         dropped = torch.rand(pad.shape, device=pad.device, generator=generator) < drop
         dropped[:, 0] = False
@@ -75,8 +77,15 @@ class MotionDiffusion(nn.Module):
     def __init__(self, config: ModelConfig):
         super().__init__()
         self.config = config
-        self.unet = MotionUNet(NUM_JOINTS, config.text_dim, config.dims, config.cond_dim, config.kernel,
-                               config.attention_levels, config.clock_bands)
+        self.unet = MotionUNet(
+            NUM_JOINTS,
+            config.text_dim,
+            config.dims,
+            config.cond_dim,
+            config.kernel,
+            config.attention_levels,
+            config.clock_bands,
+        )
         # how long a caption's motion lasts in the data (log seconds): "nod twice" takes 1.7 s there,
         # and asked to fill 4 s the UNet would nod on; sequences and `--duration auto` ask this head
         self.duration_head = nn.Sequential(nn.Linear(config.text_dim, 128), nn.Mish(), nn.Linear(128, 1))
@@ -93,10 +102,15 @@ class MotionDiffusion(nn.Module):
             # a frozen copy of the understanding classifier (``use_classifier`` fills it in): its
             # kind probabilities join the FiLM condition, so a phrasing the text layers have never
             # seen still asks for the kind the classifier reads in it
-            self.kind_head = nn.Sequential(nn.Linear(config.text_dim, HIDDEN), nn.Mish(), nn.Dropout(0.0),
-                                           nn.Linear(HIDDEN, len(config.kind_labels))).requires_grad_(False)
-            self.kind_mlp = nn.Sequential(nn.Linear(config.kind_count, config.cond_dim), nn.Mish(),
-                                          nn.Linear(config.cond_dim, config.cond_dim))
+            self.kind_head = nn.Sequential(
+                nn.Linear(config.text_dim, HIDDEN),
+                nn.Mish(),
+                nn.Dropout(0.0),
+                nn.Linear(HIDDEN, len(config.kind_labels)),
+            ).requires_grad_(False)
+            self.kind_mlp = nn.Sequential(
+                nn.Linear(config.kind_count, config.cond_dim), nn.Mish(), nn.Linear(config.cond_dim, config.cond_dim)
+            )
         self.schedule = Schedule(config.num_train_steps)
         self.register_buffer("mean", torch.zeros(NUM_JOINTS))
         self.register_buffer("std", torch.ones(NUM_JOINTS))
@@ -137,7 +151,7 @@ class MotionDiffusion(nn.Module):
     def kind_probabilities(self, pooled: torch.Tensor) -> torch.Tensor:
         """[B, kind_count]: the classifier's probabilities of the kinds, renormalised over them
         (a softmax over the kinds' logits alone)."""
-        return torch.softmax(self.kind_head(pooled)[:, :self.config.kind_count], dim=-1)
+        return torch.softmax(self.kind_head(pooled)[:, : self.config.kind_count], dim=-1)
 
     def _kind(self, pooled, hide):
         if not self.config.kind_labels:
@@ -170,8 +184,18 @@ class MotionDiffusion(nn.Module):
         """The training loss (DistributedDataParallel hooks into forward)."""
         return self.loss(*args, **kwargs)
 
-    def loss(self, motion, mask, pooled, tokens, pad, cond_drop: float = 0.1, text_noise: float = 0.0,
-             token_drop: float = 0.0, generator=None) -> torch.Tensor:
+    def loss(
+        self,
+        motion,
+        mask,
+        pooled,
+        tokens,
+        pad,
+        cond_drop: float = 0.1,
+        text_noise: float = 0.0,
+        token_drop: float = 0.0,
+        generator=None,
+    ) -> torch.Tensor:
         """Masked x0 loss (plus a velocity term and the duration head's) on a batch of radians
         [B, T, J], ``mask`` [B, T]. ``text_noise`` and ``token_drop`` blur the text the UNet sees
         (see ``_blur``); the duration head gets it clean."""
@@ -204,23 +228,47 @@ class MotionDiffusion(nn.Module):
         balance come out of one sample instead of being pasted together afterwards."""
         if part_masks is not None:
             k, b = part_masks.shape[0], x.shape[0]
-            preds = self._x0(x.repeat(k, 1, 1), t.repeat(k), length.repeat(k), pooled.flatten(0, 1),
-                             tokens.flatten(0, 1), pad.flatten(0, 1), guidance).view(k, b, *x.shape[1:])
+            preds = self._x0(
+                x.repeat(k, 1, 1),
+                t.repeat(k),
+                length.repeat(k),
+                pooled.flatten(0, 1),
+                tokens.flatten(0, 1),
+                pad.flatten(0, 1),
+                guidance,
+            ).view(k, b, *x.shape[1:])
             return (preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0)
         if guidance == 1.0:
             return self.denoise(x, t, length, pooled, tokens, pad)
         b = x.shape[0]  # one batched pass for the conditional and unconditional predictions
         drop = torch.cat([torch.zeros(b, dtype=torch.bool), torch.ones(b, dtype=torch.bool)]).to(x.device)
-        both = self.denoise(torch.cat([x, x]), torch.cat([t, t]), torch.cat([length, length]),
-                            torch.cat([pooled, pooled]), torch.cat([tokens, tokens]), torch.cat([pad, pad]), drop)
+        both = self.denoise(
+            torch.cat([x, x]),
+            torch.cat([t, t]),
+            torch.cat([length, length]),
+            torch.cat([pooled, pooled]),
+            torch.cat([tokens, tokens]),
+            torch.cat([pad, pad]),
+            drop,
+        )
         cond, uncond = both.chunk(2)
         return uncond + guidance * (cond - uncond)
 
     @torch.inference_mode()
-    def sample(self, pooled, tokens, pad, frames: int, steps: int = 10, guidance: float = 1.5,
-               sampler: str = "dpmpp", generator: torch.Generator | None = None,
-               known: torch.Tensor | None = None, known_mask: torch.Tensor | None = None,
-               part_masks: torch.Tensor | None = None) -> torch.Tensor:
+    def sample(
+        self,
+        pooled,
+        tokens,
+        pad,
+        frames: int,
+        steps: int = 10,
+        guidance: float = 1.5,
+        sampler: str = "dpmpp",
+        generator: torch.Generator | None = None,
+        known: torch.Tensor | None = None,
+        known_mask: torch.Tensor | None = None,
+        part_masks: torch.Tensor | None = None,
+    ) -> torch.Tensor:
         """Motions [B, frames, J] in radians. ``frames`` is padded up to the UNet's multiple and the
         padding cut off. ``known``/``known_mask`` ([B, frames, J], radians and bool) fix parts of
         the motion (inpainting): after each step the known entries are put back at that noise level.
@@ -245,8 +293,9 @@ class MotionDiffusion(nn.Module):
                 x0 = torch.where(kmask, known_n, x0)
             x = s.step(x0, i, x)
             if known is not None and i + 1 < len(s.timesteps):
-                noisy_known = self.schedule.add_noise(known_n, torch.randn(x.shape, device=device, generator=generator),
-                                                      s.timesteps[i + 1].repeat(b))
+                noisy_known = self.schedule.add_noise(
+                    known_n, torch.randn(x.shape, device=device, generator=generator), s.timesteps[i + 1].repeat(b)
+                )
                 x = torch.where(kmask, noisy_known, x)
         return self.denormalize(x)[:, :frames]
 
@@ -263,7 +312,10 @@ class MotionDiffusion(nn.Module):
         config = {**asdict(self.config), **(extra or {})}
         state = {k: v.detach().contiguous().cpu() for k, v in self.state_dict().items()}
         # the JSON config travels inside the weights file too, so a lone .safetensors is usable
-        atomic.write_with(folder / "model.safetensors", lambda tmp: save_file(state, str(tmp), metadata={"config": json.dumps(config)}))
+        atomic.write_with(
+            folder / "model.safetensors",
+            lambda tmp: save_file(state, str(tmp), metadata={"config": json.dumps(config)}),
+        )
         atomic.write_text(folder / "config.json", json.dumps(config, indent=2))
         return folder / "model.safetensors"
 
@@ -290,6 +342,7 @@ class MotionDiffusion(nn.Module):
         missing, unexpected = model.load_state_dict(state, strict=False)
         missing = [k for k in missing if not k.startswith("counted_head.")]  # older checkpoints: never counted
         if missing or unexpected:
-            raise CheckpointError(f"{weights}: weights do not match the model config "
-                                  f"(missing {missing[:3]}, unexpected {unexpected[:3]})")
+            raise CheckpointError(
+                f"{weights}: weights do not match the model config (missing {missing[:3]}, unexpected {unexpected[:3]})"
+            )
         return model.to(device).eval(), config

@@ -44,7 +44,9 @@ def _groups(channels: int) -> int:
 
 class ConvBlock(nn.Sequential):
     def __init__(self, c_in: int, c_out: int, kernel: int):
-        super().__init__(nn.Conv1d(c_in, c_out, kernel, padding=kernel // 2), nn.GroupNorm(_groups(c_out), c_out), nn.Mish())
+        super().__init__(
+            nn.Conv1d(c_in, c_out, kernel, padding=kernel // 2), nn.GroupNorm(_groups(c_out), c_out), nn.Mish()
+        )
 
 
 class ResBlock(nn.Module):
@@ -98,8 +100,16 @@ class MotionUNet(nn.Module):
     ``T`` must be a multiple of 2 ** (len(dims) - 1).
     """
 
-    def __init__(self, joints: int = NUM_JOINTS, text_dim: int = 384, dims: tuple[int, ...] = (32, 64, 128),
-                 cond_dim: int = 128, kernel: int = 5, attention_levels: int = 2, clock_bands: int = 8):
+    def __init__(
+        self,
+        joints: int = NUM_JOINTS,
+        text_dim: int = 384,
+        dims: tuple[int, ...] = (32, 64, 128),
+        cond_dim: int = 128,
+        kernel: int = 5,
+        attention_levels: int = 2,
+        clock_bands: int = 8,
+    ):
         super().__init__()
         self.downsample = 2 ** (len(dims) - 1)
         self.clock_bands = clock_bands
@@ -113,26 +123,50 @@ class MotionUNet(nn.Module):
         n = len(dims)
         for i, c in enumerate(dims):
             attend = i >= n - attention_levels
-            self.down.append(nn.ModuleList([
-                ResBlock(c_prev, c, full, kernel), ResBlock(c, c, full, kernel),
-                CrossAttention(c, text_dim) if attend else nn.Identity(),
-                nn.Conv1d(c, c, 3, stride=2, padding=1) if i < n - 1 else nn.Identity(),
-            ]))
+            self.down.append(
+                nn.ModuleList(
+                    [
+                        ResBlock(c_prev, c, full, kernel),
+                        ResBlock(c, c, full, kernel),
+                        CrossAttention(c, text_dim) if attend else nn.Identity(),
+                        nn.Conv1d(c, c, 3, stride=2, padding=1) if i < n - 1 else nn.Identity(),
+                    ]
+                )
+            )
             c_prev = c
-        self.mid = nn.ModuleList([ResBlock(dims[-1], dims[-1], full, kernel), SelfAttention(dims[-1]),
-                                  CrossAttention(dims[-1], text_dim), ResBlock(dims[-1], dims[-1], full, kernel)])
+        self.mid = nn.ModuleList(
+            [
+                ResBlock(dims[-1], dims[-1], full, kernel),
+                SelfAttention(dims[-1]),
+                CrossAttention(dims[-1], text_dim),
+                ResBlock(dims[-1], dims[-1], full, kernel),
+            ]
+        )
         self.up = nn.ModuleList()
         for i in reversed(range(n - 1)):
             attend = i >= n - attention_levels
-            self.up.append(nn.ModuleList([
-                nn.ConvTranspose1d(dims[i + 1], dims[i + 1], 4, stride=2, padding=1),
-                ResBlock(dims[i + 1] + dims[i], dims[i], full, kernel), ResBlock(dims[i], dims[i], full, kernel),
-                CrossAttention(dims[i], text_dim) if attend else nn.Identity(),
-            ]))
+            self.up.append(
+                nn.ModuleList(
+                    [
+                        nn.ConvTranspose1d(dims[i + 1], dims[i + 1], 4, stride=2, padding=1),
+                        ResBlock(dims[i + 1] + dims[i], dims[i], full, kernel),
+                        ResBlock(dims[i], dims[i], full, kernel),
+                        CrossAttention(dims[i], text_dim) if attend else nn.Identity(),
+                    ]
+                )
+            )
         self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel), nn.Conv1d(dims[0], joints, 1))
 
-    def forward(self, x: torch.Tensor, t: torch.Tensor, length: torch.Tensor, pooled: torch.Tensor,
-                tokens: torch.Tensor, token_pad: torch.Tensor, extra: torch.Tensor | None = None) -> torch.Tensor:
+    def forward(
+        self,
+        x: torch.Tensor,
+        t: torch.Tensor,
+        length: torch.Tensor,
+        pooled: torch.Tensor,
+        tokens: torch.Tensor,
+        token_pad: torch.Tensor,
+        extra: torch.Tensor | None = None,
+    ) -> torch.Tensor:
         """``length`` [B]: the frames of each clip that are motion (the rest is padding); ``extra``
         [B, cond_dim]: more condition, added to the text's (the kind of action, when known)."""
         text = self.text_mlp(pooled) + self.length_mlp(timestep_embedding(length, self.cond_dim))

@@ -54,8 +54,13 @@ def hierarchy() -> tuple[list[str], list[tuple[str, str, float]]]:
     for joint in robot.joints:
         children.setdefault(joint.parent, []).append(joint)
     ends = {link: offset for link, offset in POINTS.values() if link != "pelvis"}
-    lines = ["HIERARCHY", "ROOT pelvis", "{", f"\tOFFSET {_fmt(np.zeros(3))}",
-             f"\tCHANNELS 6 Xposition Yposition Zposition {' '.join(ROTATION_ORDER)}"]
+    lines = [
+        "HIERARCHY",
+        "ROOT pelvis",
+        "{",
+        f"\tOFFSET {_fmt(np.zeros(3))}",
+        f"\tCHANNELS 6 Xposition Yposition Zposition {' '.join(ROTATION_ORDER)}",
+    ]
     channels: list[tuple[str, str, float]] = []
 
     def walk(link: str, depth: int) -> None:
@@ -63,11 +68,23 @@ def hierarchy() -> tuple[list[str], list[tuple[str, str, float]]]:
         for joint in children.get(link, []):
             name, sign = _channel(joint.axis)
             channels.append((joint.name, name, sign))
-            lines.extend([f"{tab}JOINT {joint.child}", f"{tab}{{", f"{tab}\tOFFSET {_fmt(UNIT * to_bvh_axes(joint.origin))}",
-                          f"{tab}\tCHANNELS 3 {' '.join(ROTATION_ORDER)}"])
+            lines.extend(
+                [
+                    f"{tab}JOINT {joint.child}",
+                    f"{tab}{{",
+                    f"{tab}\tOFFSET {_fmt(UNIT * to_bvh_axes(joint.origin))}",
+                    f"{tab}\tCHANNELS 3 {' '.join(ROTATION_ORDER)}",
+                ]
+            )
             if joint.child in ends and joint.child not in children:
-                lines.extend([f"{tab}\tEnd Site", f"{tab}\t{{",
-                              f"{tab}\t\tOFFSET {_fmt(UNIT * to_bvh_axes(np.array(ends[joint.child])))}", f"{tab}\t}}"])
+                lines.extend(
+                    [
+                        f"{tab}\tEnd Site",
+                        f"{tab}\t{{",
+                        f"{tab}\t\tOFFSET {_fmt(UNIT * to_bvh_axes(np.array(ends[joint.child])))}",
+                        f"{tab}\t}}",
+                    ]
+                )
             walk(joint.child, depth + 1)
             lines.append(f"{tab}}}")
 

@@ -23,6 +23,7 @@ from ..grounding import ground
 from ..motion import Motion
 from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, POINTS, STANDING_PELVIS_HEIGHT, load_robot, urdf_path
 
+
 class ExportError(TextMotionError):
     pass
 
@@ -52,8 +53,13 @@ def mjcf() -> str:
     pelvis_link = load_robot().links[0]
     pelvis = ET.Element("body", name="pelvis", pos=f"0 0 {STANDING_PELVIS_HEIGHT}")
     ET.SubElement(pelvis, "freejoint", name="root")
-    ET.SubElement(pelvis, "inertial", pos=" ".join(map(str, pelvis_link.com)), mass=str(pelvis_link.mass),
-                  diaginertia=" ".join(map(str, pelvis_link.inertia)))
+    ET.SubElement(
+        pelvis,
+        "inertial",
+        pos=" ".join(map(str, pelvis_link.com)),
+        mass=str(pelvis_link.mass),
+        diaginertia=" ".join(map(str, pelvis_link.inertia)),
+    )
     for child in list(world):
         world.remove(child)
         pelvis.append(child)
@@ -67,8 +73,15 @@ def mjcf() -> str:
     for name in JOINT_NAMES:
         j = joints[name]
         effort = float(EFFORT_LIMIT[JOINT_INDEX[name]])
-        ET.SubElement(actuators, "position", name=name, joint=name, kp=f"{effort / FULL_EFFORT_ERROR:g}",
-                      ctrlrange=f"{j.lower:g} {j.upper:g}", forcerange=f"{-effort:g} {effort:g}")
+        ET.SubElement(
+            actuators,
+            "position",
+            name=name,
+            joint=name,
+            kp=f"{effort / FULL_EFFORT_ERROR:g}",
+            ctrlrange=f"{j.lower:g} {j.upper:g}",
+            forcerange=f"{-effort:g} {effort:g}",
+        )
     ET.indent(root)
     return ET.tostring(root, encoding="unicode")
 
@@ -106,8 +119,16 @@ def export_mujoco(motion: Motion, out: str | Path) -> tuple[Path, Path]:
 
     def save(tmp: Path) -> None:
         with open(tmp, "wb") as f:
-            np.savez(f, qpos=qpos, time=motion.times, fps=np.float64(motion.fps), text=np.array(motion.text),
-                     qpos_names=np.array(["root_x", "root_y", "root_z", "root_qw", "root_qx", "root_qy", "root_qz"]
-                                         + qpos_names(model)))
+            np.savez(
+                f,
+                qpos=qpos,
+                time=motion.times,
+                fps=np.float64(motion.fps),
+                text=np.array(motion.text),
+                qpos_names=np.array(
+                    ["root_x", "root_y", "root_z", "root_qw", "root_qx", "root_qy", "root_qz", *qpos_names(model)]
+                ),
+            )
+
     atomic.write_with(out / TRAJECTORY_FILE, save)
     return out / MODEL_FILE, out / TRAJECTORY_FILE

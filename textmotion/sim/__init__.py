@@ -11,7 +11,9 @@ from functools import lru_cache
 # the walking environment alike. Gains are PyBullet's dimensionless error-reduction factors.
 POSITION_GAIN = 0.3
 VELOCITY_GAIN = 1.0
-FALL_HEIGHT = 0.55  # m: a pelvis below this has fallen
+# m: a pelvis this far below where the motion puts it has fallen (below 0.55 m for a body standing
+# straight; a squat's own pelvis goes lower than that)
+FALL_DROP = 0.24
 
 
 @lru_cache(maxsize=1)

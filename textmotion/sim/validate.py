@@ -33,8 +33,8 @@ from ..motion import Motion, MotionError
 from ..robot import (
     EFFORT_LIMIT,
     JOINT_NAMES,
-    NUM_JOINTS,
     LOWER,
+    NUM_JOINTS,
     SOLE_CORNERS,
     STANDING_PELVIS_HEIGHT,
     UPPER,
@@ -44,7 +44,7 @@ from ..robot import (
     urdf_path,
 )
 from ..stance import Stance, stance
-from . import FALL_HEIGHT, POSITION_GAIN, VELOCITY_GAIN
+from . import FALL_DROP, POSITION_GAIN, VELOCITY_GAIN
 
 THRESHOLDS = {
     "velocity_slack": 1.02,  # velocity limit violations beyond 2% (finite differences are noisy)
@@ -53,8 +53,8 @@ THRESHOLDS = {
     "foot_penetration_m": 0.06,
     "tracking_rmse_rad": 0.15,  # per joint, dynamic replay
     "saturation_share": 0.2,  # share of time a motor may sit at its effort limit
-    "fall_pelvis_height_m": FALL_HEIGHT,  # below this the robot has fallen
-    "fall_tilt_rad": 0.6,  # pelvis tilt beyond this is a fall
+    "fall_drop_m": FALL_DROP,  # the pelvis this far below the grounded motion's: a fall
+    "fall_tilt_rad": 0.6,  # the pelvis tilted this much beyond the grounded motion's pitch: a fall
     "com_outside_share": 0.1,  # share of frames the CoM may be outside the support polygon
     "cop_edge_m": 0.01,  # a centre of pressure this close to the support's edge: the foot starts to roll
 }
@@ -89,8 +89,15 @@ class ValidationReport:
         return next(c for c in self.checks if c.name == name)
 
     def to_dict(self) -> dict:
-        return {"text": self.text, "duration_s": self.duration_s, "passed": self.passed, "stance": self.stance,
-                "stance_why": self.stance_why, "thresholds": THRESHOLDS, "checks": [asdict(c) for c in self.checks]}
+        return {
+            "text": self.text,
+            "duration_s": self.duration_s,
+            "passed": self.passed,
+            "stance": self.stance,
+            "stance_why": self.stance_why,
+            "thresholds": THRESHOLDS,
+            "checks": [asdict(c) for c in self.checks],
+        }
 
 
 class _Sim:
@@ -111,12 +118,14 @@ class _Sim:
         self.seat = None
         if seat is not None:  # (front edge x, top height): a box behind the robot
             front, top = seat
-            box = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[SEAT_DEPTH / 2, SEAT_WIDTH / 2, top / 2],
-                                          physicsClientId=c)
+            box = pb.createCollisionShape(
+                pb.GEOM_BOX, halfExtents=[SEAT_DEPTH / 2, SEAT_WIDTH / 2, top / 2], physicsClientId=c
+            )
             self.seat = pb.createMultiBody(0, box, basePosition=[front - SEAT_DEPTH / 2, 0, top / 2], physicsClientId=c)
         flags = pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
-        self.body = pb.loadURDF(str(urdf_path()), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=fixed, flags=flags,
-                                physicsClientId=c)
+        self.body = pb.loadURDF(
+            str(urdf_path()), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=fixed, flags=flags, physicsClientId=c
+        )
         n = pb.getNumJoints(self.body, physicsClientId=c)
         names = [pb.getJointInfo(self.body, i, physicsClientId=c)[1].decode() for i in range(n)]
         self.links = {i: pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(n)}
@@ -128,8 +137,9 @@ class _Sim:
 
     def set_pose(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         for k, j in enumerate(self.index):
-            self.pb.resetJointState(self.body, j, float(q[k]), float(qd[k]) if qd is not None else 0.0,
-                                    physicsClientId=self.client)
+            self.pb.resetJointState(
+                self.body, j, float(q[k]), float(qd[k]) if qd is not None else 0.0, physicsClientId=self.client
+            )
 
     def close(self) -> None:
         self.pb.disconnect(self.client)
@@ -153,15 +163,27 @@ def check_limits(motion: Motion) -> CheckResult:
     below, above = q < LOWER - 1e-6, q > UPPER + 1e-6
     v = np.abs(np.diff(q, axis=0)) * motion.fps
     fast = v > VELOCITY_LIMIT * THRESHOLDS["velocity_slack"]
-    joints = sorted({JOINT_NAMES[j] for j in np.flatnonzero((below | above).any(0) | np.pad(fast, ((0, 1), (0, 0))).any(0))})
-    details = {"position_violations": int((below | above).sum()), "velocity_violations": int(fast.sum()),
-               "max_velocity_ratio": float((v / VELOCITY_LIMIT).max()) if len(v) else 0.0, "joints": joints}
+    joints = sorted(
+        {JOINT_NAMES[j] for j in np.flatnonzero((below | above).any(0) | np.pad(fast, ((0, 1), (0, 0))).any(0))}
+    )
+    details = {
+        "position_violations": int((below | above).sum()),
+        "velocity_violations": int(fast.sum()),
+        "max_velocity_ratio": float((v / VELOCITY_LIMIT).max()) if len(v) else 0.0,
+        "joints": joints,
+    }
     projection = motion.metadata.get("projection")
     if projection:  # the file came out of the projection: say what it changed on the way
         details["projection"] = projection
     ok = not details["position_violations"] and not details["velocity_violations"]
-    summary = "within limits" if ok else (f"{details['position_violations']} position and {details['velocity_violations']} "
-                                          f"velocity violations ({', '.join(joints)})")
+    summary = (
+        "within limits"
+        if ok
+        else (
+            f"{details['position_violations']} position and {details['velocity_violations']} "
+            f"velocity violations ({', '.join(joints)})"
+        )
+    )
     return CheckResult("limits", ok, summary, details)
 
 
@@ -184,8 +206,9 @@ def check_kinematic(motion: Motion, allowed: set[frozenset[str]] = ALLOWED_CONTA
     try:
         for t, q in enumerate(motion.positions):
             sim.set_pose(q)
-            pb.resetBasePositionAndOrientation(sim.body, [0, 0, STANDING_PELVIS_HEIGHT + rise[t]], [0, 0, 0, 1],
-                                               physicsClientId=c)
+            pb.resetBasePositionAndOrientation(
+                sim.body, [0, 0, STANDING_PELVIS_HEIGHT + rise[t]], [0, 0, 0, 1], physicsClientId=c
+            )
             pb.performCollisionDetection(physicsClientId=c)
             for cp in pb.getContactPoints(sim.body, sim.body, physicsClientId=c):
                 a, b = sim.links[cp[3]], sim.links[cp[4]]
@@ -200,20 +223,27 @@ def check_kinematic(motion: Motion, allowed: set[frozenset[str]] = ALLOWED_CONTA
                     ground.setdefault(link, []).append(t)
     finally:
         sim.close()
-    frames = lambda d: {k: sorted(set(v))[:20] for k, v in d.items()}  # first frames of each, for the report
+
+    def frames(d):
+        return {k: sorted(set(v))[:20] for k, v in d.items()}  # first frames of each, for the report
+
     ok = not collisions and not ground
     parts = []
     if collisions:
         parts.append("self-collision " + ", ".join(f"{k} ({len(set(v))} frames)" for k, v in collisions.items()))
     if ground:
         parts.append("below ground " + ", ".join(f"{k} ({len(set(v))} frames)" for k, v in ground.items()))
-    return CheckResult("kinematic", ok, "; ".join(parts) or "no self-collision, nothing below the ground",
-                       {"self_collisions": frames(collisions), "below_ground": frames(ground)})
+    return CheckResult(
+        "kinematic",
+        ok,
+        "; ".join(parts) or "no self-collision, nothing below the ground",
+        {"self_collisions": frames(collisions), "below_ground": frames(ground)},
+    )
 
 
 def _targets(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
     """Joint targets and target velocities at the physics rate (linear between frames)."""
-    n = int(round(motion.duration * PHYSICS_HZ))
+    n = round(motion.duration * PHYSICS_HZ)
     t = np.arange(n) / PHYSICS_HZ
     velocities = motion.velocities()
     q = np.stack([np.interp(t, motion.times, motion.positions[:, j]) for j in range(NUM_JOINTS)], axis=1)
@@ -230,14 +260,25 @@ def _pd_replay(motion: Motion, fixed: bool, seat: tuple[float, float] | None = N
     if not fixed:  # start from the grounded pose: soles on the floor, the pelvis pitched as they need
         g = ground(Motion(q_ref[:2].astype(np.float32), PHYSICS_HZ, motion.text))
         pitch = float(g.root_pitch[0])
-        pb.resetBasePositionAndOrientation(sim.body, [0, 0, float(g.root_position[0, 2]) + 0.002],
-                                           [0, np.sin(pitch / 2), 0, np.cos(pitch / 2)], physicsClientId=c)
+        pb.resetBasePositionAndOrientation(
+            sim.body,
+            [0, 0, float(g.root_position[0, 2]) + 0.002],
+            [0, np.sin(pitch / 2), 0, np.cos(pitch / 2)],
+            physicsClientId=c,
+        )
     try:
         for k in range(len(q_ref)):
-            pb.setJointMotorControlArray(sim.body, sim.index, pb.POSITION_CONTROL, targetPositions=q_ref[k].tolist(),
-                                         targetVelocities=qd_ref[k].tolist(), forces=EFFORT_LIMIT.tolist(),
-                                         positionGains=[POSITION_GAIN] * NUM_JOINTS, velocityGains=[VELOCITY_GAIN] * NUM_JOINTS,
-                                         physicsClientId=c)
+            pb.setJointMotorControlArray(
+                sim.body,
+                sim.index,
+                pb.POSITION_CONTROL,
+                targetPositions=q_ref[k].tolist(),
+                targetVelocities=qd_ref[k].tolist(),
+                forces=EFFORT_LIMIT.tolist(),
+                positionGains=[POSITION_GAIN] * NUM_JOINTS,
+                velocityGains=[VELOCITY_GAIN] * NUM_JOINTS,
+                physicsClientId=c,
+            )
             pb.stepSimulation(physicsClientId=c)
             states = pb.getJointStates(sim.body, sim.index, physicsClientId=c)
             yield sim, q_ref[k], np.array([s[0] for s in states]), np.array([s[3] for s in states])
@@ -254,15 +295,26 @@ def check_dynamic(motion: Motion) -> CheckResult:
     rmse = np.sqrt((err**2).mean(0))
     peak = np.abs(torque).max(0)
     saturated = (np.abs(torque) >= EFFORT_LIMIT * 0.999).mean(0)
-    bad = [JOINT_NAMES[j] for j in range(NUM_JOINTS)
-           if rmse[j] > THRESHOLDS["tracking_rmse_rad"] or saturated[j] > THRESHOLDS["saturation_share"]]
+    bad = [
+        JOINT_NAMES[j]
+        for j in range(NUM_JOINTS)
+        if rmse[j] > THRESHOLDS["tracking_rmse_rad"] or saturated[j] > THRESHOLDS["saturation_share"]
+    ]
     worst = int(np.argmax(rmse))
-    summary = (f"tracking RMSE max {rmse[worst]:.3f} rad ({JOINT_NAMES[worst]}), peak torque "
-               f"{(peak / EFFORT_LIMIT).max() * 100:.0f}% of limit" + (f"; poor tracking: {', '.join(bad)}" if bad else ""))
-    return CheckResult("dynamic", not bad, summary, {
-        "tracking_rmse_rad": dict(zip(JOINT_NAMES, rmse.round(4).tolist())),
-        "peak_torque_nm": dict(zip(JOINT_NAMES, peak.round(2).tolist())),
-        "saturation_share": dict(zip(JOINT_NAMES, saturated.round(4).tolist()))})
+    summary = (
+        f"tracking RMSE max {rmse[worst]:.3f} rad ({JOINT_NAMES[worst]}), peak torque "
+        f"{(peak / EFFORT_LIMIT).max() * 100:.0f}% of limit" + (f"; poor tracking: {', '.join(bad)}" if bad else "")
+    )
+    return CheckResult(
+        "dynamic",
+        not bad,
+        summary,
+        {
+            "tracking_rmse_rad": dict(zip(JOINT_NAMES, rmse.round(4).tolist(), strict=False)),
+            "peak_torque_nm": dict(zip(JOINT_NAMES, peak.round(2).tolist(), strict=False)),
+            "saturation_share": dict(zip(JOINT_NAMES, saturated.round(4).tolist(), strict=False)),
+        },
+    )
 
 
 def _inside(point: np.ndarray, polygon: np.ndarray) -> bool:
@@ -304,6 +356,10 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
     seat = seat_for(st) if st.kind == "seated" else None
     heights, tilts, outside, fell_at = [], [], 0, None
     samples, at_edge, pressed = 0, 0, 0
+    # where the grounded motion puts the pelvis, against its first pose (where the replay starts)
+    root = st.grounded.root_position
+    want_height = root[:, 2] - root[0, 2]
+    want_pitch = np.abs(st.grounded.root_pitch)
     every = max(1, PHYSICS_HZ // 50)
     dynamics = None
     for k, (sim, _, _, _) in enumerate(_pd_replay(motion, fixed=False, seat=seat)):
@@ -317,8 +373,11 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
         tilt = float(np.arccos(np.clip(up[2], -1, 1)))
         heights.append(pos[2])
         tilts.append(tilt)
-        if fell_at is None and (pos[2] < THRESHOLDS["fall_pelvis_height_m"] or tilt > THRESHOLDS["fall_tilt_rad"]):
-            fell_at = k / PHYSICS_HZ
+        t = k / PHYSICS_HZ
+        drop = np.interp(t, motion.times, want_height) + heights[0] - pos[2]
+        if fell_at is None and (drop > THRESHOLDS["fall_drop_m"]
+                                or tilt - np.interp(t, motion.times, want_pitch) > THRESHOLDS["fall_tilt_rad"]):
+            fell_at = t
         # support polygon: sole corners of the feet touching the ground
         support, inertials, forces = [], [], []
         for j, link in sim.links.items():
@@ -347,17 +406,27 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
     edge = at_edge / max(1, pressed)
     fell = fell_at is not None
     ok = not fell and share <= THRESHOLDS["com_outside_share"]
-    summary = (f"fell at {fell_at:.2f} s" if fell else "stayed upright") + \
-        (f"; min pelvis height {min(heights):.2f} m, max tilt {max(tilts):.2f} rad; CoM outside support {100 * share:.0f}% "
-         f"of frames; centre of pressure at the support's edge {100 * edge:.0f}% of frames")
+    summary = (f"fell at {fell_at:.2f} s" if fell else "stayed upright") + (
+        f"; min pelvis height {min(heights):.2f} m, max tilt {max(tilts):.2f} rad; "
+        f"CoM outside support {100 * share:.0f}% "
+        f"of frames; centre of pressure at the support's edge {100 * edge:.0f}% of frames"
+    )
     if seat is not None:
         summary += f"; seat {seat[1]:.2f} m high behind the robot"
-    details = {"fell": fell, "fell_at_s": fell_at, "min_pelvis_height_m": float(min(heights)),
-               "max_tilt_rad": float(max(tilts)), "com_outside_share": share, "cop_at_edge_share": edge,
-               "seat": None if seat is None else {"front_x_m": seat[0], "top_m": seat[1]}}
+    details = {
+        "fell": fell,
+        "fell_at_s": fell_at,
+        "min_pelvis_height_m": float(min(heights)),
+        "max_tilt_rad": float(max(tilts)),
+        "com_outside_share": share,
+        "cop_at_edge_share": edge,
+        "seat": None if seat is None else {"front_x_m": seat[0], "top_m": seat[1]},
+    }
     if st.kind == "one_leg" and (off := sideways(st)) > 0:
-        details["cause"] = (f"centre of mass {100 * off:.0f} cm outside the single-foot support, sideways: this body "
-                            "cannot shift its weight sideways (it has no hip roll)")
+        details["cause"] = (
+            f"centre of mass {100 * off:.0f} cm outside the single-foot support, sideways: this body "
+            "cannot shift its weight sideways (it has no hip roll)"
+        )
         ok = False
         summary = f"{details['cause']}; {summary}"
     return CheckResult("standing", ok, summary, details)
@@ -406,10 +475,13 @@ def replay_gui(motion: Motion) -> None:
 
 def format_report(report: ValidationReport, title: str | None = None) -> str:
     head = f"{title}: " if title else ""
-    lines = [f"{head}\"{report.text}\" ({report.duration_s:.2f} s): {'PASS' if report.passed else 'FAIL'}"]
+    lines = [f'{head}"{report.text}" ({report.duration_s:.2f} s): {"PASS" if report.passed else "FAIL"}']
     if report.stance:
-        skipped = "; standing replay skipped" if report.stance == "locomotion" and "standing" not in [
-            c.name for c in report.checks] else ""
+        skipped = (
+            "; standing replay skipped"
+            if report.stance == "locomotion" and "standing" not in [c.name for c in report.checks]
+            else ""
+        )
         lines.append(f"  stance     {report.stance}: {report.stance_why}{skipped}")
     for c in report.checks:
         lines.append(f"  {c.name:<10} {'ok  ' if c.passed else 'FAIL'}  {c.summary}")

@@ -23,6 +23,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from typing import ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -30,9 +31,19 @@ import numpy as np
 from .. import atomic
 from ..errors import TextMotionError
 from ..motion import Motion
-from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, LOWER, NUM_JOINTS, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, urdf_path
+from ..robot import (
+    EFFORT_LIMIT,
+    JOINT_INDEX,
+    JOINT_NAMES,
+    LOWER,
+    NUM_JOINTS,
+    STANDING_PELVIS_HEIGHT,
+    UPPER,
+    forward_kinematics,
+    urdf_path,
+)
 from ..semantics import zigzag
-from . import FALL_HEIGHT, POSITION_GAIN, VELOCITY_GAIN
+from . import FALL_DROP, POSITION_GAIN, VELOCITY_GAIN
 
 CONTROL_HZ = 50
 SUBSTEPS = 4  # physics at 200 Hz
@@ -45,12 +56,14 @@ _ENDS = ("l_hand", "r_hand", "l_foot", "r_foot")
 def planar_urdf() -> str:
     """The robot's URDF with the pelvis hung on x/z sliders and a pitch hinge (written once)."""
     root = ET.parse(urdf_path()).getroot()
+
     def link(name: str) -> ET.Element:
         el = ET.Element("link", name=name)
         inertial = ET.SubElement(el, "inertial")
         ET.SubElement(inertial, "mass", value="0.01")
         ET.SubElement(inertial, "inertia", ixx="1e-5", iyy="1e-5", izz="1e-5", ixy="0", ixz="0", iyz="0")
         return el
+
     def joint(name: str, kind: str, parent: str, child: str, axis: str, lo: float, hi: float) -> ET.Element:
         el = ET.Element("joint", name=name, type=kind)
         ET.SubElement(el, "parent", link=parent)
@@ -59,10 +72,15 @@ def planar_urdf() -> str:
         ET.SubElement(el, "axis", xyz=axis)
         ET.SubElement(el, "limit", lower=str(lo), upper=str(hi), effort="0", velocity="100")
         return el
-    extra = [link("world"), link("slide_x"), link("slide_z"),
-             joint("root_x", "prismatic", "world", "slide_x", "1 0 0", -1000, 1000),
-             joint("root_z", "prismatic", "slide_x", "slide_z", "0 0 1", -2, 3),
-             joint("root_pitch", "revolute", "slide_z", "pelvis", "0 1 0", -3.14, 3.14)]
+
+    extra = [
+        link("world"),
+        link("slide_x"),
+        link("slide_z"),
+        joint("root_x", "prismatic", "world", "slide_x", "1 0 0", -1000, 1000),
+        joint("root_z", "prismatic", "slide_x", "slide_z", "0 0 1", -2, 3),
+        joint("root_pitch", "revolute", "slide_z", "pelvis", "0 1 0", -3.14, 3.14),
+    ]
     for i, el in enumerate(extra):
         root.insert(i, el)
     out = Path(tempfile.gettempdir()) / "textmotion-planar-humanoid14.urdf"
@@ -147,16 +165,24 @@ class Randomization:
     motor_strength: tuple[float, float] = (0.85, 1.0)
     latency_steps: tuple[int, int] = (0, 1)  # actions applied this many control steps late
     push_force: tuple[float, float] = (30.0, 80.0)  # N on the pelvis for 0.1 s, about every 3 s
-    enabled: dict = field(default_factory=lambda: {"friction": True, "mass": True, "motor": True,
-                                                   "latency": True, "push": True})
+    enabled: dict = field(
+        default_factory=lambda: {"friction": True, "mass": True, "motor": True, "latency": True, "push": True}
+    )
 
 
 class WalkTrackEnv(gym.Env):
-    metadata = {"render_modes": ["human"], "render_fps": CONTROL_HZ}
+    metadata: ClassVar[dict] = {"render_modes": ["human"], "render_fps": CONTROL_HZ}
 
-    def __init__(self, reference: Motion | list[Motion] | None = None, randomize: bool = False, obs_noise: float = 0.0,
-                 episode_seconds: float = 20.0, motor_strength: dict[str, float] | None = None,
-                 randomization: Randomization | None = None, render_mode: str | None = None):
+    def __init__(
+        self,
+        reference: Motion | list[Motion] | None = None,
+        randomize: bool = False,
+        obs_noise: float = 0.0,
+        episode_seconds: float = 20.0,
+        motor_strength: dict[str, float] | None = None,
+        randomization: Randomization | None = None,
+        render_mode: str | None = None,
+    ):
         from . import pybullet
 
         pb = pybullet()
@@ -182,7 +208,10 @@ class WalkTrackEnv(gym.Env):
         self.plane = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c), physicsClientId=c)
         # the sliders' zero is the standing pelvis height: root_z is the height change from standing
         self.body = pb.loadURDF(planar_urdf(), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=True, physicsClientId=c)
-        names = [pb.getJointInfo(self.body, i, physicsClientId=c)[1].decode() for i in range(pb.getNumJoints(self.body, physicsClientId=c))]
+        names = [
+            pb.getJointInfo(self.body, i, physicsClientId=c)[1].decode()
+            for i in range(pb.getNumJoints(self.body, physicsClientId=c))
+        ]
         self.root = [names.index(n) for n in ("root_x", "root_z", "root_pitch")]
         self.index = [names.index(n) for n in JOINT_NAMES]
         self.links = [pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(len(names))]
@@ -208,12 +237,17 @@ class WalkTrackEnv(gym.Env):
         return (self.phase_frame + offset) % len(self.ref.q)
 
     def _obs(self) -> np.ndarray:
-        (x, z, pitch), (vx, vz, vpitch) = self._root()
+        (_x, z, pitch), (vx, vz, vpitch) = self._root()
         q, qd = self._joints()
         phase = 2 * np.pi * self._frame() / len(self.ref.q)
-        obs = np.concatenate([[np.sin(phase), np.cos(phase), z - STANDING_PELVIS_HEIGHT, pitch, vx, vz, vpitch,
-                               self.ref.speed],
-                              q, 0.1 * qd, self.ref.q[self._frame(1)]]).astype(np.float32)
+        obs = np.concatenate(
+            [
+                [np.sin(phase), np.cos(phase), z - STANDING_PELVIS_HEIGHT, pitch, vx, vz, vpitch, self.ref.speed],
+                q,
+                0.1 * qd,
+                self.ref.q[self._frame(1)],
+            ]
+        ).astype(np.float32)
         if self.obs_noise:
             obs += self.np_random.normal(0, self.obs_noise, obs.shape).astype(np.float32)
         return obs
@@ -228,15 +262,21 @@ class WalkTrackEnv(gym.Env):
         for i, m in self.base_mass.items():
             scale = rng.uniform(*self.rand.mass_scale) if on.get("mass") else 1.0
             pb.changeDynamics(self.body, i, mass=m * scale, lateralFriction=friction, physicsClientId=c)
-        self.strength = (rng.uniform(*self.rand.motor_strength, NUM_JOINTS) if on.get("motor") else np.ones(NUM_JOINTS)) * self.fault
-        self.latency = int(rng.integers(self.rand.latency_steps[0], self.rand.latency_steps[1] + 1)) if on.get("latency") else 0
+        self.strength = (
+            rng.uniform(*self.rand.motor_strength, NUM_JOINTS) if on.get("motor") else np.ones(NUM_JOINTS)
+        ) * self.fault
+        self.latency = (
+            int(rng.integers(self.rand.latency_steps[0], self.rand.latency_steps[1] + 1)) if on.get("latency") else 0
+        )
         self.push_every = int(3 * CONTROL_HZ) if on.get("push") else 0
         self.ref = self.refs[int(rng.integers(len(self.refs)))]
         # reference state initialisation: start anywhere in the stride, in the reference's state
         self.phase_frame = int(rng.integers(len(self.ref.q))) if (options or {}).get("random_phase", True) else 0
         k = self._frame()
         pb.resetJointState(self.body, self.root[0], 0.0, self.ref.speed, physicsClientId=c)
-        pb.resetJointState(self.body, self.root[1], self.ref.height[k] - STANDING_PELVIS_HEIGHT + 0.005, 0.0, physicsClientId=c)
+        pb.resetJointState(
+            self.body, self.root[1], self.ref.height[k] - STANDING_PELVIS_HEIGHT + 0.005, 0.0, physicsClientId=c
+        )
         pb.resetJointState(self.body, self.root[2], 0.0, 0.0, physicsClientId=c)
         for j, i in enumerate(self.index):
             pb.resetJointState(self.body, i, self.ref.q[k, j], self.ref.qd[k, j], physicsClientId=c)
@@ -252,15 +292,25 @@ class WalkTrackEnv(gym.Env):
         self.pending.append(action)
         applied = self.pending.pop(0) if len(self.pending) > self.latency else np.zeros(NUM_JOINTS)
         target = np.clip(self.ref.q[k] + ACTION_SCALE * applied, LOWER, UPPER)
-        pb.setJointMotorControlArray(self.body, self.index, pb.POSITION_CONTROL, targetPositions=target.tolist(),
-                                     targetVelocities=self.ref.qd[k].tolist(), forces=(EFFORT_LIMIT * self.strength).tolist(),
-                                     positionGains=[POSITION_GAIN] * NUM_JOINTS, velocityGains=[VELOCITY_GAIN] * NUM_JOINTS, physicsClientId=c)
+        pb.setJointMotorControlArray(
+            self.body,
+            self.index,
+            pb.POSITION_CONTROL,
+            targetPositions=target.tolist(),
+            targetVelocities=self.ref.qd[k].tolist(),
+            forces=(EFFORT_LIMIT * self.strength).tolist(),
+            positionGains=[POSITION_GAIN] * NUM_JOINTS,
+            velocityGains=[VELOCITY_GAIN] * NUM_JOINTS,
+            physicsClientId=c,
+        )
         if self.push_every and self.steps % self.push_every == self.push_every // 2:
             self.push = self.np_random.uniform(*self.rand.push_force) * self.np_random.choice([-1.0, 1.0])
             self.push_left = CONTROL_HZ // 10  # 0.1 s
         for _ in range(SUBSTEPS):
             if self.push_left:  # external forces last one physics step: apply it at each
-                pb.applyExternalForce(self.body, self.root[2], [self.push, 0, 0], [0, 0, 0], pb.WORLD_FRAME, physicsClientId=c)
+                pb.applyExternalForce(
+                    self.body, self.root[2], [self.push, 0, 0], [0, 0, 0], pb.WORLD_FRAME, physicsClientId=c
+                )
             pb.stepSimulation(physicsClientId=c)
         self.push_left = max(0, self.push_left - 1)
         self.steps += 1
@@ -269,22 +319,27 @@ class WalkTrackEnv(gym.Env):
         root, _ = self._root()
         x, z, pitch = root
         q, _ = self._joints()
-        fallen = z + STANDING_PELVIS_HEIGHT < FALL_HEIGHT or abs(pitch) > FALL_PITCH
+        fallen = z < -FALL_DROP or abs(pitch) > FALL_PITCH  # z: the pelvis against its standing height
         # the state a rollout records travels in info, so that wrapped environments pass it on
         state = {"x": x, "fallen": bool(fallen), "q": q, "root": root}
         return obs, reward, bool(fallen), self.steps >= self.max_steps, info | state
 
     def _reward(self, k: int) -> tuple[float, dict]:
         q, qd = self._joints()
-        (x, z, pitch), (vx, _, _) = self._root()
+        (_x, z, pitch), (vx, _, _) = self._root()
         pose = float(((q - self.ref.q[k]) ** 2).sum())
         vel = float(((qd - self.ref.qd[k]) ** 2).sum())
         fk = forward_kinematics(q, root_position=np.zeros(3))
         ends = float(((np.stack([fk[e][0] for e in _ENDS]) - self.ref.ends[k]) ** 2).sum())
         root = (z + STANDING_PELVIS_HEIGHT - self.ref.height[k]) ** 2 + pitch**2
         progress = (vx - self.ref.speed) ** 2
-        r = (0.45 * np.exp(-2 * pose) + 0.05 * np.exp(-0.1 * vel) + 0.15 * np.exp(-40 * ends)
-             + 0.15 * np.exp(-10 * root) + 0.2 * np.exp(-2 * progress))
+        r = (
+            0.45 * np.exp(-2 * pose)
+            + 0.05 * np.exp(-0.1 * vel)
+            + 0.15 * np.exp(-40 * ends)
+            + 0.15 * np.exp(-10 * root)
+            + 0.2 * np.exp(-2 * progress)
+        )
         return float(r), {"pose_error": pose, "vx": vx}
 
     def render(self):
@@ -298,5 +353,6 @@ class WalkTrackEnv(gym.Env):
 
 def register() -> None:
     if "textmotion/WalkTrack-v0" not in gym.registry:
-        gym.register("textmotion/WalkTrack-v0", entry_point="textmotion.sim.walk_env:WalkTrackEnv",
-                     max_episode_steps=None)
+        gym.register(
+            "textmotion/WalkTrack-v0", entry_point="textmotion.sim.walk_env:WalkTrackEnv", max_episode_steps=None
+        )

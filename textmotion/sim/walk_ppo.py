@@ -27,9 +27,18 @@ from ..robot import NUM_JOINTS
 from .walk_env import CONTROL_HZ, WalkTrackEnv, default_reference, stride, synthetic_walks
 
 LEARNING_RATE = 3e-4
-PPO_DEFAULTS = dict(n_steps=1024, batch_size=512, n_epochs=10, gamma=0.98, gae_lambda=0.95,
-                    clip_range=0.2, ent_coef=0.0, vf_coef=0.5, max_grad_norm=0.5,
-                    policy_kwargs={"net_arch": [256, 256], "log_std_init": -1.0})
+PPO_DEFAULTS = {
+    "n_steps": 1024,
+    "batch_size": 512,
+    "n_epochs": 10,
+    "gamma": 0.98,
+    "gae_lambda": 0.95,
+    "clip_range": 0.2,
+    "ent_coef": 0.0,
+    "vf_coef": 0.5,
+    "max_grad_norm": 0.5,
+    "policy_kwargs": {"net_arch": [256, 256], "log_std_init": -1.0},
+}
 # Captions of the diffusion walks trained on; the seeds are not those of eval/walk_from_text.py.
 MODEL_WALK_TEXTS = ("walk forward", "walk", "take a walk", "walk ahead", "keep walking", "walk slowly")
 MODEL_WALK_SEED = 1000
@@ -52,6 +61,7 @@ def _make_env(references: list[Motion], randomize: bool, seed: int, obs_noise: f
         env = Monitor(WalkTrackEnv(references, randomize=randomize, obs_noise=obs_noise))
         env.reset(seed=seed)
         return env
+
     return make
 
 
@@ -75,10 +85,20 @@ def model_walks(count: int, seed: int = MODEL_WALK_SEED, model_path: str | Path 
     return walks[:count]
 
 
-def train_walk(out: str | Path, timesteps: int = 2_200_000, n_envs: int | None = None, reference: Motion | None = None,
-               randomize: bool = True, obs_noise: float = 0.01, seed: int = 0, progress: bool = True,
-               init: str | Path | None = None, num_model_walks: int = 32, validate_every: int = 200_000,
-               validation_episodes: int = 10) -> Path:
+def train_walk(
+    out: str | Path,
+    timesteps: int = 2_200_000,
+    n_envs: int | None = None,
+    reference: Motion | None = None,
+    randomize: bool = True,
+    obs_noise: float = 0.01,
+    seed: int = 0,
+    progress: bool = True,
+    init: str | Path | None = None,
+    num_model_walks: int = 32,
+    validate_every: int = 200_000,
+    validation_episodes: int = 10,
+) -> Path:
     """Train a tracking policy; writes ``policy.zip`` and ``vecnormalize.json`` (the last iterate),
     ``best/`` (the checkpoint with the fewest validation falls), checkpoints and TensorBoard logs.
 
@@ -87,10 +107,9 @@ def train_walk(out: str | Path, timesteps: int = 2_200_000, n_envs: int | None =
     ``init``: go on training a saved policy (its weights and observation normalisation) for
     ``timesteps`` more. Every ``validate_every`` steps, ``validation_episodes`` randomised
     20-second episodes on the training references (seeds from ``VALIDATION_SEED``) score the policy."""
+    import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
-
-    import torch
 
     torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
     files = _policy_files(init) if init is not None else None  # a bad path fails before any simulator starts
@@ -104,8 +123,16 @@ def train_walk(out: str | Path, timesteps: int = 2_200_000, n_envs: int | None =
     params = dict(PPO_DEFAULTS)
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
     if files is None:
-        model = PPO("MlpPolicy", venv, learning_rate=annealed, seed=seed, verbose=1, tensorboard_log=str(out / "tb"),
-                    device="cpu", **params)
+        model = PPO(
+            "MlpPolicy",
+            venv,
+            learning_rate=annealed,
+            seed=seed,
+            verbose=1,
+            tensorboard_log=str(out / "tb"),
+            device="cpu",
+            **params,
+        )
         before = 0
     else:
         policy_path, stats_path = files
@@ -116,14 +143,28 @@ def train_walk(out: str | Path, timesteps: int = 2_200_000, n_envs: int | None =
         model = PPO.load(str(policy_path), env=venv, device="cpu", tensorboard_log=str(out / "tb"))
     started = time.time()
     validation = WalkTrackEnv(references, randomize=randomize)
-    callback = _checkpoint_callback(out, every=100_000, validate_every=validate_every, venv=venv,
-                                    validation=validation, episodes=validation_episodes, before=before)
+    callback = _checkpoint_callback(
+        out,
+        every=100_000,
+        validate_every=validate_every,
+        venv=venv,
+        validation=validation,
+        episodes=validation_episodes,
+        before=before,
+    )
     try:
         model.learn(total_timesteps=timesteps, progress_bar=progress, callback=callback)
         elapsed = time.time() - started
-        info = {"timesteps": before + timesteps, "n_envs": n_envs, "train_seconds": elapsed,
-                "steps_per_second": timesteps / elapsed, "randomize": randomize, "seed": seed,
-                "init": str(init) if init else None, "references": len(references)}
+        info = {
+            "timesteps": before + timesteps,
+            "n_envs": n_envs,
+            "train_seconds": elapsed,
+            "steps_per_second": timesteps / elapsed,
+            "randomize": randomize,
+            "seed": seed,
+            "init": str(init) if init else None,
+            "references": len(references),
+        }
         save_policy(model, venv, out, info)
         callback.validate(info)  # the last iterate competes for best/ too
     finally:
@@ -139,8 +180,9 @@ def _validation_falls(model, venv, env: WalkTrackEnv, episodes: int) -> tuple[in
     return sum(r["fell"] for r in runs), float(np.mean([r["distance_m"] for r in runs]))
 
 
-def _checkpoint_callback(out: Path, every: int, validate_every: int, venv, validation: WalkTrackEnv, episodes: int,
-                         before: int):
+def _checkpoint_callback(
+    out: Path, every: int, validate_every: int, venv, validation: WalkTrackEnv, episodes: int, before: int
+):
     """Every ``every`` environment steps a usable policy in ``checkpoints/`` (``policy.zip`` and its
     JSON normalisation); every ``validate_every`` steps a validation, the best so far in ``best/``
     (fewest falls, then the longest mean distance). ``before``: steps of the policy trained on."""
@@ -157,15 +199,23 @@ def _checkpoint_callback(out: Path, every: int, validate_every: int, venv, valid
             print(f"validation at {self.num_timesteps} steps: {falls}/{episodes} falls, {distance:.1f} m", flush=True)
             if self.best is None or (falls, -distance) < (self.best[0], -self.best[1]):
                 self.best = (falls, distance)
-                save_policy(self.model, venv, out / "best", info | {"validation_falls": falls,
-                                                                    "validation_episodes": episodes,
-                                                                    "validation_distance_m": distance})
+                save_policy(
+                    self.model,
+                    venv,
+                    out / "best",
+                    info
+                    | {"validation_falls": falls, "validation_episodes": episodes, "validation_distance_m": distance},
+                )
 
         def _on_step(self) -> bool:
             if self.num_timesteps >= self.next:
                 self.next += every
-                save_policy(self.model, venv, out / "checkpoints" / f"step_{before + self.num_timesteps}",
-                            {"timesteps": before + self.num_timesteps})
+                save_policy(
+                    self.model,
+                    venv,
+                    out / "checkpoints" / f"step_{before + self.num_timesteps}",
+                    {"timesteps": before + self.num_timesteps},
+                )
             if self.num_timesteps >= self.next_validation:
                 self.next_validation += validate_every
                 self.validate({"timesteps": before + self.num_timesteps})
@@ -177,8 +227,13 @@ def _checkpoint_callback(out: Path, every: int, validate_every: int, venv, valid
 def save_policy(model, venv, out: Path, info: dict) -> None:
     out.mkdir(parents=True, exist_ok=True)
     atomic.write_with(out / "policy.zip", lambda tmp: model.save(str(tmp)))
-    stats = {"mean": venv.obs_rms.mean.tolist(), "var": venv.obs_rms.var.tolist(), "clip_obs": venv.clip_obs,
-             "epsilon": venv.epsilon, "info": info}
+    stats = {
+        "mean": venv.obs_rms.mean.tolist(),
+        "var": venv.obs_rms.var.tolist(),
+        "clip_obs": venv.clip_obs,
+        "epsilon": venv.epsilon,
+        "info": info,
+    }
     atomic.write_text(out / "vecnormalize.json", json.dumps(stats))
 
 
@@ -241,25 +296,48 @@ def rollout(policy: Policy, env: WalkTrackEnv, seconds: float, seed: int = 0) ->
             break
     t = len(joints) / CONTROL_HZ
     distance = float(root[-1][0]) if root else 0.0
-    return {"fell": fell, "seconds": t, "distance_m": distance, "speed_mps": distance / max(t, 1e-9),
-            "tracking_rmse_rad": float(np.sqrt(np.mean(sq))) if sq else float("nan"),
-            "motion": Motion(np.array(joints), CONTROL_HZ, "walk (executed)", {"root": np.array(root).tolist()})}
+    return {
+        "fell": fell,
+        "seconds": t,
+        "distance_m": distance,
+        "speed_mps": distance / max(t, 1e-9),
+        "tracking_rmse_rad": float(np.sqrt(np.mean(sq))) if sq else float("nan"),
+        "motion": Motion(np.array(joints), CONTROL_HZ, "walk (executed)", {"root": np.array(root).tolist()}),
+    }
 
 
-def evaluate_walk(policy: Policy, episodes: int = 20, seconds: float = 20.0, randomize: bool = False,
-                  reference: Motion | None = None, obs_noise: float = 0.0, motor_strength: dict | None = None,
-                  seed: int = 0) -> dict:
+def evaluate_walk(
+    policy: Policy,
+    episodes: int = 20,
+    seconds: float = 20.0,
+    randomize: bool = False,
+    reference: Motion | None = None,
+    obs_noise: float = 0.0,
+    motor_strength: dict | None = None,
+    seed: int = 0,
+) -> dict:
     # the benchmark tracks one fixed walk (the pool's first) unless told which
-    env = WalkTrackEnv(reference or default_reference(), randomize=randomize, obs_noise=obs_noise,
-                       episode_seconds=seconds, motor_strength=motor_strength)
+    env = WalkTrackEnv(
+        reference or default_reference(),
+        randomize=randomize,
+        obs_noise=obs_noise,
+        episode_seconds=seconds,
+        motor_strength=motor_strength,
+    )
     try:
         runs = [rollout(policy, env, seconds, seed=seed + i) for i in range(episodes)]
     finally:
         env.close()
     falls = sum(r["fell"] for r in runs)
-    return {"episodes": episodes, "falls": falls, "fall_rate": falls / episodes,
-            "mean_distance_m": float(np.mean([r["distance_m"] for r in runs])),
-            "mean_speed_mps": float(np.mean([r["speed_mps"] for r in runs])),
-            "tracking_rmse_rad": float(np.mean([r["tracking_rmse_rad"] for r in runs])),
-            "randomize": randomize, "obs_noise": obs_noise, "motor_strength": motor_strength or {},
-            "seconds": seconds}
+    return {
+        "episodes": episodes,
+        "falls": falls,
+        "fall_rate": falls / episodes,
+        "mean_distance_m": float(np.mean([r["distance_m"] for r in runs])),
+        "mean_speed_mps": float(np.mean([r["speed_mps"] for r in runs])),
+        "tracking_rmse_rad": float(np.mean([r["tracking_rmse_rad"] for r in runs])),
+        "randomize": randomize,
+        "obs_noise": obs_noise,
+        "motor_strength": motor_strength or {},
+        "seconds": seconds,
+    }

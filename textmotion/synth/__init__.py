@@ -24,22 +24,37 @@ from .timeline import Timeline, rest_pose
 
 FPS = 50.0
 
-SPEED_WORDS = {"slow": ["slowly", "in slow motion", "very slowly", "gently and slowly", "nice and slow", "at a slow pace"],
-               "fast": ["quickly", "fast", "rapidly", "with speed", "as fast as you can", "at a quick pace"]}
-COUNT_WORDS = {1: ["once", "one time", "1 time", "just once"],
-               2: ["twice", "two times", "2 times", "a couple of times"],
-               3: ["three times", "thrice", "3 times"], 4: ["four times", "4 times"], 5: ["five times", "5 times"]}
-NUMBER_WORDS = {1: ["one", "a single"], 2: ["two", "2", "a couple of"], 3: ["three", "3"], 4: ["four", "4"],
-                5: ["five", "5"]}
+SPEED_WORDS = {
+    "slow": ["slowly", "in slow motion", "very slowly", "gently and slowly", "nice and slow", "at a slow pace"],
+    "fast": ["quickly", "fast", "rapidly", "with speed", "as fast as you can", "at a quick pace"],
+}
+COUNT_WORDS = {
+    1: ["once", "one time", "1 time", "just once"],
+    2: ["twice", "two times", "2 times", "a couple of times"],
+    3: ["three times", "thrice", "3 times"],
+    4: ["four times", "4 times"],
+    5: ["five times", "5 times"],
+}
+NUMBER_WORDS = {
+    1: ["one", "a single"],
+    2: ["two", "2", "a couple of"],
+    3: ["three", "3"],
+    4: ["four", "4"],
+    5: ["five", "5"],
+}
 UNCOUNTED_WORDS = ["a few times", "several times", "repeatedly"]  # repetition words that fix no number
 # Noun forms of a count ("do three squats", "throw two jabs with your left hand"): verb, singular,
 # plural and, for kinds with a side, how the side is said.
 NOUNS = {
-    "squat": [("do", "squat", "squats", "")], "jump": [("do", "jump", "jumps", ""), ("do", "hop", "hops", "")],
-    "nod": [("give", "nod", "nods", ""), ("do", "nod", "nods", "")], "clap": [("give", "clap", "claps", "")],
-    "wave": [("give", "wave", "waves", " with {hand}")], "kick": [("do", "kick", "kicks", " with {leg}")],
+    "squat": [("do", "squat", "squats", "")],
+    "jump": [("do", "jump", "jumps", ""), ("do", "hop", "hops", "")],
+    "nod": [("give", "nod", "nods", ""), ("do", "nod", "nods", "")],
+    "clap": [("give", "clap", "claps", "")],
+    "wave": [("give", "wave", "waves", " with {hand}")],
+    "kick": [("do", "kick", "kicks", " with {leg}")],
     "punch": [("throw", "punch", "punches", " with {hand}"), ("throw", "jab", "jabs", " with {hand}")],
-    "bow": [("take", "bow", "bows", ""), ("do", "bow", "bows", "")], "stomp": [("do", "stomp", "stomps", " with {foot}")],
+    "bow": [("take", "bow", "bows", ""), ("do", "bow", "bows", "")],
+    "stomp": [("do", "stomp", "stomps", " with {foot}")],
     "step": [("take", "step", "steps", " forward, leading with {foot}")],
     "bicep_curl": [("do", "bicep curl", "bicep curls", " with {arm}"), ("do", "curl", "curls", " with {arm}")],
     "tap_foot": [("do", "foot tap", "foot taps", " with {foot}"), ("give", "tap", "taps", " of {foot}")],
@@ -48,9 +63,33 @@ NOUNS = {
 }
 NOUN_SHARE = 0.35  # of the captions that name a count
 # The frames of a request; a question frame ends in "?".
-PREFIXES = ["", "", "", "", "", "", "please ", "can you ", "could you ", "now ", "robot, ", "go ahead and ",
-            "i want you to ", "i'd like you to ", "okay, ", "hey robot, ", "would you ", "try to ", "next, ",
-            "alright, ", "show me how you ", "you should ", "will you ", "let's see you ", "ok, now "]
+PREFIXES = [
+    "",
+    "",
+    "",
+    "",
+    "",
+    "",
+    "please ",
+    "can you ",
+    "could you ",
+    "now ",
+    "robot, ",
+    "go ahead and ",
+    "i want you to ",
+    "i'd like you to ",
+    "okay, ",
+    "hey robot, ",
+    "would you ",
+    "try to ",
+    "next, ",
+    "alright, ",
+    "show me how you ",
+    "you should ",
+    "will you ",
+    "let's see you ",
+    "ok, now ",
+]
 QUESTIONS = {"can you ", "could you ", "would you ", "will you "}
 FRAMED = ("robot", "please", "can you", "could you", "i want", "go ahead", "i'd like", "okay", "ok", "now ", "hey")
 SUFFIXES = ["", "", "", "", "", " please", " now", " for me", ", please", " right now", "!", "."]
@@ -60,8 +99,13 @@ def side_phrases(side: str | None) -> dict[str, str]:
     if side == "both":
         return {"side": "both", "arm": "both arms", "hand": "both hands", "leg": "both legs", "foot": "both feet"}
     s = side or ""
-    return {"side": s, "arm": f"your {s} arm", "hand": f"your {s} hand", "leg": f"your {s} leg",
-            "foot": f"your {s} foot"}
+    return {
+        "side": s,
+        "arm": f"your {s} arm",
+        "hand": f"your {s} hand",
+        "leg": f"your {s} leg",
+        "foot": f"your {s} foot",
+    }
 
 
 def names_side(template: str) -> bool:
@@ -110,7 +154,7 @@ def caption(kind: Kind, template: int, tags: dict, rng: np.random.Generator) -> 
     if tags.get("size"):
         words.append(str(rng.choice(kind.sizes[tags["size"]])))
     rng.shuffle(words)
-    body = " ".join([text.rstrip("?")] + words)
+    body = " ".join([text.rstrip("?"), *words])
     prefix, suffix = str(rng.choice(PREFIXES)), str(rng.choice(SUFFIXES))
     if text.startswith(FRAMED):  # the template has its own frame ("robot, wave", "can you nod?")
         prefix = ""
@@ -137,8 +181,15 @@ def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifie
         count = int(rng.choice(k.counts) if count_named else rng.integers(k.default_count[0], k.default_count[1] + 1))
     speed = modifiers.get("speed", rng.choice(k.speeds) if k.speeds and rng.random() < 0.3 else None)
     size = modifiers.get("size", rng.choice(sorted(k.sizes)) if k.sizes and rng.random() < 0.3 else None)
-    return {"kind": k.name, "side": None if side is None else str(side), "count": count, "count_named": count_named,
-            "speed": None if speed is None else str(speed), "size": None if size is None else str(size), "split": split}
+    return {
+        "kind": k.name,
+        "side": None if side is None else str(side),
+        "count": count,
+        "count_named": count_named,
+        "speed": None if speed is None else str(speed),
+        "size": None if size is None else str(size),
+        "split": split,
+    }
 
 
 def captions(k: Kind, tags: dict, rng: np.random.Generator, num: int) -> tuple[list[str], list[int]]:
@@ -148,8 +199,14 @@ def captions(k: Kind, tags: dict, rng: np.random.Generator, num: int) -> tuple[l
     return [caption(k, i, tags, rng) for i in chosen], chosen
 
 
-def sample_clip(rng: np.random.Generator, kind: str | None = None, split: str = "train",
-                num_captions: int = 3, fps: float = FPS, **modifiers) -> Clip:
+def sample_clip(
+    rng: np.random.Generator,
+    kind: str | None = None,
+    split: str = "train",
+    num_captions: int = 3,
+    fps: float = FPS,
+    **modifiers,
+) -> Clip:
     """Draw one clip. ``modifiers`` (side, count, speed, size) fix what would otherwise be random;
     a count given here is named in the captions."""
     k = KINDS[kind] if kind else KINDS[str(rng.choice(sorted(KINDS)))]
@@ -190,9 +247,17 @@ def _write_range(args: tuple[str, int, int, int, float, float, bool]) -> list[st
     return write_part(out, start, clips, shard)  # one shard per job when sharded
 
 
-def write_dataset(out: str | Path, num: int, seed: int = 0, heldout_share: float = 0.1,
-                  fps: float = FPS, workers: int | None = None, progress: bool = True,
-                  shard_size: int | None = None, mode: str = "new") -> Path:
+def write_dataset(
+    out: str | Path,
+    num: int,
+    seed: int = 0,
+    heldout_share: float = 0.1,
+    fps: float = FPS,
+    workers: int | None = None,
+    progress: bool = True,
+    shard_size: int | None = None,
+    mode: str = "new",
+) -> Path:
     """Write ``num`` clips and their ``manifest.jsonl`` into ``out``: one file per clip, or shards
     of ``shard_size`` clips. Clip i depends only on (seed, i), so the result is the same whatever
     the number of workers; ``mode="append"`` adds clips n .. n+num-1 to a dataset of n clips
@@ -205,15 +270,17 @@ def write_dataset(out: str | Path, num: int, seed: int = 0, heldout_share: float
     workers = workers or min(os.cpu_count() or 1, 8)
     chunk = shard_size or 250
     first = len(lines)
-    jobs = [(str(out), seed, s, min(s + chunk, first + num), heldout_share, fps, bool(shard_size))
-            for s in range(first, first + num, chunk)]
+    jobs = [
+        (str(out), seed, s, min(s + chunk, first + num), heldout_share, fps, bool(shard_size))
+        for s in range(first, first + num, chunk)
+    ]
     with tqdm(total=num, desc="synth", unit="clip", disable=not progress) as bar:
         if workers == 1:
             results = map(_write_range, jobs)
         else:
             pool = ProcessPoolExecutor(workers)
             results = pool.map(_write_range, jobs)
-        for job, part in zip(jobs, results):
+        for job, part in zip(jobs, results, strict=False):
             lines.extend(part)
             bar.update(job[3] - job[2])
         if workers != 1:
@@ -222,4 +289,4 @@ def write_dataset(out: str | Path, num: int, seed: int = 0, heldout_share: float
     return out
 
 
-__all__ = ["KINDS", "Clip", "sample_clip", "draw_tags", "captions", "write_dataset", "caption", "template_pool", "FPS"]
+__all__ = ["FPS", "KINDS", "Clip", "caption", "captions", "draw_tags", "sample_clip", "template_pool", "write_dataset"]

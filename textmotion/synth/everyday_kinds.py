@@ -28,8 +28,14 @@ def _arms_down(p: Params, sides=ARM_SIDES) -> dict[str, float]:
 
 
 def _legs_straight(p: Params) -> dict[str, float]:
-    return {"l_hip_pitch": 0.0, "r_hip_pitch": 0.0, "l_knee_pitch": p.u(0.03, 0.08), "r_knee_pitch": p.u(0.03, 0.08),
-            "l_ankle_pitch": 0.0, "r_ankle_pitch": 0.0}
+    return {
+        "l_hip_pitch": 0.0,
+        "r_hip_pitch": 0.0,
+        "l_knee_pitch": p.u(0.03, 0.08),
+        "r_knee_pitch": p.u(0.03, 0.08),
+        "l_ankle_pitch": 0.0,
+        "r_ankle_pitch": 0.0,
+    }
 
 
 def _maybe_return(tl: Timeline, p: Params, share: float, duration: tuple[float, float], **pose: float) -> None:
@@ -41,11 +47,12 @@ def _maybe_return(tl: Timeline, p: Params, share: float, duration: tuple[float, 
 
 # -- legs and whole body --------------------------------------------------------------------------
 
+
 @kind("run", default_count=(6, 9), speeds=("fast",), sizes={"small": ["lightly"], "big": ["with high knees", "hard"]})
 def _run(tl: Timeline, p: Params) -> None:
     """Run in place: each leg's knee folds up and comes down within one stride, the two legs half a
     stride apart, elbows bent at about 90 degrees pumping opposite to the legs."""
-    period = p.u(0.58, 0.7) * p.speed_factor ** 0.3  # a fast run shortens the stride's time a little
+    period = p.u(0.58, 0.7) * p.speed_factor**0.3  # a fast run shortens the stride's time a little
     knee_up = p.u(1.6, 1.85) if p.size == "big" else p.u(1.3, 1.6)
     hip_front = p.u(0.6, 0.75) if p.size == "big" else p.u(0.4, 0.6)
     elbow = p.u(1.2, 1.6)
@@ -56,9 +63,18 @@ def _run(tl: Timeline, p: Params) -> None:
             hip, knee, ankle = _leg(side)
             sp = _arm(_other(side))[0]
             t = t0 + (i + offset) * period
-            tl.key(t + period / 2, **{hip: hip_front + p.u(-0.05, 0.05), knee: knee_up + p.u(-0.05, 0.05),
-                                      ankle: p.u(-0.1, 0.1), sp: -p.u(0.5, 0.7)})
-            tl.key(t + period, **{hip: -p.u(0.1, 0.2), knee: p.u(0.1, 0.25), ankle: p.u(-0.2, -0.05), sp: p.u(0.2, 0.4)})
+            tl.key(
+                t + period / 2,
+                **{
+                    hip: hip_front + p.u(-0.05, 0.05),
+                    knee: knee_up + p.u(-0.05, 0.05),
+                    ankle: p.u(-0.1, 0.1),
+                    sp: -p.u(0.5, 0.7),
+                },
+            )
+            tl.key(
+                t + period, **{hip: -p.u(0.1, 0.2), knee: p.u(0.1, 0.25), ankle: p.u(-0.2, -0.05), sp: p.u(0.2, 0.4)}
+            )
     tl.t = t0 + (p.count + 0.5) * period
     tl.move(p.u(0.3, 0.4), **_legs_straight(p), l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
     tl.hold(p.u(0.05, 0.15))
@@ -103,14 +119,22 @@ def _lunge(tl: Timeline, p: Params) -> None:
     depth = p.u(1.0, 1.15) if p.size == "big" else p.u(0.8, 1.0)
     knee = depth + p.u(0.1, 0.3)
     tl.hold(p.u(0.2, 0.5))
-    tl.move(p.dur(0.9, 1.3), **{fh: depth, fk: knee, fa: min(knee - depth, 0.45), bh: -p.u(0.2, 0.35),
-                                bk: p.u(0.65, 0.95), ba: -p.u(0.2, 0.35)})
+    tl.move(
+        p.dur(0.9, 1.3),
+        **{
+            fh: depth,
+            fk: knee,
+            fa: min(knee - depth, 0.45),
+            bh: -p.u(0.2, 0.35),
+            bk: p.u(0.65, 0.95),
+            ba: -p.u(0.2, 0.35),
+        },
+    )
     tl.hold(p.u(1.0, 2.0))
     _maybe_return(tl, p, 0.6, (0.9, 1.2), **_legs_straight(p))
 
 
-@kind("stomp", sides=ARM_SIDES, counts=REPS, default_count=(1, 3), speeds=("slow",),
-      sizes={"big": ["hard", "loudly"]})
+@kind("stomp", sides=ARM_SIDES, counts=REPS, default_count=(1, 3), speeds=("slow",), sizes={"big": ["hard", "loudly"]})
 def _stomp(tl: Timeline, p: Params) -> None:
     hip, knee, ankle = _leg(p.side)
     tl.hold(p.u(0.2, 0.4))
@@ -138,8 +162,9 @@ def _tap_foot(tl: Timeline, p: Params) -> None:
 def _tiptoe(tl: Timeline, p: Params) -> None:
     rise = p.u(-0.6, -0.5) if p.size == "big" else p.u(-0.5, -0.36)
     tl.hold(p.u(0.2, 0.4))
-    tl.move(p.dur(0.6, 0.9), l_ankle_pitch=rise, r_ankle_pitch=rise, l_knee_pitch=p.u(0.0, 0.1),
-            r_knee_pitch=p.u(0.0, 0.1))
+    tl.move(
+        p.dur(0.6, 0.9), l_ankle_pitch=rise, r_ankle_pitch=rise, l_knee_pitch=p.u(0.0, 0.1), r_knee_pitch=p.u(0.0, 0.1)
+    )
     tl.hold(p.u(1.5, 2.8))
     _maybe_return(tl, p, 0.4, (0.5, 0.8), l_ankle_pitch=0.0, r_ankle_pitch=0.0)
 
@@ -152,9 +177,18 @@ def _touch_toes(tl: Timeline, p: Params) -> None:
     for _ in range(p.count):
         hip = p.u(1.15, 1.19) if p.size == "big" else p.u(1.1, 1.19)
         reach = p.u(-1.6, -1.2)
-        tl.move(p.dur(0.9, 1.3), l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=p.u(0.05, 0.25),
-                r_knee_pitch=p.u(0.05, 0.25), l_ankle_pitch=-p.u(0.1, 0.2), r_ankle_pitch=-p.u(0.1, 0.2),
-                l_shoulder_pitch=reach, r_shoulder_pitch=reach, neck_pitch=p.u(0.2, 0.5))
+        tl.move(
+            p.dur(0.9, 1.3),
+            l_hip_pitch=hip,
+            r_hip_pitch=hip,
+            l_knee_pitch=p.u(0.05, 0.25),
+            r_knee_pitch=p.u(0.05, 0.25),
+            l_ankle_pitch=-p.u(0.1, 0.2),
+            r_ankle_pitch=-p.u(0.1, 0.2),
+            l_shoulder_pitch=reach,
+            r_shoulder_pitch=reach,
+            neck_pitch=p.u(0.2, 0.5),
+        )
         tl.hold(p.u(1.0, 1.6))
         tl.move(p.dur(0.9, 1.3), **_legs_straight(p), l_shoulder_pitch=0.0, r_shoulder_pitch=0.0, neck_pitch=0.0)
         tl.hold(p.u(0.1, 0.3))
@@ -167,13 +201,21 @@ def _bounce(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
     for _ in range(p.count):
         k = depth + p.u(-0.02, 0.02)
-        tl.move(p.dur(0.2, 0.3), l_knee_pitch=k, r_knee_pitch=k, l_hip_pitch=k / 2, r_hip_pitch=k / 2,
-                l_ankle_pitch=k / 2, r_ankle_pitch=k / 2)
+        tl.move(
+            p.dur(0.2, 0.3),
+            l_knee_pitch=k,
+            r_knee_pitch=k,
+            l_hip_pitch=k / 2,
+            r_hip_pitch=k / 2,
+            l_ankle_pitch=k / 2,
+            r_ankle_pitch=k / 2,
+        )
         tl.move(p.dur(0.2, 0.3), **_legs_straight(p))
     tl.hold(p.u(0.1, 0.3))
 
 
 # -- arms ---------------------------------------------------------------------------------------
+
 
 @kind("salute", sides=ARM_SIDES, speeds=("fast",), unnamed_side="right")
 def _salute(tl: Timeline, p: Params) -> None:
@@ -202,8 +244,14 @@ def _scratch_head(tl: Timeline, p: Params) -> None:
     _maybe_return(tl, p, 0.5, (0.5, 0.8), **_arms_down(p, [p.side]))
 
 
-def _hold_arms(tl: Timeline, p: Params, pitch: tuple[float, float], elbow: tuple[float, float],
-               yaw_in: tuple[float, float], back: float) -> None:
+def _hold_arms(
+    tl: Timeline,
+    p: Params,
+    pitch: tuple[float, float],
+    elbow: tuple[float, float],
+    yaw_in: tuple[float, float],
+    back: float,
+) -> None:
     """Both arms into a pose (shoulder pitch, elbow, forearms turned in by ``yaw_in``), held, and
     back to rest in ``back`` of the clips."""
     tl.hold(p.u(0.2, 0.4))
@@ -222,8 +270,14 @@ def _cross_arms(tl: Timeline, p: Params) -> None:
     _hold_arms(tl, p, pitch=(-0.75, -0.45), elbow=(1.9, 2.2), yaw_in=(0.45, 0.7), back=0.3)
 
 
-@kind("throw", sides=ARM_SIDES, counts=REPS, default_count=(1, 2), speeds=("slow",),
-      sizes={"big": ["hard", "as far as you can"]})
+@kind(
+    "throw",
+    sides=ARM_SIDES,
+    counts=REPS,
+    default_count=(1, 2),
+    speeds=("slow",),
+    sizes={"big": ["hard", "as far as you can"]},
+)
 def _throw(tl: Timeline, p: Params) -> None:
     """Overarm: wind up with the arm high and the elbow bent, whip it forward and down as the
     elbow straightens (the release), follow through, come back."""
@@ -276,8 +330,13 @@ def _swim(tl: Timeline, p: Params) -> None:
     top, back = p.u(-1.97, -1.85), p.u(0.45, 0.6)
     half = p.dur(0.65, 0.8)
     tl.hold(p.u(0.1, 0.3))
-    tl.move(p.dur(0.6, 0.8), l_shoulder_pitch=top, r_shoulder_pitch=back, l_elbow_pitch=p.u(0.1, 0.3),
-            r_elbow_pitch=p.u(0.3, 0.6))
+    tl.move(
+        p.dur(0.6, 0.8),
+        l_shoulder_pitch=top,
+        r_shoulder_pitch=back,
+        l_elbow_pitch=p.u(0.1, 0.3),
+        r_elbow_pitch=p.u(0.3, 0.6),
+    )
     for i in range(2 * p.count):
         up, down = ("right", "left") if i % 2 == 0 else ("left", "right")
         start = tl.t
@@ -294,15 +353,25 @@ def _row(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
     for _ in range(p.count):
         reach, lean, bend = p.u(-1.45, -1.2), p.u(0.4, 0.55), p.u(0.2, 0.3)
-        catch = {"l_shoulder_pitch": reach, "r_shoulder_pitch": reach, "l_elbow_pitch": p.u(0.1, 0.3),
-                 "r_elbow_pitch": p.u(0.1, 0.3)}
+        catch = {
+            "l_shoulder_pitch": reach,
+            "r_shoulder_pitch": reach,
+            "l_elbow_pitch": p.u(0.1, 0.3),
+            "r_elbow_pitch": p.u(0.1, 0.3),
+        }
         for side in ARM_SIDES:
             hip, knee, ankle = _leg(side)
             catch.update({hip: lean, knee: bend, ankle: bend - lean})
         tl.move(p.dur(0.6, 0.9), **catch)
         pull = p.u(1.6, 1.9)
-        tl.move(p.dur(0.6, 0.9), l_shoulder_pitch=p.u(-0.35, -0.1), r_shoulder_pitch=p.u(-0.35, -0.1),
-                l_elbow_pitch=pull, r_elbow_pitch=pull, **_legs_straight(p))
+        tl.move(
+            p.dur(0.6, 0.9),
+            l_shoulder_pitch=p.u(-0.35, -0.1),
+            r_shoulder_pitch=p.u(-0.35, -0.1),
+            l_elbow_pitch=pull,
+            r_elbow_pitch=pull,
+            **_legs_straight(p),
+        )
     tl.move(p.dur(0.5, 0.7), **_arms_down(p))
     tl.hold(p.u(0.1, 0.3))
 
@@ -332,8 +401,12 @@ def _bicep_curl(tl: Timeline, p: Params) -> None:
 def _push(tl: Timeline, p: Params) -> None:
     """Both hands from the chest straight forward, arms together, the legs still."""
     tl.hold(p.u(0.1, 0.3))
-    chest = {"l_shoulder_pitch": p.u(-0.9, -0.7), "r_shoulder_pitch": p.u(-0.9, -0.7),
-             "l_elbow_pitch": p.u(1.6, 1.9), "r_elbow_pitch": p.u(1.6, 1.9)}
+    chest = {
+        "l_shoulder_pitch": p.u(-0.9, -0.7),
+        "r_shoulder_pitch": p.u(-0.9, -0.7),
+        "l_elbow_pitch": p.u(1.6, 1.9),
+        "r_elbow_pitch": p.u(1.6, 1.9),
+    }
     tl.move(p.dur(0.5, 0.7), **chest)
     for _ in range(p.count):
         tl.hold(p.u(0.1, 0.25))

@@ -61,12 +61,14 @@ KINDS: dict[str, Kind] = {}
 
 def kind(name: str, **options) -> Callable:
     """Register a kind's program; its caption templates are ``phrasings.TEMPLATES[name]``."""
+
     def register(program: Callable[[Timeline, Params], None]) -> Callable:
         templates = TEMPLATES[name]
         if len(templates) < MIN_TEMPLATES:
             raise ValueError(f"kind {name!r} needs at least {MIN_TEMPLATES} caption templates, has {len(templates)}")
         KINDS[name] = Kind(name, program, templates, **options)
         return program
+
     return register
 
 
@@ -96,7 +98,13 @@ ARM_SIDES = ("left", "right")
 REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
 
 
-@kind("wave", sides=ARM_SIDES, counts=REPS, default_count=(2, 4), sizes={"small": ["slightly", "a little"], "big": ["big", "enthusiastically"]})
+@kind(
+    "wave",
+    sides=ARM_SIDES,
+    counts=REPS,
+    default_count=(2, 4),
+    sizes={"small": ["slightly", "a little"], "big": ["big", "enthusiastically"]},
+)
 def _wave(tl: Timeline, p: Params) -> None:
     sp, sy, el = _arm(p.side)
     amp = {"small": (0.2, 0.26), None: (0.3, 0.45), "big": (0.5, 0.6)}[p.size]
@@ -208,22 +216,35 @@ def _punch(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("swing_arms", counts=(2, 3, 4), default_count=(2, 4), sizes={"small": ["slightly", "gently"], "big": ["big", "as far as you can"]})
+@kind(
+    "swing_arms",
+    counts=(2, 3, 4),
+    default_count=(2, 4),
+    sizes={"small": ["slightly", "gently"], "big": ["big", "as far as you can"]},
+)
 def _swing_arms(tl: Timeline, p: Params) -> None:
     amp = {"small": (0.35, 0.45), None: (0.5, 0.8), "big": (0.9, 1.1)}[p.size]
     a = p.u(*amp)
     tl.hold(p.u(0.1, 0.3))
-    for i in range(p.count):
+    for _i in range(p.count):
         for sign in (1, -1):
-            tl.move(p.dur(0.35, 0.5), l_shoulder_pitch=-sign * a, r_shoulder_pitch=sign * a,
-                    l_elbow_pitch=p.u(0.1, 0.4), r_elbow_pitch=p.u(0.1, 0.4))
+            tl.move(
+                p.dur(0.35, 0.5),
+                l_shoulder_pitch=-sign * a,
+                r_shoulder_pitch=sign * a,
+                l_elbow_pitch=p.u(0.1, 0.4),
+                r_elbow_pitch=p.u(0.1, 0.4),
+            )
     tl.move(p.dur(0.35, 0.5), l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
     tl.hold(p.u(0.1, 0.3))
 
 
 # -- leg kinds ---------------------------------------------------------------------------------
 
-def _gait(tl: Timeline, p: Params, hip: tuple[float, float], knee: tuple[float, float], arm: float, half: float) -> None:
+
+def _gait(
+    tl: Timeline, p: Params, hip: tuple[float, float], knee: tuple[float, float], arm: float, half: float
+) -> None:
     """Walk or march in place: the hips alternate, each knee bends as its leg swings forward,
     each arm swings with the opposite leg. Keys sit where each joint turns (zero velocity)."""
     (hip_back, hip_front), (knee_stance, knee_swing) = hip, knee
@@ -237,13 +258,28 @@ def _gait(tl: Timeline, p: Params, hip: tuple[float, float], knee: tuple[float, 
         hf, kf, _ = _leg(front)
         hb, kb, _ = _leg(back)
         tl.key(t + half / 2, **{kf: knee_swing + p.u(-0.05, 0.05)})  # mid-swing: knee at its peak
-        tl.key(t + half, **{hf: hip_front + p.u(-0.05, 0.05), hb: hip_back + p.u(-0.03, 0.03),
-                            kf: knee_stance, kb: knee_stance,
-                            _arm(back)[0]: -arm, _arm(front)[0]: arm * 0.5})
+        tl.key(
+            t + half,
+            **{
+                hf: hip_front + p.u(-0.05, 0.05),
+                hb: hip_back + p.u(-0.03, 0.03),
+                kf: knee_stance,
+                kb: knee_stance,
+                _arm(back)[0]: -arm,
+                _arm(front)[0]: arm * 0.5,
+            },
+        )
         t += half
     tl.t = t
-    tl.move(p.dur(0.4, 0.6), l_hip_pitch=0.0, r_hip_pitch=0.0, l_knee_pitch=0.05, r_knee_pitch=0.05,
-            l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
+    tl.move(
+        p.dur(0.4, 0.6),
+        l_hip_pitch=0.0,
+        r_hip_pitch=0.0,
+        l_knee_pitch=0.05,
+        r_knee_pitch=0.05,
+        l_shoulder_pitch=0.0,
+        r_shoulder_pitch=0.0,
+    )
     tl.hold(p.u(0.1, 0.3))
 
 
@@ -251,14 +287,26 @@ def _gait(tl: Timeline, p: Params, hip: tuple[float, float], knee: tuple[float, 
 def _walk(tl: Timeline, p: Params) -> None:
     reach = {"small": (0.25, 0.3), None: (0.3, 0.45), "big": (0.5, 0.6)}[p.size]
     front = p.u(*reach)
-    _gait(tl, p, hip=(-p.u(0.17, 0.25), front), knee=(p.u(0.05, 0.15), p.u(0.55, 0.9)),
-          arm=p.u(0.3, 0.5), half=p.dur(0.45, 0.6))
+    _gait(
+        tl,
+        p,
+        hip=(-p.u(0.17, 0.25), front),
+        knee=(p.u(0.05, 0.15), p.u(0.55, 0.9)),
+        arm=p.u(0.3, 0.5),
+        half=p.dur(0.45, 0.6),
+    )
 
 
 @kind("march", default_count=(3, 4))
 def _march(tl: Timeline, p: Params) -> None:
-    _gait(tl, p, hip=(p.u(-0.05, 0.05), p.u(0.95, 1.15)), knee=(p.u(0.05, 0.15), p.u(1.2, 1.4)),
-          arm=p.u(0.7, 0.9), half=p.dur(0.5, 0.65))
+    _gait(
+        tl,
+        p,
+        hip=(p.u(-0.05, 0.05), p.u(0.95, 1.15)),
+        knee=(p.u(0.05, 0.15), p.u(1.2, 1.4)),
+        arm=p.u(0.7, 0.9),
+        half=p.dur(0.5, 0.65),
+    )
 
 
 @kind("squat", counts=REPS, default_count=(1, 2), sizes={"big": ["deep", "as low as you can"]})
@@ -269,12 +317,29 @@ def _squat(tl: Timeline, p: Params) -> None:
         knee = hip + p.u(0.3, 0.45)
         # Feet stay flat: foot pitch = hip - knee + ankle = 0.
         arms = p.u(-1.5, -1.1)
-        tl.move(p.dur(0.8, 1.1), l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=knee, r_knee_pitch=knee,
-                l_ankle_pitch=knee - hip, r_ankle_pitch=knee - hip,
-                l_shoulder_pitch=arms, r_shoulder_pitch=arms)
+        tl.move(
+            p.dur(0.8, 1.1),
+            l_hip_pitch=hip,
+            r_hip_pitch=hip,
+            l_knee_pitch=knee,
+            r_knee_pitch=knee,
+            l_ankle_pitch=knee - hip,
+            r_ankle_pitch=knee - hip,
+            l_shoulder_pitch=arms,
+            r_shoulder_pitch=arms,
+        )
         tl.hold(p.u(0.1, 0.4))
-        tl.move(p.dur(0.8, 1.1), l_hip_pitch=0.0, r_hip_pitch=0.0, l_knee_pitch=0.05, r_knee_pitch=0.05,
-                l_ankle_pitch=0.0, r_ankle_pitch=0.0, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
+        tl.move(
+            p.dur(0.8, 1.1),
+            l_hip_pitch=0.0,
+            r_hip_pitch=0.0,
+            l_knee_pitch=0.05,
+            r_knee_pitch=0.05,
+            l_ankle_pitch=0.0,
+            r_ankle_pitch=0.0,
+            l_shoulder_pitch=0.0,
+            r_shoulder_pitch=0.0,
+        )
         tl.hold(p.u(0.1, 0.3))
 
 
@@ -285,7 +350,9 @@ def _kick(tl: Timeline, p: Params) -> None:
     for _ in range(p.count):
         tl.move(p.dur(0.3, 0.45), **{hip: p.u(0.3, 0.45), knee: p.u(0.9, 1.3)})  # chamber
         top = p.u(1.1, 1.19) if p.size == "big" else p.u(0.95, 1.1)
-        tl.move(0.22 if p.speed == "fast" else p.u(0.26, 0.32), **{hip: top, knee: p.u(0.0, 0.2), ankle: p.u(-0.4, -0.2)})
+        tl.move(
+            0.22 if p.speed == "fast" else p.u(0.26, 0.32), **{hip: top, knee: p.u(0.0, 0.2), ankle: p.u(-0.4, -0.2)}
+        )
         tl.hold(p.u(0.0, 0.15))
         tl.move(p.dur(0.5, 0.7), **{hip: p.u(-0.02, 0.05), knee: 0.05, ankle: 0.0})
         tl.hold(p.u(0.2, 0.5))
@@ -299,8 +366,17 @@ def _step(tl: Timeline, p: Params) -> None:
         hip, knee, ankle = _leg(p.side if i % 2 == 0 else _other(p.side))
         ohip, oknee, oankle = _leg(_other(p.side) if i % 2 == 0 else p.side)
         tl.move(p.dur(0.3, 0.45), **{hip: p.u(0.5, 0.65), knee: p.u(0.4, 0.6)})
-        tl.move(p.dur(0.3, 0.45), **{hip: p.u(0.32, 0.42), knee: p.u(0.05, 0.12), ankle: p.u(0.0, 0.1),
-                                    ohip: -p.u(0.2, 0.3), oknee: p.u(0.05, 0.12), oankle: p.u(0.1, 0.25)})
+        tl.move(
+            p.dur(0.3, 0.45),
+            **{
+                hip: p.u(0.32, 0.42),
+                knee: p.u(0.05, 0.12),
+                ankle: p.u(0.0, 0.1),
+                ohip: -p.u(0.2, 0.3),
+                oknee: p.u(0.05, 0.12),
+                oankle: p.u(0.1, 0.25),
+            },
+        )
         tl.hold(p.u(0.6, 1.5) if i == p.count - 1 else p.u(0.1, 0.3))
 
 
@@ -321,23 +397,57 @@ def _jump(tl: Timeline, p: Params) -> None:
     for _ in range(p.count):
         hip, knee = p.u(0.6, 0.85), p.u(1.0, 1.3)
         arms = p.u(0.3, 0.6)  # arms swing back during the crouch
-        tl.move(p.dur(0.45, 0.65), l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=knee, r_knee_pitch=knee,
-                l_ankle_pitch=min(knee - hip, 0.45), r_ankle_pitch=min(knee - hip, 0.45),
-                l_shoulder_pitch=arms, r_shoulder_pitch=arms)
+        tl.move(
+            p.dur(0.45, 0.65),
+            l_hip_pitch=hip,
+            r_hip_pitch=hip,
+            l_knee_pitch=knee,
+            r_knee_pitch=knee,
+            l_ankle_pitch=min(knee - hip, 0.45),
+            r_ankle_pitch=min(knee - hip, 0.45),
+            l_shoulder_pitch=arms,
+            r_shoulder_pitch=arms,
+        )
         tl.hold(p.dur(0.05, 0.12))
         push = p.u(-0.6, -0.4)
-        tl.move(p.u(0.25, 0.32), l_hip_pitch=0.0, r_hip_pitch=0.0, l_knee_pitch=0.02, r_knee_pitch=0.02,
-                l_ankle_pitch=push, r_ankle_pitch=push, l_shoulder_pitch=-p.u(1.2, 1.8), r_shoulder_pitch=-p.u(1.2, 1.8))
+        tl.move(
+            p.u(0.25, 0.32),
+            l_hip_pitch=0.0,
+            r_hip_pitch=0.0,
+            l_knee_pitch=0.02,
+            r_knee_pitch=0.02,
+            l_ankle_pitch=push,
+            r_ankle_pitch=push,
+            l_shoulder_pitch=-p.u(1.2, 1.8),
+            r_shoulder_pitch=-p.u(1.2, 1.8),
+        )
         tl.hold(p.u(0.1, 0.2))
         land_h, land_k = p.u(0.3, 0.5), p.u(0.5, 0.65)
-        tl.move(p.u(0.22, 0.3), l_hip_pitch=land_h, r_hip_pitch=land_h, l_knee_pitch=land_k, r_knee_pitch=land_k,
-                l_ankle_pitch=land_k - land_h, r_ankle_pitch=land_k - land_h)
-        tl.move(p.dur(0.5, 0.7), l_hip_pitch=0.0, r_hip_pitch=0.0, l_knee_pitch=0.05, r_knee_pitch=0.05,
-                l_ankle_pitch=0.0, r_ankle_pitch=0.0, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
+        tl.move(
+            p.u(0.22, 0.3),
+            l_hip_pitch=land_h,
+            r_hip_pitch=land_h,
+            l_knee_pitch=land_k,
+            r_knee_pitch=land_k,
+            l_ankle_pitch=land_k - land_h,
+            r_ankle_pitch=land_k - land_h,
+        )
+        tl.move(
+            p.dur(0.5, 0.7),
+            l_hip_pitch=0.0,
+            r_hip_pitch=0.0,
+            l_knee_pitch=0.05,
+            r_knee_pitch=0.05,
+            l_ankle_pitch=0.0,
+            r_ankle_pitch=0.0,
+            l_shoulder_pitch=0.0,
+            r_shoulder_pitch=0.0,
+        )
         tl.hold(p.dur(0.15, 0.35))
 
 
 # -- head and torso kinds -----------------------------------------------------------------------
+
 
 @kind("nod", counts=REPS, default_count=(2, 3), sizes={"small": ["slightly", "a little"], "big": ["deeply", "firmly"]})
 def _nod(tl: Timeline, p: Params) -> None:
@@ -350,8 +460,15 @@ def _nod(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.2, 0.5))
 
 
-def _hold_away(tl: Timeline, p: Params, joint: str, sign: int, magnitude: tuple[float, float, float],
-               out: tuple[float, float], back: tuple[float, float]) -> None:
+def _hold_away(
+    tl: Timeline,
+    p: Params,
+    joint: str,
+    sign: int,
+    magnitude: tuple[float, float, float],
+    out: tuple[float, float],
+    back: tuple[float, float],
+) -> None:
     """Move one joint away from rest, hold it there, and (30% of clips) bring it back. ``magnitude``
     is (low, high, big): a big clip draws from [high, big], any other from [low, high]."""
     low, high, big = magnitude
@@ -374,7 +491,9 @@ def _turn(tl: Timeline, p: Params) -> None:
     _hold_away(tl, p, "waist_yaw", 1 if p.side == "left" else -1, (0.45, 0.68, 0.76), (0.6, 1.0), (0.6, 0.9))
 
 
-@kind("twist", counts=(2, 3), default_count=(2, 3), sizes={"small": ["slightly", "gently"], "big": ["as far as you can"]})
+@kind(
+    "twist", counts=(2, 3), default_count=(2, 3), sizes={"small": ["slightly", "gently"], "big": ["as far as you can"]}
+)
 def _twist(tl: Timeline, p: Params) -> None:
     amp = {"small": (0.33, 0.4), None: (0.45, 0.62), "big": (0.66, 0.76)}[p.size]
     a = p.u(*amp)
@@ -393,11 +512,27 @@ def _bow(tl: Timeline, p: Params) -> None:
     for _ in range(p.count):
         hip = p.u(0.7, 0.8) if p.size == "big" else p.u(0.5, 0.7)
         knee = p.u(0.0, 0.12)
-        tl.move(p.dur(0.8, 1.1), l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=knee, r_knee_pitch=knee,
-                l_ankle_pitch=knee - hip, r_ankle_pitch=knee - hip, neck_pitch=p.u(0.3, 0.6))
+        tl.move(
+            p.dur(0.8, 1.1),
+            l_hip_pitch=hip,
+            r_hip_pitch=hip,
+            l_knee_pitch=knee,
+            r_knee_pitch=knee,
+            l_ankle_pitch=knee - hip,
+            r_ankle_pitch=knee - hip,
+            neck_pitch=p.u(0.3, 0.6),
+        )
         tl.hold(p.u(0.8, 1.5))
-        tl.move(p.dur(0.8, 1.1), l_hip_pitch=0.0, r_hip_pitch=0.0, l_knee_pitch=0.05, r_knee_pitch=0.05,
-                l_ankle_pitch=0.0, r_ankle_pitch=0.0, neck_pitch=0.0)
+        tl.move(
+            p.dur(0.8, 1.1),
+            l_hip_pitch=0.0,
+            r_hip_pitch=0.0,
+            l_knee_pitch=0.05,
+            r_knee_pitch=0.05,
+            l_ankle_pitch=0.0,
+            r_ankle_pitch=0.0,
+            neck_pitch=0.0,
+        )
         tl.hold(p.u(0.2, 0.4))
 
 
@@ -405,7 +540,9 @@ def _bow(tl: Timeline, p: Params) -> None:
 def _idle(tl: Timeline, p: Params) -> None:
     # a slight breathing-like sway of the head and arms
     for _ in range(int(p.rng.integers(1, 3))):
-        tl.move(p.u(1.0, 2.0), neck_pitch=p.u(-0.06, 0.06), l_elbow_pitch=p.u(0.05, 0.15), r_elbow_pitch=p.u(0.05, 0.15))
+        tl.move(
+            p.u(1.0, 2.0), neck_pitch=p.u(-0.06, 0.06), l_elbow_pitch=p.u(0.05, 0.15), r_elbow_pitch=p.u(0.05, 0.15)
+        )
     tl.hold(p.u(0.5, 1.5))
 
 
@@ -419,11 +556,22 @@ def _dance(tl: Timeline, p: Params) -> None:
     for _ in range(p.count):
         for sign in (1, -1):
             start, half = tl.t, p.dur(0.35, 0.45)
-            tl.move(half, at=start, waist_yaw=sign * a, l_shoulder_pitch=-sign * arm * 0.8 - 0.55,
-                    r_shoulder_pitch=sign * arm * 0.8 - 0.55, l_elbow_pitch=p.u(1.0, 1.6), r_elbow_pitch=p.u(1.0, 1.6))
-            tl.move(half / 2, at=start, l_knee_pitch=knee, r_knee_pitch=knee, l_hip_pitch=knee / 2, r_hip_pitch=knee / 2)
-            tl.move(half / 2, at=start + half / 2, l_knee_pitch=0.1, r_knee_pitch=0.1, l_hip_pitch=0.05, r_hip_pitch=0.05)
-    tl.move(p.dur(0.4, 0.6), waist_yaw=0.0, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0,
-            l_elbow_pitch=0.1, r_elbow_pitch=0.1)
+            tl.move(
+                half,
+                at=start,
+                waist_yaw=sign * a,
+                l_shoulder_pitch=-sign * arm * 0.8 - 0.55,
+                r_shoulder_pitch=sign * arm * 0.8 - 0.55,
+                l_elbow_pitch=p.u(1.0, 1.6),
+                r_elbow_pitch=p.u(1.0, 1.6),
+            )
+            tl.move(
+                half / 2, at=start, l_knee_pitch=knee, r_knee_pitch=knee, l_hip_pitch=knee / 2, r_hip_pitch=knee / 2
+            )
+            tl.move(
+                half / 2, at=start + half / 2, l_knee_pitch=0.1, r_knee_pitch=0.1, l_hip_pitch=0.05, r_hip_pitch=0.05
+            )
+    tl.move(
+        p.dur(0.4, 0.6), waist_yaw=0.0, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0, l_elbow_pitch=0.1, r_elbow_pitch=0.1
+    )
     tl.hold(p.u(0.1, 0.3))
-

@@ -74,7 +74,7 @@ class Timeline:
     def render(self, fps: float, duration: float | None = None) -> np.ndarray:
         """Joint angles [T, 14] (float32) at ``fps`` up to ``duration`` (default: the cursor)."""
         duration = self.t if duration is None else duration
-        n = max(2, int(round(duration * fps)))
+        n = max(2, round(duration * fps))
         times = np.arange(n) / fps
         out = np.empty((n, NUM_JOINTS), dtype=np.float64)
         for j in range(NUM_JOINTS):
@@ -96,8 +96,10 @@ def rest_pose(rng: np.random.Generator, jitter: float = 0.04) -> np.ndarray:
     for name in ("l_knee_pitch", "r_knee_pitch", "l_elbow_pitch", "r_elbow_pitch"):
         pose[JOINT_INDEX[name]] = abs(pose[JOINT_INDEX[name]]) + 0.05
     for s in "lr":
-        pose[JOINT_INDEX[f"{s}_ankle_pitch"]] = pose[JOINT_INDEX[f"{s}_knee_pitch"]] - pose[JOINT_INDEX[f"{s}_hip_pitch"]]
+        pose[JOINT_INDEX[f"{s}_ankle_pitch"]] = (
+            pose[JOINT_INDEX[f"{s}_knee_pitch"]] - pose[JOINT_INDEX[f"{s}_hip_pitch"]]
+        )
     return np.clip(pose, LOWER, UPPER)
 
 
-__all__ = ["Timeline", "rest_pose", "JOINT_NAMES"]
+__all__ = ["JOINT_NAMES", "Timeline", "rest_pose"]

@@ -48,9 +48,19 @@ class Reading:
             return f"{self.text!r}: refused, {self.why}{nearest}"
         if self.tracks:
             return f"{self.text!r}: at the same time " + "; ".join(
-                f"{t['kind']}{' (' + t['side'] + ')' if t['side'] else ''} on {_parts(t['joints'])}" for t in self.tracks)
-        mods = [m for m in (self.side, f"{self.count} time{'s' if self.count != 1 else ''}" if self.count else None,
-                            self.tempo, self.size) if m]
+                f"{t['kind']}{' (' + t['side'] + ')' if t['side'] else ''} on {_parts(t['joints'])}"
+                for t in self.tracks
+            )
+        mods = [
+            m
+            for m in (
+                self.side,
+                f"{self.count} time{'s' if self.count != 1 else ''}" if self.count else None,
+                self.tempo,
+                self.size,
+            )
+            if m
+        ]
         return f"{self.text!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
 
     def to_dict(self) -> dict:
@@ -73,15 +83,23 @@ class Interpreter:
         from .tracks import TrackConflict, assign_joints, split_tracks
 
         out = []
-        for text, parts in zip(texts, [split_tracks(t) for t in texts]):
+        for text, parts in zip(texts, [split_tracks(t) for t in texts], strict=False):
             if len(parts) == 1:
                 out.append(None)
                 continue
             sub = self._read(parts)
             refused = next((r for r in sub if r.refused), None)
             if refused is not None:
-                out.append(Reading(text, None, refused.confidence, reason=refused.reason, nearest=refused.nearest,
-                                   why=f"{refused.text!r}: {refused.why}"))
+                out.append(
+                    Reading(
+                        text,
+                        None,
+                        refused.confidence,
+                        reason=refused.reason,
+                        nearest=refused.nearest,
+                        why=f"{refused.text!r}: {refused.why}",
+                    )
+                )
                 continue
             try:
                 joints = assign_joints([(r.text, r.kind, r.side) for r in sub])
@@ -89,11 +107,23 @@ class Interpreter:
                 out.append(Reading(text, None, 1.0, reason=CONFLICT, why=str(e)))
                 continue
             first = sub[0]
-            out.append(Reading(text, first.kind, min(r.confidence for r in sub), side=first.side, count=first.count,
-                               tempo=first.tempo, size=first.size, nearest=first.nearest,
-                               tracks=[{"text": r.text, "kind": r.kind, "side": r.side, "joints": j}
-                                       for r, j in zip(sub, joints)]))
-        plain = [t for t, r in zip(texts, out) if r is None]
+            out.append(
+                Reading(
+                    text,
+                    first.kind,
+                    min(r.confidence for r in sub),
+                    side=first.side,
+                    count=first.count,
+                    tempo=first.tempo,
+                    size=first.size,
+                    nearest=first.nearest,
+                    tracks=[
+                        {"text": r.text, "kind": r.kind, "side": r.side, "joints": j}
+                        for r, j in zip(sub, joints, strict=True)
+                    ],
+                )
+            )
+        plain = [t for t, r in zip(texts, out, strict=False) if r is None]
         readings = iter(self._read(plain))
         return [r if r is not None else next(readings) for r in out]
 
@@ -106,7 +136,7 @@ class Interpreter:
         probs = self.classifier.probabilities(pooled)
         n = len(self.classifier.kinds)
         out = []
-        for text, p in zip(texts, probs):
+        for text, p in zip(texts, probs, strict=False):
             order = np.argsort(-p[:n])
             nearest = [self.classifier.kinds[i] for i in order[:NEAREST]]
             refusal = float(p[n:].sum())
@@ -115,9 +145,18 @@ class Interpreter:
                 out.append(Reading(text, None, refusal, reason=reason, nearest=nearest, why=REASONS[reason]))
                 continue
             kind = nearest[0]
-            out.append(Reading(text, kind, float(p[order[0]]), side=words.side(text, self.kinds[kind].sides),
-                               count=words.count(text) if self.kinds[kind].counts else None,
-                               tempo=words.tempo(text), size=words.size(text), nearest=nearest))
+            out.append(
+                Reading(
+                    text,
+                    kind,
+                    float(p[order[0]]),
+                    side=words.side(text, self.kinds[kind].sides),
+                    count=words.count(text) if self.kinds[kind].counts else None,
+                    tempo=words.tempo(text),
+                    size=words.size(text),
+                    nearest=nearest,
+                )
+            )
         return out
 
     def check(self, texts: list[str]) -> list[Reading]:
@@ -126,8 +165,11 @@ class Interpreter:
         for r in readings:
             if r.refused:
                 nearest = f"; nearest actions it knows: {', '.join(r.nearest)}" if r.nearest else ""
-                raise UnknownActionError(f"cannot do {r.text!r}: {r.why}{nearest} "
-                                         "(--force / allow_unknown=True generates anyway)", r.nearest, r.reason)
+                raise UnknownActionError(
+                    f"cannot do {r.text!r}: {r.why}{nearest} (--force / allow_unknown=True generates anyway)",
+                    r.nearest,
+                    r.reason,
+                )
         return readings
 
 

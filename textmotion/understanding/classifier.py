@@ -72,8 +72,10 @@ class KindClassifier(nn.Module):
         from safetensors.torch import save_file
 
         meta = {"labels": json.dumps(self.labels), "info": json.dumps(info)}
-        atomic.write_with(Path(path), lambda tmp: save_file({k: v.contiguous() for k, v in self.state_dict().items()},
-                                                             str(tmp), metadata=meta))
+        atomic.write_with(
+            Path(path),
+            lambda tmp: save_file({k: v.contiguous() for k, v in self.state_dict().items()}, str(tmp), metadata=meta),
+        )
 
     @classmethod
     def load(cls, path: str | Path | None = None, encoder: TextEncoder | None = None) -> tuple[KindClassifier, dict]:
@@ -83,7 +85,7 @@ class KindClassifier(nn.Module):
         try:
             with safe_open(str(path), "pt") as f:
                 meta = f.metadata()
-                state = {k: f.get_tensor(k) for k in f.keys()}
+                state = {k: f.get_tensor(k) for k in f.keys()}  # noqa: SIM118 (safe_open is not iterable)
         except (OSError, RuntimeError, ValueError) as e:
             raise ClassifierError(f"{path}: cannot read the understanding model: {e}") from None
         info = json.loads(meta["info"])
@@ -141,7 +143,10 @@ def fit(encoder: TextEncoder, cfg: FitConfig | None = None, progress: bool = Tru
     missing = len(encoder.uncached(sorted({t for texts, _ in parts.values() for t in texts}))) if progress else 0
     if missing:
         print(f"encoding {missing} prompts (the others are cached)", flush=True)
-    data = {part: (embed(encoder, texts), torch.tensor([labels.index(y) for y in ys])) for part, (texts, ys) in parts.items()}
+    data = {
+        part: (embed(encoder, texts), torch.tensor([labels.index(y) for y in ys]))
+        for part, (texts, ys) in parts.items()
+    }
     x, y = data["train"]
     model = KindClassifier(labels, x.shape[1], cfg.dropout)
     # classes are weighted to count equally: the refusal reasons have far fewer examples than the kinds
@@ -165,22 +170,34 @@ def measure(model: KindClassifier, pooled: np.ndarray, truth: list[str]) -> dict
     """Kind accuracy on action prompts, their refusal rate, and the refusal rate of the others."""
     probs = model.probabilities(pooled)
     refused = _refusal_mass(model, probs) > REFUSE_AT
-    kind_of = [model.kinds[i] for i in probs[:, :len(model.kinds)].argmax(1)]
+    kind_of = [model.kinds[i] for i in probs[:, : len(model.kinds)].argmax(1)]
     positive = np.array([t not in REASONS for t in truth])
     per_kind: dict[str, list[int]] = {}
-    for t, k, r, pos in zip(truth, kind_of, refused, positive):
+    for t, k, r, pos in zip(truth, kind_of, refused, positive, strict=False):
         if pos:
             per_kind.setdefault(t, []).append(int(k == t and not r))
-    return {"positives": int(positive.sum()), "negatives": int((~positive).sum()),
-            "kind_accuracy": float(np.mean([k == t for t, k, p in zip(truth, kind_of, positive) if p])),
-            "positives_refused": float(refused[positive].mean()),
-            "negatives_refused": float(refused[~positive].mean()) if (~positive).any() else None,
-            "per_kind": {k: float(np.mean(v)) for k, v in sorted(per_kind.items())}}
+    return {
+        "positives": int(positive.sum()),
+        "negatives": int((~positive).sum()),
+        "kind_accuracy": float(np.mean([k == t for t, k, p in zip(truth, kind_of, positive, strict=False) if p])),
+        "positives_refused": float(refused[positive].mean()),
+        "negatives_refused": float(refused[~positive].mean()) if (~positive).any() else None,
+        "per_kind": {k: float(np.mean(v)) for k, v in sorted(per_kind.items())},
+    }
 
 
 def _refusal_mass(model: KindClassifier, probs: np.ndarray) -> np.ndarray:
-    return probs[:, len(model.kinds):].sum(1)
+    return probs[:, len(model.kinds) :].sum(1)
 
 
-__all__ = ["KindClassifier", "FitConfig", "fit", "measure", "examples", "embed", "default_path", "REFUSE_AT",
-           "ClassifierError"]
+__all__ = [
+    "REFUSE_AT",
+    "ClassifierError",
+    "FitConfig",
+    "KindClassifier",
+    "default_path",
+    "embed",
+    "examples",
+    "fit",
+    "measure",
+]

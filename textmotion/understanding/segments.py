@@ -24,17 +24,23 @@ BODY_PARTS = {
 }
 _WORDS = {  # words that make a segment move a body part
     "arms": r"\b(arms?|hands?|wave|waving|clap|applaud|punch|jab|point|reach|raise|lift|lower|box|salute|scratch|throw|"
-            r"drink|sip|curl|push|shove|beckon|hug|swim|row|fists?)\b",
+    r"drink|sip|curl|push|shove|beckon|hug|swim|row|fists?)\b",
     "legs": r"\b(legs?|foot|feet|knees?|step|walk|march|kick|squat|jump|hop|balance|bow|crouch|dance|run|jog|sit|stand|"
-            r"lunge|stomp|tap|toes|tiptoe|bounce|seat)\b",
+    r"lunge|stomp|tap|toes|tiptoe|bounce|seat)\b",
     "waist": r"\b(turn|twist|rotate|torso|waist|swivel|dance)\b",
     "head": r"\b(nod|head|look|glance|gaze|chin|bow)\b",
 }
-_SPLIT = re.compile(r"\s*(,?\s*\band then\b|,?\s*\bthen\b|,?\s*\bafter that\b|,?\s*\bafterwards\b|,?\s*\bnext\b|"
-                    r",?\s*\bfinally\b|,?\s*\bfollowed by\b|;|,)\s*", re.I)
+_SPLIT = re.compile(
+    r"\s*(,?\s*\band then\b|,?\s*\bthen\b|,?\s*\bafter that\b|,?\s*\bafterwards\b|,?\s*\bnext\b|"
+    r",?\s*\bfinally\b|,?\s*\bfollowed by\b|;|,)\s*",
+    re.I,
+)
 _FIRST = re.compile(r"^\s*(?:first(?:ly)?|to start|start by)\s*,?\s*", re.I)
-FILLER = re.compile(r"^(?:robot|hey robot|please|now|okay|ok|alright|for me|thanks|thank you|go ahead|right now|"
-                    r"again)$", re.I)
+FILLER = re.compile(
+    r"^(?:robot|hey robot|please|now|okay|ok|alright|for me|thanks|thank you|go ahead|right now|"
+    r"again)$",
+    re.I,
+)
 FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says
 # a piece after a comma that starts like this qualifies the clause before it ("take three steps,
 # leading with your left foot"), unless a sequencing word introduced it
@@ -79,11 +85,11 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
         raise SegmentError("the prompt is empty")
     flags = [sequenced or not FILLER.match(p) for p, sequenced in pieces]
     unsure = [i for i, f in enumerate(flags) if f and not pieces[i][1] and len(pieces[i][0].split()) <= FILLER_WORDS]
-    for i, ok in zip(unsure, is_action([pieces[i][0] for i in unsure])):
+    for i, ok in zip(unsure, is_action([pieces[i][0] for i in unsure]), strict=False):
         flags[i] = ok
     out: list[str] = []
     pending = ""
-    for (part, sequenced), action in zip(pieces, flags):
+    for (part, sequenced), action in zip(pieces, flags, strict=False):
         if out and not pending and not sequenced and MODIFIER.match(part):
             out[-1] = f"{out[-1]}, {part}"
         elif action:

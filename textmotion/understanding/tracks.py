@@ -17,8 +17,11 @@ from ..errors import TextMotionError
 from .segments import BODY_PARTS
 
 # "as you" joins actions ("nod as you walk") but not in "as fast as you can"
-_WHILE = re.compile(r"\s*,?\s*\b(?:while|whilst|as you(?! can\b| could\b| like\b)(?: are)?|at the same time as|meanwhile|"
-                    r"simultaneously with)\b\s*", re.I)
+_WHILE = re.compile(
+    r"\s*,?\s*\b(?:while|whilst|as you(?! can\b| could\b| like\b)(?: are)?|at the same time as|meanwhile|"
+    r"simultaneously with)\b\s*",
+    re.I,
+)
 _SAME_TIME = re.compile(r"\s*,?\s*\b(?:at the same time|simultaneously|together|all at once)\s*$", re.I)
 _AND = re.compile(r"\s+\band\b\s+", re.I)
 _GERUND = re.compile(r"^(\w+?)(e?)ing\b", re.I)
@@ -35,13 +38,50 @@ def _arm(side: str | None) -> list[str]:
 
 
 ARMS, LEGS, HEAD, WAIST = BODY_PARTS["arms"], BODY_PARTS["legs"], BODY_PARTS["head"], BODY_PARTS["waist"]
-SIDED_ARM = {"wave", "point", "punch", "salute", "scratch_head", "throw", "drink", "beckon", "raise", "lower", "bicep_curl"}
+SIDED_ARM = {
+    "wave",
+    "point",
+    "punch",
+    "salute",
+    "scratch_head",
+    "throw",
+    "drink",
+    "beckon",
+    "raise",
+    "lower",
+    "bicep_curl",
+}
 BOTH_ARMS = {"reach_up", "clap", "swing_arms", "cross_arms", "box", "swim", "push", "hug"}
-WHOLE_LEGS = {"walk", "march", "run", "squat", "jump", "lunge", "tiptoe", "bounce", "sit_down", "stand_up", "step",
-              "kick", "stomp", "tap_foot", "balance"}
+WHOLE_LEGS = {
+    "walk",
+    "march",
+    "run",
+    "squat",
+    "jump",
+    "lunge",
+    "tiptoe",
+    "bounce",
+    "sit_down",
+    "stand_up",
+    "step",
+    "kick",
+    "stomp",
+    "tap_foot",
+    "balance",
+}
 # what a kind moves besides what it needs: a gait swings the arms, a jump swings them too
-ALSO = {"walk": ARMS, "march": ARMS, "run": ARMS, "jump": ARMS, "squat": ARMS, "sit_down": ARMS, "stand_up": ARMS,
-        "balance": ARMS, "row": LEGS, "bow": HEAD}
+ALSO = {
+    "walk": ARMS,
+    "march": ARMS,
+    "run": ARMS,
+    "jump": ARMS,
+    "squat": ARMS,
+    "sit_down": ARMS,
+    "stand_up": ARMS,
+    "balance": ARMS,
+    "row": LEGS,
+    "bow": HEAD,
+}
 
 
 def needed_joints(kind: str, side: str | None) -> list[str]:
@@ -80,7 +120,7 @@ def _imperative(text: str) -> str:
     stem = m.group(1) + m.group(2)
     for verb in (stem, stem + "e", stem[:-1]):
         if verb in _verbs():
-            return verb + text[m.end():]
+            return verb + text[m.end() :]
     return text
 
 
@@ -99,8 +139,10 @@ def assign_joints(tracks: list[tuple[str, str, str | None]]) -> list[list[str]]:
     for i, (text, kind, side) in enumerate(tracks):
         for j in needed_joints(kind, side):
             if j in owner:
-                raise TrackConflict(f"{tracks[owner[j]][0]!r} and {text!r} both need {j}: this body can do them one "
-                                    "after the other ('then'), not at the same time")
+                raise TrackConflict(
+                    f"{tracks[owner[j]][0]!r} and {text!r} both need {j}: this body can do them one "
+                    "after the other ('then'), not at the same time"
+                )
             owner[j] = i
     for j in JOINT_NAMES:
         if j not in owner:

@@ -9,28 +9,51 @@ from __future__ import annotations
 
 import re
 
-NUMBERS = {"one": 1, "1": 1, "single": 1, "two": 2, "2": 2, "couple": 2, "three": 3, "3": 3, "four": 4, "4": 4,
-           "five": 5, "5": 5}
+NUMBERS = {
+    "one": 1,
+    "1": 1,
+    "single": 1,
+    "two": 2,
+    "2": 2,
+    "couple": 2,
+    "three": 3,
+    "3": 3,
+    "four": 4,
+    "4": 4,
+    "five": 5,
+    "5": 5,
+}
 # Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
-COUNT_NOUNS = ("squats?|jumps?|hops?|nods?|claps?|waves?|kicks?|punch(?:es)?|jabs?|bows?|stomps?|steps?|strides?|"
-               "(?:bicep )?curls?|(?:foot )?taps?|push(?:es)?|shoves?|throws?|pitches|reps?|repetitions?|times?")
+COUNT_NOUNS = (
+    "squats?|jumps?|hops?|nods?|claps?|waves?|kicks?|punch(?:es)?|jabs?|bows?|stomps?|steps?|strides?|"
+    "(?:bicep )?curls?|(?:foot )?taps?|push(?:es)?|shoves?|throws?|pitches|reps?|repetitions?|times?"
+)
 _COUNT = [
     (re.compile(r"\b(?:just )?once\b", re.I), 1),
     (re.compile(r"\btwice\b", re.I), 2),
     (re.compile(r"\bthrice\b", re.I), 3),
 ]
-_NUMBER_NOUN = re.compile(r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:" + COUNT_NOUNS + r")\b", re.I)
+_NUMBER_NOUN = re.compile(
+    r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:" + COUNT_NOUNS + r")\b", re.I
+)
 
 _SIDE = re.compile(r"\b(left|right)\b", re.I)
 _BOTH = re.compile(r"\b(both|two) (arms|hands|legs|feet)\b|\bboth\b", re.I)
 _UP = re.compile(r"\b(up|upward|upwards|sky|ceiling|chin|stars|overhead)\b", re.I)
 _DOWN = re.compile(r"\b(down|downward|downwards|feet|floor|ground|shoes)\b", re.I)
 
-TEMPO = {"slow": re.compile(r"\b(slow|slowly|slow motion|gently and slowly|leisurely)\b", re.I),
-         "fast": re.compile(r"\b(quick|quickly|fast|rapidly|with speed|hurry|briskly)\b", re.I)}
-SIZE = {"small": re.compile(r"\b(slightly|a little|a bit|small|gently|lightly|softly|tiny)\b", re.I),
-        "big": re.compile(r"\b(big|deep|deeply|high|as far as you can|as high as you can|as low as you can|all the way|"
-                          r"enthusiastically|loudly|hard|firmly|long strides|low)\b", re.I)}
+TEMPO = {
+    "slow": re.compile(r"\b(slow|slowly|slow motion|gently and slowly|leisurely)\b", re.I),
+    "fast": re.compile(r"\b(quick|quickly|fast|rapidly|with speed|hurry|briskly)\b", re.I),
+}
+SIZE = {
+    "small": re.compile(r"\b(slightly|a little|a bit|small|gently|lightly|softly|tiny)\b", re.I),
+    "big": re.compile(
+        r"\b(big|deep|deeply|high|as far as you can|as high as you can|as low as you can|all the way|"
+        r"enthusiastically|loudly|hard|firmly|long strides|low)\b",
+        re.I,
+    ),
+}
 
 
 def count(text: str) -> int | None:

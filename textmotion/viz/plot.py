@@ -18,7 +18,7 @@ def plot_motion(motions: Motion | list[Motion], out: str | Path) -> Path:
 
     motions = [motions] if isinstance(motions, Motion) else motions
     fig, axes = plt.subplots(7, 2, figsize=(11, 13), sharex=True)
-    for j, (ax, name) in enumerate(zip(axes.T.ravel(), JOINT_NAMES)):
+    for j, (ax, name) in enumerate(zip(axes.T.ravel(), JOINT_NAMES, strict=False)):
         for k, m in enumerate(motions):
             ax.plot(m.times, m.positions[:, j], lw=1.4, label=f"sample {k}" if len(motions) > 1 else None)
         ax.axhline(LOWER[j], ls="--", c="0.5", lw=0.8)
@@ -45,8 +45,13 @@ def _skeleton(q, root) -> list:
     index = {link.name: i for i, link in enumerate(robot.links)}
     segments = [(pos[0, index[j.parent]], pos[0, index[j.child]]) for j in robot.joints]
     fk = forward_kinematics(q, root)
-    for end, link in (("l_hand", "l_forearm"), ("r_hand", "r_forearm"), ("l_foot", "l_foot"), ("r_foot", "r_foot"),
-                      ("head", "head")):
+    for end, link in (
+        ("l_hand", "l_forearm"),
+        ("r_hand", "r_forearm"),
+        ("l_foot", "l_foot"),
+        ("r_foot", "r_foot"),
+        ("head", "head"),
+    ):
         segments.append((pos[0, index[link]], fk[end][0]))
     return segments
 
@@ -70,7 +75,9 @@ def plot_filmstrip(motion: Motion, out: str | Path, frames: int = 6) -> Path:
         for row, (axis, label) in enumerate(((0, "side (x forward)"), (1, "front (y left)"))):
             ax = axes[row, k]
             for a, b in _skeleton(motion.positions[t], root[t]):
-                side = "tab:blue" if a[1] > 0.01 or b[1] > 0.01 else "tab:red" if a[1] < -0.01 or b[1] < -0.01 else "0.3"
+                side = (
+                    "tab:blue" if a[1] > 0.01 or b[1] > 0.01 else "tab:red" if a[1] < -0.01 or b[1] < -0.01 else "0.3"
+                )
                 ax.plot([a[axis], b[axis]], [a[2], b[2]], color=side, lw=3, solid_capstyle="round")
             ax.axhline(0, color="0.6", lw=1)
             centre = root[t, axis]

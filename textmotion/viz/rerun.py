@@ -13,8 +13,7 @@ import numpy as np
 
 from ..grounding import ground
 from ..motion import Motion, MotionError
-from ..robot import (JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, sole_corners,
-                     urdf_path)
+from ..robot import JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, sole_corners, urdf_path
 
 SPACING = 0.9  # metres between samples shown side by side (along y)
 TIMELINE = "time"
@@ -38,9 +37,15 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], 
 
     n = len(motions)
     # the legends would cover the curves (each joint's two limits are series too): names show on hover
-    limb_views = [rrb.TimeSeriesView(origin=f"sample_{i}/joints/{limb}", name=f"{limb.replace('_', ' ')}"
-                                     + (f", sample {i}" if n > 1 else ""), plot_legend=rrb.PlotLegend(visible=False))
-                  for i in range(n) for limb in LIMBS]
+    limb_views = [
+        rrb.TimeSeriesView(
+            origin=f"sample_{i}/joints/{limb}",
+            name=f"{limb.replace('_', ' ')}" + (f", sample {i}" if n > 1 else ""),
+            plot_legend=rrb.PlotLegend(visible=False),
+        )
+        for i in range(n)
+        for limb in LIMBS
+    ]
     side = [rrb.TextDocumentView(origin="prompt", name="prompt and understanding")]
     if validated:
         side.append(rrb.TextDocumentView(origin="validation_table", name="validation"))
@@ -50,16 +55,25 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], 
     lo, hi = path.min(0) - [0.4, 0.5, STANDING_PELVIS_HEIGHT], path.max(0) + [0.4, 0.5, 0.8]
     centre = (lo + hi) / 2
     size = float(np.max(hi - lo))
-    eye = rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, position=centre + np.array([1.5, 1.1, 0.35]) * max(size, 1.8),
-                            look_target=centre, eye_up=[0.0, 0.0, 1.0])
+    eye = rrb.EyeControls3D(
+        kind=rrb.Eye3DKind.Orbital,
+        position=centre + np.array([1.5, 1.1, 0.35]) * max(size, 1.8),
+        look_target=centre,
+        eye_up=[0.0, 0.0, 1.0],
+    )
     robot = rrb.Spatial3DView(origin="/", name="robot", contents=["+ /**", "- /sample_*/joints/**"], eye_controls=eye)
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(robot, *side, row_shares=[4] + [1] * len(side)),
             rrb.Grid(*limb_views) if n == 1 else rrb.Tabs(*limb_views),
-            column_shares=[3, 2]),
-        rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
-        rrb.TimePanel(timeline=TIMELINE, play_state="playing" if play else "paused", loop_mode="all", state="collapsed"))
+            column_shares=[3, 2],
+        ),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(
+            timeline=TIMELINE, play_state="playing" if play else "paused", loop_mode="all", state="collapsed"
+        ),
+    )
 
 
 def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
@@ -67,8 +81,12 @@ def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
     from rerun.urdf import UrdfTree
 
     prefix = f"sample_{i}"
-    tree = UrdfTree.from_file_path(urdf_path(), entity_path_prefix=prefix, frame_prefix=f"{prefix}/",
-                                   static_transform_entity_path=f"{prefix}/tf_static")
+    tree = UrdfTree.from_file_path(
+        urdf_path(),
+        entity_path_prefix=prefix,
+        frame_prefix=f"{prefix}/",
+        static_transform_entity_path=f"{prefix}/tf_static",
+    )
     tree.log_urdf_to_recording(rec)
     offset = np.array([0.0, -SPACING * i, 0.0])
     # this sample's pelvis in the world, beside the others, where the grounded motion puts it (a
@@ -81,18 +99,28 @@ def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
         if joint.joint_type == "fixed":
             continue
         values = motion.positions[:, JOINT_NAMES.index(joint.name)].astype(np.float64)
-        rec.send_columns(f"{prefix}/transforms/{joint.name}", indexes=[times],
-                         columns=joint.compute_transform_columns(values, clamp=False))
+        rec.send_columns(
+            f"{prefix}/transforms/{joint.name}",
+            indexes=[times],
+            columns=joint.compute_transform_columns(values, clamp=False),
+        )
 
     for j, name in enumerate(JOINT_NAMES):
         path = f"{prefix}/joints/{LIMB_OF[name]}/{name}"
         rec.log(path, rr.SeriesLines(names=name, widths=2.0), static=True)
-        rec.send_columns(path, indexes=[times], columns=rr.Scalars.columns(scalars=motion.positions[:, j].astype(np.float64)))
+        rec.send_columns(
+            path, indexes=[times], columns=rr.Scalars.columns(scalars=motion.positions[:, j].astype(np.float64))
+        )
         for bound, value in (("lower", LOWER[j]), ("upper", UPPER[j])):
             limit = f"{prefix}/joints/{LIMB_OF[name]}/limits/{name}_{bound}"
-            rec.log(limit, rr.SeriesLines(names=f"{name} {bound} limit", colors=[150, 150, 150], widths=0.5), static=True)
-            rec.send_columns(limit, indexes=[rr.TimeColumn(TIMELINE, duration=motion.times[[0, -1]])],
-                             columns=rr.Scalars.columns(scalars=[float(value)] * 2))
+            rec.log(
+                limit, rr.SeriesLines(names=f"{name} {bound} limit", colors=[150, 150, 150], widths=0.5), static=True
+            )
+            rec.send_columns(
+                limit,
+                indexes=[rr.TimeColumn(TIMELINE, duration=motion.times[[0, -1]])],
+                columns=rr.Scalars.columns(scalars=[float(value)] * 2),
+            )
     if validation is not None:
         _log_validation(rec, prefix, i, motion, validation, root)
 
@@ -116,11 +144,17 @@ def _prompt_document(motions: list[Motion]) -> str:
         if r.get("kind") is None:
             lines.append(f"- **{r['text']}**: refused, {r.get('why', '')}")
             continue
-        mods = ", ".join(str(v) for v in (r.get("side"), f"{r['count']} times" if r.get("count") else None,
-                                          r.get("tempo"), r.get("size")) if v)
+        mods = ", ".join(
+            str(v)
+            for v in (r.get("side"), f"{r['count']} times" if r.get("count") else None, r.get("tempo"), r.get("size"))
+            if v
+        )
         tracks = "; ".join(f"{t['kind']} on {len(t['joints'])} joints" for t in r.get("tracks", []))
-        lines.append(f"- **{r['text']}**: {r['kind']}" + (f" ({mods})" if mods else "") + (f", at the same time: {tracks}"
-                                                                                           if tracks else ""))
+        lines.append(
+            f"- **{r['text']}**: {r['kind']}"
+            + (f" ({mods})" if mods else "")
+            + (f", at the same time: {tracks}" if tracks else "")
+        )
     for seg in m.metadata.get("segments", []):
         lines.append(f"- segment *{seg['text']}*: {seg['start_frame'] / m.fps:.2f}-{seg['end_frame'] / m.fps:.2f} s")
     lines.append(f"\n{m.duration:.2f} s at {m.fps:g} fps; {len(motions)} sample{'s' if len(motions) > 1 else ''}")
@@ -132,19 +166,29 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.n
 
     level = rr.TextLogLevel.INFO if report.passed else rr.TextLogLevel.WARN
     for check in report.checks:
-        rec.log("validation", rr.TextLog(f"sample {i} {check.name}: {'ok' if check.passed else 'FAIL'} - {check.summary}",
-                                         level=rr.TextLogLevel.INFO if check.passed else rr.TextLogLevel.ERROR), static=True)
+        rec.log(
+            "validation",
+            rr.TextLog(
+                f"sample {i} {check.name}: {'ok' if check.passed else 'FAIL'} - {check.summary}",
+                level=rr.TextLogLevel.INFO if check.passed else rr.TextLogLevel.ERROR,
+            ),
+            static=True,
+        )
     rec.log("validation", rr.TextLog(f"sample {i}: {'PASS' if report.passed else 'FAIL'}", level=level), static=True)
     # centre of mass over time, with the frames where links collide marked
     com = forward_kinematics(motion.positions, root)["com"]
     times = rr.TimeColumn(TIMELINE, duration=motion.times)
-    rec.send_columns(f"{prefix}/com", indexes=[times],
-                     columns=rr.Points3D.columns(positions=com).partition([1] * len(com)))
+    rec.send_columns(
+        f"{prefix}/com", indexes=[times], columns=rr.Points3D.columns(positions=com).partition([1] * len(com))
+    )
     rec.log(f"{prefix}/com", rr.Points3D.from_fields(radii=0.03, colors=[255, 200, 0]), static=True)
     # the support polygon: both soles' outlines under the centre of mass, frame by frame
     soles = _sole_outlines(motion, root)
-    rec.send_columns(f"{prefix}/support", indexes=[times],
-                     columns=rr.LineStrips3D.columns(strips=soles.reshape(-1, 5, 3)).partition([2] * len(soles)))
+    rec.send_columns(
+        f"{prefix}/support",
+        indexes=[times],
+        columns=rr.LineStrips3D.columns(strips=soles.reshape(-1, 5, 3)).partition([2] * len(soles)),
+    )
     rec.log(f"{prefix}/support", rr.LineStrips3D.from_fields(colors=[255, 200, 0], radii=0.005), static=True)
     kinematic = report.check("kinematic").details
     _mark_on_body(rec, prefix, motion, root, kinematic)
@@ -191,8 +235,14 @@ def _sole_outlines(motion: Motion, root: np.ndarray) -> np.ndarray:
     return np.concatenate([corners, corners[:, :, :1]], axis=2)
 
 
-def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bool = False, validation: list | None = None,
-                name: str = "textmotion", play: bool = True) -> None:
+def log_motions(
+    motions: list[Motion],
+    path: str | Path | None = None,
+    spawn: bool = False,
+    validation: list | None = None,
+    name: str = "textmotion",
+    play: bool = True,
+) -> None:
     """Record motions (several samples of one prompt side by side) to ``path`` and/or a viewer;
     ``play``: the viewer starts playing, looped (else paused at the start)."""
     import rerun as rr
@@ -200,7 +250,9 @@ def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bo
     if not motions:
         raise MotionError("nothing to record")
     if spawn and not can_spawn():
-        raise MotionError("--rerun-spawn needs a display (and is never done on CI); use --rerun out.rrd and open it later")
+        raise MotionError(
+            "--rerun-spawn needs a display (and is never done on CI); use --rerun out.rrd and open it later"
+        )
     rec = rr.RecordingStream(name)
     roots = [ground(m).root_position + [0.0, -SPACING * i, 0.0] for i, m in enumerate(motions)]
     blueprint = _blueprint(motions, validation is not None, roots, play)
@@ -212,8 +264,11 @@ def log_motions(motions: list[Motion], path: str | Path | None = None, spawn: bo
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log("prompt", rr.TextDocument(_prompt_document(motions), media_type=rr.MediaType.MARKDOWN), static=True)
     if validation:
-        rec.log("validation_table", rr.TextDocument(_validation_table(validation), media_type=rr.MediaType.MARKDOWN),
-                static=True)
+        rec.log(
+            "validation_table",
+            rr.TextDocument(_validation_table(validation), media_type=rr.MediaType.MARKDOWN),
+            static=True,
+        )
     for i, m in enumerate(motions):
         _log_sample(rec, i, m, validation[i] if validation else None)
     rec.flush()

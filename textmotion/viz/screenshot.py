@@ -74,8 +74,9 @@ async def _capture(ws_url: str, settle: float, poll: float, until: float) -> byt
             await asyncio.sleep(poll)
 
 
-def screenshot(recording: str | Path, out: str | Path, size: tuple[int, int] = (1600, 900),
-               timeout: float = TIMEOUT) -> Path:
+def screenshot(
+    recording: str | Path, out: str | Path, size: tuple[int, int] = (1600, 900), timeout: float = TIMEOUT
+) -> Path:
     """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``."""
     browser = next((b for b in map(shutil.which, BROWSERS) if b), None)
     if browser is None:
@@ -86,16 +87,41 @@ def screenshot(recording: str | Path, out: str | Path, size: tuple[int, int] = (
     until = time.time() + timeout
     with tempfile.TemporaryDirectory() as profile:
         # own process groups: `python -m rerun` runs the viewer binary as a child, and Chromium has many
-        server = subprocess.Popen([sys.executable, "-m", "rerun", "--serve-web", "--web-viewer-port", str(web),
-                                   "--port", str(grpc), str(recording)],
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        server = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "rerun",
+                "--serve-web",
+                "--web-viewer-port",
+                str(web),
+                "--port",
+                str(grpc),
+                str(recording),
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
         chrome = None
         try:
             _wait_for_port(web, until)
-            chrome = subprocess.Popen([browser, "--headless=new", "--no-sandbox", "--disable-gpu-sandbox",
-                                       f"--user-data-dir={profile}", f"--remote-debugging-port={devtools}",
-                                       f"--window-size={size[0]},{size[1]}", *GPU_FLAGS, url],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+            chrome = subprocess.Popen(
+                [
+                    browser,
+                    "--headless=new",
+                    "--no-sandbox",
+                    "--disable-gpu-sandbox",
+                    f"--user-data-dir={profile}",
+                    f"--remote-debugging-port={devtools}",
+                    f"--window-size={size[0]},{size[1]}",
+                    *GPU_FLAGS,
+                    url,
+                ],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                start_new_session=True,
+            )
             pages = _wait_for(f"http://127.0.0.1:{devtools}/json/list", until)
             page = next(p for p in pages if p["type"] == "page")
             png = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until))
