@@ -216,8 +216,13 @@ def test_cli_sample_and_its_errors(tiny_run, tmp_path, capsys):
     assert main(["sample", "wave", "--model", str(out), "--duration", "auto", "--out", str(target)]) == 0
     predicted = float(capsys.readouterr().out.split("duration: ")[1].split(" s")[0])
     assert 1 <= predicted <= 10 and abs(Motion.load(target).duration - predicted) < 0.05
+    before = target.read_bytes()
+    assert main(["sample", "nod", "--model", str(out), "--out", str(target)]) == 2  # the user's file is kept
+    assert "pass --overwrite" in capsys.readouterr().err and target.read_bytes() == before
+    target = tmp_path / "nod.npz"
     assert main(["sample", "nod three times", "--model", str(out), "--duration", "10", "--out", str(target)]) == 0
     assert "the words name a count" in capsys.readouterr().out and Motion.load(target).duration == pytest.approx(10.0)
+    target = tmp_path / "never.npz"
     assert main(["sample", "  ", "--model", str(out), "--out", str(target)]) == 2
     assert main(["sample", "wave", "--model", str(out), "--duration", "12", "--out", str(target)]) == 2
     assert main(["sample", "wave", "--model", str(tmp_path / "nope"), "--out", str(target)]) == 2
@@ -229,6 +234,7 @@ def test_cli_sample_and_its_errors(tiny_run, tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["sample", "wave", "--duration", "soon"])
     assert "give seconds (1 to 10) or 'auto'" in capsys.readouterr().err
+    assert not target.exists()
 
 
 def test_a_checkpoint_refuses_a_different_text_encoder(tiny_run, tmp_path):

@@ -162,8 +162,10 @@ class TextMotionModel:
         if reading.tracks:  # "walk while waving": each track's text drives its joints at every step
             from .robot import JOINT_NAMES
 
-            pooled, tokens, pad = self._text_batch([t["text"] for t in reading.tracks])
+            texts = [t["text"] for t in reading.tracks]
+            pooled, tokens, pad = self._text_batch(texts)
             masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in reading.tracks], device=self.device)
+            count = self._counts(texts)
             raw = self.model.sample(
                 pooled[:, None].expand(-1, b, -1),
                 tokens[:, None].expand(-1, b, -1, -1),
@@ -176,9 +178,11 @@ class TextMotionModel:
                 known=k,
                 known_mask=km,
                 part_masks=masks,
+                count=None if count is None else count[:, None].expand(-1, b),
             )
             return raw.cpu().numpy()
         pooled, tokens, pad = self._text_batch([reading.text])
+        count = self._counts([reading.text])
         raw = self.model.sample(
             pooled.expand(b, -1),
             tokens.expand(b, -1, -1),
@@ -190,8 +194,16 @@ class TextMotionModel:
             generator=generator,
             known=k,
             known_mask=km,
+            count=None if count is None else count.expand(b),
         )
         return raw.cpu().numpy()
+
+    def _counts(self, texts: list[str]):
+        """The texts' count levels for a model conditioned on counts (None for one that is not)."""
+        from .diffusion.model import caption_counts
+
+        levels = self.model.config.count_levels
+        return caption_counts(texts, levels).to(self.device) if levels else None
 
     def _draw(
         self,
@@ -297,8 +309,10 @@ class TextMotionModel:
         durations: list[float] | None = None,
         allow_unknown: bool = False,
         candidates: int = DEFAULT_CANDIDATES,
+        balance: bool = True,
     ) -> list[Motion]:
-        """``num_samples`` motions for ``text``, projected onto the limits.
+        """``num_samples`` motions for ``text``, projected onto the limits and (``balance``) kept
+        balanced over the feet (``balance.balance``, where that changes no check of the words).
 
         One action: ``duration`` seconds (None: as long as such motions last in the data,
         ``predict_duration``); when the words name a count, the action keeps its own length
@@ -337,26 +351,47 @@ class TextMotionModel:
                 )
                 for s in seeds
             ]
-            for m in out:
-                m.metadata["checks"] = {
-                    "candidates": candidates,
-                    "failed": [
-                        f"segment {i + 1}: {f}"
-                        for i, (seg, r) in enumerate(zip(m.metadata["segments"], readings, strict=False))
-                        for f in verdict(
-                            Motion(m.positions[seg["start_frame"] : seg["end_frame"]], fps, seg["text"]), r
-                        )
-                    ],
-                }
         else:
             out = self._generate_one(
                 readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates
             )
-        for m in out:
+        for i, m in enumerate(out):
+            failed = self._failures(m, readings)
+            if balance:
+                m, failed = self._balance(m, readings, failed)
+            m.metadata["checks"] = {"candidates": candidates, "failed": failed}
             m.metadata["understanding"] = understanding
             if len(readings) == 1 and readings[0].tracks:
                 m.metadata["tracks"] = readings[0].tracks
+            out[i] = m
         return out
+
+    @staticmethod
+    def _failures(motion: Motion, readings: list) -> list[str]:
+        """What ``motion`` fails of what the readings ask: of its one action, or of each segment
+        on that segment's frames."""
+        if "segments" not in motion.metadata:
+            return verdict(motion, readings[0])
+        return [
+            f"segment {i + 1}: {f}"
+            for i, (seg, r) in enumerate(zip(motion.metadata["segments"], readings, strict=True))
+            for f in verdict(Motion(motion.positions[seg["start_frame"] : seg["end_frame"]], motion.fps, r.text), r)
+        ]
+
+    def _balance(self, motion: Motion, readings: list, failed: list[str]) -> tuple[Motion, list[str]]:
+        """``balance.balance`` applied where it does not make the motion fail more of what the
+        words ask; its report goes into ``metadata["balance"]`` either way."""
+        from .balance import balance
+
+        balanced, report = balance(motion)
+        if report.frames_changed:
+            after = self._failures(balanced, readings)
+            if len(after) <= len(failed):
+                balanced.metadata = {**motion.metadata, "balance": report.to_dict()}
+                return balanced, after
+            report.skipped = f"not applied: it would change what the motion means ({'; '.join(after[:2])})"
+        motion.metadata["balance"] = report.to_dict()
+        return motion, failed
 
     def _segment_durations(
         self, segments: list[str], total: float | None, durations: list[float] | None

@@ -239,6 +239,7 @@ def cmd_import_csv(args: argparse.Namespace) -> int:
 def cmd_script(args: argparse.Namespace) -> int:
     from . import script
 
+    _fresh(args, args.out)
     motion, report = script.render(script.load(args.file), fps=args.fps, text=args.text or "")
     motion.save(args.out)
     print(f"wrote {args.out}: {motion.num_frames} frames at {motion.fps:g} fps ({motion.duration:.2f} s)")
@@ -251,8 +252,9 @@ def cmd_plot(args: argparse.Namespace) -> int:
     from .motion import Motion
     from .viz.plot import plot_filmstrip, plot_motion
 
-    motion = Motion.load(args.file)
     out = args.out or Path(args.file).with_suffix(".png")
+    _fresh(args, out)
+    motion = Motion.load(args.file)
     if args.filmstrip:
         plot_filmstrip(motion, out)
     else:
@@ -314,6 +316,7 @@ def cmd_view(args: argparse.Namespace) -> int:
 
     from .viz.screenshot import screenshot
 
+    _fresh(args, args.screenshot)
     with tempfile.TemporaryDirectory() as folder:
         out = screenshot(recording_of(args.file, Path(folder), play=False), args.screenshot)
     print(f"wrote {out}")
@@ -361,6 +364,7 @@ def cmd_walk_run(args: argparse.Namespace) -> int:
     from .sim.walk_env import WalkTrackEnv
     from .sim.walk_ppo import load_policy, rollout
 
+    _fresh(args, args.out)
     policy = load_policy(args.policy)
     env = WalkTrackEnv(
         _reference(args.reference), episode_seconds=args.seconds, render_mode="human" if args.gui else None
@@ -416,7 +420,12 @@ def _print_understanding(readings: list) -> None:
 
 def cmd_sample(args: argparse.Namespace) -> int:
     from .api import TextMotionModel
+    from .balance import BalanceReport
 
+    out = args.out or Path(f"{_slug(args.text)}.npz")
+    n = args.num_samples
+    paths = [out] if n == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(n)]
+    _fresh(args, *paths)
     model = TextMotionModel(args.model, args.text_encoder)
     readings = model.interpret(args.text)
     _print_understanding(readings)
@@ -431,6 +440,7 @@ def cmd_sample(args: argparse.Namespace) -> int:
         steps=args.steps,
         sampler=args.sampler,
         allow_unknown=args.force,
+        balance=not args.no_balance,
         candidates=args.candidates,
     )
     meta = motions[0].metadata
@@ -451,9 +461,7 @@ def cmd_sample(args: argparse.Namespace) -> int:
                 f"the words name a count: {meta['duration_s'] - meta['held_s']:.2f} s of motion, "
                 f"then the last pose held for {meta['held_s']:.2f} s"
             )
-    out = args.out or Path(f"{_slug(args.text)}.npz")
-    paths = [out] if len(motions) == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(len(motions))]
-    for _i, (m, path) in enumerate(zip(motions, paths, strict=False)):
+    for m, path in zip(motions, paths, strict=True):
         m.save(path)
         proj = m.metadata["projection"]
         change = (
@@ -462,6 +470,8 @@ def cmd_sample(args: argparse.Namespace) -> int:
             else f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad"
         )
         print(f'{path}: "{m.text}" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}')
+        if "balance" in m.metadata:
+            print(f"  {BalanceReport(**m.metadata['balance']).summary()}")
         if failed := m.metadata["checks"]["failed"]:
             print(f"  warning: the best of {m.metadata['checks']['candidates']} draws still fails: {'; '.join(failed)}")
     _after_motion(args, motions)
@@ -469,8 +479,10 @@ def cmd_sample(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    from .export.mujoco import MODEL_FILE, TRAJECTORY_FILE
     from .motion import Motion
 
+    _fresh(args, *([args.out] if args.format == "bvh" else [args.out / MODEL_FILE, args.out / TRAJECTORY_FILE]))
     motion = Motion.load(args.file)
     if args.format == "bvh":
         from .export.bvh import write_bvh
@@ -525,6 +537,7 @@ def cmd_edit(args: argparse.Namespace) -> int:
         raise TextMotionError(
             "--keep and --end do not go together: --keep edits FILE in place, --end in-betweens after it"
         )
+    _fresh(args, args.out)
     model = TextMotionModel(args.model)
     motion = Motion.load(args.file)
     options = {"guidance": args.guidance, "steps": args.steps, "sampler": args.sampler, "candidates": args.candidates}
@@ -604,6 +617,19 @@ def _version() -> str:
         return version("textmotion")
     except PackageNotFoundError:
         return "unknown"
+
+
+def _add_overwrite(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--overwrite", action="store_true", help="replace output files that already exist")
+
+
+def _fresh(args: argparse.Namespace, *paths: Path | None) -> None:
+    """Refuse to replace a file the user has, unless ``--overwrite``."""
+    if getattr(args, "overwrite", False):
+        return
+    for path in [*paths, getattr(args, "rerun", None)]:
+        if path is not None and Path(path).is_file():
+            raise TextMotionError(f"{path} exists: pass --overwrite to replace it")
 
 
 def _add_viz(p: argparse.ArgumentParser, validate: bool = True) -> None:
@@ -689,6 +715,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_data_check)
 
     p = sub.add_parser("sample", help="generate motions from text")
+    _add_overwrite(p)
     p.add_argument("text")
     p.add_argument(
         "--duration",
@@ -708,6 +735,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--force",
         action="store_true",
         help="generate even when the prompt names no known action or one this body cannot do",
+    )
+    p.add_argument(
+        "--no-balance",
+        action="store_true",
+        help="leave out the balance projection (the centre of mass kept over the feet, after the joint limits)",
     )
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=_seed)
@@ -747,6 +779,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_understanding_fit)
 
     p = sub.add_parser("export", help="write a motion for other tools: BVH (Blender) or MuJoCo (MJCF + qpos)")
+    _add_overwrite(p)
     p.add_argument("file", type=Path)
     p.add_argument("--format", choices=["bvh", "mujoco"], required=True)
     p.add_argument(
@@ -778,6 +811,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_eval)
 
     p = sub.add_parser("edit", help="edit a motion: keep body parts (--keep) or continue it to an end pose")
+    _add_overwrite(p)
     p.add_argument("file", type=Path)
     p.add_argument("text")
     p.add_argument("--keep", nargs="+", help="body parts kept: arms, left_arm, right_arm, legs, waist, head, or joints")
@@ -847,6 +881,7 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--seconds", type=_positive, default=20.0)
         p.add_argument("--seed", type=_seed, default=0)
         if name == "run":
+            _add_overwrite(p)
             p.add_argument("--gui", action="store_true", help="show PyBullet's GUI (needs a display)")
             p.add_argument("--out", type=_out_path, help="save the executed joint angles")
             _add_viz(p, validate=False)
@@ -880,6 +915,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_import_csv)
 
     p = sub.add_parser("script", help="render an action script (JSON) into a motion")
+    _add_overwrite(p)
     p.add_argument("file", type=Path)
     p.add_argument("--out", type=_out_path, required=True)
     p.add_argument("--fps", type=_fps, default=50.0)
@@ -888,6 +924,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_script)
 
     p = sub.add_parser("view", help="open a motion file or .rrd recording in the Rerun viewer, or save a screenshot")
+    _add_overwrite(p)
     p.add_argument("file", type=Path)
     p.add_argument(
         "--screenshot",
@@ -897,6 +934,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")
+    _add_overwrite(p)
     p.add_argument("file", type=Path)
     p.add_argument("--out", type=_image_path, help="image file (.png, .jpg, .pdf, .svg; default: FILE with .png)")
     p.add_argument("--filmstrip", action="store_true", help="draw the robot at six instants instead of joint curves")

@@ -22,7 +22,7 @@ import torch
 
 from . import atomic
 from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
-from .diffusion.model import ModelConfig, MotionDiffusion
+from .diffusion.model import ModelConfig, MotionDiffusion, caption_counts
 from .errors import TextMotionError
 from .text import TextEncoder, check_compatible
 
@@ -135,11 +135,19 @@ class ClipBank:
     batched by length."""
 
     def __init__(
-        self, clips: list, fps: float, encoder: TextEncoder, max_tokens: int, frame_multiple: int, progress: bool = True
+        self,
+        clips: list,
+        fps: float,
+        encoder: TextEncoder,
+        max_tokens: int,
+        frame_multiple: int,
+        progress: bool = True,
+        count_levels: int = 0,
     ):
         self.motions = [m.resample(fps).positions for m, _, _ in clips]
         self.captions = [texts for _, texts, _ in clips]
         unique = sorted({t for texts in self.captions for t in texts})
+        self.counts = caption_counts(unique, count_levels)
         index = {t: i for i, t in enumerate(unique)}
         self.caption_ids = [[index[t] for t in texts] for texts in self.captions]
         missing = len(encoder.uncached(unique)) if progress else 0
@@ -174,7 +182,7 @@ class ClipBank:
         idx = rng.choice(bucket, size=size, replace=len(bucket) < size)
         caps = torch.tensor([self.caption_ids[i][rng.integers(len(self.caption_ids[i]))] for i in idx])
         x, mask = _pad_batch([self.motions[i] for i in idx], self.multiple)
-        return x, mask, self.pooled[caps], self.tokens[caps].float(), self.pad[caps]
+        return x, mask, self.pooled[caps], self.tokens[caps].float(), self.pad[caps], self.counts[caps]
 
 
 def _pad_batch(motions: list[np.ndarray], multiple: int) -> tuple[torch.Tensor, torch.Tensor]:
@@ -206,7 +214,9 @@ class StreamBank:
         seed: int,
         buffer: int = 2048,
         keep_captions: int = 20000,
+        count_levels: int = 0,
     ):
+        self.count_levels = count_levels
         self.stream = ShardStream(root, rank, world, seed)
         self.clips = iter(self.stream)
         self.fps, self.encoder, self.max_tokens, self.multiple = fps, encoder, max_tokens, frame_multiple
@@ -256,8 +266,9 @@ class StreamBank:
             del self.buffer[key]
         chosen = [taken[i] for i in rng.integers(len(taken), size=size)] if len(taken) < size else taken
         x, mask = _pad_batch([q for q, _ in chosen], self.multiple)
-        pooled, tokens, pad = self._embed([texts[rng.integers(len(texts))] for _, texts in chosen])
-        return x, mask, pooled, tokens, pad
+        captions = [texts[rng.integers(len(texts))] for _, texts in chosen]
+        pooled, tokens, pad = self._embed(captions)
+        return x, mask, pooled, tokens, pad, caption_counts(captions, self.count_levels)
 
 
 class Mixture:
@@ -502,7 +513,15 @@ def _data(
             # after a resume the stream starts a fresh order (seed, step): no epoch bookkeeping
             banks.append(
                 StreamBank(
-                    d, cfg.model.fps, encoder, cfg.model.max_tokens, model.frame_multiple, rank, world, stream_seed
+                    d,
+                    cfg.model.fps,
+                    encoder,
+                    cfg.model.max_tokens,
+                    model.frame_multiple,
+                    rank,
+                    world,
+                    stream_seed,
+                    count_levels=cfg.model.count_levels,
                 )
             )
         else:
@@ -514,6 +533,7 @@ def _data(
                     cfg.model.max_tokens,
                     model.frame_multiple,
                     progress,
+                    count_levels=cfg.model.count_levels,
                 )
             )
     return Mixture(banks, mix)
@@ -560,14 +580,16 @@ def _loop(
             opt.zero_grad(set_to_none=True)
             value = 0.0
             for micro in range(cfg.grad_accum):
-                x, mask, pooled, tokens, pad = (t.to(dev) for t in bank.batch(rng, cfg.batch_size))
+                x, mask, pooled, tokens, pad, count = (t.to(dev) for t in bank.batch(rng, cfg.batch_size))
                 last = micro == cfg.grad_accum - 1
                 # DDP averages gradients across ranks on the last micro-batch only
                 sync = net.no_sync() if world > 1 and not last else _no_autocast()
                 with sync:
                     with amp:
                         loss = (
-                            net(x, mask, pooled, tokens, pad, cfg.cond_drop, cfg.text_noise, cfg.token_drop)
+                            net(
+                                x, mask, pooled, tokens, pad, cfg.cond_drop, cfg.text_noise, cfg.token_drop, count=count
+                            )
                             / cfg.grad_accum
                         )
                     loss.backward()

@@ -47,6 +47,10 @@ class ModelConfig:
     kind_labels: tuple[str, ...] = ()
     kind_count: int = 0  # how many of kind_labels are kinds
     kind_drop: float = 0.15  # share of training rows whose kind is hidden, so the text alone still works
+    # repetition counts 1..count_levels the UNet is told apart from the text ("nod three times":
+    # 3, read by ``understanding.words.count``; 0 = none named); 0 levels: not conditioned on counts.
+    # Hidden with the kind (kind_drop) and with the text (cond_drop).
+    count_levels: int = 0
 
     @classmethod
     def from_dict(cls, d: dict) -> ModelConfig:
@@ -71,6 +75,15 @@ def _blur(pooled, pad, noise: float, drop: float, generator=None):
         dropped[:, 0] = False
         pad = pad | dropped
     return pooled, pad
+
+
+def caption_counts(texts: list[str], levels: int) -> torch.Tensor:
+    """[B] count levels of captions: the repetitions their words count (``understanding.words``),
+    1..``levels``, else 0 (none named, or more than the model knows)."""
+    from ..understanding.words import count
+
+    found = [count(t) or 0 for t in texts]
+    return torch.tensor([n if n <= levels else 0 for n in found], dtype=torch.long)
 
 
 class MotionDiffusion(nn.Module):
@@ -111,6 +124,10 @@ class MotionDiffusion(nn.Module):
             self.kind_mlp = nn.Sequential(
                 nn.Linear(config.kind_count, config.cond_dim), nn.Mish(), nn.Linear(config.cond_dim, config.cond_dim)
             )
+        if config.count_levels:
+            # zero at first: a count starts as no change to the condition, and learns what it adds
+            self.count_embedding = nn.Embedding(config.count_levels + 1, config.cond_dim)
+            nn.init.zeros_(self.count_embedding.weight)
         self.schedule = Schedule(config.num_train_steps)
         self.register_buffer("mean", torch.zeros(NUM_JOINTS))
         self.register_buffer("std", torch.ones(NUM_JOINTS))
@@ -161,12 +178,22 @@ class MotionDiffusion(nn.Module):
             p = torch.where(hide[:, None], torch.zeros_like(p), p)
         return self.kind_mlp(p)
 
-    def denoise(self, x_t, t, length, pooled, tokens, pad, drop=None, hide_kind=None):
+    def _count(self, count, hide):
+        if not self.config.count_levels or count is None:
+            return None
+        if hide is not None:
+            count = torch.where(hide, torch.zeros_like(count), count)
+        return self.count_embedding(count)
+
+    def denoise(self, x_t, t, length, pooled, tokens, pad, drop=None, hide_kind=None, count=None):
         """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J] whose first
-        ``length`` [B] frames are motion. ``drop``: rows without text (and kind); ``hide_kind``:
-        rows with the text but no kind."""
+        ``length`` [B] frames are motion. ``drop``: rows without text (and kind and count);
+        ``hide_kind``: rows with the text but no kind or count; ``count`` [B]: count levels."""
         hide = drop if hide_kind is None else (hide_kind if drop is None else drop | hide_kind)
         extra = self._kind(pooled, hide)
+        counted = self._count(count, hide)
+        if counted is not None:
+            extra = counted if extra is None else extra + counted
         pooled, tokens, pad = self._text(pooled, tokens, pad, drop)
         return self.unet(x_t.transpose(1, 2), t, length, pooled, tokens, pad, extra).transpose(1, 2)
 
@@ -195,10 +222,12 @@ class MotionDiffusion(nn.Module):
         text_noise: float = 0.0,
         token_drop: float = 0.0,
         generator=None,
+        count=None,
     ) -> torch.Tensor:
         """Masked x0 loss (plus a velocity term and the duration head's) on a batch of radians
         [B, T, J], ``mask`` [B, T]. ``text_noise`` and ``token_drop`` blur the text the UNet sees
-        (see ``_blur``); the duration head gets it clean."""
+        (see ``_blur``); the duration head gets it clean. ``count`` [B]: the captions' count
+        levels (``caption_counts``), for a model conditioned on them."""
         x0 = self.normalize(motion)
         clean_pooled = pooled
         pooled, pad = _blur(pooled, pad, text_noise, token_drop, generator)
@@ -209,9 +238,9 @@ class MotionDiffusion(nn.Module):
         x_t = self.schedule.add_noise(x0, noise, t)
         drop = torch.rand(b, device=x0.device, generator=generator) < cond_drop
         hide_kind = None
-        if self.config.kind_labels:
+        if self.config.kind_labels or self.config.count_levels:
             hide_kind = torch.rand(b, device=x0.device, generator=generator) < self.config.kind_drop
-        pred = self.denoise(x_t, t, length, pooled, tokens, pad, drop, hide_kind)
+        pred = self.denoise(x_t, t, length, pooled, tokens, pad, drop, hide_kind, count)
         m = mask[..., None].float()
         loss = (F.mse_loss(pred, x0, reduction="none") * m).sum() / (m.sum() * x0.shape[-1])
         if self.config.velocity_weight:
@@ -221,7 +250,7 @@ class MotionDiffusion(nn.Module):
         log_seconds = (length.float() / self.config.fps).log()
         return loss + self.config.duration_weight * F.mse_loss(self.duration_head(clean_pooled)[:, 0], log_seconds)
 
-    def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None):
+    def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None, count=None):
         """The denoised prediction at one sampler step. With ``part_masks`` [K, J] the text
         tensors carry a leading track dimension K and each track predicts its own joints: the
         tracks are composed at every step (as in DiffCollage and STMC), so their timing and
@@ -236,10 +265,11 @@ class MotionDiffusion(nn.Module):
                 tokens.flatten(0, 1),
                 pad.flatten(0, 1),
                 guidance,
+                count=None if count is None else count.flatten(0, 1),
             ).view(k, b, *x.shape[1:])
             return (preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0)
         if guidance == 1.0:
-            return self.denoise(x, t, length, pooled, tokens, pad)
+            return self.denoise(x, t, length, pooled, tokens, pad, count=count)
         b = x.shape[0]  # one batched pass for the conditional and unconditional predictions
         drop = torch.cat([torch.zeros(b, dtype=torch.bool), torch.ones(b, dtype=torch.bool)]).to(x.device)
         both = self.denoise(
@@ -250,6 +280,7 @@ class MotionDiffusion(nn.Module):
             torch.cat([tokens, tokens]),
             torch.cat([pad, pad]),
             drop,
+            count=None if count is None else torch.cat([count, count]),
         )
         cond, uncond = both.chunk(2)
         return uncond + guidance * (cond - uncond)
@@ -268,12 +299,14 @@ class MotionDiffusion(nn.Module):
         known: torch.Tensor | None = None,
         known_mask: torch.Tensor | None = None,
         part_masks: torch.Tensor | None = None,
+        count: torch.Tensor | None = None,
     ) -> torch.Tensor:
         """Motions [B, frames, J] in radians. ``frames`` is padded up to the UNet's multiple and the
         padding cut off. ``known``/``known_mask`` ([B, frames, J], radians and bool) fix parts of
         the motion (inpainting): after each step the known entries are put back at that noise level.
         ``part_masks`` [K, J] (bool, each joint in one track): pooled [K, B, D], tokens [K, B, L, D]
-        and pad [K, B, L] hold K tracks' texts, each driving its joints (``_x0``)."""
+        and pad [K, B, L] hold K tracks' texts, each driving its joints (``_x0``). ``count``
+        ([B], or [K, B] with tracks): count levels (``caption_counts``), for a model conditioned on them."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
         b = pooled.shape[-2]
@@ -288,7 +321,7 @@ class MotionDiffusion(nn.Module):
         length = torch.full((b,), frames, device=device)
         for i, t in enumerate(s.timesteps):
             tt = torch.full((b,), int(t), device=device, dtype=torch.long)
-            x0 = self._x0(x, tt, length, pooled, tokens, pad, guidance, part_masks)
+            x0 = self._x0(x, tt, length, pooled, tokens, pad, guidance, part_masks, count)
             if known is not None:
                 x0 = torch.where(kmask, known_n, x0)
             x = s.step(x0, i, x)

@@ -375,8 +375,10 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
         tilts.append(tilt)
         t = k / PHYSICS_HZ
         drop = np.interp(t, motion.times, want_height) + heights[0] - pos[2]
-        if fell_at is None and (drop > THRESHOLDS["fall_drop_m"]
-                                or tilt - np.interp(t, motion.times, want_pitch) > THRESHOLDS["fall_tilt_rad"]):
+        if fell_at is None and (
+            drop > THRESHOLDS["fall_drop_m"]
+            or tilt - np.interp(t, motion.times, want_pitch) > THRESHOLDS["fall_tilt_rad"]
+        ):
             fell_at = t
         # support polygon: sole corners of the feet touching the ground
         support, inertials, forces = [], [], []
