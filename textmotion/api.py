@@ -135,7 +135,7 @@ class TextMotionModel:
         import torch
 
         generator = torch.Generator(self.device)
-        generator.manual_seed(int(seed) if seed is not None else int(np.random.SeedSequence().entropy % 2**63))
+        generator.manual_seed(int(seed) if seed is not None else int(np.random.default_rng().integers(2**63)))
         return generator
 
     def _sample(
@@ -430,13 +430,12 @@ class TextMotionModel:
     ) -> list[Motion]:
         text = reading.text
         predicted = duration is None
-        if predicted:
-            duration = self.predict_duration(text)
+        seconds = self.predict_duration(text) if duration is None else duration
         guidance_default = guidance is None
-        text, steps, guidance = self._check(text, duration, steps, guidance)
+        text, steps, guidance = self._check(text, seconds, steps, guidance)
         model_fps = self.model.config.fps
-        frames = max(2, round(duration * model_fps))
-        active = frames if predicted else self.action_frames(text, duration, frames)
+        frames = max(2, round(seconds * model_fps))
+        active = frames if predicted else self.action_frames(text, seconds, frames)
         sampling = {
             "guidance": TRACK_GUIDANCE if reading.tracks and guidance_default else guidance,
             "steps": steps,

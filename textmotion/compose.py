@@ -14,7 +14,7 @@
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -22,6 +22,9 @@ from .errors import TextMotionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES, VELOCITY_LIMIT
 from .timing import MAX_DURATION, MIN_DURATION, hold_last
+
+if TYPE_CHECKING:
+    from .diffusion.model import MotionDiffusion
 from .understanding.segments import BODY_PARTS, moved_joints
 
 SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
@@ -38,9 +41,21 @@ class Sampler(Protocol):
     """What composing needs of a model (``api.TextMotionModel`` is one): raw samples at the
     model's frame rate, with parts of them fixed, and how long a counted action takes."""
 
-    model: object  # the diffusion model; ``model.config.fps`` is its frame rate
+    model: MotionDiffusion  # ``model.config.fps`` is its frame rate
 
-    def sample_raw(self, text: str, frames: int, seed: int | None = None, **kwargs) -> np.ndarray: ...
+    def sample_raw(
+        self,
+        text: str,
+        frames: int,
+        seed: int | None = None,
+        guidance: float | None = None,
+        steps: int | None = None,
+        sampler: str = ...,
+        known: np.ndarray | None = None,
+        known_mask: np.ndarray | None = None,
+        candidates: int = 1,
+        judge_from: int = 0,
+    ) -> np.ndarray: ...
 
     def action_frames(self, text: str, duration: float, frames: int) -> int: ...
 

@@ -166,9 +166,9 @@ class Motion:
         except MotionError:
             raise
         except (OSError, KeyError, ValueError, TypeError, EOFError, zipfile.BadZipFile) as e:
-            if "pickled" in str(e):  # numpy's words for a file that is not an .npz it wrote
-                e = "not a NumPy .npz archive"
-            raise MotionError(f"{path}: cannot read motion: {e or type(e).__name__}") from None
+            # "pickled": numpy's words for a file that is not an .npz it wrote
+            why = "not a NumPy .npz archive" if "pickled" in str(e) else str(e) or type(e).__name__
+            raise MotionError(f"{path}: cannot read motion: {why}") from None
         try:
             positions = np.asarray(positions, dtype=np.float64)
         except (TypeError, ValueError):
@@ -180,7 +180,7 @@ class Motion:
             raise MotionError(f"{path}: {e}") from None
 
 
-def _read_csv(path: Path) -> tuple[np.ndarray, float | None, list[str], str, dict]:
+def _read_csv(path: Path) -> tuple[np.ndarray, float, list[str], str, dict]:
     comments: dict[str, str] = {}
     rows = []
     with open(path, newline="", encoding="utf-8") as f:
@@ -253,7 +253,7 @@ class ProjectionReport:
     def summary(self) -> str:
         if self.frames_changed == 0:
             return "projection: no change (already within limits)"
-        worst = max(self.per_joint_max_change, key=self.per_joint_max_change.get)
+        worst = max(self.per_joint_max_change, key=lambda j: self.per_joint_max_change[j])
         return (
             f"projection: changed {self.frames_changed}/{self.num_frames} frames "
             f"({100 * self.share_changed:.1f}%), max {self.max_change:.3f} rad ({worst}); "

@@ -152,33 +152,48 @@ def _vec(text: str | None) -> np.ndarray:
     return np.array([float(v) for v in (text or "0 0 0").split()], dtype=np.float64)
 
 
+def _child(el: ET.Element, path: str) -> ET.Element:
+    found = el.find(path)
+    if found is None:
+        raise ValueError(f"URDF {el.tag} {el.get('name')!r} has no <{path}>")
+    return found
+
+
+def _attr(el: ET.Element, key: str) -> str:
+    value = el.get(key)
+    if value is None:
+        raise ValueError(f"URDF <{el.tag}> lacks its {key!r} attribute")
+    return value
+
+
 @lru_cache(maxsize=4)
 def load_robot(path: str | None = None) -> RobotModel:
     """Parse the URDF (the shipped one by default) into a :class:`RobotModel`."""
     root = ET.parse(path or urdf_path()).getroot()
     links: dict[str, UrdfLink] = {}
     for el in root.findall("link"):
-        inertial = el.find("inertial")
-        geom = el.find("visual/geometry")[0]
+        inertial = _child(el, "inertial")
+        geom = _child(el, "visual/geometry")[0]
         dims = tuple(float(v) for k in ("size", "radius", "length") if k in geom.attrib for v in geom.attrib[k].split())
-        inertia = inertial.find("inertia").attrib
-        links[el.get("name")] = UrdfLink(
-            name=el.get("name"),
-            mass=float(inertial.find("mass").get("value")),
-            com=_vec(inertial.find("origin").get("xyz")),
+        inertia = _child(inertial, "inertia").attrib
+        name = _attr(el, "name")
+        links[name] = UrdfLink(
+            name=name,
+            mass=float(_attr(_child(inertial, "mass"), "value")),
+            com=_vec(_child(inertial, "origin").get("xyz")),
             inertia=np.array([float(inertia[k]) for k in ("ixx", "iyy", "izz")]),
-            geometry=(geom.tag, dims, _vec(el.find("visual/origin").get("xyz"))),
+            geometry=(geom.tag, dims, _vec(_child(el, "visual/origin").get("xyz"))),
         )
     joints = []
     for el in root.findall("joint"):
-        limit = el.find("limit").attrib
+        limit = _child(el, "limit").attrib
         joints.append(
             UrdfJoint(
-                name=el.get("name"),
-                parent=el.find("parent").get("link"),
-                child=el.find("child").get("link"),
-                origin=_vec(el.find("origin").get("xyz")),
-                axis=_vec(el.find("axis").get("xyz")),
+                name=_attr(el, "name"),
+                parent=_attr(_child(el, "parent"), "link"),
+                child=_attr(_child(el, "child"), "link"),
+                origin=_vec(_child(el, "origin").get("xyz")),
+                axis=_vec(_child(el, "axis").get("xyz")),
                 lower=float(limit["lower"]),
                 upper=float(limit["upper"]),
                 effort=float(limit["effort"]),

@@ -88,7 +88,7 @@ def _events(start: np.ndarray, end: np.ndarray, window: int) -> int:
         i0 = max(0, j - window, last + 1)
         if start[i0:j].any():
             count += 1
-            last = j
+            last = int(j)
     return count
 
 
@@ -116,20 +116,27 @@ class _Q:
     def __getitem__(self, name: str) -> np.ndarray:
         return self.p[:, JOINT_INDEX[name]]
 
-    def arm(self, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        s = side[0]
+    def arm(self, side: str | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = _sided(side)[0]
         return self[f"{s}_shoulder_pitch"], self[f"{s}_shoulder_yaw"], self[f"{s}_elbow_pitch"]
 
-    def leg(self, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        s = side[0]
+    def leg(self, side: str | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = _sided(side)[0]
         return self[f"{s}_hip_pitch"], self[f"{s}_knee_pitch"], self[f"{s}_ankle_pitch"]
 
 
-def _other(side: str) -> str:
-    return "right" if side == "left" else "left"
+def _sided(side: str | None) -> str:
+    """The side of a check of a sided kind ("wave", "kick"): those always get one."""
+    if side is None:
+        raise ValueError("this kind's check needs a side (left or right)")
+    return side
 
 
-def _need(failures: list[str], ok: bool, what: str) -> None:
+def _other(side: str | None) -> str:
+    return "right" if _sided(side) == "left" else "left"
+
+
+def _need(failures: list[str], ok: bool | np.bool_, what: str) -> None:
     if not ok:
         failures.append(what)
 
@@ -145,7 +152,7 @@ def _check(name: str):
     return register
 
 
-def _wave_cycles(q: _Q, side: str) -> int:
+def _wave_cycles(q: _Q, side: str | None) -> int:
     sp, sy, el = q.arm(side)
     up = sp <= -1.0
     if up.sum() < 2:
@@ -221,7 +228,7 @@ def _clap(q: _Q, side: str | None) -> list[str]:
     return f
 
 
-def _punches(q: _Q, side: str) -> int:
+def _punches(q: _Q, side: str | None) -> int:
     """Elbow extensions from >= 1.0 to <= 0.4 within 0.4 s with the shoulder at <= -1.0."""
     sp, _, el = q.arm(side)
     window = round(0.4 * q.fps)
@@ -231,7 +238,7 @@ def _punches(q: _Q, side: str) -> int:
         bent = np.flatnonzero(el[i0:j] >= 1.0)
         if len(bent) and (sp[i0 + bent[-1] : j + 1] <= -1.0).all() and i0 + bent[-1] > last:
             count += 1
-            last = j
+            last = int(j)
     return count
 
 
@@ -291,7 +298,7 @@ def _squat(q: _Q, side: str | None) -> list[str]:
     return f
 
 
-def _kicks(q: _Q, side: str) -> int:
+def _kicks(q: _Q, side: str | None) -> int:
     """Rises of the kicking hip to >= 0.9 from below 0.3."""
     hip = q.leg(side)[0]
     return _events(hip < 0.3, hip >= 0.9, q.frames(1.0))
@@ -517,7 +524,7 @@ def _lunge(q: _Q, side: str | None) -> list[str]:
     )
 
 
-def _wiggles(q: _Q, side: str, held: np.ndarray, threshold: float) -> int:
+def _wiggles(q: _Q, side: str | None, held: np.ndarray, threshold: float) -> int:
     """Back-and-forth swings of the elbow or the forearm's twist while ``held``."""
     _, sy, el = q.arm(side)
     if held.sum() < 2:
@@ -561,7 +568,7 @@ def _cross_arms(q: _Q, side: str | None) -> list[str]:
     )
 
 
-def _throws(q: _Q, side: str) -> int:
+def _throws(q: _Q, side: str | None) -> int:
     """Wind-ups (shoulder <= -1.6, elbow >= 1.0) released (shoulder >= -0.9, elbow <= 0.6) within
     0.5 s at a shoulder speed of >= 5 rad/s."""
     sp, _, el = q.arm(side)
@@ -644,7 +651,7 @@ def _row(q: _Q, side: str | None) -> list[str]:
     return f
 
 
-def _stomps(q: _Q, side: str) -> int:
+def _stomps(q: _Q, side: str | None) -> int:
     hip, knee, _ = q.leg(side)
     return _events((hip >= 0.45) & (knee >= 0.7), knee <= 0.3, q.frames(0.35))
 
@@ -661,7 +668,7 @@ def _stomp(q: _Q, side: str | None) -> list[str]:
     return f
 
 
-def _taps(q: _Q, side: str) -> int:
+def _taps(q: _Q, side: str | None) -> int:
     return (local_swings(q.leg(side)[2], 0.2, q.fps) + 1) // 2
 
 
@@ -745,7 +752,7 @@ def _push(q: _Q, side: str | None) -> list[str]:
     return f
 
 
-def _beckons(q: _Q, side: str) -> int:
+def _beckons(q: _Q, side: str | None) -> int:
     sp, _, el = q.arm(side)
     held = (sp >= -1.0) & (sp <= -0.3)
     return len(zigzag(el[held], 0.4)) // 2 if held.sum() > 1 else 0

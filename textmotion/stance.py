@@ -54,7 +54,7 @@ def support(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     inf = np.where(flat, 0.0, np.inf)
     x = np.stack([(pts[..., 0] + inf).min(1), (pts[..., 0] - inf).max(1)], axis=1)
     y = np.stack([(pts[..., 1] + inf).min(1), (pts[..., 1] - inf).max(1)], axis=1)
-    return touching.any(-1), x, y
+    return np.asarray(touching.any(-1)), x, y
 
 
 def _run_from_start(flags: np.ndarray) -> np.ndarray:
@@ -77,7 +77,7 @@ def stance(motion: Motion, grounded: Grounded | None = None) -> Stance:
     com = forward_kinematics(q, g.root_position, g.root_rotation)["com"]
     hips = q[:, [JOINT_INDEX["l_hip_pitch"], JOINT_INDEX["r_hip_pitch"]]]
     knees = q[:, [JOINT_INDEX["l_knee_pitch"], JOINT_INDEX["r_knee_pitch"]]]
-    seated = (hips >= SEATED_HIP).all(1) & (knees >= SEATED_KNEE).all(1)
+    seated = np.asarray((hips >= SEATED_HIP).all(1) & (knees >= SEATED_KNEE).all(1))
     # a squat passes through a seated pose; a body that starts or ends seated sits on something
     on_seat = _run_from_start(seated) | _run_from_start(seated[::-1])[::-1]
     s = Stance("standing", "", g, contact, com, sx, sy, on_seat)

@@ -15,6 +15,7 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -161,8 +162,8 @@ class TextEncoder:
         self.folder = Path(path) if path else default_encoder_dir()
         self.info = encoder_info(path)
         self._bert: _Bert | None = None
-        self._tokenizer = None
-        self._counter = None
+        self._tokenizer: Any = None  # a tokenizers.Tokenizer, loaded on first use
+        self._counter: Any = None
         self._recent: dict[str, Embedding] = {}  # the last RECENT embeddings, in memory
 
     def _load(self) -> None:
@@ -241,6 +242,7 @@ class TextEncoder:
         for i, e in enumerate(encodings):
             ids[i, : len(e.ids)] = torch.tensor(e.ids)
             mask[i, : len(e.ids)] = 1
+        assert self._bert is not None  # _load made it
         with torch.inference_mode():
             hidden = self._bert(ids, mask)
             m = mask[..., None].float()

@@ -16,6 +16,7 @@ import time
 import tomllib
 from dataclasses import MISSING, asdict, dataclass, field, replace
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import torch
@@ -507,7 +508,7 @@ def _data(
     progress: bool,
 ) -> Mixture:
     """The training batches: sharded datasets stream, the others are held in memory."""
-    banks = []
+    banks: list[StreamBank | ClipBank] = []
     for d in sources:
         if is_sharded(d):
             # after a resume the stream starts a fresh order (seed, step): no epoch bookkeeping
@@ -542,10 +543,10 @@ def _data(
 @torch.no_grad()
 def update_ema(ema: torch.nn.Module, model: torch.nn.Module, decay: float) -> None:
     """Move the averaged weights towards the model's; buffers (the normalisation) are copied."""
-    for e, p in zip(ema.parameters(), model.parameters(), strict=False):
+    for e, p in zip(ema.parameters(), model.parameters(), strict=True):
         e.lerp_(p, 1 - decay)
-    for e, b in zip(ema.buffers(), model.buffers(), strict=False):
-        e.copy_(b)
+    for b_ema, b in zip(ema.buffers(), model.buffers(), strict=True):
+        b_ema.copy_(b)
 
 
 def _loop(
@@ -569,7 +570,7 @@ def _loop(
     from torch.nn.parallel import DistributedDataParallel
     from tqdm import tqdm
 
-    net = DistributedDataParallel(model) if world > 1 else model
+    net: torch.nn.Module = DistributedDataParallel(model) if world > 1 else model
     amp = torch.autocast("cuda", dtype=torch.bfloat16) if dev.type == "cuda" else _no_autocast()
     started, smoothed = time.time(), float("nan")
     bar = tqdm(total=cfg.steps, initial=step, desc="train", unit="step", disable=not progress, dynamic_ncols=True)
@@ -583,7 +584,7 @@ def _loop(
                 x, mask, pooled, tokens, pad, count = (t.to(dev) for t in bank.batch(rng, cfg.batch_size))
                 last = micro == cfg.grad_accum - 1
                 # DDP averages gradients across ranks on the last micro-batch only
-                sync = net.no_sync() if world > 1 and not last else _no_autocast()
+                sync = cast(DistributedDataParallel, net).no_sync() if world > 1 and not last else _no_autocast()
                 with sync:
                     with amp:
                         loss = (

@@ -87,6 +87,9 @@ def caption_counts(texts: list[str], levels: int) -> torch.Tensor:
 
 
 class MotionDiffusion(nn.Module):
+    mean: torch.Tensor  # per-joint normalisation (buffers)
+    std: torch.Tensor
+
     def __init__(self, config: ModelConfig):
         super().__init__()
         self.config = config
@@ -314,6 +317,8 @@ class MotionDiffusion(nn.Module):
         device = pooled.device
         x = torch.randn((b, n, NUM_JOINTS), device=device, generator=generator)
         if known is not None:
+            if known_mask is None:
+                raise ValueError("known needs known_mask: which of its entries are fixed")
             known_n = self.normalize(F.pad(known, (0, 0, 0, n - frames), mode="replicate") if n > frames else known)
             kmask = F.pad(known_mask.float(), (0, 0, 0, n - frames)).bool() if n > frames else known_mask
         s = SAMPLERS[sampler](self.schedule)

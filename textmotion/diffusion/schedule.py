@@ -35,6 +35,10 @@ class _Sampler:
         self.schedule = schedule
         self.timesteps = torch.empty(0, dtype=torch.long)
 
+    def step(self, x0: torch.Tensor, i: int, sample: torch.Tensor) -> torch.Tensor:
+        """The sample at the next of ``timesteps`` from the one at step ``i`` and its x0 prediction."""
+        raise NotImplementedError
+
     def set_timesteps(self, num_steps: int) -> None:
         if not 1 <= num_steps <= self.schedule.num_train_steps:
             raise ValueError(f"steps must be in 1..{self.schedule.num_train_steps}, got {num_steps}")

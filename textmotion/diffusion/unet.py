@@ -16,6 +16,7 @@ across the whole clip.
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import torch
 from torch import nn
@@ -175,7 +176,7 @@ class MotionUNet(nn.Module):
         cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)), text], dim=-1)
         skips = []
         h = torch.cat([x, clock(length, x.shape[-1], self.clock_bands)], dim=1)
-        for res1, res2, attn, down in self.down:
+        for res1, res2, attn, down in cast(list[nn.ModuleList], self.down):
             h = res2(res1(h, cond), cond)
             if isinstance(attn, CrossAttention):
                 h = attn(h, tokens, token_pad)
@@ -184,7 +185,7 @@ class MotionUNet(nn.Module):
         res1, self_attn, attn, res2 = self.mid
         h = res2(attn(self_attn(res1(h, cond)), tokens, token_pad), cond)
         skips.pop()  # the deepest level's features are already h
-        for up, res1, res2, attn in self.up:
+        for up, res1, res2, attn in cast(list[nn.ModuleList], self.up):
             h = up(h)
             h = res2(res1(torch.cat([h, skips.pop()], dim=1), cond), cond)
             if isinstance(attn, CrossAttention):

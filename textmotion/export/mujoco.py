@@ -50,6 +50,8 @@ def mjcf() -> str:
         mujoco.mj_saveLastXML(str(Path(folder) / "urdf.xml"), model)
         root = ET.fromstring((Path(folder) / "urdf.xml").read_text())
     world = root.find("worldbody")
+    if world is None:
+        raise ExportError("MuJoCo compiled the URDF into an MJCF without a worldbody")
     pelvis_link = load_robot().links[0]
     pelvis = ET.Element("body", name="pelvis", pos=f"0 0 {STANDING_PELVIS_HEIGHT}")
     ET.SubElement(pelvis, "freejoint", name="root")

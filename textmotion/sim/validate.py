@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -287,11 +288,11 @@ def _pd_replay(motion: Motion, fixed: bool, seat: tuple[float, float] | None = N
 
 
 def check_dynamic(motion: Motion) -> CheckResult:
-    err, torque = [], []
+    errors, torques = [], []
     for _, target, q, tau in _pd_replay(motion, fixed=True):
-        err.append(target - q)
-        torque.append(tau)
-    err, torque = np.array(err), np.array(torque)
+        errors.append(target - q)
+        torques.append(tau)
+    err, torque = np.array(errors), np.array(torques)
     rmse = np.sqrt((err**2).mean(0))
     peak = np.abs(torque).max(0)
     saturated = (np.abs(torque) >= EFFORT_LIMIT * 0.999).mean(0)
@@ -415,7 +416,7 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
     )
     if seat is not None:
         summary += f"; seat {seat[1]:.2f} m high behind the robot"
-    details = {
+    details: dict[str, Any] = {
         "fell": fell,
         "fell_at_s": fell_at,
         "min_pelvis_height_m": float(min(heights)),

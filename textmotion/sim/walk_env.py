@@ -23,7 +23,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -171,7 +171,8 @@ class Randomization:
 
 
 class WalkTrackEnv(gym.Env):
-    metadata: ClassVar[dict] = {"render_modes": ["human"], "render_fps": CONTROL_HZ}
+    # Gymnasium's convention: metadata on the class (gymnasium.Env declares it so)
+    metadata: dict[str, Any] = {"render_modes": ["human"], "render_fps": CONTROL_HZ}  # noqa: RUF012
 
     def __init__(
         self,

@@ -18,6 +18,7 @@ import time
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -27,17 +28,17 @@ from ..robot import NUM_JOINTS
 from .walk_env import CONTROL_HZ, WalkTrackEnv, default_reference, stride, synthetic_walks
 
 LEARNING_RATE = 3e-4
-PPO_DEFAULTS = {
-    "n_steps": 1024,
-    "batch_size": 512,
-    "n_epochs": 10,
-    "gamma": 0.98,
-    "gae_lambda": 0.95,
-    "clip_range": 0.2,
-    "ent_coef": 0.0,
-    "vf_coef": 0.5,
-    "max_grad_norm": 0.5,
-    "policy_kwargs": {"net_arch": [256, 256], "log_std_init": -1.0},
+PPO_DEFAULTS: dict[str, Any] = {
+    "n_steps": 1024,  # environment steps per rollout and process (fewer with more processes, below)
+    "batch_size": 512,  # minibatch of the PPO update
+    "n_epochs": 10,  # passes over each rollout
+    "gamma": 0.98,  # discount: about a one-second horizon at 50 Hz
+    "gae_lambda": 0.95,  # generalised advantage estimation
+    "clip_range": 0.2,  # PPO's ratio clip
+    "ent_coef": 0.0,  # no entropy bonus: the exploration is the initial log std
+    "vf_coef": 0.5,  # value loss weight
+    "max_grad_norm": 0.5,  # gradient clip
+    "policy_kwargs": {"net_arch": [256, 256], "log_std_init": -1.0},  # two 256-unit layers; action std e^-1
 }
 # Captions of the diffusion walks trained on; the seeds are not those of eval/walk_from_text.py.
 MODEL_WALK_TEXTS = ("walk forward", "walk", "take a walk", "walk ahead", "keep walking", "walk slowly")
@@ -109,6 +110,7 @@ def train_walk(
     20-second episodes on the training references (seeds from ``VALIDATION_SEED``) score the policy."""
     import torch
     from stable_baselines3 import PPO
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
     torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
@@ -118,8 +120,8 @@ def train_walk(
     n_envs = n_envs or os.cpu_count() or 1
     references = [reference] if reference is not None else synthetic_walks() + model_walks(num_model_walks)
     makers = [_make_env(references, randomize, seed + i, obs_noise) for i in range(n_envs)]
-    venv = SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers)
-    venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=PPO_DEFAULTS["gamma"])
+    envs = SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers)
+    venv = VecNormalize(envs, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=PPO_DEFAULTS["gamma"])
     params = dict(PPO_DEFAULTS)
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
     if files is None:
@@ -138,8 +140,9 @@ def train_walk(
         policy_path, stats_path = files
         stats = json.loads(stats_path.read_text())
         before = int(stats.get("info", {}).get("timesteps", 0))
-        venv.obs_rms.mean, venv.obs_rms.var = np.array(stats["mean"]), np.array(stats["var"])
-        venv.obs_rms.count = float(max(before, 1))  # the statistics carry their own weight on
+        rms = cast(RunningMeanStd, venv.obs_rms)  # one observation space: one running mean
+        rms.mean, rms.var = np.array(stats["mean"]), np.array(stats["var"])
+        rms.count = float(max(before, 1))  # the statistics carry their own weight on
         model = PPO.load(str(policy_path), env=venv, device="cpu", tensorboard_log=str(out / "tb"))
     started = time.time()
     validation = WalkTrackEnv(references, randomize=randomize)
@@ -241,7 +244,7 @@ def save_policy(model, venv, out: Path, info: dict) -> None:
 class Policy:
     """A trained policy with its observation normalisation, as a plain callable obs -> action."""
 
-    model: object
+    model: Any  # a stable-baselines3 PPO (or anything with its ``predict``)
     mean: np.ndarray
     var: np.ndarray
     clip: float

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -173,7 +174,7 @@ class Clip:
 def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifiers) -> dict:
     """A clip's modifiers, drawn at random except those given in ``modifiers`` (side, count, speed,
     size); a count given is named in the captions."""
-    side = modifiers.get("side", rng.choice(k.sides) if k.sides != (None,) else None)
+    side = modifiers.get("side", str(rng.choice(np.asarray(k.sides))) if k.sides != (None,) else None)
     count_named = "count" in modifiers or (bool(k.counts) and rng.random() < 0.45)
     if "count" in modifiers:
         count = int(modifiers["count"])
@@ -275,6 +276,7 @@ def write_dataset(
         for s in range(first, first + num, chunk)
     ]
     with tqdm(total=num, desc="synth", unit="clip", disable=not progress) as bar:
+        results: Iterator[list[str]]
         if workers == 1:
             results = map(_write_range, jobs)
         else:

@@ -72,22 +72,29 @@ def kind(name: str, **options) -> Callable:
     return register
 
 
-def _arm(side: str) -> tuple[str, str, str]:
-    s = side[0]
+def _sided(side: str | None) -> str:
+    """The side of a sided kind's program: ``draw_tags`` always gives those one."""
+    if side is None:
+        raise ValueError("this kind's program needs a side")
+    return side
+
+
+def _arm(side: str | None) -> tuple[str, str, str]:
+    s = _sided(side)[0]
     return f"{s}_shoulder_pitch", f"{s}_shoulder_yaw", f"{s}_elbow_pitch"
 
 
-def _leg(side: str) -> tuple[str, str, str]:
-    s = side[0]
+def _leg(side: str | None) -> tuple[str, str, str]:
+    s = _sided(side)[0]
     return f"{s}_hip_pitch", f"{s}_knee_pitch", f"{s}_ankle_pitch"
 
 
-def _other(side: str) -> str:
-    return "right" if side == "left" else "left"
+def _other(side: str | None) -> str:
+    return "right" if _sided(side) == "left" else "left"
 
 
-def _arms(side: str) -> list[str]:
-    return ["left", "right"] if side == "both" else [side]
+def _arms(side: str | None) -> list[str]:
+    return ["left", "right"] if side == "both" else [_sided(side)]
 
 
 ARM_SIDES = ("left", "right")

@@ -82,8 +82,8 @@ class Interpreter:
         """One reading per segment text; a segment of actions at the same time gets ``tracks``."""
         from .tracks import TrackConflict, assign_joints, split_tracks
 
-        out = []
-        for text, parts in zip(texts, [split_tracks(t) for t in texts], strict=False):
+        out: list[Reading | None] = []
+        for text, parts in zip(texts, [split_tracks(t) for t in texts], strict=True):
             if len(parts) == 1:
                 out.append(None)
                 continue
@@ -102,7 +102,7 @@ class Interpreter:
                 )
                 continue
             try:
-                joints = assign_joints([(r.text, r.kind, r.side) for r in sub])
+                joints = assign_joints([(r.text, r.kind, r.side) for r in sub if r.kind is not None])
             except TrackConflict as e:
                 out.append(Reading(text, None, 1.0, reason=CONFLICT, why=str(e)))
                 continue

@@ -46,7 +46,7 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], 
         for i in range(n)
         for limb in LIMBS
     ]
-    side = [rrb.TextDocumentView(origin="prompt", name="prompt and understanding")]
+    side: list[rrb.View] = [rrb.TextDocumentView(origin="prompt", name="prompt and understanding")]
     if validated:
         side.append(rrb.TextDocumentView(origin="validation_table", name="validation"))
         side.append(rrb.TextLogView(origin="validation", name="validation events"))
@@ -102,7 +102,7 @@ def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
         rec.send_columns(
             f"{prefix}/transforms/{joint.name}",
             indexes=[times],
-            columns=joint.compute_transform_columns(values, clamp=False),
+            columns=joint.compute_transform_columns(values.tolist(), clamp=False),
         )
 
     for j, name in enumerate(JOINT_NAMES):
