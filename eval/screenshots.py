@@ -3,8 +3,9 @@ shipped model, rendered by the viewer itself (``textmotion view --screenshot``'s
 
     python eval/screenshots.py [--out docs]
 
-Needs Chromium. Each recording is made paused; the web viewer opens with its time cursor at the
-start, so the 3D view shows the first frame while the plots show the whole motion.
+Needs Chromium. Each recording is made paused, and the viewer's time cursor is moved to the
+motion's pose furthest from its first (``key_time``: the wave's raised arm, the squat's bottom),
+so the 3D view shows the action while the plots show the whole motion.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from pathlib import Path
 
 from textmotion.api import TextMotionModel
 from textmotion.sim.validate import validate
-from textmotion.viz.rerun import log_motions
+from textmotion.viz.rerun import key_time, log_motions
 from textmotion.viz.screenshot import screenshot
 
 SHOTS = [  # file name, prompt, validate
@@ -35,7 +36,8 @@ def main() -> None:
             motion = model.generate(text, seed=0)[0]
             rrd = Path(folder) / f"{name}.rrd"
             log_motions([motion], path=rrd, validation=[validate(motion)] if check else None, play=False)
-            print(f"wrote {screenshot(rrd, args.out / name)}: {text!r}", flush=True)
+            at = key_time(motion)
+            print(f"wrote {screenshot(rrd, args.out / name, at=at)}: {text!r} at {at:.2f} s", flush=True)
 
 
 if __name__ == "__main__":

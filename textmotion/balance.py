@@ -126,7 +126,8 @@ def _search(
                 (cand[:, HIPS] >= LOWER[HIPS]) & (cand[:, HIPS] <= UPPER[HIPS])
             ).all(1)
             # level soles stay level: the change may not tip a foot onto its toes
-            level = (np.abs(foot_pitch(cand) + np.maximum(0.0, -foot_pitch(cand))) <= FLAT).all(1)
+            soles = foot_pitch(cand)
+            level = (np.abs(soles + np.maximum(0.0, -soles)) <= FLAT).all(1)
             outside = np.abs(support_offset(cand, support, MARGIN, lead))
             cost = 100.0 * outside + np.abs(d[:, 0]) + HIP_COST * np.abs(d[:, 1])
             cost = np.where(within & level, cost, np.inf)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -32,6 +33,17 @@ def _duration(text: str) -> float | None:
         raise argparse.ArgumentTypeError(
             f"{e}; give seconds ({MIN_DURATION:g} to {MAX_DURATION:g}) or 'auto'"
         ) from None
+
+
+def _natural_seconds(text: str) -> float:
+    """Seconds, zero or more."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"give seconds, got {text!r}") from None
+    if not (value >= 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"must be zero or more seconds, got {text}")
+    return value
 
 
 def _action_seconds(text: str) -> float:
@@ -236,6 +248,40 @@ def cmd_import_csv(args: argparse.Namespace) -> int:
     return 0
 
 
+def _data_parser(sub) -> None:
+    """The parser of `data synth`, `data check`, `data import-deepmimic`, `data import-csv`."""
+    data = sub.add_parser("data", help="make, import and check datasets").add_subparsers(
+        dest="data_command", required=True, metavar="ACTION"
+    )
+
+    p = data.add_parser("synth", help="write a scripted-synthetic dataset")
+    p.add_argument("--num", type=_count, default=20000)
+    p.add_argument("--seed", type=_seed, default=0)
+    p.add_argument("--workers", type=_count, default=None, help="processes (default: all cores)")
+    _add_dataset_out(p)
+    p.set_defaults(func=cmd_data_synth)
+
+    p = data.add_parser("check", help="read a dataset folder and report every problem")
+    p.add_argument("dir", type=Path)
+    p.add_argument("--strict", action="store_true", help="values outside the limits are errors")
+    p.set_defaults(func=cmd_data_check)
+
+    p = data.add_parser("import-deepmimic", help="retarget DeepMimic motion files into a dataset")
+    p.add_argument("files", type=Path, nargs="+")
+    p.add_argument("--text", help="caption for every clip (default: from the file name, e.g. 'walk like a person')")
+    p.add_argument("--fps", type=_fps, default=50.0)
+    _add_dataset_out(p)
+    p.set_defaults(func=cmd_import_deepmimic)
+
+    p = data.add_parser("import-csv", help="import CSV clips (time column + joints) into a dataset")
+    p.add_argument("files", type=Path, nargs="+")
+    p.add_argument("--text", required=True, help="caption for the clips")
+    p.add_argument("--joint-map", type=Path, help="JSON object: their joint name -> ours")
+    p.add_argument("--fps", type=_fps, default=50.0)
+    _add_dataset_out(p)
+    p.set_defaults(func=cmd_import_csv)
+
+
 def cmd_script(args: argparse.Namespace) -> int:
     from . import script
 
@@ -246,6 +292,18 @@ def cmd_script(args: argparse.Namespace) -> int:
     print(report.summary())
     _after_motion(args, [motion])
     return 0
+
+
+def _script_parser(sub) -> None:
+    """The parser of `script`."""
+    p = sub.add_parser("script", help="render an action script (JSON) into a motion")
+    _add_overwrite(p)
+    p.add_argument("file", type=Path)
+    p.add_argument("--out", type=_out_path, required=True)
+    p.add_argument("--fps", type=_fps, default=50.0)
+    p.add_argument("--text", help="text stored with the motion")
+    _add_viz(p)
+    p.set_defaults(func=cmd_script)
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -261,6 +319,16 @@ def cmd_plot(args: argparse.Namespace) -> int:
         plot_motion(motion, out)
     print(f"wrote {out}")
     return 0
+
+
+def _plot_parser(sub) -> None:
+    """The parser of `plot`."""
+    p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")
+    _add_overwrite(p)
+    p.add_argument("file", type=Path)
+    p.add_argument("--out", type=_image_path, help="image file (.png, .jpg, .pdf, .svg; default: FILE with .png)")
+    p.add_argument("--filmstrip", action="store_true", help="draw the robot at six instants instead of joint curves")
+    p.set_defaults(func=cmd_plot)
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
@@ -281,6 +349,18 @@ def cmd_eval(args: argparse.Namespace) -> int:
     print(to_markdown(result))
     print(f"wrote {args.out / 'results.md'} and {args.out / 'results.json'}")
     return 0
+
+
+def _eval_parser(sub) -> None:
+    """The parser of `eval`."""
+    p = sub.add_parser("eval", help="score a model on a dataset's held-out captions")
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--out", type=_folder_out, default=Path("runs/eval"), help="results folder (default runs/eval)")
+    p.add_argument("--per-kind", type=_count, default=20)
+    p.add_argument("--seed", type=_seed, default=0)
+    _add_sampling(p)
+    p.add_argument("--evaluator", type=Path, help="a trained evaluator to reuse (default: train one into --out)")
+    p.set_defaults(func=cmd_eval)
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -306,6 +386,23 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return 1 if args.strict and not all(r.passed for r in reports) else 0
 
 
+def _validate_parser(sub) -> None:
+    """The parser of `validate`."""
+    p = sub.add_parser("validate", help="check motions in PyBullet: limits, self-collision, ground, torque, balance")
+    p.add_argument("files", type=Path, nargs="+")
+    p.add_argument("--json", type=Path, help="write the machine-readable report here")
+    p.add_argument("--strict", action="store_true", help="exit 1 when any check fails")
+    p.add_argument(
+        "--standing",
+        choices=["auto", "on", "off"],
+        default="auto",
+        help="floating-base balance check (auto: skipped for locomotion)",
+    )
+    p.add_argument("--gui", action="store_true", help="replay in the PyBullet GUI (needs a display)")
+    _add_viz(p, validate=False)
+    p.set_defaults(func=cmd_validate)
+
+
 def cmd_view(args: argparse.Namespace) -> int:
     from .viz.rerun import recording_of, view
 
@@ -317,10 +414,35 @@ def cmd_view(args: argparse.Namespace) -> int:
     from .viz.screenshot import screenshot
 
     _fresh(args, args.screenshot)
+    at = args.time
+    if at is None and args.file.suffix != ".rrd":
+        from .motion import Motion
+        from .viz.rerun import key_time
+
+        at = key_time(Motion.load(args.file))
     with tempfile.TemporaryDirectory() as folder:
-        out = screenshot(recording_of(args.file, Path(folder), play=False), args.screenshot)
+        out = screenshot(recording_of(args.file, Path(folder), play=False), args.screenshot, at=at)
     print(f"wrote {out}")
     return 0
+
+
+def _view_parser(sub) -> None:
+    """The parser of `view`."""
+    p = sub.add_parser("view", help="open a motion file or .rrd recording in the Rerun viewer, or save a screenshot")
+    _add_overwrite(p)
+    p.add_argument("file", type=Path)
+    p.add_argument(
+        "--screenshot",
+        type=_suffixed(".png", what="a screenshot is a .png file"),
+        help="render the viewer headless (Rerun's web viewer in Chromium) and save it here",
+    )
+    p.add_argument(
+        "--time",
+        type=_natural_seconds,
+        help="seconds into the motion the screenshot shows (default for a motion file: its furthest pose from the "
+        "first, where the action is; for a recording: where the viewer opens it)",
+    )
+    p.set_defaults(func=cmd_view)
 
 
 def _reference(path: Path | None):
@@ -408,6 +530,63 @@ def cmd_walk_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def _walk_parser(sub) -> None:
+    """The parser of `walk train`, `walk run`, `walk eval`."""
+    walk = sub.add_parser("walk", help="the PPO walking policy: train, run, evaluate").add_subparsers(
+        dest="walk_command", required=True, metavar="ACTION"
+    )
+    p = walk.add_parser("train", help="train a tracking policy with PPO")
+    p.add_argument(
+        "--timesteps", type=_count, default=2_200_000, help="environment steps (default: the shipped recipe's)"
+    )
+    p.add_argument("--n-envs", type=_count, help="environment processes (SubprocVecEnv; default: one per core)")
+    p.add_argument("--out", type=_folder_out, default=Path("runs/walk"))
+    p.add_argument(
+        "--reference", type=Path, help="a walking motion file (default: synthetic and diffusion-model walks)"
+    )
+    p.add_argument(
+        "--model-walks",
+        type=_natural,
+        default=32,
+        help="walks sampled from the default diffusion model "
+        "to train on beside the synthetic ones (default 32; 0: none)",
+    )
+    p.add_argument("--validate-every", type=_count, default=200_000, help="environment steps between validations")
+    p.add_argument("--validation-episodes", type=_count, default=10, help="randomised episodes per validation")
+    p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
+    p.add_argument(
+        "--init", type=Path, metavar="POLICY", help="go on training this policy (folder or .zip) for --timesteps more"
+    )
+    p.add_argument("--seed", type=_seed, default=0)
+    p.set_defaults(func=cmd_walk_train)
+
+    for name, helptext in (("run", "run the policy once and report"), ("eval", "evaluate the policy over episodes")):
+        p = walk.add_parser(name, help=helptext)
+        p.add_argument("--policy", type=Path, help="policy.zip or its folder (default: the shipped policy)")
+        p.add_argument("--reference", type=Path, help="a walking motion file to track")
+        p.add_argument("--seconds", type=_positive, default=20.0)
+        p.add_argument("--seed", type=_seed, default=0)
+        if name == "run":
+            _add_overwrite(p)
+            p.add_argument("--gui", action="store_true", help="show PyBullet's GUI (needs a display)")
+            p.add_argument("--out", type=_out_path, help="save the executed joint angles")
+            _add_viz(p, validate=False)
+            p.set_defaults(func=cmd_walk_run)
+        else:
+            p.add_argument("--episodes", type=_count, default=20)
+            p.add_argument("--randomize", action="store_true", help="domain randomisation on")
+            p.add_argument("--obs-noise", type=_scale, default=0.0, help="observation noise (std)")
+            p.add_argument(
+                "--motor-strength",
+                type=_motor,
+                nargs="*",
+                metavar="JOINT=SCALE",
+                help="weaken motors, e.g. l_knee_pitch=0.5",
+            )
+            p.add_argument("--json", type=Path)
+            p.set_defaults(func=cmd_walk_eval)
+
+
 def _slug(text: str) -> str:
     words = "".join(c if c.isalnum() else " " for c in text.lower()).split()
     return "_".join(words[:6]) or "motion"
@@ -478,6 +657,47 @@ def cmd_sample(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sample_parser(sub) -> None:
+    """The parser of `sample`."""
+    p = sub.add_parser("sample", help="generate motions from text")
+    _add_overwrite(p)
+    p.add_argument("text")
+    p.add_argument(
+        "--duration",
+        type=_duration,
+        default=None,
+        help=f"seconds (one action: {MIN_DURATION:g} to {MAX_DURATION:g}; a multi-part prompt: the total, "
+        f"shared among its segments, at most {MAX_TOTAL:g}); "
+        "default or 'auto': as long as the text's motions last in the data",
+    )
+    p.add_argument(
+        "--durations",
+        type=_positive,
+        nargs="+",
+        help="seconds per segment of a multi-part prompt (default: predicted per segment)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="generate even when the prompt names no known action or one this body cannot do",
+    )
+    p.add_argument(
+        "--no-balance",
+        action="store_true",
+        help="leave out the balance projection (the centre of mass kept over the feet, after the joint limits)",
+    )
+    p.add_argument("--num-samples", type=_count, default=1)
+    p.add_argument("--seed", type=_seed)
+    _add_sampling(p)
+    p.add_argument("--fps", type=_fps, default=50.0)
+    p.add_argument(
+        "--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1"
+    )
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    _add_viz(p)
+    p.set_defaults(func=cmd_sample)
+
+
 def cmd_export(args: argparse.Namespace) -> int:
     from .export.mujoco import MODEL_FILE, TRAJECTORY_FILE
     from .motion import Motion
@@ -500,6 +720,18 @@ def cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export_parser(sub) -> None:
+    """The parser of `export`."""
+    p = sub.add_parser("export", help="write a motion for other tools: BVH (Blender) or MuJoCo (MJCF + qpos)")
+    _add_overwrite(p)
+    p.add_argument("file", type=Path)
+    p.add_argument("--format", choices=["bvh", "mujoco"], required=True)
+    p.add_argument(
+        "--out", type=lambda t: _writable(Path(t)), required=True, help="a .bvh file, or a folder for mujoco"
+    )
+    p.set_defaults(func=cmd_export)
+
+
 def cmd_explain(args: argparse.Namespace) -> int:
     from .api import TextMotionModel
 
@@ -509,6 +741,22 @@ def cmd_explain(args: argparse.Namespace) -> int:
     else:
         _print_understanding(readings)
     return 3 if any(r.refused for r in readings) else 0
+
+
+def _explain_parser(sub) -> None:
+    """The parser of `explain`."""
+    p = sub.add_parser(
+        "explain",
+        help="print what a prompt is understood as: segments, kind, side, count, tempo, "
+        "size, or the refusal and why (exit 3 when refused)",
+    )
+    p.add_argument("text")
+    p.add_argument("--json", action="store_true", help="print the understanding as JSON")
+    p.add_argument(
+        "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
+    )
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    p.set_defaults(func=cmd_explain)
 
 
 def cmd_understanding_fit(args: argparse.Namespace) -> int:
@@ -527,6 +775,22 @@ def cmd_understanding_fit(args: argparse.Namespace) -> int:
         )
     print(f"wrote {args.out}")
     return 0
+
+
+def _understanding_parser(sub) -> None:
+    """The parser of `understanding fit`."""
+    understanding = sub.add_parser("understanding", help="the prompt classifier (kinds and refusals)").add_subparsers(
+        dest="understanding_command", required=True, metavar="ACTION"
+    )
+    p = understanding.add_parser(
+        "fit",
+        help="train the classifier on the synthetic library's templates and the "
+        "refusal phrasings; prints held-out figures",
+    )
+    p.add_argument("--out", type=_safetensors_path, required=True, help="the classifier file (.safetensors)")
+    p.add_argument("--seed", type=_seed, default=0)
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    p.set_defaults(func=cmd_understanding_fit)
 
 
 def cmd_edit(args: argparse.Namespace) -> int:
@@ -558,6 +822,27 @@ def cmd_edit(args: argparse.Namespace) -> int:
     )
     _after_motion(args, [out])
     return 0
+
+
+def _edit_parser(sub) -> None:
+    """The parser of `edit`."""
+    p = sub.add_parser("edit", help="edit a motion: keep body parts (--keep) or continue it to an end pose")
+    _add_overwrite(p)
+    p.add_argument("file", type=Path)
+    p.add_argument("text")
+    p.add_argument("--keep", nargs="+", help="body parts kept: arms, left_arm, right_arm, legs, waist, head, or joints")
+    p.add_argument("--end", type=Path, help="without --keep: in-between from FILE's last pose to this file's first")
+    p.add_argument(
+        "--duration",
+        type=_action_seconds,
+        default=3.0,
+        help=f"in-between length (s, {MIN_DURATION:g} to {MAX_DURATION:g})",
+    )
+    p.add_argument("--out", type=_out_path, required=True)
+    p.add_argument("--seed", type=_seed)
+    _add_sampling(p)
+    _add_viz(p)
+    p.set_defaults(func=cmd_edit)
 
 
 def cmd_train(args: argparse.Namespace) -> int:
@@ -592,6 +877,28 @@ def cmd_train(args: argparse.Namespace) -> int:
     )
     print(f"model written to {out / 'model.safetensors'} (config: {out / 'config.json'})")
     return 0
+
+
+def _train_parser(sub) -> None:
+    """The parser of `train`."""
+    p = sub.add_parser("train", help="train (or fine-tune) the diffusion model on datasets")
+    p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")
+    p.add_argument(
+        "--mix",
+        type=float,
+        nargs="+",
+        metavar="SHARE",
+        help="how often each --data is drawn, in order (default: by clip count)",
+    )
+    p.add_argument("--out", type=_folder_out, required=True, help="run folder, e.g. runs/NAME")
+    p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
+    p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
+    p.add_argument("--init", help="start from a model: 'default' (the shipped one) or a checkpoint path")
+    p.add_argument("--steps", type=_count, help="override the recipe's number of steps")
+    p.add_argument("--seed", type=_seed)
+    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    p.add_argument("--device", type=_device, help="cpu, cuda, cuda:N or mps (default: cuda when present)")
+    p.set_defaults(func=cmd_train)
 
 
 def _after_motion(args: argparse.Namespace, motions: list, validation: list | None = None) -> None:
@@ -699,246 +1006,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"textmotion {_version()}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
-
-    data = sub.add_parser("data", help="make, import and check datasets").add_subparsers(
-        dest="data_command", required=True, metavar="ACTION"
-    )
-    p = data.add_parser("synth", help="write a scripted-synthetic dataset")
-    p.add_argument("--num", type=_count, default=20000)
-    p.add_argument("--seed", type=_seed, default=0)
-    p.add_argument("--workers", type=_count, default=None, help="processes (default: all cores)")
-    _add_dataset_out(p)
-    p.set_defaults(func=cmd_data_synth)
-    p = data.add_parser("check", help="read a dataset folder and report every problem")
-    p.add_argument("dir", type=Path)
-    p.add_argument("--strict", action="store_true", help="values outside the limits are errors")
-    p.set_defaults(func=cmd_data_check)
-
-    p = sub.add_parser("sample", help="generate motions from text")
-    _add_overwrite(p)
-    p.add_argument("text")
-    p.add_argument(
-        "--duration",
-        type=_duration,
-        default=None,
-        help=f"seconds (one action: {MIN_DURATION:g} to {MAX_DURATION:g}; a multi-part prompt: the total, "
-        f"shared among its segments, at most {MAX_TOTAL:g}); "
-        "default or 'auto': as long as the text's motions last in the data",
-    )
-    p.add_argument(
-        "--durations",
-        type=_positive,
-        nargs="+",
-        help="seconds per segment of a multi-part prompt (default: predicted per segment)",
-    )
-    p.add_argument(
-        "--force",
-        action="store_true",
-        help="generate even when the prompt names no known action or one this body cannot do",
-    )
-    p.add_argument(
-        "--no-balance",
-        action="store_true",
-        help="leave out the balance projection (the centre of mass kept over the feet, after the joint limits)",
-    )
-    p.add_argument("--num-samples", type=_count, default=1)
-    p.add_argument("--seed", type=_seed)
-    _add_sampling(p)
-    p.add_argument("--fps", type=_fps, default=50.0)
-    p.add_argument(
-        "--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1"
-    )
-    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
-    _add_viz(p)
-    p.set_defaults(func=cmd_sample)
-
-    p = sub.add_parser(
-        "explain",
-        help="print what a prompt is understood as: segments, kind, side, count, tempo, "
-        "size, or the refusal and why (exit 3 when refused)",
-    )
-    p.add_argument("text")
-    p.add_argument("--json", action="store_true", help="print the understanding as JSON")
-    p.add_argument(
-        "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
-    )
-    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
-    p.set_defaults(func=cmd_explain)
-
-    understanding = sub.add_parser("understanding", help="the prompt classifier (kinds and refusals)").add_subparsers(
-        dest="understanding_command", required=True, metavar="ACTION"
-    )
-    p = understanding.add_parser(
-        "fit",
-        help="train the classifier on the synthetic library's templates and the "
-        "refusal phrasings; prints held-out figures",
-    )
-    p.add_argument("--out", type=_safetensors_path, required=True, help="the classifier file (.safetensors)")
-    p.add_argument("--seed", type=_seed, default=0)
-    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
-    p.set_defaults(func=cmd_understanding_fit)
-
-    p = sub.add_parser("export", help="write a motion for other tools: BVH (Blender) or MuJoCo (MJCF + qpos)")
-    _add_overwrite(p)
-    p.add_argument("file", type=Path)
-    p.add_argument("--format", choices=["bvh", "mujoco"], required=True)
-    p.add_argument(
-        "--out", type=lambda t: _writable(Path(t)), required=True, help="a .bvh file, or a folder for mujoco"
-    )
-    p.set_defaults(func=cmd_export)
-
-    p = sub.add_parser("validate", help="check motions in PyBullet: limits, self-collision, ground, torque, balance")
-    p.add_argument("files", type=Path, nargs="+")
-    p.add_argument("--json", type=Path, help="write the machine-readable report here")
-    p.add_argument("--strict", action="store_true", help="exit 1 when any check fails")
-    p.add_argument(
-        "--standing",
-        choices=["auto", "on", "off"],
-        default="auto",
-        help="floating-base balance check (auto: skipped for locomotion)",
-    )
-    p.add_argument("--gui", action="store_true", help="replay in the PyBullet GUI (needs a display)")
-    _add_viz(p, validate=False)
-    p.set_defaults(func=cmd_validate)
-
-    p = sub.add_parser("eval", help="score a model on a dataset's held-out captions")
-    p.add_argument("--data", type=Path, required=True)
-    p.add_argument("--out", type=_folder_out, default=Path("runs/eval"), help="results folder (default runs/eval)")
-    p.add_argument("--per-kind", type=_count, default=20)
-    p.add_argument("--seed", type=_seed, default=0)
-    _add_sampling(p)
-    p.add_argument("--evaluator", type=Path, help="a trained evaluator to reuse (default: train one into --out)")
-    p.set_defaults(func=cmd_eval)
-
-    p = sub.add_parser("edit", help="edit a motion: keep body parts (--keep) or continue it to an end pose")
-    _add_overwrite(p)
-    p.add_argument("file", type=Path)
-    p.add_argument("text")
-    p.add_argument("--keep", nargs="+", help="body parts kept: arms, left_arm, right_arm, legs, waist, head, or joints")
-    p.add_argument("--end", type=Path, help="without --keep: in-between from FILE's last pose to this file's first")
-    p.add_argument(
-        "--duration",
-        type=_action_seconds,
-        default=3.0,
-        help=f"in-between length (s, {MIN_DURATION:g} to {MAX_DURATION:g})",
-    )
-    p.add_argument("--out", type=_out_path, required=True)
-    p.add_argument("--seed", type=_seed)
-    _add_sampling(p)
-    _add_viz(p)
-    p.set_defaults(func=cmd_edit)
-
-    p = sub.add_parser("train", help="train (or fine-tune) the diffusion model on datasets")
-    p.add_argument("--data", type=Path, action="append", required=True, help="dataset folder (repeat to mix)")
-    p.add_argument(
-        "--mix",
-        type=float,
-        nargs="+",
-        metavar="SHARE",
-        help="how often each --data is drawn, in order (default: by clip count)",
-    )
-    p.add_argument("--out", type=_folder_out, required=True, help="run folder, e.g. runs/NAME")
-    p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
-    p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
-    p.add_argument("--init", help="start from a model: 'default' (the shipped one) or a checkpoint path")
-    p.add_argument("--steps", type=_count, help="override the recipe's number of steps")
-    p.add_argument("--seed", type=_seed)
-    p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
-    p.add_argument("--device", type=_device, help="cpu, cuda, cuda:N or mps (default: cuda when present)")
-    p.set_defaults(func=cmd_train)
-
-    walk = sub.add_parser("walk", help="the PPO walking policy: train, run, evaluate").add_subparsers(
-        dest="walk_command", required=True, metavar="ACTION"
-    )
-    p = walk.add_parser("train", help="train a tracking policy with PPO")
-    p.add_argument(
-        "--timesteps", type=_count, default=2_200_000, help="environment steps (default: the shipped recipe's)"
-    )
-    p.add_argument("--n-envs", type=_count, help="environment processes (SubprocVecEnv; default: one per core)")
-    p.add_argument("--out", type=_folder_out, default=Path("runs/walk"))
-    p.add_argument(
-        "--reference", type=Path, help="a walking motion file (default: synthetic and diffusion-model walks)"
-    )
-    p.add_argument(
-        "--model-walks",
-        type=_natural,
-        default=32,
-        help="walks sampled from the default diffusion model "
-        "to train on beside the synthetic ones (default 32; 0: none)",
-    )
-    p.add_argument("--validate-every", type=_count, default=200_000, help="environment steps between validations")
-    p.add_argument("--validation-episodes", type=_count, default=10, help="randomised episodes per validation")
-    p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
-    p.add_argument(
-        "--init", type=Path, metavar="POLICY", help="go on training this policy (folder or .zip) for --timesteps more"
-    )
-    p.add_argument("--seed", type=_seed, default=0)
-    p.set_defaults(func=cmd_walk_train)
-    for name, helptext in (("run", "run the policy once and report"), ("eval", "evaluate the policy over episodes")):
-        p = walk.add_parser(name, help=helptext)
-        p.add_argument("--policy", type=Path, help="policy.zip or its folder (default: the shipped policy)")
-        p.add_argument("--reference", type=Path, help="a walking motion file to track")
-        p.add_argument("--seconds", type=_positive, default=20.0)
-        p.add_argument("--seed", type=_seed, default=0)
-        if name == "run":
-            _add_overwrite(p)
-            p.add_argument("--gui", action="store_true", help="show PyBullet's GUI (needs a display)")
-            p.add_argument("--out", type=_out_path, help="save the executed joint angles")
-            _add_viz(p, validate=False)
-            p.set_defaults(func=cmd_walk_run)
-        else:
-            p.add_argument("--episodes", type=_count, default=20)
-            p.add_argument("--randomize", action="store_true", help="domain randomisation on")
-            p.add_argument("--obs-noise", type=_scale, default=0.0, help="observation noise (std)")
-            p.add_argument(
-                "--motor-strength",
-                type=_motor,
-                nargs="*",
-                metavar="JOINT=SCALE",
-                help="weaken motors, e.g. l_knee_pitch=0.5",
-            )
-            p.add_argument("--json", type=Path)
-            p.set_defaults(func=cmd_walk_eval)
-
-    p = data.add_parser("import-deepmimic", help="retarget DeepMimic motion files into a dataset")
-    p.add_argument("files", type=Path, nargs="+")
-    p.add_argument("--text", help="caption for every clip (default: from the file name, e.g. 'walk like a person')")
-    p.add_argument("--fps", type=_fps, default=50.0)
-    _add_dataset_out(p)
-    p.set_defaults(func=cmd_import_deepmimic)
-    p = data.add_parser("import-csv", help="import CSV clips (time column + joints) into a dataset")
-    p.add_argument("files", type=Path, nargs="+")
-    p.add_argument("--text", required=True, help="caption for the clips")
-    p.add_argument("--joint-map", type=Path, help="JSON object: their joint name -> ours")
-    p.add_argument("--fps", type=_fps, default=50.0)
-    _add_dataset_out(p)
-    p.set_defaults(func=cmd_import_csv)
-
-    p = sub.add_parser("script", help="render an action script (JSON) into a motion")
-    _add_overwrite(p)
-    p.add_argument("file", type=Path)
-    p.add_argument("--out", type=_out_path, required=True)
-    p.add_argument("--fps", type=_fps, default=50.0)
-    p.add_argument("--text", help="text stored with the motion")
-    _add_viz(p)
-    p.set_defaults(func=cmd_script)
-
-    p = sub.add_parser("view", help="open a motion file or .rrd recording in the Rerun viewer, or save a screenshot")
-    _add_overwrite(p)
-    p.add_argument("file", type=Path)
-    p.add_argument(
-        "--screenshot",
-        type=_suffixed(".png", what="a screenshot is a .png file"),
-        help="render the viewer headless (Rerun's web viewer in Chromium) and save it here",
-    )
-    p.set_defaults(func=cmd_view)
-
-    p = sub.add_parser("plot", help="plot a motion file's joint curves to a PNG")
-    _add_overwrite(p)
-    p.add_argument("file", type=Path)
-    p.add_argument("--out", type=_image_path, help="image file (.png, .jpg, .pdf, .svg; default: FILE with .png)")
-    p.add_argument("--filmstrip", action="store_true", help="draw the robot at six instants instead of joint curves")
-    p.set_defaults(func=cmd_plot)
+    _data_parser(sub)
+    _sample_parser(sub)
+    _explain_parser(sub)
+    _understanding_parser(sub)
+    _export_parser(sub)
+    _validate_parser(sub)
+    _eval_parser(sub)
+    _edit_parser(sub)
+    _train_parser(sub)
+    _walk_parser(sub)
+    _script_parser(sub)
+    _view_parser(sub)
+    _plot_parser(sub)
     return parser
 
 

@@ -275,6 +275,13 @@ def log_motions(
     rec.disconnect()
 
 
+def key_time(motion: Motion) -> float:
+    """Seconds into ``motion`` of its pose furthest from the first (summed over the joints): where a
+    still picture shows the action rather than the rest pose it starts and ends in."""
+    q = motion.positions.astype(np.float64)
+    return float(motion.times[int(np.argmax(np.abs(q - q[0]).sum(1)))])
+
+
 def recording_of(file: str | Path, folder: Path, play: bool = True) -> Path:
     """``file`` itself if it is a recording (.rrd), else a recording of the motion file in ``folder``."""
     file = Path(file)

@@ -1,11 +1,13 @@
 """Screenshots of the Rerun viewer itself, without a display: Rerun's web viewer rendered by
 headless Chromium on its software rasteriser (SwiftShader).
 
-``rerun --serve-web`` serves the recording; Chromium opens the viewer (its time cursor at the start:
-a ``#when=`` fragment on the server's URL did not move it) and is driven over its DevTools protocol: the page is
-captured every ``POLL`` seconds once it has had ``SETTLE`` seconds to load, until two captures
-agree (the frame has settled) or ``TIMEOUT`` runs out. A one-shot ``chromium --screenshot`` fires
-before the app has loaded, which is why the protocol is used.
+``rerun --serve-web`` serves the recording; Chromium opens the viewer and is driven over its
+DevTools protocol: the page is captured every ``POLL`` seconds once it has had ``SETTLE`` seconds
+to load, until two captures agree (the frame has settled) or ``TIMEOUT`` runs out. A one-shot
+``chromium --screenshot`` fires before the app has loaded, which is why the protocol is used.
+The viewer opens with its time cursor at the start (a ``#when=`` fragment on the server's URL
+does not move it); ``at`` seconds moves it through Rerun's viewer control (``ViewerClient``,
+over the server's gRPC proxy), once the page has loaded.
 """
 
 from __future__ import annotations
@@ -44,6 +46,16 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _seek(source: str, timeline: str, seconds: float) -> None:
+    """Move the time cursor of the viewers connected to ``source`` and pause there."""
+    from rerun.experimental import ViewerClient
+
+    try:
+        ViewerClient.connect(source).set_time(timeline, duration=seconds, play_state="paused")
+    except Exception as e:  # the viewer control is experimental in rerun 0.41: say what failed
+        raise ScreenshotError(f"could not move the viewer's time cursor to {seconds:g} s: {e}") from None
+
+
 def _wait_for(url: str, until: float):
     while True:
         try:
@@ -54,11 +66,13 @@ def _wait_for(url: str, until: float):
             time.sleep(0.3)
 
 
-async def _capture(ws_url: str, settle: float, poll: float, until: float) -> bytes:
+async def _capture(ws_url: str, settle: float, poll: float, until: float, seek=None) -> bytes:
     import websockets
 
     async with websockets.connect(ws_url, max_size=64_000_000) as ws:
         await asyncio.sleep(settle)
+        if seek is not None:
+            seek()
         last, n = None, 0
         while True:
             n += 1
@@ -75,9 +89,15 @@ async def _capture(ws_url: str, settle: float, poll: float, until: float) -> byt
 
 
 def screenshot(
-    recording: str | Path, out: str | Path, size: tuple[int, int] = (1600, 900), timeout: float = TIMEOUT
+    recording: str | Path,
+    out: str | Path,
+    size: tuple[int, int] = (1600, 900),
+    timeout: float = TIMEOUT,
+    at: float | None = None,
+    timeline: str = "time",
 ) -> Path:
-    """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``."""
+    """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``, with the
+    time cursor at ``at`` seconds on ``timeline`` (default: where the viewer opens it)."""
     browser = next((b for b in map(shutil.which, BROWSERS) if b), None)
     if browser is None:
         raise ScreenshotError("--screenshot needs Chromium (Debian: apt-get install chromium)")
@@ -124,7 +144,8 @@ def screenshot(
             )
             pages = _wait_for(f"http://127.0.0.1:{devtools}/json/list", until)
             page = next(p for p in pages if p["type"] == "page")
-            png = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until))
+            seek = None if at is None else lambda: _seek(source, timeline, at)
+            png = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until, seek))
         finally:
             for proc in (chrome, server):
                 if proc is not None:
