@@ -2,8 +2,10 @@
 
     python eval/benchmark.py --data data/synthetic [--model M] [--out eval/results/benchmark.md]
 
-Prints, per number of sampler steps: ms per 4-second clip at batch 1, clips/s at batch 64, and the
-semantic accuracy on held-out captions; then the cold `textmotion sample` wall time, with the
+Prints, per number of sampler steps: ms per 4-second clip of one draw at batch 1 and clips/s at
+batch 64 (the sampler's own speed: one candidate, no balance projection), and, at the default
+settings (up to 8 checked draws, the balance projection), the semantic accuracy on held-out
+captions and the mean ms per motion; then the cold `textmotion sample` wall time, with the
 prompt's embedding uncached and cached. CPU timings unless a GPU is present.
 """
 
@@ -25,23 +27,30 @@ from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
 from textmotion.timing import clip_duration
 
+# one draw as it is, without the balance projection: the sampler's own speed
+ONE_DRAW = {"candidates": 1, "balance": False}
+
 
 def time_generate(model: TextMotionModel, batch: int, steps: int, repeats: int) -> float:
     for _ in range(3):  # warm up: oneDNN builds its kernels for a new shape on the first calls
-        model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=0, steps=steps)
+        model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=0, steps=steps, **ONE_DRAW)
     started = time.perf_counter()
     for i in range(repeats):
-        model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=i, steps=steps)
+        model.generate("wave goodbye", duration=4.0, num_samples=batch, seed=i, steps=steps, **ONE_DRAW)
     return (time.perf_counter() - started) / repeats
 
 
-def accuracy(model: TextMotionModel, cases: list, steps: int) -> float:
-    ok = []
+def accuracy(model: TextMotionModel, cases: list, steps: int) -> tuple[float, float]:
+    """Semantic accuracy at the default settings (checked draws, balance) and the mean seconds
+    per motion they take."""
+    ok, seconds = [], []
     for i, (real, texts, tags) in enumerate(cases):
+        started = time.perf_counter()
         m = model.generate(texts[0], duration=clip_duration(real.duration), seed=i, steps=steps, allow_unknown=True)[0]
+        seconds.append(time.perf_counter() - started)
         count = tags["count"] if tags.get("count_named") else None
         ok.append(not semantics.check(m, tags["kind"], tags.get("side"), count))
-    return float(np.mean(ok))
+    return float(np.mean(ok)), float(np.mean(seconds))
 
 
 def cold_sample(env: dict) -> float:
@@ -84,14 +93,15 @@ def main() -> None:
         f"Device: {device}. Model: {model.path}. "
         f"Accuracy on {len(cases)} held-out captions ({args.per_kind} per kind).",
         "",
-        "| steps | ms per 4 s clip (batch 1) | clips/s (batch 64) | semantic accuracy |",
-        "|---|---|---|---|",
+        "| steps | ms per 4 s clip, one draw (batch 1) | clips/s, one draw (batch 64) | semantic accuracy, "
+        "default settings | ms per motion, default settings |",
+        "|---|---|---|---|---|",
     ]
     for steps in args.steps:
         one = time_generate(model, 1, steps, repeats=50 if steps <= 50 else 2)
         many = time_generate(model, 64, steps, repeats=2 if steps <= 50 else 1)
-        acc = accuracy(model, cases if steps <= 50 else cases[:: max(1, len(cases) // 22)], steps)
-        lines.append(f"| {steps} | {1000 * one:.1f} | {64 / many:.1f} | {100 * acc:.1f}% |")
+        acc, per_motion = accuracy(model, cases if steps <= 50 else cases[:: max(1, len(cases) // 22)], steps)
+        lines.append(f"| {steps} | {1000 * one:.1f} | {64 / many:.1f} | {100 * acc:.1f}% | {1000 * per_motion:.0f} |")
         print(lines[-1], flush=True)
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, TEXTMOTION_CACHE=cache)

@@ -22,11 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-from textmotion import atomic, semantics
+from textmotion import atomic, choice, semantics
 from textmotion.api import TextMotionModel
 from textmotion.motion import Motion
 from textmotion.robot import VELOCITY_LIMIT
-from textmotion.synth import KINDS
 
 SEQUENCES = [
     (
@@ -166,9 +165,6 @@ COUNT_PROMPTS = {  # kind -> (with a count adverb, with a noun form); {n} a numb
     "push": ("push the box {t}", "do {n} pushes"),
     "throw": ("throw the ball with your right hand {t}", "make {n} throws with your right hand"),
 }
-# conditions of a kind's check that are about joints a track may leave to another track
-ABOUT_ARMS = ("arms swing opposite", "arm stays down", "arms pump")
-ABOUT_LEGS = ("hips move", "hips still", "hips lean", "knee bounces")
 
 
 def frequency(m: Motion, joint: str) -> float:
@@ -188,16 +184,10 @@ def _raw_steps_ok(m: Motion) -> bool:
     )
 
 
-def _right(m: Motion, kind: str, side: str | None, ignored: tuple[str, ...] = ()) -> bool:
-    """The kind's checks pass (on either side where the words name none: "wave hello")."""
-    sides = [side] if side is not None or KINDS[kind].sides == (None,) else list(KINDS[kind].sides)
-    return any(not [f for f in semantics.check(m, kind, s) if not any(w in f for w in ignored)] for s in sides)
-
-
-def _track_ok(m: Motion, kind: str, side: str | None, joints: list[str]) -> bool:
-    arms = all(any(j.startswith(s) for j in joints) for s in ("l_shoulder", "r_shoulder"))
-    legs = any("hip" in j for j in joints)
-    return _right(m, kind, side, (() if arms else ABOUT_ARMS) + (() if legs else ABOUT_LEGS))
+def _right(m: Motion, kind: str, side: str | None, joints: list[str] | None = None) -> bool:
+    """The kind's checks pass (on either side where the words name none: "wave hello"; for a
+    track, those about the joints it drives)."""
+    return not choice.failures(m, kind, side, joints=joints)
 
 
 def main() -> None:
@@ -237,7 +227,7 @@ def main() -> None:
         right, smooth = [], []
         for m in model.generate(text, duration=None, num_samples=n, seed=0):
             for track, (kind, side) in zip(m.metadata["tracks"], expect, strict=False):
-                right.append(_track_ok(m, kind, side, track["joints"]))
+                right.append(_right(m, kind, side, track["joints"]))
             smooth.append(_raw_steps_ok(m))
         track_ok += right
         smooth_all += smooth

@@ -322,3 +322,12 @@ def test_fine_tune_from_a_checkpoint_on_imported_mocap(tiny_run, tmp_path):
     assert torch.equal(base.mean, tuned_model.mean)  # the normalisation of the model fine-tuned
     assert not torch.equal(base.state_dict()["unet.final.1.weight"], tuned_model.state_dict()["unet.final.1.weight"])
     assert load_model(tuned).generate("walk like a person", duration=2.0, seed=0)[0].positions.shape == (100, 14)
+
+
+def test_the_shipped_model_is_pinned_by_its_hash(monkeypatch):
+    from textmotion import api
+
+    api._check_default_model(api.default_model_path())  # the file as shipped
+    monkeypatch.setattr(api, "DEFAULT_MODEL_SHA256", "0" * 64)
+    with pytest.raises(GenerationError, match="pinned sha256"):
+        api.TextMotionModel()

@@ -47,8 +47,23 @@ def _check_candidates(candidates: int) -> None:
         raise GenerationError(f"candidates must be in 1..64, got {candidates}")
 
 
+# sha256 of the shipped model's weights (train/default.toml's run): a changed or damaged file is refused
+DEFAULT_MODEL_SHA256 = "d4f84f6a939f27962442cfdbe2fd6aecdae78d0ad418fea20e092a59928d29f8"
+
+
 def default_model_path() -> Path:
     return Path(str(resources.files("textmotion") / "assets" / "default_model" / "model.safetensors"))
+
+
+def _check_default_model(path: Path) -> None:
+    import hashlib
+
+    digest = hashlib.sha256(path.read_bytes()).hexdigest() if path.exists() else "missing"
+    if digest != DEFAULT_MODEL_SHA256:
+        raise GenerationError(
+            f"{path}: the shipped model's weights do not match their pinned sha256 "
+            f"({digest[:12]}... instead of {DEFAULT_MODEL_SHA256[:12]}...): reinstall textmotion"
+        )
 
 
 class TextMotionModel:
@@ -59,6 +74,8 @@ class TextMotionModel:
         from .text import TextEncoder, check_compatible
 
         self.path = Path(path) if path else default_model_path()
+        if path is None:
+            _check_default_model(self.path)
         self.model, self.config = MotionDiffusion.load(self.path, device=device)
         self.encoder = TextEncoder(text_encoder)
         check_compatible(self.config.get("encoder", {}), self.encoder.info)
