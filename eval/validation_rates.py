@@ -42,8 +42,8 @@ def main() -> None:
             cases[clip[2]["kind"]].append(clip)
     checks = ("limits", "kinematic", "dynamic", "standing")
     lines = [
-        "| kind | stance (model) | synthetic: all checks | model: all checks | model: limits / kinematic / dynamic / "
-        "standing | model: centre of pressure at the edge | model: foot skating |",
+        "| kind | stance (model) | synthetic: all checks | model: all checks (without the balance projection) | model: "
+        "limits / kinematic / dynamic / standing | model: centre of pressure at the edge | model: foot skating |",
         "|---|---|---|---|---|---|---|",
     ]
     totals = defaultdict(list)
@@ -53,10 +53,14 @@ def main() -> None:
             validate(project(sample_clip(np.random.default_rng(10_000 + i), kind=kind).motion)[0]).passed
             for i in range(args.per_kind)
         ]
-        per_check, passed, stances, edge, skating = defaultdict(list), [], Counter(), [], []
+        per_check, passed, unbalanced, stances, edge, skating = defaultdict(list), [], [], Counter(), [], []
         for i, (real, texts, _tags) in enumerate(cases[kind]):
-            m = model.generate(texts[0], duration=clip_duration(real.duration), seed=i, allow_unknown=True)[0]
+            duration = clip_duration(real.duration)
+            m = model.generate(texts[0], duration=duration, seed=i, allow_unknown=True)[0]
+            raw = model.generate(texts[0], duration=duration, seed=i, allow_unknown=True, balance=False)[0]
             r = validate(m)
+            # the same draws without the balance projection: where it changed nothing, the same verdict
+            unbalanced.append(r.passed if np.array_equal(raw.positions, m.positions) else validate(raw).passed)
             passed.append(r.passed)
             stances[r.stance] += 1
             skating.append(foot_skating(m))
@@ -66,26 +70,33 @@ def main() -> None:
                     edge.append(c.details["cop_at_edge_share"])
         totals["synth"] += synth
         totals["model"] += passed
+        totals["unbalanced"] += unbalanced
         shares = " / ".join(f"{100 * np.mean(per_check[n]):.0f}%" if per_check[n] else "-" for n in checks)
         stance = ", ".join(f"{k} {v}" for k, v in stances.most_common())
         lines.append(
-            f"| {kind} | {stance} | {100 * np.mean(synth):.0f}% | {100 * np.mean(passed):.0f}% | {shares} | "
+            f"| {kind} | {stance} | {100 * np.mean(synth):.0f}% | {100 * np.mean(passed):.0f}% "
+            f"({100 * np.mean(unbalanced):.0f}%) | {shares} | "
             + (f"{100 * np.mean(edge):.0f}% |" if edge else "- |")
             + f" {100 * np.mean(skating):.1f}% |"
         )
         report["kinds"][kind] = {
             "synthetic_passed": float(np.mean(synth)),
             "model_passed": float(np.mean(passed)),
+            "model_passed_without_balance": float(np.mean(unbalanced)),
             "stances": dict(stances),
             "checks": {n: float(np.mean(v)) for n, v in per_check.items()},
             "cop_at_edge": float(np.mean(edge)) if edge else None,
             "foot_skating": float(np.mean(skating)),
         }
         print(lines[-1], flush=True)
-    lines.append(f"| all | | {100 * np.mean(totals['synth']):.1f}% | {100 * np.mean(totals['model']):.1f}% | | | |")
+    lines.append(
+        f"| all | | {100 * np.mean(totals['synth']):.1f}% | {100 * np.mean(totals['model']):.1f}% "
+        f"({100 * np.mean(totals['unbalanced']):.1f}%) | | | |"
+    )
     report["summary"] = {
         "synthetic_passed": float(np.mean(totals["synth"])),
         "model_passed": float(np.mean(totals["model"])),
+        "model_passed_without_balance": float(np.mean(totals["unbalanced"])),
         "per_kind": args.per_kind,
     }
     atomic.write_text(args.out, "\n".join(lines) + "\n")

@@ -6,8 +6,8 @@ DevTools protocol: the page is captured every ``POLL`` seconds once it has had `
 to load, until two captures agree (the frame has settled) or ``TIMEOUT`` runs out. A one-shot
 ``chromium --screenshot`` fires before the app has loaded, which is why the protocol is used.
 The viewer opens with its time cursor at the start (a ``#when=`` fragment on the server's URL
-does not move it); ``at`` seconds moves it through Rerun's viewer control (``ViewerClient``,
-over the server's gRPC proxy), once the page has loaded.
+does not move it, and the server's gRPC proxy does not implement Rerun's viewer control); ``at``
+seconds moves it with the viewer's own shortcut, the right arrow, which steps it one logged frame.
 """
 
 from __future__ import annotations
@@ -30,7 +30,8 @@ from pathlib import Path
 from .. import atomic
 from ..errors import TextMotionError
 
-SETTLE, POLL, TIMEOUT = 8.0, 2.0, 60.0  # seconds
+SETTLE, POLL, TIMEOUT = 8.0, 2.0, 90.0  # seconds
+KEY_PAUSE = 0.15  # s between key presses: the software-rendered viewer paints a few frames a second
 BROWSERS = ("chromium", "chromium-browser", "google-chrome")
 # software rendering: WebGL through ANGLE on SwiftShader
 GPU_FLAGS = ("--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--use-gl=angle")
@@ -46,16 +47,6 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _seek(source: str, timeline: str, seconds: float) -> None:
-    """Move the time cursor of the viewers connected to ``source`` and pause there."""
-    from rerun.experimental import ViewerClient
-
-    try:
-        ViewerClient.connect(source).set_time(timeline, duration=seconds, play_state="paused")
-    except Exception as e:  # the viewer control is experimental in rerun 0.41: say what failed
-        raise ScreenshotError(f"could not move the viewer's time cursor to {seconds:g} s: {e}") from None
-
-
 def _wait_for(url: str, until: float):
     while True:
         try:
@@ -66,13 +57,20 @@ def _wait_for(url: str, until: float):
             time.sleep(0.3)
 
 
-async def _capture(ws_url: str, settle: float, poll: float, until: float, seek=None) -> bytes:
+async def _capture(ws_url: str, settle: float, poll: float, until: float, steps: int = 0) -> bytes:
     import websockets
 
     async with websockets.connect(ws_url, max_size=64_000_000) as ws:
         await asyncio.sleep(settle)
-        if seek is not None:
-            seek()
+        n = 0
+        for _ in range(steps):  # the viewer's own shortcut: the right arrow steps the time cursor one frame
+            for kind in ("rawKeyDown", "keyUp"):
+                n += 1
+                key = {"type": kind, "key": "ArrowRight", "code": "ArrowRight", "windowsVirtualKeyCode": 39}
+                await ws.send(json.dumps({"id": n, "method": "Input.dispatchKeyEvent", "params": key}))
+                while json.loads(await ws.recv()).get("id") != n:
+                    pass
+            await asyncio.sleep(KEY_PAUSE)  # the viewer reads keys once per painted frame
         last, n = None, 0
         while True:
             n += 1
@@ -94,10 +92,11 @@ def screenshot(
     size: tuple[int, int] = (1600, 900),
     timeout: float = TIMEOUT,
     at: float | None = None,
-    timeline: str = "time",
+    fps: float = 50.0,
 ) -> Path:
     """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``, with the
-    time cursor at ``at`` seconds on ``timeline`` (default: where the viewer opens it)."""
+    time cursor ``at`` seconds in (default: where the viewer opens it), for a recording logged at
+    ``fps`` frames per second."""
     browser = next((b for b in map(shutil.which, BROWSERS) if b), None)
     if browser is None:
         raise ScreenshotError("--screenshot needs Chromium (Debian: apt-get install chromium)")
@@ -144,8 +143,8 @@ def screenshot(
             )
             pages = _wait_for(f"http://127.0.0.1:{devtools}/json/list", until)
             page = next(p for p in pages if p["type"] == "page")
-            seek = None if at is None else lambda: _seek(source, timeline, at)
-            png = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until, seek))
+            steps = 0 if at is None else round(at * fps)
+            png = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until, steps))
         finally:
             for proc in (chrome, server):
                 if proc is not None:
