@@ -1,4 +1,5 @@
 import json
+import re
 
 import gymnasium as gym
 import numpy as np
@@ -82,7 +83,11 @@ def test_walk_cli_train_run_eval(tmp_path, capsys):
     assert (tmp_path / "w" / "policy.zip").exists() and (tmp_path / "w" / "vecnormalize.json").exists()
     # the references were the synthetic walks and the model's, and the best validated policy is kept
     best = json.loads((tmp_path / "w" / "best" / "vecnormalize.json").read_text())["info"]
-    assert best["validation_episodes"] == 2 and 0 <= best["validation_falls"] <= 2
+    validations = re.findall(r"validation at \d+ steps: (\d+)/2 falls, ([\d.]+) m", capsys.readouterr().out)
+    assert validations and best["validation_episodes"] == 2
+    # the kept policy is the validated one with the fewest falls (then the longest distance)
+    fewest = min((int(falls), -float(distance)) for falls, distance in validations)
+    assert (best["validation_falls"], -round(best["validation_distance_m"], 1)) == (fewest[0], fewest[1])
     assert (tmp_path / "w" / "best" / "policy.zip").exists()
     assert json.loads((tmp_path / "w" / "vecnormalize.json").read_text())["info"]["references"] == 32 + 2
     # go on training it: the step count carries on and the observation statistics are kept

@@ -18,9 +18,10 @@ from .errors import TextMotionError
 from .motion import Motion, project
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
-# eval/results/benchmark.md: 8 steps score what 10 do (87.6% of 129 held-out captions) in 4/5 of
-# the time; 1000 steps reach 92.3% at 110 times the cost. Without guidance a step is one UNet pass
-# (the previous model gained nothing from guidance 1.5; not re-measured for this one).
+# eval/results/benchmark.md: at the default settings 8 steps score what 10, 20 and 50 do (96.1% of
+# 129 held-out captions) in the least time; 1000 steps score 92.3% at about 110 times the cost of
+# one draw. Without guidance a step is one UNet pass (guidance 1.5 gained nothing for the
+# previous model; simultaneous tracks use TRACK_GUIDANCE).
 DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
