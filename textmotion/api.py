@@ -177,34 +177,19 @@ class TextMotionModel:
         if known is not None:
             k = torch.as_tensor(np.asarray(known, dtype=np.float32), device=self.device)[None].expand(b, -1, -1)
             km = torch.as_tensor(np.asarray(known_mask, dtype=bool), device=self.device)[None].expand(b, -1, -1)
-        if reading.tracks:  # "walk while waving": each track's text drives its joints at every step
-            from .robot import JOINT_NAMES
+        from .robot import JOINT_NAMES
 
-            texts = [t["text"] for t in reading.tracks]
-            pooled, tokens, pad = self._text_batch(texts)
-            masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in reading.tracks], device=self.device)
-            count = self._counts(texts)
-            raw = self.model.sample(
-                pooled[:, None].expand(-1, b, -1),
-                tokens[:, None].expand(-1, b, -1, -1),
-                pad[:, None].expand(-1, b, -1),
-                frames,
-                steps=steps,
-                guidance=guidance,
-                sampler=sampler,
-                generator=generator,
-                known=k,
-                known_mask=km,
-                part_masks=masks,
-                count=None if count is None else count[:, None].expand(-1, b),
-            )
-            return raw.cpu().numpy()
-        pooled, tokens, pad = self._text_batch([reading.text])
-        count = self._counts([reading.text])
+        # "walk while waving": each track's text drives its joints at every step; one action is
+        # one track of every joint (the mask is then all ones: the same sample)
+        tracks = reading.tracks or [{"text": reading.text, "joints": JOINT_NAMES}]
+        texts = [t["text"] for t in tracks]
+        pooled, tokens, pad = self._text_batch(texts)
+        masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in tracks], device=self.device)
+        count = self._counts(texts)
         raw = self.model.sample(
-            pooled.expand(b, -1),
-            tokens.expand(b, -1, -1),
-            pad.expand(b, -1),
+            pooled[:, None].expand(-1, b, -1),
+            tokens[:, None].expand(-1, b, -1, -1),
+            pad[:, None].expand(-1, b, -1),
             frames,
             steps=steps,
             guidance=guidance,
@@ -212,7 +197,8 @@ class TextMotionModel:
             generator=generator,
             known=k,
             known_mask=km,
-            count=None if count is None else count.expand(b),
+            part_masks=masks,
+            count=None if count is None else count[:, None].expand(-1, b),
         )
         return raw.cpu().numpy()
 
