@@ -16,6 +16,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from .errors import TextMotionError
+from .motion import pad_motions
 from .robot import NUM_JOINTS
 
 FPS = 25.0
@@ -53,13 +54,7 @@ class MotionEncoder(nn.Module):
 
 
 def pad_batch(motions: list[np.ndarray]) -> tuple[torch.Tensor, torch.Tensor]:
-    n = max(len(m) for m in motions)
-    x = np.zeros((len(motions), n, NUM_JOINTS), np.float32)
-    mask = np.zeros((len(motions), n), bool)
-    for i, m in enumerate(motions):
-        x[i, : len(m)] = m
-        x[i, len(m) :] = m[-1]
-        mask[i, : len(m)] = True
+    x, mask = pad_motions(motions)
     return torch.from_numpy(x), torch.from_numpy(mask)
 
 

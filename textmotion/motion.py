@@ -311,3 +311,17 @@ def project(motion: Motion, velocity_scale: float = 1.0) -> tuple[Motion, Projec
         per_joint_max_change={n: float(diff[:, i].max()) for i, n in enumerate(JOINT_NAMES)},
     )
     return Motion(out32, motion.fps, motion.text, dict(motion.metadata)), report
+
+
+def pad_motions(motions: list[np.ndarray], multiple: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Joint angles of several lengths as one batch: [B, T, J] float32, each padded by holding its
+    last pose (natural content, to be masked out) to the longest length rounded up to
+    ``multiple``, and the [B, T] mask of the real frames."""
+    n = -(-max(len(m) for m in motions) // multiple) * multiple
+    x = np.empty((len(motions), n, motions[0].shape[1]), dtype=np.float32)
+    mask = np.zeros((len(motions), n), dtype=bool)
+    for k, m in enumerate(motions):
+        x[k, : len(m)] = m
+        x[k, len(m) :] = m[-1]
+        mask[k, : len(m)] = True
+    return x, mask

@@ -25,6 +25,7 @@ from . import atomic
 from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
 from .diffusion.model import ModelConfig, MotionDiffusion, caption_counts
 from .errors import TextMotionError
+from .motion import pad_motions
 from .text import TextEncoder, check_compatible
 
 
@@ -188,13 +189,7 @@ class ClipBank:
 
 def _pad_batch(motions: list[np.ndarray], multiple: int) -> tuple[torch.Tensor, torch.Tensor]:
     """[B, T, J] motions padded to a multiple of the UNet's downsampling, and their [B, T] mask."""
-    n = -(-max(len(m) for m in motions) // multiple) * multiple
-    x = np.empty((len(motions), n, motions[0].shape[1]), dtype=np.float32)
-    mask = np.zeros((len(motions), n), dtype=bool)
-    for k, m in enumerate(motions):
-        x[k, : len(m)] = m
-        x[k, len(m) :] = m[-1]  # pad by holding the last pose: natural content, masked out of the loss
-        mask[k, : len(m)] = True
+    x, mask = pad_motions(motions, multiple)
     return torch.from_numpy(x), torch.from_numpy(mask)
 
 
