@@ -355,12 +355,14 @@ class TextMotionModel:
                 )
                 for s in seeds
             ]
+            for m in out:  # a single action's draws were judged as they were kept
+                m.metadata["checks"] = {"candidates": candidates, "failed": self._failures(m, readings)}
         else:
             out = self._generate_one(
                 readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates
             )
         for i, m in enumerate(out):
-            failed = self._failures(m, readings)
+            failed = m.metadata["checks"]["failed"]
             if balance:
                 m, failed = self._balance(m, readings, failed)
             m.metadata["checks"] = {"candidates": candidates, "failed": failed}

@@ -89,14 +89,12 @@ def support_offset(
     return np.where(com > front, com - front, np.where(com < back, com - back, 0.0))
 
 
-def zmp_lead(motion: Motion) -> np.ndarray:
+def zmp_lead(com: np.ndarray, fps: float) -> np.ndarray:
     """[T] the zero-moment point's distance ahead of the centre of mass (m), from the grounded
     centre of mass's accelerations (the cart-table model): -z * x'' / (g + z'')."""
-    st = stance(motion)
-    com = st.com
-    dt = 1.0 / motion.fps
+    dt = 1.0 / fps
     acc = np.gradient(np.gradient(com, dt, axis=0), dt, axis=0)
-    acc = _smooth(acc, motion.fps)
+    acc = _smooth(acc, fps)
     return -com[:, 2] * acc[:, 0] / np.maximum(9.81 + acc[:, 2], 1.0)
 
 
@@ -148,11 +146,12 @@ def balance(motion: Motion) -> tuple[Motion, BalanceReport]:
     support = st.grounded.support
     world_pitch = foot_pitch(q0) + st.grounded.root_pitch[:, None]
     two_flat = st.contact.all(1) & (np.abs(world_pitch) <= FLAT).all(1) & ~st.on_seat
-    before = support_offset(q0, support, 0.0, zmp_lead(motion)) != 0
+    lead = zmp_lead(st.com, motion.fps)
+    before = support_offset(q0, support, 0.0, lead) != 0
     q = q0.copy()
-    for _ in range(PASSES):  # the dynamic term depends on the motion it corrects: a few passes
-        current = Motion(q.astype(np.float32), motion.fps, motion.text)
-        lead = zmp_lead(current)
+    for k in range(PASSES):  # the dynamic term depends on the motion it corrects: a few passes
+        if k:
+            lead = zmp_lead(stance(Motion(q.astype(np.float32), motion.fps, motion.text)).com, motion.fps)
         # searched on every few frames (the change is smooth over SMOOTH_S), then interpolated
         every = max(1, int(motion.fps / SEARCH_HZ))
         todo = np.flatnonzero(two_flat & (support_offset(q, support, MARGIN, lead) != 0))
@@ -179,7 +178,7 @@ def balance(motion: Motion) -> tuple[Motion, BalanceReport]:
     out, _ = project(Motion(q.astype(np.float32), motion.fps, motion.text, dict(motion.metadata)))
     change = np.abs(out.positions.astype(np.float64) - q0)[:, ANKLES + HIPS]
     changed = change.max(1) > 1e-6
-    after = support_offset(out.positions.astype(np.float64), support, 0.0, zmp_lead(out)) != 0
+    after = support_offset(out.positions.astype(np.float64), support, 0.0, zmp_lead(stance(out).com, motion.fps)) != 0
     report = BalanceReport(
         st.kind,
         int(changed.sum()),

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -33,17 +32,6 @@ def _duration(text: str) -> float | None:
         raise argparse.ArgumentTypeError(
             f"{e}; give seconds ({MIN_DURATION:g} to {MAX_DURATION:g}) or 'auto'"
         ) from None
-
-
-def _natural_seconds(text: str) -> float:
-    """Seconds, zero or more."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"give seconds, got {text!r}") from None
-    if not (value >= 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"must be zero or more seconds, got {text}")
-    return value
 
 
 def _action_seconds(text: str) -> float:
@@ -438,7 +426,7 @@ def _view_parser(sub) -> None:
     )
     p.add_argument(
         "--time",
-        type=_natural_seconds,
+        type=_scale,
         help="seconds into the motion the screenshot shows (default for a motion file: its furthest pose from the "
         "first, where the action is; for a recording: where the viewer opens it)",
     )
