@@ -12,6 +12,11 @@ TABLE = [
         ["take three steps forward, leading with your left foot"],
     ),
     ("row the boat, using both arms, then nod", ["row the boat, using both arms", "nod"]),
+    (
+        "give me a little wave with your left hand, three times",
+        ["give me a little wave with your left hand, three times"],
+    ),
+    ("nod, twice, then bow, slowly", ["nod, twice", "bow, slowly"]),
     ("please, nod", ["please, nod"]),
     ("okay robot, nod, then bow for me", ["okay robot, nod", "bow for me"]),
     ("raise both arms, and finally look down", ["raise both arms", "look down"]),

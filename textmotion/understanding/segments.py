@@ -44,7 +44,13 @@ FILLER = re.compile(
 FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says
 # a piece after a comma that starts like this qualifies the clause before it ("take three steps,
 # leading with your left foot"), unless a sequencing word introduced it
-MODIFIER = re.compile(r"^(?:leading|using|with|keeping|like|as if|as though)\b", re.I)
+# or that only says how often or how fast ("wave with your left hand, three times")
+MODIFIER = re.compile(
+    r"^(?:leading|using|with|keeping|like|as if|as though)\b"
+    r"|^(?:(?:just )?(?:once|twice|thrice|(?:\w+|a couple of|a few) times)|slowly|quickly|fast|gently)"
+    r"(?: (?:please|slowly|quickly|fast|gently|more|again))*$",
+    re.I,
+)
 CONNECTIVE = re.compile(r"^(?:and|and now|then|so|also|and also)$", re.I)  # dropped where a split leaves them alone
 
 
