@@ -26,6 +26,15 @@ from textmotion.sim.validate import validate
 from textmotion.synth import KINDS, sample_clip
 from textmotion.timing import clip_duration
 
+# Kinds this body cannot do standing still, and why (the README's list): the 97% target is over the others.
+INFEASIBLE = {
+    **dict.fromkeys(
+        ("balance", "kick", "lunge", "step", "stomp", "tap_foot"),
+        "a one-foot phase: the weight must move sideways over the foot, and there is no hip roll",
+    ),
+    **dict.fromkeys(("tiptoe", "jump"), "on the toes the rigid sole's support is a line"),
+}
+
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -68,13 +77,15 @@ def main() -> None:
                 per_check[c.name].append(c.passed)
                 if c.name == "standing":
                     edge.append(c.details["cop_at_edge_share"])
-        totals["synth"] += synth
-        totals["model"] += passed
-        totals["unbalanced"] += unbalanced
+        for key in ("", "feasible_") if kind not in INFEASIBLE else ("",):
+            totals[key + "synth"] += synth
+            totals[key + "model"] += passed
+            totals[key + "unbalanced"] += unbalanced
         shares = " / ".join(f"{100 * np.mean(per_check[n]):.0f}%" if per_check[n] else "-" for n in checks)
         stance = ", ".join(f"{k} {v}" for k, v in stances.most_common())
         lines.append(
-            f"| {kind} | {stance} | {100 * np.mean(synth):.0f}% | {100 * np.mean(passed):.0f}% "
+            f"| {kind}{' (infeasible)' if kind in INFEASIBLE else ''} | {stance} | {100 * np.mean(synth):.0f}% | "
+            f"{100 * np.mean(passed):.0f}% "
             f"({100 * np.mean(unbalanced):.0f}%) | {shares} | "
             + (f"{100 * np.mean(edge):.0f}% |" if edge else "- |")
             + f" {100 * np.mean(skating):.1f}% |"
@@ -89,16 +100,22 @@ def main() -> None:
             "foot_skating": float(np.mean(skating)),
         }
         print(lines[-1], flush=True)
-    lines.append(
-        f"| all | | {100 * np.mean(totals['synth']):.1f}% | {100 * np.mean(totals['model']):.1f}% "
-        f"({100 * np.mean(totals['unbalanced']):.1f}%) | | | |"
-    )
+    for name, key in (("all", ""), (f"the {len(KINDS) - len(INFEASIBLE)} feasible kinds", "feasible_")):
+        lines.append(
+            f"| {name} | | {100 * np.mean(totals[key + 'synth']):.1f}% | {100 * np.mean(totals[key + 'model']):.1f}% "
+            f"({100 * np.mean(totals[key + 'unbalanced']):.1f}%) | | | |"
+        )
     report["summary"] = {
-        "synthetic_passed": float(np.mean(totals["synth"])),
-        "model_passed": float(np.mean(totals["model"])),
-        "model_passed_without_balance": float(np.mean(totals["unbalanced"])),
-        "per_kind": args.per_kind,
+        f"{key}{name}": float(np.mean(totals[key + column]))
+        for key in ("", "feasible_")
+        for name, column in (
+            ("synthetic_passed", "synth"),
+            ("model_passed", "model"),
+            ("model_passed_without_balance", "unbalanced"),
+        )
     }
+    report["summary"]["per_kind"] = args.per_kind
+    report["infeasible"] = INFEASIBLE
     atomic.write_text(args.out, "\n".join(lines) + "\n")
     atomic.write_text(args.out.with_suffix(".json"), json.dumps(report, indent=1))
     print(f"wrote {args.out}")

@@ -5,8 +5,8 @@ import pytest
 
 from textmotion import semantics
 from textmotion.balance import balance, support_offset
-from textmotion.motion import project
-from textmotion.robot import VELOCITY_LIMIT
+from textmotion.motion import Motion, project
+from textmotion.robot import JOINT_INDEX, VELOCITY_LIMIT
 from textmotion.stance import stance
 from textmotion.synth import KINDS, sample_clip
 
@@ -27,8 +27,22 @@ def test_every_kind_means_the_same_after_balancing(kind):
     assert (steps <= VELOCITY_LIMIT * 1.001).all()
 
 
+def test_the_library_bows_and_squats_over_the_feet():
+    for kind in ("bow", "squat", "touch_toes"):
+        motion, _ = _clip(kind)
+        q = motion.positions.astype(np.float64)
+        assert (support_offset(q, stance(motion).grounded.support) != 0).mean() < 0.05, kind
+
+
 def test_a_bow_is_brought_over_the_feet():
-    motion, _ = _clip("bow")
+    # a bow that keeps the soles flat under an upright pelvis: the legs swing forward and the
+    # centre of mass falls behind the heels
+    bowed, _ = _clip("bow")
+    q = bowed.positions.copy()
+    for side in ("l", "r"):
+        hip, knee, ankle = (JOINT_INDEX[f"{side}_{j}_pitch"] for j in ("hip", "knee", "ankle"))
+        q[:, ankle] = q[:, knee] - q[:, hip]
+    motion = Motion(q, bowed.fps, bowed.text)
     support = stance(motion).grounded.support
     balanced, report = balance(motion)
     assert report.outside_before > 0.5 and report.outside_after < 0.5 * report.outside_before

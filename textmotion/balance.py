@@ -21,7 +21,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .grounding import foot_pitch
+from .grounding import foot_pitch, pelvis_pitch
 from .motion import Motion, project
 from .robot import JOINT_INDEX, LOWER, UPPER, forward_kinematics, sole_corners
 from .stance import TOUCH_HEIGHT, stance
@@ -74,7 +74,7 @@ def support_offset(
     point), lies beyond the support's front (+) or back (-) edge, less ``margin`` (0 inside), for
     poses [N, 14] grounded with these support shares [N, 2]."""
     n = len(q)
-    pitch = (support * np.maximum(0.0, -foot_pitch(q))).sum(1)  # as ``grounding.ground`` tips the pelvis
+    pitch = pelvis_pitch(foot_pitch(q), support)
     c, s = np.cos(pitch), np.sin(pitch)
     rot = np.zeros((n, 3, 3))
     rot[:, 0, 0], rot[:, 0, 2], rot[:, 1, 1], rot[:, 2, 0], rot[:, 2, 2] = c, s, 1.0, -s, c

@@ -6,9 +6,10 @@ forward position that keeps the supporting foot from sliding: the foot lower in 
 supports, and of two feet on the floor the one not swinging against the body. The pelvis pitches
 forward as far as it takes to put a supporting foot's heel down: a bow or a toe touch flexes the
 hips with the legs straight, and the body tips over the feet rather than the feet lifting their
-toes; a foot on its toes (tiptoe, a push-off) leaves the pelvis upright. Vectorised over frames
-with the forward kinematics. Flight is not modelled: some
-sole always touches the floor (a jump's push-off rises onto the toes, it does not leave the
+toes. A sole a little toes-down is pressed flat by the weight on it, the pelvis tipping back, as
+the standing replay shows; a foot well on its toes (tiptoe, a push-off) leaves the pelvis
+upright. Vectorised over frames with the forward kinematics. Flight is not modelled: some sole
+always touches the floor (a jump's push-off rises onto the toes, it does not leave the
 ground). ``foot_skating`` is the share of frames in which a foot within 5 cm of the floor slides
 faster than 0.5 m/s, the GMD figure.
 """
@@ -26,6 +27,9 @@ CONTACT_HEIGHT = 0.05  # m: a foot this close to the floor is in contact (for sk
 SKATE_SPEED = 0.5  # m/s: a foot in contact sliding faster than this skates
 SUPPORT_BLEND = 0.02  # m: over this height difference support passes from one foot to the other
 PLANTED_SPEED = 0.2  # m/s: a foot moving this fast against the body supports half as much
+# rad: a sole toes-down by up to the first angle stands flat, the pelvis tipped back; from the
+# second, on its toes (tiptoe rises 0.36 rad and more)
+PRESSED_FLAT = (0.08, 0.2)
 
 
 @dataclass
@@ -59,8 +63,7 @@ def ground(motion: Motion) -> Grounded:
     lowness = np.clip(1.0 - (low - low.min(1, keepdims=True)) / SUPPORT_BLEND, 0.0, 1.0)
     weight = lowness / (1.0 + (speed / PLANTED_SPEED) ** 2) + 1e-9
     support = weight / weight.sum(1, keepdims=True)
-    pitch = (support * np.maximum(0.0, -foot_pitch(q))).sum(1)  # tip forward onto a toes-up supporting foot
-    grounded = Grounded(np.zeros((n, 3)), pitch, support)
+    grounded = Grounded(np.zeros((n, 3)), pelvis_pitch(foot_pitch(q), support), support)
     corners = sole_corners(q, zero, grounded.root_rotation)
     height = -corners[..., 2].min(axis=(1, 2))  # the lowest corner on the floor
     centre = corners.mean(2)[..., 0]
@@ -68,6 +71,17 @@ def ground(motion: Motion) -> Grounded:
     x = np.concatenate([[0.0], -np.cumsum((w * np.diff(centre, axis=0)).sum(1))])
     grounded.root_position = np.stack([x, np.zeros(n), height], axis=1)
     return grounded
+
+
+def pelvis_pitch(soles: np.ndarray, support: np.ndarray) -> np.ndarray:
+    """[T] the pelvis pitch that stands the supporting soles flat, from their pitch against an
+    upright pelvis [T, 2] (``foot_pitch``) and their support shares [T, 2]: forward as far as a
+    toes-up sole needs; back for a sole a little toes-down, which the body's weight presses flat,
+    passing over to standing on the toes (no pitch) between the two angles of ``PRESSED_FLAT``."""
+    lo, hi = PRESSED_FLAT
+    down = np.maximum(soles, 0.0)
+    pressed = down * np.clip((hi - down) / (hi - lo), 0.0, 1.0)
+    return (support * (np.maximum(0.0, -soles) - pressed)).sum(1)
 
 
 def foot_pitch(positions: np.ndarray) -> np.ndarray:

@@ -63,6 +63,7 @@ THRESHOLDS = {
 ALLOWED_CONTACTS = {frozenset(("l_forearm", "r_forearm"))}
 SEAT_DEPTH, SEAT_WIDTH = 0.4, 0.5  # m: the seat box of seated motions (behind the robot)
 PELVIS_BELOW = 0.1  # m: how far the seat's top lies below the pelvis origin of the seated pose
+SEAT_FRONT = 0.05  # m: the seat's front edge ahead of the seated pelvis origin
 PHYSICS_HZ = 240
 
 
@@ -336,7 +337,7 @@ def seat_for(st: Stance) -> tuple[float, float]:
     frame of its first grounded pose (where the standing replay starts)."""
     root = st.grounded.root_position
     seated = root[st.on_seat]
-    return float(seated[:, 0].max() - root[0, 0] + 0.05), float(max(0.1, seated[:, 2].min() - PELVIS_BELOW))
+    return float(seated[:, 0].max() - root[0, 0] + SEAT_FRONT), float(max(0.1, seated[:, 2].min() - PELVIS_BELOW))
 
 
 def sideways(st: Stance) -> float:

@@ -12,7 +12,8 @@ with the hips still, a row pulls them back with the hips leaning.
 
 from __future__ import annotations
 
-from .kinds import ARM_SIDES, Params, _arm, _arms, _leg, _other, kind
+from .kinds import ARM_SIDES, Params, _arm, _arms, _leg, _other, _stand, kind
+from .posture import over_feet
 from .timeline import Timeline
 
 REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
@@ -25,17 +26,6 @@ def _arms_down(p: Params, sides=ARM_SIDES) -> dict[str, float]:
         sp, sy, el = _arm(side)
         rest.update({sp: p.u(-0.1, 0.05), sy: p.u(-0.05, 0.05), el: p.u(0.05, 0.2)})
     return rest
-
-
-def _legs_straight(p: Params) -> dict[str, float]:
-    return {
-        "l_hip_pitch": 0.0,
-        "r_hip_pitch": 0.0,
-        "l_knee_pitch": p.u(0.03, 0.08),
-        "r_knee_pitch": p.u(0.03, 0.08),
-        "l_ankle_pitch": 0.0,
-        "r_ankle_pitch": 0.0,
-    }
 
 
 def _maybe_return(tl: Timeline, p: Params, share: float, duration: tuple[float, float], **pose: float) -> None:
@@ -76,7 +66,7 @@ def _run(tl: Timeline, p: Params) -> None:
                 t + period, **{hip: -p.u(0.1, 0.2), knee: p.u(0.1, 0.25), ankle: p.u(-0.2, -0.05), sp: p.u(0.2, 0.4)}
             )
     tl.t = t0 + (p.count + 0.5) * period
-    tl.move(p.u(0.3, 0.4), **_legs_straight(p), l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
+    tl.move(p.u(0.3, 0.4), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0))
     tl.hold(p.u(0.05, 0.15))
 
 
@@ -92,11 +82,19 @@ def _seated(p: Params) -> dict[str, float]:
     return pose
 
 
+def _over_the_seat(tl: Timeline, p: Params) -> dict[str, float]:
+    """The crouch just above the seat, the trunk leaning in over the feet: people pass through it
+    sitting down and standing up, where the weight moves between the seat and the feet."""
+    hip, knee = p.u(0.8, 0.95), p.u(1.05, 1.2)
+    arms = {_arm(s)[0]: p.u(-1.0, -0.6) for s in ARM_SIDES}
+    return over_feet(tl, fold=0.3, l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=knee, r_knee_pitch=knee, **arms)
+
+
 @kind("sit_down", speeds=("slow",))
 def _sit_down(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.5, 0.9))
-    arms = {_arm(s)[0]: p.u(-1.0, -0.6) for s in ARM_SIDES}
-    tl.move(p.dur(1.2, 1.7), **_seated(p), **arms)
+    tl.move(p.dur(0.8, 1.1), **_over_the_seat(tl, p))
+    tl.move(p.dur(0.5, 0.7), **_seated(p))
     tl.move(p.u(0.5, 0.8), **_arms_down(p))
     tl.hold(p.u(1.8, 2.8))
 
@@ -105,8 +103,8 @@ def _sit_down(tl: Timeline, p: Params) -> None:
 def _stand_up(tl: Timeline, p: Params) -> None:
     tl.start_at(**_seated(p))
     tl.hold(p.u(0.5, 0.9))
-    arms = {_arm(s)[0]: p.u(-1.0, -0.6) for s in ARM_SIDES}
-    tl.move(p.dur(1.2, 1.7), **_legs_straight(p), **arms)
+    tl.move(p.dur(0.5, 0.7), **_over_the_seat(tl, p))
+    tl.move(p.dur(0.8, 1.1), **_stand(tl, p))
     tl.move(p.u(0.5, 0.8), **_arms_down(p))
     tl.hold(p.u(1.5, 2.5))
 
@@ -131,18 +129,21 @@ def _lunge(tl: Timeline, p: Params) -> None:
         },
     )
     tl.hold(p.u(1.0, 2.0))
-    _maybe_return(tl, p, 0.6, (0.9, 1.2), **_legs_straight(p))
+    _maybe_return(tl, p, 0.6, (0.9, 1.2), **_stand(tl, p))
 
 
 @kind("stomp", sides=ARM_SIDES, counts=REPS, default_count=(1, 3), speeds=("slow",), sizes={"big": ["hard", "loudly"]})
 def _stomp(tl: Timeline, p: Params) -> None:
     hip, knee, ankle = _leg(p.side)
+    standing = [tl.value(j) for j in _leg(_other(p.side))]
+    lean = standing[0] - standing[1] + standing[2]  # the standing leg's: the stamping foot lands as flat
     tl.hold(p.u(0.2, 0.4))
     for _ in range(p.count):
         top = p.u(0.7, 0.9) if p.size == "big" else p.u(0.55, 0.75)
         tl.move(p.dur(0.3, 0.4), **{hip: top, knee: top + p.u(0.3, 0.45), ankle: p.u(-0.1, 0.1)})
         tl.hold(p.u(0.05, 0.15))
-        tl.move(p.u(0.2, 0.26), **{hip: p.u(-0.02, 0.03), knee: p.u(0.04, 0.1), ankle: 0.0})
+        h, k = p.u(-0.02, 0.03), p.u(0.04, 0.1)
+        tl.move(p.u(0.2, 0.26), **{hip: h, knee: k, ankle: k - h + lean})
         tl.hold(p.dur(0.25, 0.45))
 
 
@@ -150,11 +151,12 @@ def _stomp(tl: Timeline, p: Params) -> None:
 def _tap_foot(tl: Timeline, p: Params) -> None:
     """Toes up and down on one foot, heel on the ground: only that ankle moves."""
     ankle = _leg(p.side)[2]
-    up = p.u(0.24, 0.3) if p.size == "small" else p.u(0.32, 0.45)
+    down = tl.value(ankle)  # flat on the floor, as it stands
+    up = down + (p.u(0.24, 0.3) if p.size == "small" else p.u(0.3, 0.38))
     tl.hold(p.u(0.2, 0.4))
     for _ in range(p.count):
         tl.move(p.dur(0.15, 0.25), **{ankle: up})
-        tl.move(p.dur(0.15, 0.25), **{ankle: p.u(-0.02, 0.02)})
+        tl.move(p.dur(0.15, 0.25), **{ankle: down + p.u(-0.02, 0.02)})
     tl.hold(p.u(0.2, 0.5))
 
 
@@ -166,31 +168,32 @@ def _tiptoe(tl: Timeline, p: Params) -> None:
         p.dur(0.6, 0.9), l_ankle_pitch=rise, r_ankle_pitch=rise, l_knee_pitch=p.u(0.0, 0.1), r_knee_pitch=p.u(0.0, 0.1)
     )
     tl.hold(p.u(1.5, 2.8))
-    _maybe_return(tl, p, 0.4, (0.5, 0.8), l_ankle_pitch=0.0, r_ankle_pitch=0.0)
+    _maybe_return(tl, p, 0.4, (0.5, 0.8), **_stand(tl, p))
 
 
 @kind("touch_toes", counts=(1, 2, 3), sizes={"big": ["all the way down"]})
 def _touch_toes(tl: Timeline, p: Params) -> None:
     """Fold at the hips with straight knees and reach the hands down past the knees; the hips move
-    back so the body stays over the feet (ankles tilt the shins back)."""
+    back so the body stays over the feet."""
     tl.hold(p.u(0.2, 0.4))
     for _ in range(p.count):
         hip = p.u(1.15, 1.19) if p.size == "big" else p.u(1.1, 1.19)
         reach = p.u(-1.6, -1.2)
         tl.move(
             p.dur(0.9, 1.3),
-            l_hip_pitch=hip,
-            r_hip_pitch=hip,
-            l_knee_pitch=p.u(0.05, 0.25),
-            r_knee_pitch=p.u(0.05, 0.25),
-            l_ankle_pitch=-p.u(0.1, 0.2),
-            r_ankle_pitch=-p.u(0.1, 0.2),
-            l_shoulder_pitch=reach,
-            r_shoulder_pitch=reach,
-            neck_pitch=p.u(0.2, 0.5),
+            **over_feet(
+                tl,
+                l_hip_pitch=hip,
+                r_hip_pitch=hip,
+                l_knee_pitch=p.u(0.05, 0.25),
+                r_knee_pitch=p.u(0.05, 0.25),
+                l_shoulder_pitch=reach,
+                r_shoulder_pitch=reach,
+                neck_pitch=p.u(0.2, 0.5),
+            ),
         )
         tl.hold(p.u(1.0, 1.6))
-        tl.move(p.dur(0.9, 1.3), **_legs_straight(p), l_shoulder_pitch=0.0, r_shoulder_pitch=0.0, neck_pitch=0.0)
+        tl.move(p.dur(0.9, 1.3), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0, neck_pitch=0.0))
         tl.hold(p.u(0.1, 0.3))
 
 
@@ -201,16 +204,10 @@ def _bounce(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
     for _ in range(p.count):
         k = depth + p.u(-0.02, 0.02)
-        tl.move(
-            p.dur(0.2, 0.3),
-            l_knee_pitch=k,
-            r_knee_pitch=k,
-            l_hip_pitch=k / 2,
-            r_hip_pitch=k / 2,
-            l_ankle_pitch=k / 2,
-            r_ankle_pitch=k / 2,
-        )
-        tl.move(p.dur(0.2, 0.3), **_legs_straight(p))
+        tl.move(p.dur(0.2, 0.3), **over_feet(tl, l_knee_pitch=k, r_knee_pitch=k, l_hip_pitch=k / 2, r_hip_pitch=k / 2))
+        # up again with the centre of mass where it was: moved fore and aft at this pace, it would
+        # throw the centre of pressure off the feet
+        tl.move(p.dur(0.2, 0.3), **_stand(tl, p))
     tl.hold(p.u(0.1, 0.3))
 
 
@@ -360,19 +357,28 @@ def _row(tl: Timeline, p: Params) -> None:
             "r_elbow_pitch": p.u(0.1, 0.3),
         }
         for side in ARM_SIDES:
-            hip, knee, ankle = _leg(side)
-            catch.update({hip: lean, knee: bend, ankle: bend - lean})
-        tl.move(p.dur(0.6, 0.9), **catch)
+            hip, knee, _ = _leg(side)
+            catch.update({hip: lean, knee: bend})
+        tl.move(p.dur(0.6, 0.9), **over_feet(tl, **catch))
         pull = p.u(1.6, 1.9)
+        # the pull leans back only to nearly upright, over the feet: thrown back, the trunk's
+        # swing would carry the centre of pressure behind the heels
+        hips = p.u(0.08, 0.14)
         tl.move(
-            p.dur(0.6, 0.9),
-            l_shoulder_pitch=p.u(-0.35, -0.1),
-            r_shoulder_pitch=p.u(-0.35, -0.1),
-            l_elbow_pitch=pull,
-            r_elbow_pitch=pull,
-            **_legs_straight(p),
+            p.dur(0.7, 1.0),
+            **over_feet(
+                tl,
+                l_shoulder_pitch=p.u(-0.35, -0.1),
+                r_shoulder_pitch=p.u(-0.35, -0.1),
+                l_elbow_pitch=pull,
+                r_elbow_pitch=pull,
+                l_hip_pitch=hips,
+                r_hip_pitch=hips,
+                l_knee_pitch=p.u(0.03, 0.08),
+                r_knee_pitch=p.u(0.03, 0.08),
+            ),
         )
-    tl.move(p.dur(0.5, 0.7), **_arms_down(p))
+    tl.move(p.dur(0.5, 0.7), **_stand(tl, p, **_arms_down(p)))
     tl.hold(p.u(0.1, 0.3))
 
 

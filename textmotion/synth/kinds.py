@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .phrasings import MIN_TEMPLATES, TEMPLATES
+from .posture import over_feet
 from .timeline import Timeline
 
 SPEED_FACTOR = {"slow": (1.5, 1.8), None: (0.9, 1.1), "fast": (0.55, 0.68)}
@@ -87,6 +88,13 @@ def _arm(side: str | None) -> tuple[str, str, str]:
 def _leg(side: str | None) -> tuple[str, str, str]:
     s = _sided(side)[0]
     return f"{s}_hip_pitch", f"{s}_knee_pitch", f"{s}_ankle_pitch"
+
+
+def _stand(tl: Timeline, p: Params, **angles: float) -> dict[str, float]:
+    """Keys for ``tl.move`` that bring the legs back to standing (knees a little bent) over the
+    feet, with ``angles`` of the joints that move at the same time."""
+    knees = {"l_knee_pitch": p.u(0.03, 0.08), "r_knee_pitch": p.u(0.03, 0.08)}
+    return over_feet(tl, l_hip_pitch=0.0, r_hip_pitch=0.0, **knees, **angles)
 
 
 def _other(side: str | None) -> str:
@@ -179,7 +187,7 @@ def _reach_up(tl: Timeline, p: Params) -> None:
         for side in ARM_SIDES:
             sp, sy, el = _arm(side)
             rest.update({sp: p.u(-0.1, 0.05), el: p.u(0.05, 0.2), sy: 0.0})
-        tl.move(p.dur(0.7, 1.0), **rest, l_ankle_pitch=0.0, r_ankle_pitch=0.0)
+        tl.move(p.dur(0.7, 1.0), **(_stand(tl, p, **rest) if p.size == "big" else rest))
 
 
 @kind("clap", counts=REPS, default_count=(3, 5), sizes={"big": ["loudly", "enthusiastically"]})
@@ -320,33 +328,25 @@ def _march(tl: Timeline, p: Params) -> None:
 def _squat(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.4))
     for _ in range(p.count):
-        hip = p.u(1.0, 1.15) if p.size == "big" else p.u(0.8, 1.0)
+        hip = p.u(0.95, 1.05) if p.size == "big" else p.u(0.8, 0.95)
         knee = hip + p.u(0.3, 0.45)
-        # Feet stay flat: foot pitch = hip - knee + ankle = 0.
-        arms = p.u(-1.5, -1.1)
+        arms = p.u(-1.5, -1.1)  # reaching forward, as a counterweight
+        # the trunk leans in over the knees as far as keeps the body over the feet
         tl.move(
             p.dur(0.8, 1.1),
-            l_hip_pitch=hip,
-            r_hip_pitch=hip,
-            l_knee_pitch=knee,
-            r_knee_pitch=knee,
-            l_ankle_pitch=knee - hip,
-            r_ankle_pitch=knee - hip,
-            l_shoulder_pitch=arms,
-            r_shoulder_pitch=arms,
+            **over_feet(
+                tl,
+                fold=0.2,
+                l_hip_pitch=hip,
+                r_hip_pitch=hip,
+                l_knee_pitch=knee,
+                r_knee_pitch=knee,
+                l_shoulder_pitch=arms,
+                r_shoulder_pitch=arms,
+            ),
         )
         tl.hold(p.u(0.1, 0.4))
-        tl.move(
-            p.dur(0.8, 1.1),
-            l_hip_pitch=0.0,
-            r_hip_pitch=0.0,
-            l_knee_pitch=0.05,
-            r_knee_pitch=0.05,
-            l_ankle_pitch=0.0,
-            r_ankle_pitch=0.0,
-            l_shoulder_pitch=0.0,
-            r_shoulder_pitch=0.0,
-        )
+        tl.move(p.dur(0.8, 1.1), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0))
         tl.hold(p.u(0.1, 0.3))
 
 
@@ -361,7 +361,7 @@ def _kick(tl: Timeline, p: Params) -> None:
             0.22 if p.speed == "fast" else p.u(0.26, 0.32), **{hip: top, knee: p.u(0.0, 0.2), ankle: p.u(-0.4, -0.2)}
         )
         tl.hold(p.u(0.0, 0.15))
-        tl.move(p.dur(0.5, 0.7), **{hip: p.u(-0.02, 0.05), knee: 0.05, ankle: 0.0})
+        tl.move(p.dur(0.5, 0.7), **_stand(tl, p))
         tl.hold(p.u(0.2, 0.5))
 
 
@@ -395,7 +395,7 @@ def _balance(tl: Timeline, p: Params) -> None:
     tl.move(p.dur(0.6, 0.9), **{hip: p.u(0.6, 1.0), knee: p.u(0.8, 1.4), ankle: p.u(-0.2, 0.2)}, **arms)
     tl.hold(p.u(1.8, 3.0))
     if p.rng.random() < 0.4:
-        tl.move(p.dur(0.6, 0.9), **{hip: 0.0, knee: 0.05, ankle: 0.0}, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0)
+        tl.move(p.dur(0.6, 0.9), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0))
 
 
 @kind("jump", counts=REPS)
@@ -406,14 +406,16 @@ def _jump(tl: Timeline, p: Params) -> None:
         arms = p.u(0.3, 0.6)  # arms swing back during the crouch
         tl.move(
             p.dur(0.45, 0.65),
-            l_hip_pitch=hip,
-            r_hip_pitch=hip,
-            l_knee_pitch=knee,
-            r_knee_pitch=knee,
-            l_ankle_pitch=min(knee - hip, 0.45),
-            r_ankle_pitch=min(knee - hip, 0.45),
-            l_shoulder_pitch=arms,
-            r_shoulder_pitch=arms,
+            **over_feet(
+                tl,
+                fold=0.2,
+                l_hip_pitch=hip,
+                r_hip_pitch=hip,
+                l_knee_pitch=knee,
+                r_knee_pitch=knee,
+                l_shoulder_pitch=arms,
+                r_shoulder_pitch=arms,
+            ),
         )
         tl.hold(p.dur(0.05, 0.12))
         push = p.u(-0.6, -0.4)
@@ -432,24 +434,9 @@ def _jump(tl: Timeline, p: Params) -> None:
         land_h, land_k = p.u(0.3, 0.5), p.u(0.5, 0.65)
         tl.move(
             p.u(0.22, 0.3),
-            l_hip_pitch=land_h,
-            r_hip_pitch=land_h,
-            l_knee_pitch=land_k,
-            r_knee_pitch=land_k,
-            l_ankle_pitch=land_k - land_h,
-            r_ankle_pitch=land_k - land_h,
+            **over_feet(tl, l_hip_pitch=land_h, r_hip_pitch=land_h, l_knee_pitch=land_k, r_knee_pitch=land_k),
         )
-        tl.move(
-            p.dur(0.5, 0.7),
-            l_hip_pitch=0.0,
-            r_hip_pitch=0.0,
-            l_knee_pitch=0.05,
-            r_knee_pitch=0.05,
-            l_ankle_pitch=0.0,
-            r_ankle_pitch=0.0,
-            l_shoulder_pitch=0.0,
-            r_shoulder_pitch=0.0,
-        )
+        tl.move(p.dur(0.5, 0.7), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0))
         tl.hold(p.dur(0.15, 0.35))
 
 
@@ -519,27 +506,15 @@ def _bow(tl: Timeline, p: Params) -> None:
     for _ in range(p.count):
         hip = p.u(0.7, 0.8) if p.size == "big" else p.u(0.5, 0.7)
         knee = p.u(0.0, 0.12)
+        # the trunk tips forward over straight legs, the hips going back to keep the body over the feet
         tl.move(
             p.dur(0.8, 1.1),
-            l_hip_pitch=hip,
-            r_hip_pitch=hip,
-            l_knee_pitch=knee,
-            r_knee_pitch=knee,
-            l_ankle_pitch=knee - hip,
-            r_ankle_pitch=knee - hip,
-            neck_pitch=p.u(0.3, 0.6),
+            **over_feet(
+                tl, l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=knee, r_knee_pitch=knee, neck_pitch=p.u(0.3, 0.6)
+            ),
         )
         tl.hold(p.u(0.8, 1.5))
-        tl.move(
-            p.dur(0.8, 1.1),
-            l_hip_pitch=0.0,
-            r_hip_pitch=0.0,
-            l_knee_pitch=0.05,
-            r_knee_pitch=0.05,
-            l_ankle_pitch=0.0,
-            r_ankle_pitch=0.0,
-            neck_pitch=0.0,
-        )
+        tl.move(p.dur(0.8, 1.1), **_stand(tl, p, neck_pitch=0.0))
         tl.hold(p.u(0.2, 0.4))
 
 
@@ -572,12 +547,10 @@ def _dance(tl: Timeline, p: Params) -> None:
                 l_elbow_pitch=p.u(1.0, 1.6),
                 r_elbow_pitch=p.u(1.0, 1.6),
             )
-            tl.move(
-                half / 2, at=start, l_knee_pitch=knee, r_knee_pitch=knee, l_hip_pitch=knee / 2, r_hip_pitch=knee / 2
-            )
-            tl.move(
-                half / 2, at=start + half / 2, l_knee_pitch=0.1, r_knee_pitch=0.1, l_hip_pitch=0.05, r_hip_pitch=0.05
-            )
+            bent = over_feet(tl, l_knee_pitch=knee, r_knee_pitch=knee, l_hip_pitch=knee / 2, r_hip_pitch=knee / 2)
+            tl.move(half / 2, at=start, **bent)
+            up = over_feet(tl, l_knee_pitch=0.1, r_knee_pitch=0.1, l_hip_pitch=0.05, r_hip_pitch=0.05)
+            tl.move(half / 2, at=start + half / 2, **up)
     tl.move(
         p.dur(0.4, 0.6), waist_yaw=0.0, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0, l_elbow_pitch=0.1, r_elbow_pitch=0.1
     )

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..robot import JOINT_INDEX, JOINT_NAMES, LOWER, NUM_JOINTS, UPPER, VELOCITY_LIMIT
+from .posture import balance_pose
 
 # Peak speed of a minimum-jerk move of size d over time T is 1.875 d / T.
 _MIN_JERK_PEAK = 1.875
@@ -91,15 +92,11 @@ class Timeline:
 
 def rest_pose(rng: np.random.Generator, jitter: float = 0.04) -> np.ndarray:
     """A relaxed standing pose: zeros plus small random offsets, elbows and knees slightly bent,
-    feet flat on the ground (foot pitch hip - knee + ankle = 0)."""
+    the feet flat on the ground and the body over their middle (``posture.balance_pose``)."""
     pose = rng.uniform(-jitter, jitter, NUM_JOINTS)
     for name in ("l_knee_pitch", "r_knee_pitch", "l_elbow_pitch", "r_elbow_pitch"):
         pose[JOINT_INDEX[name]] = abs(pose[JOINT_INDEX[name]]) + 0.05
-    for s in "lr":
-        pose[JOINT_INDEX[f"{s}_ankle_pitch"]] = (
-            pose[JOINT_INDEX[f"{s}_knee_pitch"]] - pose[JOINT_INDEX[f"{s}_hip_pitch"]]
-        )
-    return np.clip(pose, LOWER, UPPER)
+    return balance_pose(np.clip(pose, LOWER, UPPER))
 
 
 __all__ = ["JOINT_NAMES", "Timeline", "rest_pose"]
