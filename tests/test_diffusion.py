@@ -177,7 +177,8 @@ def test_the_counted_head_tells_named_counts_and_the_action_keeps_its_length(tin
     assert natural < 6.0
     # within COUNT_SLACK of the predicted length the requested length may be the action's own
     assert model.action_seconds("nod three times", natural * 1.4) == pytest.approx(natural * 1.4)
-    counted = model.generate("nod three times", duration=10.0, seed=0)[0]
+    # (without the balance projection: its smoothed ankle changes need not be constant along a hold)
+    counted = model.generate("nod three times", duration=10.0, seed=0, balance=False)[0]
     active = model.action_seconds("nod three times", 10.0)
     assert active == pytest.approx(natural)
     assert counted.metadata["held_s"] == pytest.approx(10.0 - active, abs=0.04)

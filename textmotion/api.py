@@ -112,6 +112,8 @@ class TextMotionModel:
     def _text_batch(self, texts: list[str]):
         import torch
 
+        from .text import pad_tokens
+
         window = self.model.config.max_tokens
         for text in texts:
             if (n := self.encoder.count_tokens(text)) > window:
@@ -120,15 +122,9 @@ class TextMotionModel:
                     "per action: shorten it or split it into actions with 'then'"
                 )
         embs = self.encoder.encode(texts)
-        n = min(window, max(len(e.tokens) for e in embs))
-        tokens = torch.zeros(len(embs), n, embs[0].tokens.shape[1])
-        pad = torch.ones(len(embs), n, dtype=torch.bool)
-        for i, e in enumerate(embs):
-            k = min(n, len(e.tokens))
-            tokens[i, :k] = torch.from_numpy(e.tokens[:k])
-            pad[i, :k] = False
-        pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
-        return pooled.to(self.device), tokens.to(self.device), pad.to(self.device)
+        tokens, pad = pad_tokens([e.tokens for e in embs], window)
+        pooled = np.stack([e.pooled for e in embs])
+        return tuple(torch.from_numpy(a).to(self.device) for a in (pooled, tokens, pad))
 
     @staticmethod
     def _nonempty(text: str) -> str:

@@ -155,6 +155,18 @@ class Embedding:
     tokens: np.ndarray
 
 
+def pad_tokens(tokens: list[np.ndarray], max_tokens: int) -> tuple[np.ndarray, np.ndarray]:
+    """Token embeddings [L_i, D] of a batch of texts as one array [B, L, D] (float32), the first
+    ``max_tokens`` of each, zero-padded to the longest, and its padding mask [B, L] (True = padding)."""
+    length = min(max_tokens, max(len(t) for t in tokens))
+    out = np.zeros((len(tokens), length, tokens[0].shape[1]), dtype=np.float32)
+    pad = np.ones((len(tokens), length), dtype=bool)
+    for i, t in enumerate(tokens):
+        n = min(length, len(t))
+        out[i, :n], pad[i, :n] = t[:n], False
+    return out, pad
+
+
 class TextEncoder:
     """Encode captions with a local sentence-transformers BERT model (the default: MiniLM)."""
 

@@ -26,7 +26,7 @@ from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_man
 from .diffusion.model import ModelConfig, MotionDiffusion, caption_counts
 from .errors import TextMotionError
 from .motion import pad_motions
-from .text import TextEncoder, check_compatible
+from .text import TextEncoder, check_compatible, pad_tokens
 
 
 @dataclass
@@ -157,13 +157,8 @@ class ClipBank:
             print(f"encoding {missing} captions ({len(unique) - missing} cached)", flush=True)
         embs = encoder.encode(unique)
         self.pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
-        length = min(max_tokens, max(len(e.tokens) for e in embs))
-        self.tokens = torch.zeros(len(embs), length, embs[0].tokens.shape[1], dtype=torch.float16)
-        self.pad = torch.ones(len(embs), length, dtype=torch.bool)
-        for i, e in enumerate(embs):
-            n = min(length, len(e.tokens))
-            self.tokens[i, :n] = torch.from_numpy(e.tokens[:n]).half()
-            self.pad[i, :n] = False
+        tokens, pad = pad_tokens([e.tokens for e in embs], max_tokens)
+        self.tokens, self.pad = torch.from_numpy(tokens).half(), torch.from_numpy(pad)  # half: the bank stays small
         lengths = np.array([len(m) for m in self.motions])
         self.multiple = frame_multiple
         bucket = (lengths + 15) // 16  # similar lengths batch together: little padding
@@ -218,7 +213,7 @@ class StreamBank:
         self.fps, self.encoder, self.max_tokens, self.multiple = fps, encoder, max_tokens, frame_multiple
         self.buffer_size, self.keep = buffer, keep_captions
         self.buffer: dict[int, list[tuple[np.ndarray, list[str]]]] = {}
-        self.captions: dict[str, tuple[torch.Tensor, torch.Tensor]] = {}
+        self.captions: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # pooled, tokens (float16)
         # normalisation from a fixed sample of the whole dataset: the same on every process
         entries = self.stream.entries
         pick = np.random.default_rng(0).choice(len(entries), size=min(2000, len(entries)), replace=False)
@@ -238,15 +233,10 @@ class StreamBank:
         for t, e in zip(new, self.encoder.encode(new) if new else [], strict=False):
             if len(self.captions) >= self.keep:
                 self.captions.pop(next(iter(self.captions)))  # the oldest
-            self.captions[t] = (torch.from_numpy(e.pooled), torch.from_numpy(e.tokens[: self.max_tokens]).half())
-        pooled = torch.stack([self.captions[t][0] for t in texts])
-        n = max(len(self.captions[t][1]) for t in texts)
-        tokens = torch.zeros(len(texts), n, pooled.shape[1])
-        pad = torch.ones(len(texts), n, dtype=torch.bool)
-        for k, t in enumerate(texts):
-            tok = self.captions[t][1]
-            tokens[k, : len(tok)], pad[k, : len(tok)] = tok.float(), False
-        return pooled, tokens, pad
+            self.captions[t] = (e.pooled, e.tokens[: self.max_tokens].astype(np.float16))
+        tokens, pad = pad_tokens([self.captions[t][1] for t in texts], self.max_tokens)
+        pooled = np.stack([self.captions[t][0] for t in texts])
+        return torch.from_numpy(pooled), torch.from_numpy(tokens), torch.from_numpy(pad)
 
     def batch(self, rng: np.random.Generator, size: int):
         while sum(len(v) for v in self.buffer.values()) < self.buffer_size:
