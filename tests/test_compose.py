@@ -10,6 +10,7 @@ from textmotion.compose import ComposeError
 from textmotion.motion import Motion
 from textmotion.robot import JOINT_NAMES, VELOCITY_LIMIT
 from textmotion.synth import sample_clip
+from textmotion.understanding import Reading
 from textmotion.understanding.segments import BODY_PARTS, SegmentError, moved_joints, resolve_pronouns, split_prompt
 
 
@@ -107,6 +108,19 @@ def test_a_counted_segment_keeps_its_length_and_then_holds(model):
 def test_body_parts():
     assert set(BODY_PARTS["legs"]) <= moved_joints("step forward with the left foot")
     assert not set(BODY_PARTS["arms"]) & moved_joints("step forward with the left foot")
+
+
+def test_a_segment_moves_the_joints_of_its_action():
+    def joints(text, kind, side=None):
+        return set(Reading(text, kind, 1.0, side=side).joints())
+
+    legs, arms = set(BODY_PARTS["legs"]), set(BODY_PARTS["arms"])
+    assert joints("step forward with the left foot", "step", "left") == legs
+    assert joints("run in place", "run") == legs | arms  # a run pumps the arms: they may not stay raised
+    assert joints("row the boat", "row") == legs | arms  # the hips lean
+    assert joints("touch your toes", "touch_toes") == set(JOINT_NAMES)
+    assert joints("lower your right arm", "lower", "right") == set(BODY_PARTS["right_arm"])
+    assert joints("do the thing with your legs", None) == legs  # refused: what its words name
 
 
 def test_sequence_joins_segments_without_jumps(model):

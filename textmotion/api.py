@@ -245,13 +245,16 @@ class TextMotionModel:
         known_mask: np.ndarray | None = None,
         candidates: int = 1,
         judge_from: int = 0,
+        reading=None,
     ) -> np.ndarray:
         """One raw sample [frames, 14] at the model's frame rate; ``known``/``known_mask`` inpaint.
         With ``candidates`` > 1, draws until one whose frames from ``judge_from`` on pass the rule
-        checks of what ``text`` asks (``_draw``)."""
+        checks of what ``text`` asks (``_draw``); ``reading`` is its understanding, if the caller
+        has read it already."""
         text, steps, guidance = self._check(text, max(MIN_DURATION, frames / self.model.config.fps), steps, guidance)
         _check_candidates(candidates)
-        reading = self.interpreter.read([text])[0]
+        if reading is None:
+            reading = self.interpreter.read([text])[0]
         fps = self.model.config.fps
 
         def judge(r: np.ndarray) -> tuple[np.ndarray, list[str]]:
@@ -340,7 +343,7 @@ class TextMotionModel:
                 sequence(
                     self,
                     text,
-                    segments,
+                    readings,
                     lengths,
                     seed=s,
                     fps=fps,

@@ -4,8 +4,9 @@
   splits the prompt into segments, gives each the duration the model predicts for it (unless
   given), and generates them one after the other:
   each segment's first ``SEAM`` seconds are inpainted from the end of the previous one, so it
-  starts where that one ended and blends smoothly; body parts a segment does not mention keep the
-  pose the previous segment left them in (an arm raised stays raised while the legs step). A
+  starts where that one ended and blends smoothly; joints a segment's action does not move (its
+  kind's, ``understanding.tracks.moved_joints``) keep the pose the previous segment left them in
+  (an arm raised stays raised while the legs step; a run swings the arms too). A
   segment whose words name a count ("nod twice") and that is given more time than the action
   takes holds its last pose for the rest, as ``generate`` does.
 * ``edit(motion, text, keep="legs")`` keeps some joints of a motion and generates the others.
@@ -22,10 +23,11 @@ from .errors import TextMotionError
 from .motion import Motion, project
 from .robot import JOINT_NAMES, VELOCITY_LIMIT
 from .timing import MAX_DURATION, MIN_DURATION, hold_last
+from .understanding.segments import BODY_PARTS
 
 if TYPE_CHECKING:
     from .diffusion.model import MotionDiffusion
-from .understanding.segments import BODY_PARTS, moved_joints
+    from .understanding import Reading
 
 SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
 # a blended seam moves at most this share of the velocity limits, so that the spline resampling to
@@ -55,6 +57,7 @@ class Sampler(Protocol):
         known_mask: np.ndarray | None = None,
         candidates: int = 1,
         judge_from: int = 0,
+        reading: Reading | None = None,
     ) -> np.ndarray: ...
 
     def action_frames(self, text: str, duration: float, frames: int) -> int: ...
@@ -92,23 +95,25 @@ def _mask(frames: int, joints: list[str] | set[str]) -> np.ndarray:
 def sequence(
     model: Sampler,
     text: str,
-    segments: list[str],
+    readings: list[Reading],
     durations: list[float],
     seed: int | None = None,
     fps: float = 50.0,
     candidates: int = 1,
     **kwargs,
 ) -> Motion:
-    """One motion for the ``segments`` of ``text``, segment after segment (``durations`` seconds
-    each, checked by the caller), projected onto the limits. Each segment is the first of
-    ``candidates`` draws that passes the rule checks of its words (on its own frames)."""
+    """One motion for the segments of ``text`` (their ``readings``), segment after segment
+    (``durations`` seconds each, checked by the caller), projected onto the limits. Each segment
+    moves the joints its action moves (``Reading.joints``), the others keep their pose, and it is
+    the first of ``candidates`` draws that passes the rule checks of its reading (on its own frames)."""
     rng = np.random.default_rng(seed)
     mfps = model.model.config.fps
     seam = round(SEAM * mfps)
     pieces, bounds, held, catch_up = [], [], [], []
     prev = None
     total = 0
-    for seg, dur in zip(segments, durations, strict=False):
+    segments = [r.text for r in readings]
+    for seg, reading, dur in zip(segments, readings, durations, strict=True):
         frames = round(dur * mfps)
         # a named count keeps its own length within a longer segment; the pose is then held
         active = model.action_frames(seg, dur, frames)
@@ -119,8 +124,8 @@ def sequence(
             known[:seam] = prev[-seam:]
             mask = np.zeros_like(known, dtype=bool)
             mask[:seam] = True  # start where the previous segment ended
-            rest = sorted(set(JOINT_NAMES) - moved_joints(seg))
-            mask |= _mask(active + seam, rest)  # body parts this segment is not about keep their pose
+            rest = sorted(set(JOINT_NAMES) - set(reading.joints()))
+            mask |= _mask(active + seam, rest)  # body parts this segment does not move keep their pose
         lead = seam if prev is not None else 0
         raw = model.sample_raw(
             seg,
@@ -130,6 +135,7 @@ def sequence(
             known_mask=mask,
             candidates=candidates,
             judge_from=lead,
+            reading=reading,
             **kwargs,
         )
         raw = hold_last(raw, frames + lead)

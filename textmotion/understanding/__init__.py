@@ -13,8 +13,10 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..errors import UnknownActionError
-from . import words
+from ..robot import JOINT_NAMES
+from . import segments, words
 from .negatives import REASONS
+from .tracks import moved_joints
 
 NEAREST = 3  # known actions a refusal names
 CONFLICT = "same_joints"  # the refusal of two simultaneous actions that need the same joints
@@ -40,6 +42,17 @@ class Reading:
     @property
     def refused(self) -> bool:
         return self.kind is None
+
+    def joints(self) -> list[str]:
+        """The joints this segment moves: its kind's (``tracks.moved_joints``), its tracks', or,
+        refused, those its words name (``segments.moved_joints``)."""
+        if self.tracks:
+            moved = {j for t in self.tracks for j in t["joints"]}
+        elif self.kind is not None:
+            moved = set(moved_joints(self.kind, self.side))
+        else:
+            moved = segments.moved_joints(self.text)
+        return [j for j in JOINT_NAMES if j in moved]
 
     def describe(self) -> str:
         """One line: 'wave (right, 3 times, slow) 97%' or 'refused: ... (nearest: ...)'."""

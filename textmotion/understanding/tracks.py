@@ -103,6 +103,15 @@ def needed_joints(kind: str, side: str | None) -> list[str]:
     return ARMS + LEGS + HEAD + WAIST  # dance, idle, touch_toes: the whole body
 
 
+def moved_joints(kind: str, side: str | None) -> list[str]:
+    """The joints an action of ``kind`` moves: those it needs and those it also moves (a walk
+    swings the arms, a row leans the hips)."""
+    from ..robot import JOINT_NAMES
+
+    moved = set(needed_joints(kind, side)) | set(ALSO.get(kind, []))
+    return [j for j in JOINT_NAMES if j in moved]
+
+
 def split_tracks(segment: str) -> list[str]:
     """'walk while waving' -> ['walk', 'wave']; 'march and clap at the same time' -> ['march', 'clap']."""
     parts = [p for p in _WHILE.split(segment) if p.strip()]
