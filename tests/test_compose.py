@@ -232,8 +232,21 @@ def test_tracks_drive_their_own_joints_in_one_sample(model):
         model.generate("wave with your right hand while punching with your right hand")
 
 
+def test_samples_come_out_of_the_sampler_within_the_velocity_limits(model):
+    # tracks at a guidance of 3 are sharp: every sampler step's prediction is projected onto the
+    # limits, so the sample is made within them rather than clamped afterwards
+    from textmotion.motion import RESAMPLE_SPEED
+
+    fps = model.model.config.fps
+    for seed in range(2):
+        raw = model.sample_raw("march and clap at the same time", 100, seed=seed, guidance=3.0)
+        steps = np.abs(np.diff(raw, axis=0)) * fps
+        assert (steps <= RESAMPLE_SPEED * VELOCITY_LIMIT * 1.001).all()
+
+
 def test_the_seam_blend_keeps_the_velocity_limits_and_then_follows_the_segment():
-    from textmotion.compose import SEAM_SPEED, seam_blend
+    from textmotion.compose import seam_blend
+    from textmotion.motion import RESAMPLE_SPEED
 
     fps, seam = 25.0, 10
     raw = np.zeros((60, 14), dtype=np.float32)
@@ -241,7 +254,7 @@ def test_the_seam_blend_keeps_the_velocity_limits_and_then_follows_the_segment()
     raw[seam:, 8] = np.linspace(0, 0.2, 50)  # and this joint is already within the limits
     out, took = seam_blend(raw, seam, fps)
     steps = np.abs(np.diff(out, axis=0)) * fps
-    assert (steps <= SEAM_SPEED * VELOCITY_LIMIT + 1e-4).all()
+    assert (steps <= RESAMPLE_SPEED * VELOCITY_LIMIT + 1e-4).all()
     np.testing.assert_array_equal(out[:seam], raw[:seam])
     np.testing.assert_allclose(out[-20:], raw[-20:])  # caught up, then untouched
     assert 0.15 < took < 0.35  # 1.5 rad at 0.85 x 8 rad/s

@@ -15,7 +15,7 @@ import numpy as np
 
 from .choice import found, verdict
 from .errors import TextMotionError
-from .motion import Motion, project
+from .motion import RESAMPLE_SPEED, Motion, project
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
 # eval/results/benchmark.md: at the default settings 8 steps score what 10, 20 and 50 do (96.1% of
@@ -182,6 +182,14 @@ class TextMotionModel:
         pooled, tokens, pad = self._text_batch(texts)
         masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in tracks], device=self.device)
         count = self._counts(texts)
+        fps = self.model.config.fps
+
+        def within_limits(x0: torch.Tensor) -> torch.Tensor:
+            """Every step's prediction onto the joint and velocity limits (``motion.project``)."""
+            q = x0.detach().cpu().numpy()
+            out = np.stack([project(Motion(m, fps), RESAMPLE_SPEED)[0].positions for m in q])
+            return torch.from_numpy(out).to(x0)
+
         raw = self.model.sample(
             pooled[:, None].expand(-1, b, -1),
             tokens[:, None].expand(-1, b, -1, -1),
@@ -195,6 +203,7 @@ class TextMotionModel:
             known_mask=km,
             part_masks=masks,
             count=None if count is None else count[:, None].expand(-1, b),
+            constrain=within_limits,
         )
         return raw.cpu().numpy()
 

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from .errors import TextMotionError
-from .motion import Motion, project
+from .motion import RESAMPLE_SPEED, Motion, project
 from .robot import JOINT_NAMES, VELOCITY_LIMIT
 from .timing import MAX_DURATION, MIN_DURATION, hold_last
 from .understanding.segments import BODY_PARTS
@@ -30,9 +30,6 @@ if TYPE_CHECKING:
     from .understanding import Reading
 
 SEAM = 0.4  # seconds of overlap that a segment inherits from the previous one
-# a blended seam moves at most this share of the velocity limits, so that the spline resampling to
-# the output rate does not carry it over them
-SEAM_SPEED = 0.85
 
 
 class ComposeError(TextMotionError):
@@ -66,11 +63,11 @@ class Sampler(Protocol):
 def seam_blend(raw: np.ndarray, seam: int, fps: float) -> tuple[np.ndarray, float]:
     """Join a segment to the previous one within the velocity limits, by construction: from the
     last inpainted frame (``seam - 1``, the previous segment's pose) every joint follows the new
-    segment, moving at most ``SEAM_SPEED`` times its velocity limit per frame until it has caught
+    segment, moving at most ``RESAMPLE_SPEED`` times its velocity limit per frame until it has caught
     up with it (from then on the segment is untouched). Returns the blended segment and how long
     the catch-up took (seconds, the slowest joint)."""
     out = raw.astype(np.float64).copy()
-    step = SEAM_SPEED * VELOCITY_LIMIT.astype(np.float64) / fps
+    step = RESAMPLE_SPEED * VELOCITY_LIMIT.astype(np.float64) / fps
     behind = np.zeros(out.shape[1], dtype=bool)
     last = np.zeros(out.shape[1], dtype=int)
     for t in range(seam, len(out)):

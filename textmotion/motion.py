@@ -272,6 +272,9 @@ class ProjectionReport:
         }
 
 
+# Motions made at the model's frame rate (a sample, a seam) keep within this share of the velocity
+# limits, so that the spline resampling to the output rate does not carry them over.
+RESAMPLE_SPEED = 0.85
 # Relative slack on the velocity bound: a step that was clipped to the bound in float64 and then
 # stored as float32 must not count as a violation the next time (idempotence).
 _VELOCITY_SLACK = 1e-4

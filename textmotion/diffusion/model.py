@@ -11,6 +11,7 @@ the high-noise end that a 10-step sampler starts from; x0 is not.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -303,13 +304,17 @@ class MotionDiffusion(nn.Module):
         known_mask: torch.Tensor | None = None,
         part_masks: torch.Tensor | None = None,
         count: torch.Tensor | None = None,
+        constrain: Callable[[torch.Tensor], torch.Tensor] | None = None,
     ) -> torch.Tensor:
         """Motions [B, frames, J] in radians. ``frames`` is padded up to the UNet's multiple and the
         padding cut off. ``known``/``known_mask`` ([B, frames, J], radians and bool) fix parts of
         the motion (inpainting): after each step the known entries are put back at that noise level.
         ``part_masks`` [K, J] (bool, each joint in one track): pooled [K, B, D], tokens [K, B, L, D]
         and pad [K, B, L] hold K tracks' texts, each driving its joints (``_x0``). ``count``
-        ([B], or [K, B] with tracks): count levels (``caption_counts``), for a model conditioned on them."""
+        ([B], or [K, B] with tracks): count levels (``caption_counts``), for a model conditioned on them.
+        ``constrain`` maps each step's denoised prediction [B, frames, J] (radians) onto what the
+        caller allows, such as the velocity limits: the later steps then work from it, as PhysDiff
+        projects onto physics, so the sample comes out within it rather than being clamped after."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
         b = pooled.shape[-2]
@@ -329,6 +334,8 @@ class MotionDiffusion(nn.Module):
             x0 = self._x0(x, tt, length, pooled, tokens, pad, guidance, part_masks, count)
             if known is not None:
                 x0 = torch.where(kmask, known_n, x0)
+            if constrain is not None:
+                x0 = torch.cat([self.normalize(constrain(self.denormalize(x0[:, :frames]))), x0[:, frames:]], 1)
             x = s.step(x0, i, x)
             if known is not None and i + 1 < len(s.timesteps):
                 noisy_known = self.schedule.add_noise(
