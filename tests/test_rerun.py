@@ -73,6 +73,29 @@ def test_the_robot_goes_down_in_a_squat(tmp_path):
     assert len(heights) == squat.num_frames and heights.max() - heights.min() > 0.15
 
 
+def test_a_bow_tips_the_pelvis_over_the_feet_as_the_grounding_does(tmp_path):
+    from textmotion.grounding import ground
+
+    bow = sample_clip(np.random.default_rng(0), kind="bow").motion
+    log_motions([bow], path=tmp_path / "bow.rrd")
+    batches = [b for b in _chunks(tmp_path / "bow.rrd")["/sample_0/root"] if "time" in b.schema.names]
+    name = next(n for n in batches[0].schema.names if "quaternion" in n.lower())
+    pitch = np.array(
+        [2 * np.arctan2(np.ravel(q)[1], np.ravel(q)[3]) for b in batches for q in b.column(name).to_pylist()]
+    )
+    np.testing.assert_allclose(pitch, ground(bow).root_pitch, atol=1e-5)
+    assert pitch.max() > 0.3
+
+
+def test_a_seated_motion_is_shown_on_its_seat(tmp_path):
+    sit = sample_clip(np.random.default_rng(0), kind="sit_down").motion
+    report = validate(sit)
+    log_motions([sit], path=tmp_path / "sit.rrd", validation=[report])
+    (batch,) = [b for b in _chunks(tmp_path / "sit.rrd")["/sample_0/seat"] if "Boxes3D:half_sizes" in b.schema.names]
+    seat = report.check("standing").details["seat"]
+    assert np.ravel(batch.column("Boxes3D:half_sizes").to_pylist())[2] == pytest.approx(seat["top_m"] / 2)
+
+
 def test_cli_records_and_never_spawns_without_a_display(tmp_path, monkeypatch, capsys):
     clip = sample_clip(np.random.default_rng(0), kind="nod").motion.save(tmp_path / "nod.npz")
     assert main(["validate", str(clip), "--rerun", str(tmp_path / "v.rrd")]) == 0

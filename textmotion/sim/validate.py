@@ -424,7 +424,9 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
         "max_tilt_rad": float(max(tilts)),
         "com_outside_share": share,
         "cop_at_edge_share": edge,
-        "seat": None if seat is None else {"front_x_m": seat[0], "top_m": seat[1]},
+        "seat": None
+        if seat is None
+        else {"front_x_m": seat[0], "top_m": seat[1], "depth_m": SEAT_DEPTH, "width_m": SEAT_WIDTH},
     }
     if st.kind == "one_leg" and (off := sideways(st)) > 0:
         details["cause"] = (

@@ -7,11 +7,12 @@ and a blueprint that lays it all out. Timeline ``time`` is in seconds at the mot
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..grounding import ground
+from ..grounding import Grounded, ground
 from ..motion import Motion, MotionError
 from ..robot import JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, sole_corners, urdf_path
 
@@ -25,6 +26,14 @@ LIMBS = {
     "torso_and_head": ["waist_yaw", "neck_pitch"],
 }
 LIMB_OF = {name: limb for limb, names in LIMBS.items() for name in names}
+
+
+@dataclass
+class _Root:
+    """A sample's pelvis in the recording's world, per frame."""
+
+    position: np.ndarray  # [T, 3]
+    rotation: np.ndarray  # [T, 3, 3]
 
 
 def can_spawn() -> bool:
@@ -76,7 +85,7 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], 
     )
 
 
-def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
+def _log_sample(rec, i: int, motion: Motion, grounded: Grounded, validation=None) -> None:
     import rerun as rr
     from rerun.urdf import UrdfTree
 
@@ -89,12 +98,18 @@ def _log_sample(rec, i: int, motion: Motion, validation=None) -> None:
     )
     tree.log_urdf_to_recording(rec)
     offset = np.array([0.0, -SPACING * i, 0.0])
-    # this sample's pelvis in the world, beside the others, where the grounded motion puts it (a
-    # squat goes down, a walk moves forward)
-    root = ground(motion).root_position + offset
+    # this sample's pelvis in the world, beside the others, where the grounded motion puts it and
+    # pitched as it pitches it (a squat goes down, a walk moves forward, a bow tips over the feet)
+    root = _Root(grounded.root_position + offset, grounded.root_rotation)
+    half = grounded.root_pitch / 2
+    quaternions = np.stack([np.zeros_like(half), np.sin(half), np.zeros_like(half), np.cos(half)], axis=1)
     times = rr.TimeColumn(TIMELINE, duration=motion.times)
     rec.log(f"{prefix}/root", rr.Transform3D(parent_frame="tf#/", child_frame=f"{prefix}/pelvis"), static=True)
-    rec.send_columns(f"{prefix}/root", indexes=[times], columns=rr.Transform3D.columns(translation=root))
+    rec.send_columns(
+        f"{prefix}/root",
+        indexes=[times],
+        columns=rr.Transform3D.columns(translation=root.position, quaternion=quaternions),
+    )
     for joint in tree.joints():
         if joint.joint_type == "fixed":
             continue
@@ -161,7 +176,7 @@ def _prompt_document(motions: list[Motion]) -> str:
     return "\n".join(lines)
 
 
-def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.ndarray) -> None:
+def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: _Root) -> None:
     import rerun as rr
 
     level = rr.TextLogLevel.INFO if report.passed else rr.TextLogLevel.WARN
@@ -176,7 +191,7 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.n
         )
     rec.log("validation", rr.TextLog(f"sample {i}: {'PASS' if report.passed else 'FAIL'}", level=level), static=True)
     # centre of mass over time, with the frames where links collide marked
-    com = forward_kinematics(motion.positions, root)["com"]
+    com = forward_kinematics(motion.positions, root.position, root.rotation)["com"]
     times = rr.TimeColumn(TIMELINE, duration=motion.times)
     rec.send_columns(
         f"{prefix}/com", indexes=[times], columns=rr.Points3D.columns(positions=com).partition([1] * len(com))
@@ -202,12 +217,24 @@ def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: np.n
             rec.log("validation", rr.TextLog(f"sample {i}: {link} below the ground", level=rr.TextLogLevel.ERROR))
     if any(c.name == "standing" for c in report.checks):
         standing = report.check("standing").details
+        if seat := standing.get("seat"):  # the box the replay put behind a seated motion
+            depth, width, top = seat["depth_m"], seat["width_m"], seat["top_m"]
+            rec.log(
+                f"{prefix}/seat",
+                rr.Boxes3D(
+                    centers=[[seat["front_x_m"] - depth / 2, root.position[0, 1], top / 2]],
+                    half_sizes=[[depth / 2, width / 2, top / 2]],
+                    colors=[120, 120, 160],
+                    fill_mode="solid",
+                ),
+                static=True,
+            )
         if standing.get("fell"):
             rr.set_time(TIMELINE, duration=float(standing["fell_at_s"]), recording=rec)
             rec.log("validation", rr.TextLog(f"sample {i}: fell on the floating base", level=rr.TextLogLevel.ERROR))
 
 
-def _mark_on_body(rec, prefix: str, motion: Motion, root: np.ndarray, kinematic: dict) -> None:
+def _mark_on_body(rec, prefix: str, motion: Motion, root: _Root, kinematic: dict) -> None:
     """Red points on the links a kinematic check failed on, at the frames it failed (the colliding
     pair, or the link below the ground), so the failure shows on the body as well as in the log."""
     import rerun as rr
@@ -215,7 +242,7 @@ def _mark_on_body(rec, prefix: str, motion: Motion, root: np.ndarray, kinematic:
     from ..robot import link_transforms, load_robot
 
     names = [link.name for link in load_robot().links]
-    _, pos = link_transforms(motion.positions, root)
+    _, pos = link_transforms(motion.positions, root.position, root.rotation)
     marks: dict[int, list[np.ndarray]] = {}
     for pair, frames in kinematic.get("self_collisions", {}).items():
         for f in frames:
@@ -229,9 +256,9 @@ def _mark_on_body(rec, prefix: str, motion: Motion, root: np.ndarray, kinematic:
         rec.log(f"{prefix}/failures", rr.Points3D(np.array(marks[f]), radii=0.05, colors=[230, 40, 40]))
 
 
-def _sole_outlines(motion: Motion, root: np.ndarray) -> np.ndarray:
-    """Closed outlines [T, 2 feet, 5, 3] of the soles, the pelvis at ``root`` [T, 3]."""
-    corners = sole_corners(motion.positions, root)
+def _sole_outlines(motion: Motion, root: _Root) -> np.ndarray:
+    """Closed outlines [T, 2 feet, 5, 3] of the soles, the pelvis at ``root``."""
+    corners = sole_corners(motion.positions, root.position, root.rotation)
     return np.concatenate([corners, corners[:, :, :1]], axis=2)
 
 
@@ -254,7 +281,8 @@ def log_motions(
             "--rerun-spawn needs a display (and is never done on CI); use --rerun out.rrd and open it later"
         )
     rec = rr.RecordingStream(name)
-    roots = [ground(m).root_position + [0.0, -SPACING * i, 0.0] for i, m in enumerate(motions)]
+    grounded = [ground(m) for m in motions]
+    roots = [g.root_position + [0.0, -SPACING * i, 0.0] for i, g in enumerate(grounded)]
     blueprint = _blueprint(motions, validation is not None, roots, play)
     if path is not None:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -270,7 +298,7 @@ def log_motions(
             static=True,
         )
     for i, m in enumerate(motions):
-        _log_sample(rec, i, m, validation[i] if validation else None)
+        _log_sample(rec, i, m, grounded[i], validation[i] if validation else None)
     rec.flush()
     rec.disconnect()
 
