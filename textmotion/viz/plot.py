@@ -36,15 +36,16 @@ def plot_motion(motions: Motion | list[Motion], out: str | Path) -> Path:
     return out
 
 
-def _skeleton(q, root) -> list:
-    """Line segments of the robot (link origins joined parent to child) for one pose, the pelvis at ``root``."""
+def _skeleton(q, root, rotation) -> list:
+    """Line segments of the robot (link origins joined parent to child) for one pose, the pelvis at
+    ``root`` [1, 3] turned by ``rotation`` [1, 3, 3]."""
     from ..robot import forward_kinematics, link_transforms, load_robot
 
     robot = load_robot()
-    _, pos = link_transforms(q, root)
+    _, pos = link_transforms(q, root, rotation)
     index = {link.name: i for i, link in enumerate(robot.links)}
     segments = [(pos[0, index[j.parent]], pos[0, index[j.child]]) for j in robot.joints]
-    fk = forward_kinematics(q, root)
+    fk = forward_kinematics(q, root, rotation)
     for end, link in (
         ("l_hand", "l_forearm"),
         ("r_hand", "r_forearm"),
@@ -58,8 +59,9 @@ def _skeleton(q, root) -> list:
 
 def plot_filmstrip(motion: Motion, out: str | Path, frames: int = 6) -> Path:
     """The robot drawn at ``frames`` instants, seen from the side (x-z) and the front (y-z), standing
-    on the floor where the grounded motion puts it (``grounding.ground``: down in a squat; each
-    view is centred on the pelvis, whose forward travel is printed)."""
+    on the floor where the grounded motion puts it and pitched as it pitches it (``grounding.ground``:
+    down in a squat, tipped over the feet in a bow; each view is centred on the pelvis, whose
+    forward travel is printed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -68,13 +70,14 @@ def plot_filmstrip(motion: Motion, out: str | Path, frames: int = 6) -> Path:
 
     from ..grounding import ground
 
-    root = ground(motion).root_position
+    grounded = ground(motion)
+    root, rotation = grounded.root_position, grounded.root_rotation
     times = np.linspace(0, motion.num_frames - 1, frames).astype(int)
     fig, axes = plt.subplots(2, frames, figsize=(2.2 * frames, 5.6), sharey=True)
     for k, t in enumerate(times):
         for row, (axis, label) in enumerate(((0, "side (x forward)"), (1, "front (y left)"))):
             ax = axes[row, k]
-            for a, b in _skeleton(motion.positions[t], root[t]):
+            for a, b in _skeleton(motion.positions[t : t + 1], root[t : t + 1], rotation[t : t + 1]):
                 side = (
                     "tab:blue" if a[1] > 0.01 or b[1] > 0.01 else "tab:red" if a[1] < -0.01 or b[1] < -0.01 else "0.3"
                 )
