@@ -12,7 +12,7 @@ with the hips still, a row pulls them back with the hips leaning.
 
 from __future__ import annotations
 
-from .kinds import ARM_SIDES, Params, _arm, _arms, _leg, _other, _stand, kind
+from .kinds import ARM_SIDES, Params, _arm, _arms, _both, _leg, _other, _stand, kind
 from .posture import over_feet
 from .timeline import Timeline
 
@@ -204,7 +204,7 @@ def _bounce(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
     for _ in range(p.count):
         k = depth + p.u(-0.02, 0.02)
-        tl.move(p.dur(0.2, 0.3), **over_feet(tl, l_knee_pitch=k, r_knee_pitch=k, l_hip_pitch=k / 2, r_hip_pitch=k / 2))
+        tl.move(p.dur(0.2, 0.3), **over_feet(tl, **_both(knee_pitch=k, hip_pitch=k / 2)))
         # up again with the centre of mass where it was: moved fore and aft at this pace, it would
         # throw the centre of pressure off the feet
         tl.move(p.dur(0.2, 0.3), **_stand(tl, p))

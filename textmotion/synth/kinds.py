@@ -90,6 +90,11 @@ def _leg(side: str | None) -> tuple[str, str, str]:
     return f"{s}_hip_pitch", f"{s}_knee_pitch", f"{s}_ankle_pitch"
 
 
+def _both(**angles: float) -> dict[str, float]:
+    """``hip_pitch=0.9`` -> that joint of both sides (``l_hip_pitch``, ``r_hip_pitch``) at that angle."""
+    return {f"{s}_{name}": angle for name, angle in angles.items() for s in "lr"}
+
+
 def _stand(tl: Timeline, p: Params, **angles: float) -> dict[str, float]:
     """Keys for ``tl.move`` that bring the legs back to standing (knees a little bent) over the
     feet, with ``angles`` of the joints that move at the same time."""
@@ -334,16 +339,7 @@ def _squat(tl: Timeline, p: Params) -> None:
         # the trunk leans in over the knees as far as keeps the body over the feet
         tl.move(
             p.dur(0.8, 1.1),
-            **over_feet(
-                tl,
-                fold=0.2,
-                l_hip_pitch=hip,
-                r_hip_pitch=hip,
-                l_knee_pitch=knee,
-                r_knee_pitch=knee,
-                l_shoulder_pitch=arms,
-                r_shoulder_pitch=arms,
-            ),
+            **over_feet(tl, fold=0.2, **_both(hip_pitch=hip, knee_pitch=knee, shoulder_pitch=arms)),
         )
         tl.hold(p.u(0.1, 0.4))
         tl.move(p.dur(0.8, 1.1), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0))
@@ -406,16 +402,7 @@ def _jump(tl: Timeline, p: Params) -> None:
         arms = p.u(0.3, 0.6)  # arms swing back during the crouch
         tl.move(
             p.dur(0.45, 0.65),
-            **over_feet(
-                tl,
-                fold=0.2,
-                l_hip_pitch=hip,
-                r_hip_pitch=hip,
-                l_knee_pitch=knee,
-                r_knee_pitch=knee,
-                l_shoulder_pitch=arms,
-                r_shoulder_pitch=arms,
-            ),
+            **over_feet(tl, fold=0.2, **_both(hip_pitch=hip, knee_pitch=knee, shoulder_pitch=arms)),
         )
         tl.hold(p.dur(0.05, 0.12))
         push = p.u(-0.6, -0.4)
@@ -434,7 +421,7 @@ def _jump(tl: Timeline, p: Params) -> None:
         land_h, land_k = p.u(0.3, 0.5), p.u(0.5, 0.65)
         tl.move(
             p.u(0.22, 0.3),
-            **over_feet(tl, l_hip_pitch=land_h, r_hip_pitch=land_h, l_knee_pitch=land_k, r_knee_pitch=land_k),
+            **over_feet(tl, **_both(hip_pitch=land_h, knee_pitch=land_k)),
         )
         tl.move(p.dur(0.5, 0.7), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0))
         tl.hold(p.dur(0.15, 0.35))
@@ -509,9 +496,7 @@ def _bow(tl: Timeline, p: Params) -> None:
         # the trunk tips forward over straight legs, the hips going back to keep the body over the feet
         tl.move(
             p.dur(0.8, 1.1),
-            **over_feet(
-                tl, l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=knee, r_knee_pitch=knee, neck_pitch=p.u(0.3, 0.6)
-            ),
+            **over_feet(tl, **_both(hip_pitch=hip, knee_pitch=knee), neck_pitch=p.u(0.3, 0.6)),
         )
         tl.hold(p.u(0.8, 1.5))
         tl.move(p.dur(0.8, 1.1), **_stand(tl, p, neck_pitch=0.0))
@@ -547,10 +532,8 @@ def _dance(tl: Timeline, p: Params) -> None:
                 l_elbow_pitch=p.u(1.0, 1.6),
                 r_elbow_pitch=p.u(1.0, 1.6),
             )
-            bent = over_feet(tl, l_knee_pitch=knee, r_knee_pitch=knee, l_hip_pitch=knee / 2, r_hip_pitch=knee / 2)
-            tl.move(half / 2, at=start, **bent)
-            up = over_feet(tl, l_knee_pitch=0.1, r_knee_pitch=0.1, l_hip_pitch=0.05, r_hip_pitch=0.05)
-            tl.move(half / 2, at=start + half / 2, **up)
+            tl.move(half / 2, at=start, **over_feet(tl, **_both(knee_pitch=knee, hip_pitch=knee / 2)))
+            tl.move(half / 2, at=start + half / 2, **over_feet(tl, **_both(knee_pitch=0.1, hip_pitch=0.05)))
     tl.move(
         p.dur(0.4, 0.6), waist_yaw=0.0, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0, l_elbow_pitch=0.1, r_elbow_pitch=0.1
     )
