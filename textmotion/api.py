@@ -49,7 +49,7 @@ def _check_candidates(candidates: int) -> None:
 
 
 # sha256 of the shipped model's weights (train/default.toml's run): a changed or damaged file is refused
-DEFAULT_MODEL_SHA256 = "d4f84f6a939f27962442cfdbe2fd6aecdae78d0ad418fea20e092a59928d29f8"
+DEFAULT_MODEL_SHA256 = "d4fdf957fdbd598469e7c7500be011c786181e8cb132a626d267db2d71a940d5"
 
 
 def default_model_path() -> Path:
