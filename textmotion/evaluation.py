@@ -41,7 +41,7 @@ def evaluate(
 ) -> dict:
     from tqdm import tqdm
 
-    from .api import DEFAULT_CANDIDATES, TextMotionModel
+    from .api import DEFAULT_CANDIDATES, GenerationError, TextMotionModel
 
     candidates = DEFAULT_CANDIDATES if candidates is None else candidates
     out = Path(out)
@@ -56,19 +56,22 @@ def evaluate(
 
     rows, generated, reals, captions = [], [], [], []
     for i, (real, texts, tags) in enumerate(tqdm(cases, desc="eval", disable=not progress)):
-        duration = clip_duration(real.duration)
         # allow_unknown: a held-out caption the understanding would refuse is still scored (and counted as refused)
-        gen = model.generate(
-            texts[0],
-            duration=duration,
-            seed=seed + i,
-            steps=steps,
-            guidance=guidance,
-            fps=real.fps,
-            sampler=sampler,
-            allow_unknown=True,
-            candidates=candidates,
-        )[0]
+        sampling = {
+            "seed": seed + i,
+            "steps": steps,
+            "guidance": guidance,
+            "fps": real.fps,
+            "sampler": sampler,
+            "allow_unknown": True,
+            "candidates": candidates,
+        }
+        note = None
+        try:
+            gen = model.generate(texts[0], duration=clip_duration(real.duration), **sampling)[0]
+        except GenerationError as e:  # read as several segments too short for the clip's length
+            note = f"{e}; generated at the predicted lengths"
+            gen = model.generate(texts[0], duration=None, **sampling)[0]
         kind, side = tags["kind"], tags.get("side")
         count = tags["count"] if tags.get("count_named") else None
         failed = semantics.check(gen, kind, side, count)
@@ -89,6 +92,7 @@ def evaluate(
             "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
             "jerk": _jerk(gen),
             "real_jerk": _jerk(real),
+            "note": note,
         }
         if tags.get("count_named") and kind in semantics.COUNTERS:
             row["count"], row["count_found"] = tags["count"], semantics.count(gen, kind, side)

@@ -51,6 +51,12 @@ MODIFIER = re.compile(
     r"(?: (?:please|slowly|quickly|fast|gently|more|again))*$",
     re.I,
 )
+# a piece that only finishes the bend before it ("squat down low then rise", "crouch low then come
+# up") or takes its verb the other way ("turn left then right then left") is part of that action,
+# even after "then"; "sit down, then stand up" and "sit down, then rise" stay two
+RETURN = re.compile(r"^(?:rise|stand(?! up\b)|come (?:back )?up|straighten up)\b", re.I)
+BENT = re.compile(r"\b(?:squat|crouch|sink|lower your body|bend|dip|duck)\w*\b", re.I)
+OTHER_WAY = re.compile(r"^(?:(?:to the |back to the )?(?:left|right)|the other way)(?: again)?$", re.I)
 CONNECTIVE = re.compile(r"^(?:and|and now|then|so|also|and also)$", re.I)  # dropped where a split leaves them alone
 
 
@@ -85,7 +91,8 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
     (address words, politeness: "robot", "please", "for me") and that no sequencing word
     introduced joins the next piece, or the previous one at the end: "robot, wave hello" is one
     segment; a piece that qualifies the one before it (``MODIFIER``: "..., leading with your left
-    foot") joins that one. ``is_action`` tells which pieces name an action."""
+    foot") or only finishes it (``RETURN`` after a bend, ``OTHER_WAY``: "crouch low then come up",
+    "turn left then right") joins that one. ``is_action`` tells which pieces name an action."""
     pieces = _pieces(text)
     if not pieces:
         raise SegmentError("the prompt is empty")
@@ -98,6 +105,8 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
     for (part, sequenced), action in zip(pieces, flags, strict=False):
         if out and not pending and not sequenced and MODIFIER.match(part):
             out[-1] = f"{out[-1]}, {part}"
+        elif out and not pending and (OTHER_WAY.match(part) or (RETURN.match(part) and BENT.search(out[-1]))):
+            out[-1] = f"{out[-1]} then {part}"
         elif action:
             out.append(f"{pending}, {part}" if pending else part)
             pending = ""
