@@ -37,6 +37,10 @@ HIP_COST = 2.0  # a hip radian costs this many ankle radians: the trunk's lean s
 SMOOTH_S = 0.1  # s: std of the Gaussian that smooths the changes over time
 SEARCH_HZ = 12.5  # frames per second the search runs at
 PASSES = 3  # corrections, each against the zero-moment point of the motion as the last left it
+# a motion whose centre of mass leaves the support in fewer of its two-footed frames than this is
+# left alone: the standing replay holds such brief excursions, and changing the ankles of a motion
+# that stands was seen to make it fall (lower, nod, raise)
+LEAVE_BELOW = 0.05
 
 
 @dataclass
@@ -148,6 +152,18 @@ def balance(motion: Motion) -> tuple[Motion, BalanceReport]:
     two_flat = st.contact.all(1) & (np.abs(world_pitch) <= FLAT).all(1) & ~st.on_seat
     lead = zmp_lead(st.com, motion.fps)
     before = support_offset(q0, support, 0.0, lead) != 0
+    share_before = float(before[two_flat].mean()) if two_flat.any() else 0.0
+    if share_before < LEAVE_BELOW:
+        return motion, BalanceReport(
+            st.kind,
+            0,
+            n,
+            0.0,
+            0.0,
+            share_before,
+            share_before,
+            skipped=f"left alone: the centre of mass leaves the support in {100 * share_before:.0f}% of the frames",
+        )
     q = q0.copy()
     for k in range(PASSES):  # the dynamic term depends on the motion it corrects: a few passes
         if k:
@@ -179,16 +195,29 @@ def balance(motion: Motion) -> tuple[Motion, BalanceReport]:
     change = np.abs(out.positions.astype(np.float64) - q0)[:, ANKLES + HIPS]
     changed = change.max(1) > 1e-6
     after = support_offset(out.positions.astype(np.float64), support, 0.0, zmp_lead(stance(out).com, motion.fps)) != 0
+    share_after = float(after[two_flat].mean())
+    if share_after >= share_before:  # the search found nothing better: the motion as it was
+        return motion, BalanceReport(
+            st.kind,
+            0,
+            n,
+            0.0,
+            0.0,
+            share_before,
+            share_before,
+            skipped=f"left alone: no change found keeps the centre of mass over the feet better "
+            f"(outside {100 * share_after:.0f}% after)",
+        )
     report = BalanceReport(
         st.kind,
         int(changed.sum()),
         n,
         float(change.max()),
         float(change[changed].mean()) if changed.any() else 0.0,
-        float(before[two_flat].mean()) if two_flat.any() else 0.0,
-        float(after[two_flat].mean()) if two_flat.any() else 0.0,
+        share_before,
+        share_after,
     )
-    return (out if changed.any() else motion), report
+    return out, report
 
 
 def _smooth(delta: np.ndarray, fps: float) -> np.ndarray:
