@@ -50,6 +50,13 @@ def test_a_bow_is_brought_over_the_feet():
     assert outside < (support_offset(motion.positions.astype(np.float64), support) != 0).mean()
 
 
+def test_a_motion_that_stands_over_its_feet_is_left_alone():
+    for kind in ("wave", "lower", "nod"):
+        motion, _ = _clip(kind)
+        balanced, report = balance(motion)
+        assert balanced is motion and report.skipped.startswith("left alone: the centre of mass leaves"), kind
+
+
 def test_walking_and_standing_on_one_leg_are_left_alone():
     for kind in ("walk", "balance"):
         motion, _ = _clip(kind)
