@@ -18,10 +18,9 @@ from .errors import TextMotionError
 from .motion import RESAMPLE_SPEED, Motion, project
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
-# eval/results/benchmark.md: at the default settings 8 steps score what 10, 20 and 50 do (96.1% of
-# 129 held-out captions) in the least time; 1000 steps score 92.3% at about 110 times the cost of
-# one draw. Without guidance a step is one UNet pass (guidance 1.5 gained nothing for the
-# previous model; simultaneous tracks use TRACK_GUIDANCE).
+# The fewest DPM-Solver++ steps that scored as more steps do (eval/results/benchmark.md, measured
+# on the previous model of the same architecture). Without guidance a step is one UNet pass
+# (guidance 1.5 gained nothing for that model; simultaneous tracks use TRACK_GUIDANCE).
 DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
@@ -29,8 +28,10 @@ DEFAULT_SAMPLER = "dpmpp"
 # what the words asked (``choice``), the rest in one batch, keeping the first that passes.
 DEFAULT_CANDIDATES = 8
 # Simultaneous tracks ("walk while waving") are each sampled with this classifier-free guidance
-# unless one is given: on the 22 simultaneous prompts of eval/compose_eval.py (4 samples each,
-# one draw) 45% of tracks are right at guidance 1, 64% at 3, 66% at 4, 56% at 5.
+# unless one is given: for the previous model, on the 22 simultaneous prompts of
+# eval/compose_eval.py (4 samples each, one draw), 45% of tracks were right at guidance 1, 64% at
+# 3, 66% at 4, 56% at 5; for this one, on 12 other prompts (2 samples each), 13 of 24 motions
+# passed at the default settings at guidance 3 and at 5 alike.
 TRACK_GUIDANCE = 3.0
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 # A clip this many times the predicted length of a counted action is longer than the action
