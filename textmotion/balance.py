@@ -153,17 +153,12 @@ def balance(motion: Motion) -> tuple[Motion, BalanceReport]:
     lead = zmp_lead(st.com, motion.fps)
     before = support_offset(q0, support, 0.0, lead) != 0
     share_before = float(before[two_flat].mean()) if two_flat.any() else 0.0
+
+    def unchanged(why: str) -> tuple[Motion, BalanceReport]:
+        return motion, BalanceReport(st.kind, 0, n, 0.0, 0.0, share_before, share_before, skipped=f"left alone: {why}")
+
     if share_before < LEAVE_BELOW:
-        return motion, BalanceReport(
-            st.kind,
-            0,
-            n,
-            0.0,
-            0.0,
-            share_before,
-            share_before,
-            skipped=f"left alone: the centre of mass leaves the support in {100 * share_before:.0f}% of the frames",
-        )
+        return unchanged(f"the centre of mass leaves the support in {100 * share_before:.0f}% of the frames")
     q = q0.copy()
     for k in range(PASSES):  # the dynamic term depends on the motion it corrects: a few passes
         if k:
@@ -197,17 +192,7 @@ def balance(motion: Motion) -> tuple[Motion, BalanceReport]:
     after = support_offset(out.positions.astype(np.float64), support, 0.0, zmp_lead(stance(out).com, motion.fps)) != 0
     share_after = float(after[two_flat].mean())
     if share_after >= share_before:  # the search found nothing better: the motion as it was
-        return motion, BalanceReport(
-            st.kind,
-            0,
-            n,
-            0.0,
-            0.0,
-            share_before,
-            share_before,
-            skipped=f"left alone: no change found keeps the centre of mass over the feet better "
-            f"(outside {100 * share_after:.0f}% after)",
-        )
+        return unchanged(f"no change found keeps the centre of mass over the feet better ({100 * share_after:.0f}%)")
     report = BalanceReport(
         st.kind,
         int(changed.sum()),
