@@ -13,7 +13,7 @@ with the hips still, a row pulls them back with the hips leaning.
 from __future__ import annotations
 
 from .kinds import ARM_SIDES, Params, _arm, _arms, _both, _leg, _other, _stand, kind
-from .posture import over_feet
+from .posture import flat_ankle, over_feet
 from .timeline import Timeline
 
 REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
@@ -87,7 +87,7 @@ def _over_the_seat(tl: Timeline, p: Params) -> dict[str, float]:
     sitting down and standing up, where the weight moves between the seat and the feet."""
     hip, knee = p.u(0.8, 0.95), p.u(1.05, 1.2)
     arms = {_arm(s)[0]: p.u(-1.0, -0.6) for s in ARM_SIDES}
-    return over_feet(tl, fold=0.3, l_hip_pitch=hip, r_hip_pitch=hip, l_knee_pitch=knee, r_knee_pitch=knee, **arms)
+    return over_feet(tl, fold=0.3, **_both(hip_pitch=hip, knee_pitch=knee), **arms)
 
 
 @kind("sit_down", speeds=("slow",))
@@ -135,15 +135,16 @@ def _lunge(tl: Timeline, p: Params) -> None:
 @kind("stomp", sides=ARM_SIDES, counts=REPS, default_count=(1, 3), speeds=("slow",), sizes={"big": ["hard", "loudly"]})
 def _stomp(tl: Timeline, p: Params) -> None:
     hip, knee, ankle = _leg(p.side)
-    standing = [tl.value(j) for j in _leg(_other(p.side))]
-    lean = standing[0] - standing[1] + standing[2]  # the standing leg's: the stamping foot lands as flat
+    standing_hip, standing_knee, standing_ankle = (tl.value(j) for j in _leg(_other(p.side)))
+    # the standing leg's lean: the stamping foot lands as flat as it stands
+    lean = standing_ankle - flat_ankle(standing_hip, standing_knee, 0.0)
     tl.hold(p.u(0.2, 0.4))
     for _ in range(p.count):
         top = p.u(0.7, 0.9) if p.size == "big" else p.u(0.55, 0.75)
         tl.move(p.dur(0.3, 0.4), **{hip: top, knee: top + p.u(0.3, 0.45), ankle: p.u(-0.1, 0.1)})
         tl.hold(p.u(0.05, 0.15))
         h, k = p.u(-0.02, 0.03), p.u(0.04, 0.1)
-        tl.move(p.u(0.2, 0.26), **{hip: h, knee: k, ankle: k - h + lean})
+        tl.move(p.u(0.2, 0.26), **{hip: h, knee: k, ankle: flat_ankle(h, k, lean)})
         tl.hold(p.dur(0.25, 0.45))
 
 

@@ -32,6 +32,12 @@ _LEG_JOINTS = ("hip_pitch", "knee_pitch", "ankle_pitch")
 _LEGS = [[JOINT_INDEX[f"{s}_{j}_pitch"] for j in ("hip", "knee", "ankle")] for s in ("l", "r")]
 
 
+def flat_ankle(hip, knee, lean):
+    """The ankle pitch that puts a sole flat on the floor under a pelvis tipped forward by
+    ``lean`` (floats or arrays alike): the sole's pitch is the knee's less the hip's and the ankle's."""
+    return knee - hip + lean
+
+
 def balance_pose(pose: np.ndarray, fold: float = 0.0) -> np.ndarray:
     """``pose`` [14] with the ankles (and hips, by at most ``fold``) changed so that it stands on two
     flat soles with its centre of mass over their middle (see the module docstring)."""
@@ -40,7 +46,7 @@ def balance_pose(pose: np.ndarray, fold: float = 0.0) -> np.ndarray:
     q = np.repeat(np.asarray(pose, dtype=np.float64)[None], len(lean), axis=0)
     for hip, knee, ankle in _LEGS:
         q[:, hip] += extra
-        q[:, ankle] = q[:, knee] - q[:, hip] + lean
+        q[:, ankle] = flat_ankle(q[:, hip], q[:, knee], lean)
     c, s = np.cos(lean), np.sin(lean)
     rot = np.zeros((len(lean), 3, 3))
     rot[:, 0, 0], rot[:, 0, 2], rot[:, 1, 1], rot[:, 2, 0], rot[:, 2, 2] = c, s, 1.0, -s, c
@@ -52,7 +58,7 @@ def balance_pose(pose: np.ndarray, fold: float = 0.0) -> np.ndarray:
     if not within.any():  # no flat-footed lean fits the ankles' range: the sole flat on an upright pelvis
         out = np.array(pose, dtype=np.float64)
         for hip, knee, ankle in _LEGS:
-            out[ankle] = np.clip(out[knee] - out[hip], LOWER[ankle], UPPER[ankle])
+            out[ankle] = np.clip(flat_ankle(out[hip], out[knee], 0.0), LOWER[ankle], UPPER[ankle])
         return out
     return q[np.argmin(np.where(within, error + FOLD_COST * extra, np.inf))]
 
