@@ -22,18 +22,9 @@ from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
 from textmotion.grounding import foot_skating
 from textmotion.motion import project
-from textmotion.sim.validate import validate
+from textmotion.sim.validate import INFEASIBLE, validate
 from textmotion.synth import KINDS, sample_clip
 from textmotion.timing import clip_duration
-
-# Kinds this body cannot do standing still, and why (the README's list): the 97% target is over the others.
-INFEASIBLE = {
-    **dict.fromkeys(
-        ("balance", "kick", "lunge", "step", "stomp", "tap_foot"),
-        "a one-foot phase: the weight must move sideways over the foot, and there is no hip roll",
-    ),
-    **dict.fromkeys(("tiptoe", "jump"), "on the toes the rigid sole's support is a line"),
-}
 
 
 def main() -> None:

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from textmotion import choice, semantics
+from textmotion.sim.validate import standing_failures
 from textmotion.synth import sample_clip
 from textmotion.understanding import Reading
 
@@ -58,7 +59,16 @@ def test_generate_reports_what_the_kept_draw_fails(model):
     for text in ("clap your hands twice", "squat", "walk while waving with your right hand"):
         reading = model.interpret(text)[0]
         for m in model.generate(text, num_samples=2, seed=3):
-            assert m.metadata["checks"]["failed"] == choice.verdict(m, reading), text
+            assert m.metadata["checks"]["failed"] == (choice.verdict(m, reading) or standing_failures(m)), text
+
+
+def test_the_kept_draw_stands_up_in_physics_where_the_first_falls(model):
+    text = "touch your toes"
+    first = model.generate(text, seed=0, physics=False)[0]
+    assert standing_failures(first), "the first draw stands: pick a harder prompt for this test"
+    judged = model.generate(text, seed=0)[0]
+    assert standing_failures(judged) == [] and choice.verdict(judged, model.interpret(text)[0]) == []
+    assert judged.metadata["checks"]["failed"] == []
 
 
 def test_more_candidates_keep_a_draw_that_passes_where_the_first_fails(model):

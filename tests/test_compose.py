@@ -232,6 +232,21 @@ def test_tracks_drive_their_own_joints_in_one_sample(model):
         model.generate("wave with your right hand while punching with your right hand")
 
 
+def test_the_lead_track_moves_as_its_words_alone_and_the_others_follow_it(model):
+    from textmotion.robot import JOINT_INDEX
+
+    reading = model.interpret("run in place while nodding")[0]
+    run, nod = reading.tracks
+    assert len(run["joints"]) > len(nod["joints"])  # the run leads
+    both = model.sample_raw(reading.text, 100, seed=0, guidance=3.0, reading=reading)
+    alone = model.sample_raw(run["text"], 100, seed=0, guidance=3.0)
+    lead = [JOINT_INDEX[j] for j in run["joints"]]
+    # the lead reads its own chain: a nodding head does not unsettle the run
+    np.testing.assert_allclose(both[:, lead], alone[:, lead], atol=1e-4)
+    neck = JOINT_INDEX["neck_pitch"]
+    assert np.ptp(both[:, neck]) > np.ptp(alone[:, neck]) + 0.2  # the head nods on the running body
+
+
 def test_samples_come_out_of_the_sampler_within_the_velocity_limits(model):
     # tracks at a guidance of 3 are sharp: every sampler step's prediction is projected onto the
     # limits, so the sample is made within them rather than clamped afterwards

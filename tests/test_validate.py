@@ -5,7 +5,7 @@ import numpy as np
 from textmotion.cli import main
 from textmotion.motion import Motion
 from textmotion.robot import JOINT_INDEX
-from textmotion.sim.validate import validate
+from textmotion.sim.validate import _hull, _inside, standing_failures, validate
 from textmotion.synth import sample_clip
 
 
@@ -78,6 +78,24 @@ def test_standing_on_one_leg_names_the_missing_hip_roll():
     assert report.stance == "one_leg"
     standing = report.check("standing")
     assert not standing.passed and "cannot shift its weight sideways" in standing.details["cause"]
+    # no other draw could stand on one leg either: choosing among draws does not replay it
+    assert standing_failures(clip.motion) == []
+
+
+def test_the_judge_of_draws_reports_a_fall_in_a_line():
+    (failure,) = standing_failures(ramp(l_hip_pitch=1.2, r_hip_pitch=1.2))  # a deep bend at the hips
+    assert failure.startswith("standing replay: fell at ")
+    assert standing_failures(sample_clip(np.random.default_rng(0), kind="wave").motion) == []
+
+
+def test_the_support_hull_is_convex_and_counter_clockwise():
+    points = np.random.default_rng(0).normal(size=(8, 2))
+    hull = _hull(points)
+    edges = np.roll(hull, -1, axis=0) - hull
+    turns = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1] - edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
+    assert (turns > 0).all()  # every corner turns left
+    assert all(_inside(p, hull) for p in points)  # every point inside or on it
+    assert not _inside(points.mean(0) + 10.0, hull)
 
 
 def test_a_walk_is_not_replayed_standing_whatever_its_text_says():

@@ -16,6 +16,7 @@ import numpy as np
 from .choice import found, verdict
 from .errors import TextMotionError
 from .motion import RESAMPLE_SPEED, Motion, project
+from .sim.validate import INFEASIBLE, REPLAY_FAILED, standing_failures
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
 # The fewest DPM-Solver++ steps that scored as more steps do (eval/results/benchmark.md, measured
@@ -42,6 +43,12 @@ COUNT_SLACK = 1.5
 
 class GenerationError(TextMotionError):
     """Bad arguments to generate(); the message says which and why."""
+
+
+def _rank(failed: list[str]) -> tuple[int, int]:
+    """Draws compared by what they fail: the checks of the words first, then the physics replay."""
+    replay = sum(f.startswith(REPLAY_FAILED) for f in failed)
+    return len(failed) - replay, replay
 
 
 def _check_candidates(candidates: int) -> None:
@@ -179,6 +186,7 @@ class TextMotionModel:
         # "walk while waving": each track's text drives its joints at every step; one action is
         # one track of every joint (the mask is then all ones: the same sample)
         tracks = reading.tracks or [{"text": reading.text, "joints": JOINT_NAMES}]
+        tracks = sorted(tracks, key=lambda t: -len(t["joints"]))  # the lead first: it drives the most joints
         texts = [t["text"] for t in tracks]
         pooled, tokens, pad = self._text_batch(texts)
         masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in tracks], device=self.device)
@@ -228,7 +236,7 @@ class TextMotionModel:
         """``num_samples`` judged draws: ``judge`` turns a raw sample [frames, 14] into what is
         kept and the conditions it fails. A draw that fails is replaced by the first of
         ``candidates - 1`` more (drawn for all such at once) that passes, or else by the one
-        failing the fewest conditions; so a prompt the model gets right costs one draw."""
+        failing the fewest conditions (``_rank``); so a prompt the model gets right costs one draw."""
         generator = self._generator(seed)
         results = [judge(r) for r in self._sample(reading, frames, num_samples, generator, **sampling)]
         again = [i for i, (_, failed) in enumerate(results) if failed]
@@ -237,7 +245,7 @@ class TextMotionModel:
             for i, group in zip(again, more.reshape(len(again), candidates - 1, *more.shape[1:]), strict=False):
                 for r in group:
                     kept, failed = judge(r)
-                    if len(failed) < len(results[i][1]):
+                    if _rank(failed) < _rank(results[i][1]):
                         results[i] = (kept, failed)
                     if not failed:
                         break
@@ -286,12 +294,17 @@ class TextMotionModel:
 
     def predict_duration(self, text: str) -> float:
         """Seconds that motions captioned like ``text`` last in the training data (1 to 10):
-        "nod twice" is short, "wave three times slowly" long."""
-        pooled, _, _ = self._text_batch([self._nonempty(text)])
+        "nod twice" is short, "wave three times slowly" long. Actions at the same time ("run in place
+        while nodding") last as long as the longest of them: the data has no captions with "while"."""
+        text = self._nonempty(text)
+        tracks = self.interpreter.read([text])[0].tracks
+        pooled, _, _ = self._text_batch([t["text"] for t in tracks] if tracks else [text])
         return self._predicted_seconds(pooled)
 
     def _predicted_seconds(self, pooled) -> float:
-        return float(np.clip(self.model.predict_duration(pooled)[0].item(), MIN_DURATION, MAX_DURATION))
+        """The longest of the texts' predicted lengths, in seconds within the limits."""
+        seconds = self.model.predict_duration(pooled).max().item()
+        return float(np.clip(seconds, MIN_DURATION, MAX_DURATION))
 
     def action_seconds(self, text: str, duration: float) -> float:
         """How much of a ``duration``-second clip the action of ``text`` takes: all of it, unless the
@@ -323,6 +336,7 @@ class TextMotionModel:
         allow_unknown: bool = False,
         candidates: int = DEFAULT_CANDIDATES,
         balance: bool = True,
+        physics: bool = True,
     ) -> list[Motion]:
         """``num_samples`` motions for ``text``, projected onto the limits and (``balance``) kept
         balanced over the feet (``balance.balance``, where that changes no check of the words).
@@ -335,7 +349,10 @@ class TextMotionModel:
         A prompt naming no known action, or one this body cannot do, raises
         ``UnknownActionError`` unless ``allow_unknown``. Each motion (each segment of a sequence)
         is the first of ``candidates`` draws that passes the rule checks of what its words ask
-        (``choice``); ``metadata["checks"]`` lists what the kept one fails, if any."""
+        (``choice``) and, for one action with ``physics``, stays up in the validator's standing
+        replay where it stands or sits (``sim.validate.standing_failures``, about 0.5 s a draw on
+        2 CPU cores; not for the kinds this body cannot do, ``INFEASIBLE``);
+        ``metadata["checks"]`` lists what the kept one fails, if any."""
         segments = self.segments(text)
         readings = self.interpreter.read(segments) if allow_unknown else self.interpreter.check(segments)
         if num_samples < 1:
@@ -364,21 +381,19 @@ class TextMotionModel:
                 )
                 for s in seeds
             ]
-            for m in out:  # a single action's draws were judged as they were kept
-                m.metadata["checks"] = {"candidates": candidates, "failed": self._failures(m, readings)}
+            for i, m in enumerate(out):  # a single action's draws are balanced and judged as they are kept
+                failed = self._failures(m, readings)
+                if balance:
+                    out[i], failed = self._balance(m, readings, failed)
+                out[i].metadata["checks"] = {"candidates": candidates, "failed": failed}
         else:
             out = self._generate_one(
-                readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates
+                readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics
             )
-        for i, m in enumerate(out):
-            failed = m.metadata["checks"]["failed"]
-            if balance:
-                m, failed = self._balance(m, readings, failed)
-            m.metadata["checks"] = {"candidates": candidates, "failed": failed}
+        for m in out:
             m.metadata["understanding"] = understanding
             if len(readings) == 1 and readings[0].tracks:
                 m.metadata["tracks"] = readings[0].tracks
-            out[i] = m
         return out
 
     @staticmethod
@@ -442,6 +457,8 @@ class TextMotionModel:
         fps: float,
         sampler: str,
         candidates: int,
+        balance: bool,
+        physics: bool,
     ) -> list[Motion]:
         text = reading.text
         predicted = duration is None
@@ -457,6 +474,8 @@ class TextMotionModel:
             "sampler": sampler,
         }
 
+        judged_by_physics = physics and candidates > 1 and reading.kind not in INFEASIBLE
+
         def judge_at(active: int) -> Callable:
             # a predicted length is the action's; a requested one holds the last pose after it, or
             # grows to the action's where the count needs more time than was asked
@@ -464,7 +483,12 @@ class TextMotionModel:
 
             def judge(r: np.ndarray):
                 projected, report = project(Motion(hold_last(r, clip), model_fps, text).resample(fps))
-                return (projected, report, active), verdict(projected, reading)
+                failed = verdict(projected, reading)
+                if balance:
+                    projected, failed = self._balance(projected, [reading], failed)
+                if judged_by_physics and not failed:  # right by its words: does it stand up in physics?
+                    failed = standing_failures(projected)
+                return (projected, report, active), failed
 
             return judge
 
@@ -483,6 +507,7 @@ class TextMotionModel:
         for i, ((projected, report, action), failed) in enumerate(drawn):
             clip = projected.num_frames * model_fps / fps
             projected.metadata = {
+                **projected.metadata,  # the balance projection's report
                 "model": str(self.path),
                 "seed": seed,
                 "sample": i,
@@ -530,7 +555,7 @@ class TextMotionModel:
             redrawn = self._draw(
                 reading, retimed, 1, candidates, None if seed is None else seed + attempt, judge_at(retimed), **sampling
             )[0]
-            if len(redrawn[1]) < len(failed):
+            if _rank(redrawn[1]) < _rank(failed):
                 drawn = redrawn
         return drawn
 

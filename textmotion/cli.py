@@ -608,6 +608,7 @@ def cmd_sample(args: argparse.Namespace) -> int:
         sampler=args.sampler,
         allow_unknown=args.force,
         balance=not args.no_balance,
+        physics=not args.no_physics,
         candidates=args.candidates,
     )
     meta = motions[0].metadata
@@ -673,6 +674,11 @@ def _sample_parser(sub) -> None:
         "--no-balance",
         action="store_true",
         help="leave out the balance projection (the centre of mass kept over the feet, after the joint limits)",
+    )
+    p.add_argument(
+        "--no-physics",
+        action="store_true",
+        help="choose among the draws by their words only, not also by the standing replay in PyBullet",
     )
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=_seed)

@@ -256,22 +256,27 @@ class MotionDiffusion(nn.Module):
 
     def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None, count=None):
         """The denoised prediction at one sampler step. With ``part_masks`` [K, J] the text
-        tensors carry a leading track dimension K and each track predicts its own joints: the
-        tracks are composed at every step (as in DiffCollage and STMC), so their timing and
-        balance come out of one sample instead of being pasted together afterwards."""
+        tensors carry a leading track dimension K and each track predicts its own joints, and
+        ``x`` [2B, T, J] holds two chains: the composed motion, then the lead track's own (the
+        first, which drives the most joints). The lead reads its own chain, so a nodding head
+        does not unsettle a run it never saw one with; the other tracks read the composed motion,
+        so they move with the lead's timing and pose (DiffCollage's conditioning of one part on
+        another; STMC's composition of body parts at every step). Returns both chains' x0: the
+        composed [B] and the lead's whole body [B], so the first B rows are the sample."""
         if part_masks is not None:
-            k, b = part_masks.shape[0], x.shape[0]
+            k, b = part_masks.shape[0], x.shape[0] // 2
+            composed, lead = x.chunk(2)
             preds = self._x0(
-                x.repeat(k, 1, 1),
-                t.repeat(k),
-                length.repeat(k),
+                torch.cat([lead] + [composed] * (k - 1)),
+                t[:b].repeat(k),
+                length[:b].repeat(k),
                 pooled.flatten(0, 1),
                 tokens.flatten(0, 1),
                 pad.flatten(0, 1),
                 guidance,
                 count=None if count is None else count.flatten(0, 1),
             ).view(k, b, *x.shape[1:])
-            return (preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0)
+            return torch.cat([(preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0), preds[0]])
         if guidance == 1.0:
             return self.denoise(x, t, length, pooled, tokens, pad, count=count)
         b = x.shape[0]  # one batched pass for the conditional and unconditional predictions
@@ -317,13 +322,20 @@ class MotionDiffusion(nn.Module):
         projects onto physics, so the sample comes out within it rather than being clamped after."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
-        b = pooled.shape[-2]
         n = -(-frames // self.frame_multiple) * self.frame_multiple
         device = pooled.device
-        x = torch.randn((b, n, NUM_JOINTS), device=device, generator=generator)
+        chains = 1 if part_masks is None else 2  # with tracks: the composed motion and the lead's own (``_x0``)
+
+        def noise() -> torch.Tensor:  # the same for both chains, so they agree on the lead's joints
+            shape = (pooled.shape[-2], n, NUM_JOINTS)
+            return torch.randn(shape, device=device, generator=generator).repeat(chains, 1, 1)
+
+        x = noise()
+        b = x.shape[0]
         if known is not None:
             if known_mask is None:
                 raise ValueError("known needs known_mask: which of its entries are fixed")
+            known, known_mask = known.repeat(chains, 1, 1), known_mask.repeat(chains, 1, 1)
             known_n = self.normalize(F.pad(known, (0, 0, 0, n - frames), mode="replicate") if n > frames else known)
             kmask = F.pad(known_mask.float(), (0, 0, 0, n - frames)).bool() if n > frames else known_mask
         s = SAMPLERS[sampler](self.schedule)
@@ -338,11 +350,9 @@ class MotionDiffusion(nn.Module):
                 x0 = torch.cat([self.normalize(constrain(self.denormalize(x0[:, :frames]))), x0[:, frames:]], 1)
             x = s.step(x0, i, x)
             if known is not None and i + 1 < len(s.timesteps):
-                noisy_known = self.schedule.add_noise(
-                    known_n, torch.randn(x.shape, device=device, generator=generator), s.timesteps[i + 1].repeat(b)
-                )
+                noisy_known = self.schedule.add_noise(known_n, noise(), s.timesteps[i + 1].repeat(b))
                 x = torch.where(kmask, noisy_known, x)
-        return self.denormalize(x)[:, :frames]
+        return self.denormalize(x[: b // chains])[:, :frames]
 
     # -- checkpoints ---------------------------------------------------------------------------
 

@@ -65,6 +65,16 @@ SEAT_DEPTH, SEAT_WIDTH = 0.4, 0.5  # m: the seat box of seated motions (behind t
 PELVIS_BELOW = 0.1  # m: how far the seat's top lies below the pelvis origin of the seated pose
 SEAT_FRONT = 0.05  # m: the seat's front edge ahead of the seated pelvis origin
 PHYSICS_HZ = 240
+# Kinds this body cannot do standing still, and why (the README's list): no draw of them passes
+# the standing replay, so draws are not chosen by it, and the 97% target is over the others.
+INFEASIBLE = {
+    **dict.fromkeys(
+        ("balance", "kick", "lunge", "step", "stomp", "tap_foot"),
+        "a one-foot phase: the weight must move sideways over the foot, and there is no hip roll",
+    ),
+    **dict.fromkeys(("tiptoe", "jump"), "on the toes the rigid sole's support is a line"),
+}
+REPLAY_FAILED = "standing replay: "  # how a failure of the replay starts, among a draw's failures
 
 
 @dataclass
@@ -327,9 +337,26 @@ def _inside(point: np.ndarray, polygon: np.ndarray) -> bool:
 
 
 def _hull(points: np.ndarray) -> np.ndarray:
-    from scipy.spatial import ConvexHull
+    """Convex hull of a few 2-D points, counter-clockwise (Andrew's monotone chain: the replay asks
+    for one every sample, and scipy's Qhull costs a fifth of the replay on eight sole corners)."""
+    pts = sorted(map(tuple, points.tolist()))
 
-    return points[ConvexHull(points).vertices]
+    def half(seq: list) -> list:
+        chain: list = []
+        for p in seq:
+            while (
+                len(chain) >= 2
+                and (
+                    (chain[-1][0] - chain[-2][0]) * (p[1] - chain[-2][1])
+                    - (chain[-1][1] - chain[-2][1]) * (p[0] - chain[-2][0])
+                )
+                <= 0
+            ):
+                chain.pop()
+            chain.append(p)
+        return chain[:-1]
+
+    return np.array(half(pts) + half(pts[::-1]))
 
 
 def seat_for(st: Stance) -> tuple[float, float]:
@@ -444,6 +471,25 @@ def _edge_distance(point: np.ndarray, polygon: np.ndarray) -> float:
     edge = b - a
     t = np.clip(((point - a) * edge).sum(1) / np.maximum((edge**2).sum(1), 1e-12), 0, 1)
     return float(np.linalg.norm(a + t[:, None] * edge - point, axis=1).min())
+
+
+def standing_failures(motion: Motion) -> list[str]:
+    """What the standing replay finds wrong with ``motion``, in a line (none where it passes), for
+    choosing among draws: it runs where a draw can help, on motions that stand on both feet or
+    sit (``stance``): locomotion is a gait's business, and on one leg this body cannot balance."""
+    st = stance(motion)
+    if st.kind in ("locomotion", "one_leg"):
+        return []
+    r = check_standing(motion, st)
+    if r.passed:
+        return []
+    d = r.details
+    why = (
+        f"fell at {d['fell_at_s']:.2f} s"
+        if d["fell"]
+        else f"centre of mass outside the support {100 * d['com_outside_share']:.0f}% of frames"
+    )
+    return [REPLAY_FAILED + why]
 
 
 def validate(motion: Motion, standing: bool | None = None) -> ValidationReport:
