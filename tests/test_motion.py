@@ -87,6 +87,20 @@ def test_resample_keeps_the_curve():
     assert abs(back.duration - m.duration) < 1e-9
 
 
+def test_resampling_keeps_frames_within_the_velocity_limits_within_them():
+    from textmotion.motion import RESAMPLE_SPEED
+    from textmotion.robot import VELOCITY_LIMIT
+
+    # ramps at the limits' working share that start, stop and reverse at once, as a seam blend
+    # or the sampler's projection leaves them: a spline through them would overshoot by a third
+    rng = np.random.default_rng(0)
+    speed = rng.choice([-1.0, 0.0, 1.0], size=(60, 14)) * RESAMPLE_SPEED * VELOCITY_LIMIT
+    m = Motion(np.cumsum(speed / 25, axis=0), 25)
+    for fps in (30, 50, 60, 100):
+        steps = np.abs(np.diff(m.resample(fps).positions, axis=0)) * fps
+        assert (steps <= VELOCITY_LIMIT * (1 + 1e-5)).all(), fps
+
+
 def test_projection_clamps_and_limits_velocity_without_jumps():
     q = np.zeros((50, 14))
     q[25:, 1] = 1.0

@@ -484,10 +484,11 @@ class TextMotionModel:
             def judge(r: np.ndarray):
                 projected, report = project(Motion(hold_last(r, clip), model_fps, text).resample(fps))
                 failed = verdict(projected, reading)
-                if balance:
-                    projected, failed = self._balance(projected, [reading], failed)
-                if judged_by_physics and not failed:  # right by its words: does it stand up in physics?
-                    failed = standing_failures(projected)
+                if not failed:  # right by its words: balanced, then does it stand up in physics?
+                    if balance:
+                        projected, failed = self._balance(projected, [reading], failed)
+                    if judged_by_physics and not failed:
+                        failed = standing_failures(projected)
                 return (projected, report, active), failed
 
             return judge
@@ -505,6 +506,8 @@ class TextMotionModel:
             )
         out = []
         for i, ((projected, report, action), failed) in enumerate(drawn):
+            if balance and "balance" not in projected.metadata:  # a best effort, failing its words
+                projected, failed = self._balance(projected, [reading], failed)
             clip = projected.num_frames * model_fps / fps
             projected.metadata = {
                 **projected.metadata,  # the balance projection's report

@@ -69,15 +69,26 @@ class Motion:
         return np.concatenate([v[:1], v], axis=0)
 
     def resample(self, fps: float) -> Motion:
-        """The same motion at another frame rate, by cubic spline through the frames."""
+        """The same motion at another frame rate, by cubic spline through the frames, and linearly
+        between the two frames where the spline would move a joint faster than its velocity
+        limit: a smooth curve through a ramp at the limit that stops overshoots it (by up to a
+        third), while a straight line is never faster than its frames. A motion whose frames keep
+        the velocity limits keeps them at any rate."""
         from scipy.interpolate import CubicSpline
 
         if fps == self.fps:
             return Motion(self.positions.copy(), self.fps, self.text, dict(self.metadata))
         n = max(2, round(self.num_frames * fps / self.fps))
         t_new = np.minimum(np.arange(n) / fps, self.times[-1])
-        spline = CubicSpline(self.times, self.positions.astype(np.float64), axis=0, bc_type="natural")
-        return Motion(spline(t_new), fps, self.text, dict(self.metadata))
+        q = self.positions.astype(np.float64)
+        spline = CubicSpline(self.times, q, axis=0, bc_type="natural")
+        out = spline(t_new)
+        too_fast = _peak_speed(spline.c, 1.0 / self.fps) > VELOCITY_LIMIT  # [intervals, J]
+        if too_fast.any():
+            interval = np.clip(np.searchsorted(self.times, t_new, side="right") - 1, 0, len(too_fast) - 1)
+            linear = np.stack([np.interp(t_new, self.times, q[:, j]) for j in range(q.shape[1])], axis=1)
+            out = np.where(too_fast[interval], linear, out)
+        return Motion(out, fps, self.text, dict(self.metadata))
 
     # -- files -------------------------------------------------------------------------------
 
@@ -273,11 +284,25 @@ class ProjectionReport:
 
 
 # Motions made at the model's frame rate (a sample, a seam) keep within this share of the velocity
-# limits, so that the spline resampling to the output rate does not carry them over.
+# limits, so that the resampling to the output rate keeps them smooth (a spline) rather than
+# straight where a spline would be faster than the limits (``Motion.resample``).
 RESAMPLE_SPEED = 0.85
 # Relative slack on the velocity bound: a step that was clipped to the bound in float64 and then
 # stored as float32 must not count as a violation the next time (idempotence).
 _VELOCITY_SLACK = 1e-4
+
+
+def _peak_speed(c: np.ndarray, h: float) -> np.ndarray:
+    """The fastest |dq/dt| [intervals, J] of a piecewise cubic with coefficients ``c`` [4, intervals,
+    J] (scipy's, highest power first) over intervals of ``h`` seconds: at an end or where the
+    derivative, a quadratic, turns."""
+    a, b, d = 3 * c[0], 2 * c[1], c[2]
+    ends = np.maximum(np.abs(d), np.abs(a * h * h + b * h + d))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.where(a != 0, -b / (2 * a), -1.0)
+    inside = (u > 0) & (u < h)
+    turn = np.where(inside, np.abs(d - b * b / (4 * np.where(a != 0, a, 1.0))), 0.0)
+    return np.maximum(ends, turn)
 
 
 def project(motion: Motion, velocity_scale: float = 1.0) -> tuple[Motion, ProjectionReport]:
