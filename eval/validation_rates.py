@@ -47,6 +47,7 @@ def main() -> None:
         "|---|---|---|---|---|---|---|",
     ]
     totals = defaultdict(list)
+    changes = []  # (mean, max) rad of the balance projection, on the samples it changed
     report: dict = {"kinds": {}}
     for kind in sorted(KINDS):
         synth = [
@@ -61,6 +62,8 @@ def main() -> None:
             r = validate(m)
             # the same draws without the balance projection: where it changed nothing, the same verdict
             unbalanced.append(r.passed if np.array_equal(raw.positions, m.positions) else validate(raw).passed)
+            if (b := m.metadata.get("balance")) and b["frames_changed"] and not b["skipped"]:
+                changes.append((b["mean_change_rad"], b["max_change_rad"]))
             passed.append(r.passed)
             stances[r.stance] += 1
             skating.append(foot_skating(m))
@@ -106,6 +109,14 @@ def main() -> None:
         )
     }
     report["summary"]["per_kind"] = args.per_kind
+    samples = len(totals["model"])
+    mean, peak = (np.mean([c[0] for c in changes]), max(c[1] for c in changes)) if changes else (0.0, 0.0)
+    report["summary"]["balance"] = {"changed": len(changes), "samples": samples, "mean_rad": mean, "max_rad": peak}
+    lines += [
+        "",
+        f"Balance projection: changed {len(changes)} of {samples} model samples, by {mean:.3f} rad on "
+        f"average over their changed frames (hips and ankles), {peak:.3f} rad at most.",
+    ]
     report["infeasible"] = INFEASIBLE
     atomic.write_text(args.out, "\n".join(lines) + "\n")
     atomic.write_text(args.out.with_suffix(".json"), json.dumps(report, indent=1))

@@ -197,3 +197,18 @@ def test_dataset_is_deterministic_and_tagged(tmp_path):
         assert {"kind", "side", "count", "speed", "size", "split"} <= set(line["tags"])
         assert (a / line["file"]).exists() and line["fps"] == 50.0
     assert not list(a.rglob(".*.npz")), "temporary files left behind"
+
+
+@pytest.mark.parametrize(
+    "text, side",
+    [
+        ("bend your left leg in front into a lunge right now", "left"),
+        ("show me how you step toward me leading with your left foot right away", "left"),
+        ("all right, wave with your left hand", "left"),
+        ("right, now wave with your right hand", "right"),
+        ("raise your right arm right here", "right"),
+        ("turn to the right", "right"),
+    ],
+)
+def test_right_now_and_all_right_name_no_side(text, side):
+    assert words.side(text, ("left", "right")) == side

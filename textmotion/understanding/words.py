@@ -37,7 +37,8 @@ _NUMBER_NOUN = re.compile(
     r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:" + COUNT_NOUNS + r")\b", re.I
 )
 
-_SIDE = re.compile(r"\b(left|right)\b", re.I)
+# "right now", "right away", "all right" name no side: "lunge with your left leg right now" is a left lunge
+_SIDE = re.compile(r"(?<!all )\b(left|right)\b(?!\s+(?:now|away|here|there|back|after|then|on)\b)", re.I)
 _BOTH = re.compile(r"\b(both|two) (arms|hands|legs|feet)\b|\bboth\b", re.I)
 _UP = re.compile(r"\b(up|upward|upwards|sky|ceiling|chin|stars|overhead)\b", re.I)
 _DOWN = re.compile(r"\b(down|downward|downwards|feet|floor|ground|shoes)\b", re.I)
