@@ -3,7 +3,7 @@ import itertools
 import numpy as np
 import pytest
 
-from textmotion import UnknownActionError
+from textmotion import UnknownActionError, choice
 from textmotion.api import GenerationError
 from textmotion.cli import main
 from textmotion.compose import ComposeError
@@ -141,6 +141,17 @@ def test_sequence_joins_segments_without_jumps(model):
     assert np.ptp(m.positions[a + 25 : b - 15, arm]) < 0.05  # (the last frames blend into the next segment)
     with pytest.raises(GenerationError, match="1 durations for 2 segments"):
         model.sequence("wave, then nod", durations=[2.0])
+
+
+def test_a_held_pose_does_not_stop_the_next_action(model):
+    # the nod reads its own chain, free of the crossed arms it never saw in the data; the arms
+    # are held in the composed motion
+    m = model.generate("cross your arms, then nod", seed=0, candidates=1)[0]
+    _, nod = m.metadata["segments"]
+    part = Motion(m.positions[nod["start_frame"] : nod["end_frame"]], m.fps, "nod")
+    assert choice.failures(part, "nod") == []
+    elbows = [JOINT_NAMES.index(j) for j in ("l_elbow_pitch", "r_elbow_pitch")]
+    assert (m.positions[nod["start_frame"] + 25 :, elbows] >= 1.7).all()  # still crossed
 
 
 def test_edit_keeps_the_kept_joints_exactly(model):

@@ -171,16 +171,23 @@ class TextMotionModel:
         sampler: str,
         known: np.ndarray | None = None,
         known_mask: np.ndarray | None = None,
+        lead_known_mask: np.ndarray | None = None,
     ) -> np.ndarray:
         """Raw samples [N, frames, 14] at the model's frame rate (not projected) for the text of
-        ``reading`` (an ``understanding.Reading``; with tracks, each track's text drives its joints)."""
+        ``reading`` (an ``understanding.Reading``; with tracks, each track's text drives its joints;
+        ``lead_known_mask``: see ``MotionDiffusion.sample``)."""
         import torch
 
         b = num_samples
-        k = km = None
-        if known is not None:
-            k = torch.as_tensor(np.asarray(known, dtype=np.float32), device=self.device)[None].expand(b, -1, -1)
-            km = torch.as_tensor(np.asarray(known_mask, dtype=bool), device=self.device)[None].expand(b, -1, -1)
+
+        def batch(a: np.ndarray | None, dtype) -> torch.Tensor | None:
+            return (
+                None
+                if a is None
+                else torch.as_tensor(np.asarray(a, dtype=dtype), device=self.device)[None].expand(b, -1, -1)
+            )
+
+        k, km, lkm = batch(known, np.float32), batch(known_mask, bool), batch(lead_known_mask, bool)
         from .robot import JOINT_NAMES
 
         # "walk while waving": each track's text drives its joints at every step; one action is
@@ -210,6 +217,7 @@ class TextMotionModel:
             generator=generator,
             known=k,
             known_mask=km,
+            lead_known_mask=lkm,
             part_masks=masks,
             count=None if count is None else count[:, None].expand(-1, b),
             constrain=within_limits,
@@ -264,6 +272,7 @@ class TextMotionModel:
         candidates: int = 1,
         judge_from: int = 0,
         reading=None,
+        lead_known_mask: np.ndarray | None = None,
     ) -> np.ndarray:
         """One raw sample [frames, 14] at the model's frame rate; ``known``/``known_mask`` inpaint.
         With ``candidates`` > 1, draws until one whose frames from ``judge_from`` on pass the rule
@@ -290,6 +299,7 @@ class TextMotionModel:
             sampler=sampler,
             known=known,
             known_mask=known_mask,
+            lead_known_mask=lead_known_mask,
         )[0][0]
 
     def predict_duration(self, text: str) -> float:

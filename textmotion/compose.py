@@ -55,6 +55,7 @@ class Sampler(Protocol):
         candidates: int = 1,
         judge_from: int = 0,
         reading: Reading | None = None,
+        lead_known_mask: np.ndarray | None = None,
     ) -> np.ndarray: ...
 
     def action_frames(self, text: str, duration: float, frames: int) -> int: ...
@@ -115,14 +116,14 @@ def sequence(
         # a named count keeps its own length within a longer segment; the pose is then held
         active = model.action_frames(seg, dur, frames)
         held.append((frames - active) / mfps)
-        known = mask = None
+        known = mask = seam_mask = None
         if prev is not None:
             known = np.repeat(prev[-1:], active + seam, axis=0)
             known[:seam] = prev[-seam:]
-            mask = np.zeros_like(known, dtype=bool)
-            mask[:seam] = True  # start where the previous segment ended
+            seam_mask = np.zeros_like(known, dtype=bool)
+            seam_mask[:seam] = True  # start where the previous segment ended
             rest = sorted(set(JOINT_NAMES) - set(reading.joints()))
-            mask |= _mask(active + seam, rest)  # body parts this segment does not move keep their pose
+            mask = seam_mask | _mask(active + seam, rest)  # body parts this segment does not move keep their pose
         lead = seam if prev is not None else 0
         raw = model.sample_raw(
             seg,
@@ -133,6 +134,8 @@ def sequence(
             candidates=candidates,
             judge_from=lead,
             reading=reading,
+            # the action reads its own chain, free of the held pose (crossed arms do not stop a nod)
+            lead_known_mask=seam_mask,
             **kwargs,
         )
         raw = hold_last(raw, frames + lead)

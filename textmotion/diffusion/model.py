@@ -254,29 +254,35 @@ class MotionDiffusion(nn.Module):
         log_seconds = (length.float() / self.config.fps).log()
         return loss + self.config.duration_weight * F.mse_loss(self.duration_head(clean_pooled)[:, 0], log_seconds)
 
-    def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None, count=None):
+    def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None, count=None, chains: int = 1):
         """The denoised prediction at one sampler step. With ``part_masks`` [K, J] the text
-        tensors carry a leading track dimension K and each track predicts its own joints, and
-        ``x`` [2B, T, J] holds two chains: the composed motion, then the lead track's own (the
-        first, which drives the most joints). The lead reads its own chain, so a nodding head
-        does not unsettle a run it never saw one with; the other tracks read the composed motion,
-        so they move with the lead's timing and pose (DiffCollage's conditioning of one part on
-        another; STMC's composition of body parts at every step). Returns both chains' x0: the
-        composed [B] and the lead's whole body [B], so the first B rows are the sample."""
-        if part_masks is not None:
-            k, b = part_masks.shape[0], x.shape[0] // 2
-            composed, lead = x.chunk(2)
-            preds = self._x0(
-                torch.cat([lead] + [composed] * (k - 1)),
-                t[:b].repeat(k),
-                length[:b].repeat(k),
-                pooled.flatten(0, 1),
-                tokens.flatten(0, 1),
-                pad.flatten(0, 1),
-                guidance,
-                count=None if count is None else count.flatten(0, 1),
-            ).view(k, b, *x.shape[1:])
-            return torch.cat([(preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0), preds[0]])
+        tensors carry a leading track dimension K and each track predicts its own joints,
+        composed at every step (STMC's composition of body parts). With ``chains`` 2, ``x``
+        [2B, T, J] holds two chains: the composed motion, then the lead's own (the first track,
+        which drives the most joints). The lead reads its own chain, where what others drive
+        (another track's joints, a sequence's held pose) is left free, so a nodding head does not
+        unsettle a run it never saw one with; the other tracks read the composed motion, so they
+        move with the lead's timing and pose (DiffCollage's conditioning of one part on
+        another). Returns x0 for every row of ``x``: the composed, then the lead's whole body."""
+        if part_masks is None:
+            return self._guided(x, t, length, pooled, tokens, pad, guidance, count)
+        k, b = part_masks.shape[0], x.shape[0] // chains
+        composed, lead = (x, x) if chains == 1 else x.chunk(2)
+        preds = self._guided(
+            torch.cat([lead] + [composed] * (k - 1)),
+            t[:b].repeat(k),
+            length[:b].repeat(k),
+            pooled.flatten(0, 1),
+            tokens.flatten(0, 1),
+            pad.flatten(0, 1),
+            guidance,
+            None if count is None else count.flatten(0, 1),
+        ).view(k, b, *x.shape[1:])
+        out = (preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0)
+        return out if chains == 1 else torch.cat([out, preds[0]])
+
+    def _guided(self, x, t, length, pooled, tokens, pad, guidance: float, count=None):
+        """x0 of one text per row, with classifier-free ``guidance``."""
         if guidance == 1.0:
             return self.denoise(x, t, length, pooled, tokens, pad, count=count)
         b = x.shape[0]  # one batched pass for the conditional and unconditional predictions
@@ -307,6 +313,7 @@ class MotionDiffusion(nn.Module):
         generator: torch.Generator | None = None,
         known: torch.Tensor | None = None,
         known_mask: torch.Tensor | None = None,
+        lead_known_mask: torch.Tensor | None = None,
         part_masks: torch.Tensor | None = None,
         count: torch.Tensor | None = None,
         constrain: Callable[[torch.Tensor], torch.Tensor] | None = None,
@@ -315,7 +322,10 @@ class MotionDiffusion(nn.Module):
         padding cut off. ``known``/``known_mask`` ([B, frames, J], radians and bool) fix parts of
         the motion (inpainting): after each step the known entries are put back at that noise level.
         ``part_masks`` [K, J] (bool, each joint in one track): pooled [K, B, D], tokens [K, B, L, D]
-        and pad [K, B, L] hold K tracks' texts, each driving its joints (``_x0``). ``count``
+        and pad [K, B, L] hold K tracks' texts, each driving its joints (``_x0``).
+        ``lead_known_mask`` (a subset of ``known_mask``): what of the known entries the lead
+        track's own chain keeps (a sequence's seam, not the pose its other joints hold), the
+        rest of them being known to the composed motion only. ``count``
         ([B], or [K, B] with tracks): count levels (``caption_counts``), for a model conditioned on them.
         ``constrain`` maps each step's denoised prediction [B, frames, J] (radians) onto what the
         caller allows, such as the velocity limits: the later steps then work from it, as PhysDiff
@@ -324,7 +334,10 @@ class MotionDiffusion(nn.Module):
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
         n = -(-frames // self.frame_multiple) * self.frame_multiple
         device = pooled.device
-        chains = 1 if part_masks is None else 2  # with tracks: the composed motion and the lead's own (``_x0``)
+        if lead_known_mask is not None and (part_masks is None or known_mask is None):
+            raise ValueError("lead_known_mask needs part_masks and known_mask: it is what the lead keeps of them")
+        # the composed motion and the lead's own (``_x0``), where the lead has something to be free of
+        chains = 2 if part_masks is not None and (len(part_masks) > 1 or lead_known_mask is not None) else 1
 
         def noise() -> torch.Tensor:  # the same for both chains, so they agree on the lead's joints
             shape = (pooled.shape[-2], n, NUM_JOINTS)
@@ -335,7 +348,8 @@ class MotionDiffusion(nn.Module):
         if known is not None:
             if known_mask is None:
                 raise ValueError("known needs known_mask: which of its entries are fixed")
-            known, known_mask = known.repeat(chains, 1, 1), known_mask.repeat(chains, 1, 1)
+            lead_known_mask = known_mask if lead_known_mask is None else lead_known_mask
+            known, known_mask = known.repeat(chains, 1, 1), torch.cat([known_mask, lead_known_mask][:chains])
             known_n = self.normalize(F.pad(known, (0, 0, 0, n - frames), mode="replicate") if n > frames else known)
             kmask = F.pad(known_mask.float(), (0, 0, 0, n - frames)).bool() if n > frames else known_mask
         s = SAMPLERS[sampler](self.schedule)
@@ -343,7 +357,7 @@ class MotionDiffusion(nn.Module):
         length = torch.full((b,), frames, device=device)
         for i, t in enumerate(s.timesteps):
             tt = torch.full((b,), int(t), device=device, dtype=torch.long)
-            x0 = self._x0(x, tt, length, pooled, tokens, pad, guidance, part_masks, count)
+            x0 = self._x0(x, tt, length, pooled, tokens, pad, guidance, part_masks, count, chains)
             if known is not None:
                 x0 = torch.where(kmask, known_n, x0)
             if constrain is not None:
