@@ -4,7 +4,8 @@
 
 Prints, per number of sampler steps: ms per 4-second clip of one draw at batch 1 and clips/s at
 batch 64 (the sampler's own speed: one candidate, no balance projection), and, at the default
-settings (up to 8 checked draws, the balance projection), the semantic accuracy on held-out
+settings (up to 8 draws checked by their words and the standing replay, the balance
+projection), the semantic accuracy on held-out
 captions and the mean ms per motion; then the cold `textmotion sample` wall time, with the
 prompt's embedding uncached and cached. CPU timings unless a GPU is present.
 """
