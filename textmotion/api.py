@@ -15,7 +15,7 @@ import numpy as np
 
 from .choice import found, verdict
 from .errors import TextMotionError
-from .motion import RESAMPLE_SPEED, Motion, project
+from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
 from .sim.validate import INFEASIBLE, REPLAY_FAILED, standing_failures
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
@@ -202,9 +202,7 @@ class TextMotionModel:
 
         def within_limits(x0: torch.Tensor) -> torch.Tensor:
             """Every step's prediction onto the joint and velocity limits (``motion.project``)."""
-            q = x0.detach().cpu().numpy()
-            out = np.stack([project(Motion(m, fps), RESAMPLE_SPEED)[0].positions for m in q])
-            return torch.from_numpy(out).to(x0)
+            return torch.from_numpy(limit_steps(x0.detach().cpu().numpy(), fps, RESAMPLE_SPEED)[0]).to(x0)
 
         raw = self.model.sample(
             pooled[:, None].expand(-1, b, -1),

@@ -305,6 +305,26 @@ def _peak_speed(c: np.ndarray, h: float) -> np.ndarray:
     return np.maximum(ends, turn)
 
 
+def limit_steps(q: np.ndarray, fps: float, velocity_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Joint angles [..., T, J] (any leading batch dimensions) onto the position limits and the
+    per-frame steps onto ``velocity_scale`` times the velocity limits, in float64, with where
+    each bound was hit (bool, same shape). See ``project``."""
+    q = np.asarray(q, dtype=np.float64)
+    out = np.empty_like(q)
+    step = VELOCITY_LIMIT.astype(np.float64) * velocity_scale / fps
+    lo, hi = LOWER.astype(np.float64), UPPER.astype(np.float64)
+    pos_clip = (q < lo) | (q > hi)
+    vel_clip = np.zeros_like(pos_clip)
+    out[..., 0, :] = np.clip(q[..., 0, :], lo, hi)
+    for t in range(1, q.shape[-2]):
+        delta = q[..., t, :] - out[..., t - 1, :]
+        fast = np.abs(delta) > step * (1 + _VELOCITY_SLACK)
+        vel_clip[..., t, :] = fast
+        target = np.where(fast, out[..., t - 1, :] + np.sign(delta) * step, q[..., t, :])
+        out[..., t, :] = np.clip(target, lo, hi)
+    return out, pos_clip, vel_clip
+
+
 def project(motion: Motion, velocity_scale: float = 1.0) -> tuple[Motion, ProjectionReport]:
     """Clamp positions to the joint limits and per-frame steps to the velocity limits.
 
@@ -313,18 +333,7 @@ def project(motion: Motion, velocity_scale: float = 1.0) -> tuple[Motion, Projec
     the result satisfies both bounds, never jumps, is a no-op on a valid motion and idempotent.
     """
     q = motion.positions.astype(np.float64)
-    out = np.empty_like(q)
-    step = VELOCITY_LIMIT.astype(np.float64) * velocity_scale / motion.fps
-    lo, hi = LOWER.astype(np.float64), UPPER.astype(np.float64)
-    pos_clip = (q < lo) | (q > hi)
-    vel_clip = np.zeros_like(pos_clip)
-    out[0] = np.clip(q[0], lo, hi)
-    for t in range(1, len(q)):
-        delta = q[t] - out[t - 1]
-        fast = np.abs(delta) > step * (1 + _VELOCITY_SLACK)
-        vel_clip[t] = fast
-        target = np.where(fast, out[t - 1] + np.sign(delta) * step, q[t])
-        out[t] = np.clip(target, lo, hi)
+    out, pos_clip, vel_clip = limit_steps(q, motion.fps, velocity_scale)
     changed = out != q
     out32 = out.astype(np.float32)
     # Keep untouched values bit-exact (no float64 round trip noise on a valid motion).
