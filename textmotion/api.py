@@ -19,8 +19,8 @@ from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
 from .sim.validate import INFEASIBLE, REPLAY_FAILED, standing_failures
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
-# The fewest DPM-Solver++ steps that scored as more steps do (eval/results/benchmark.md, measured
-# on the previous model of the same architecture). Without guidance a step is one UNet pass
+# The fewest DPM-Solver++ steps that scored as more steps do (eval/results/benchmark.md: 92.2% of
+# 129 held-out captions at 8, 93.0% at 10 and 50, 92.2% at 20). Without guidance a step is one UNet pass
 # (guidance 1.5 gained nothing for that model; simultaneous tracks use TRACK_GUIDANCE).
 DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
@@ -32,7 +32,8 @@ DEFAULT_CANDIDATES = 8
 # unless one is given: for the previous model, on the 22 simultaneous prompts of
 # eval/compose_eval.py (4 samples each, one draw), 45% of tracks were right at guidance 1, 64% at
 # 3, 66% at 4, 56% at 5; for this one, on 12 other prompts (2 samples each), 13 of 24 motions
-# passed at the default settings at guidance 3 and at 5 alike.
+# passed at the default settings at guidance 3 and at 5 alike. Both before the lead track read
+# its own chain (``MotionDiffusion._x0``), which was not re-tuned.
 TRACK_GUIDANCE = 3.0
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 # A clip this many times the predicted length of a counted action is longer than the action
