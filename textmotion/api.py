@@ -16,7 +16,6 @@ import numpy as np
 from .choice import found, verdict
 from .errors import TextMotionError
 from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
-from .sim.validate import INFEASIBLE, REPLAY_FAILED, standing_failures
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
 # The fewest DPM-Solver++ steps that scored as more steps do (eval/results/benchmark.md: 92.2% of
@@ -48,6 +47,8 @@ class GenerationError(TextMotionError):
 
 def _rank(failed: list[str]) -> tuple[int, int]:
     """Draws compared by what they fail: the checks of the words first, then the physics replay."""
+    from .sim.validate import REPLAY_FAILED  # (PyBullet's checks load only where a motion is judged)
+
     replay = sum(f.startswith(REPLAY_FAILED) for f in failed)
     return len(failed) - replay, replay
 
@@ -305,9 +306,11 @@ class TextMotionModel:
         """Seconds that motions captioned like ``text`` last in the training data (1 to 10):
         "nod twice" is short, "wave three times slowly" long. Actions at the same time ("run in place
         while nodding") last as long as the longest of them: the data has no captions with "while"."""
-        text = self._nonempty(text)
-        tracks = self.interpreter.read([text])[0].tracks
-        pooled, _, _ = self._text_batch([t["text"] for t in tracks] if tracks else [text])
+        return self._reading_seconds(self.interpreter.read([self._nonempty(text)])[0])
+
+    def _reading_seconds(self, reading) -> float:
+        """``predict_duration`` of what the understanding read (its tracks' texts, if any)."""
+        pooled, _, _ = self._text_batch([t["text"] for t in reading.tracks] or [reading.text])
         return self._predicted_seconds(pooled)
 
     def _predicted_seconds(self, pooled) -> float:
@@ -373,7 +376,7 @@ class TextMotionModel:
         if len(segments) > 1 or durations is not None:
             from .compose import sequence
 
-            lengths = self._segment_durations(segments, duration, durations)
+            lengths = self._segment_durations(readings, duration, durations)
             seeds = [None] * num_samples if seed is None else [seed + i for i in range(num_samples)]
             out = [
                 sequence(
@@ -390,7 +393,7 @@ class TextMotionModel:
                 )
                 for s in seeds
             ]
-            for i, m in enumerate(out):  # a single action's draws are balanced and judged as they are kept
+            for i, m in enumerate(out):  # (one action's draws are balanced as they are judged)
                 failed = self._failures(m, readings)
                 if balance:
                     out[i], failed = self._balance(m, readings, failed)
@@ -432,17 +435,17 @@ class TextMotionModel:
         motion.metadata["balance"] = report.to_dict()
         return motion, failed
 
-    def _segment_durations(
-        self, segments: list[str], total: float | None, durations: list[float] | None
-    ) -> list[float]:
-        """Seconds per segment: as given, or ``total`` shared in proportion to the predicted lengths."""
+    def _segment_durations(self, readings: list, total: float | None, durations: list[float] | None) -> list[float]:
+        """Seconds per segment (``readings``, one each): as given, or ``total`` shared in proportion
+        to the predicted lengths."""
+        segments = [r.text for r in readings]
         if durations is not None:
             if len(durations) != len(segments):
                 noun = "segment" if len(segments) == 1 else "segments"
                 raise GenerationError(f"{len(durations)} durations for {len(segments)} {noun}: {segments}")
             lengths = [float(d) for d in durations]
         else:
-            lengths = [self.predict_duration(s) for s in segments]
+            lengths = [self._reading_seconds(r) for r in readings]
             if total is not None:
                 lengths = [total * d / sum(lengths) for d in lengths]
         for seg, d in zip(segments, lengths, strict=False):
@@ -471,7 +474,7 @@ class TextMotionModel:
     ) -> list[Motion]:
         text = reading.text
         predicted = duration is None
-        seconds = self.predict_duration(text) if duration is None else duration
+        seconds = self._reading_seconds(reading) if duration is None else duration
         guidance_default = guidance is None
         text, steps, guidance = self._check(text, seconds, steps, guidance)
         model_fps = self.model.config.fps
@@ -482,6 +485,8 @@ class TextMotionModel:
             "steps": steps,
             "sampler": sampler,
         }
+
+        from .sim.validate import INFEASIBLE, standing_failures
 
         judged_by_physics = physics and candidates > 1 and reading.kind not in INFEASIBLE
 
@@ -583,7 +588,7 @@ class TextMotionModel:
         """A multi-part prompt ("raise your right arm, then step forward") as one motion: what
         ``generate`` returns for it, one sample."""
         if durations is None:
-            durations = self._segment_durations(self.segments(text), duration, None)
+            durations = self._segment_durations(self.interpret(text), duration, None)
         return self.generate(text, None, 1, seed, fps=fps, durations=durations, **kwargs)[0]
 
     def edit(
