@@ -78,8 +78,11 @@ def test_standing_on_one_leg_names_the_missing_hip_roll():
     assert report.stance == "one_leg"
     standing = report.check("standing")
     assert not standing.passed and "cannot shift its weight sideways" in standing.details["cause"]
-    # no other draw could stand on one leg either: choosing among draws does not replay it
-    assert standing_failures(clip.motion) == []
+    # a draw that stands on one leg fails the judge of draws with the same cause (``generate``
+    # leaves the one-leg kinds out, as no draw of them could pass; a squat that lifts a foot is
+    # replaced by one that does not)
+    (failure,) = standing_failures(clip.motion)
+    assert "cannot shift its weight sideways" in failure
 
 
 def test_the_judge_of_draws_reports_a_fall_in_a_line():

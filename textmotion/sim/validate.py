@@ -475,20 +475,22 @@ def _edge_distance(point: np.ndarray, polygon: np.ndarray) -> float:
 
 def standing_failures(motion: Motion) -> list[str]:
     """What the standing replay finds wrong with ``motion``, in a line (none where it passes), for
-    choosing among draws: it runs where a draw can help, on motions that stand on both feet or
-    sit (``stance``): locomotion is a gait's business, and on one leg this body cannot balance."""
+    choosing among draws. Locomotion is not replayed (a gait's business, as in ``validate``); a
+    draw of a two-footed kind that lifts a foot fails as ``validate`` fails it (the caller leaves
+    out the kinds no draw of which could pass, ``INFEASIBLE``)."""
     st = stance(motion)
-    if st.kind in ("locomotion", "one_leg"):
+    if st.kind == "locomotion":
         return []
     r = check_standing(motion, st)
     if r.passed:
         return []
     d = r.details
-    why = (
-        f"fell at {d['fell_at_s']:.2f} s"
-        if d["fell"]
-        else f"centre of mass outside the support {100 * d['com_outside_share']:.0f}% of frames"
-    )
+    if "cause" in d:
+        why = d["cause"]
+    elif d["fell"]:
+        why = f"fell at {d['fell_at_s']:.2f} s"
+    else:
+        why = f"centre of mass outside the support {100 * d['com_outside_share']:.0f}% of frames"
     return [REPLAY_FAILED + why]
 
 
