@@ -87,6 +87,17 @@ def test_resample_keeps_the_curve():
     assert abs(back.duration - m.duration) < 1e-9
 
 
+def test_the_natural_spline_is_scipys():
+    from scipy.interpolate import CubicSpline
+
+    from textmotion.motion import natural_spline
+
+    q = np.cumsum(np.random.default_rng(0).normal(0.0, 0.02, (40, 14)), axis=0)
+    for frames in (2, 3, 40):
+        reference = CubicSpline(np.arange(frames) / 25, q[:frames], axis=0, bc_type="natural")
+        np.testing.assert_allclose(natural_spline(q[:frames], 1 / 25), reference.c, atol=1e-9)
+
+
 def test_resampling_keeps_frames_within_the_velocity_limits_within_them():
     from textmotion.motion import RESAMPLE_SPEED
     from textmotion.robot import VELOCITY_LIMIT

@@ -69,6 +69,7 @@ REPEATING = {
     "tap_foot",
     "push",
     "throw",
+    "bow",
 }
 
 
@@ -87,7 +88,7 @@ def test_held_out_templates_of_sided_kinds_name_the_side():
             continue
         for i in template_pool(kind, "heldout", kind.sides[0]) + template_pool(kind, "heldout", kind.sides[-1]):
             t = kind.templates[i]
-            assert names_side(t) or (kind.name, t) in IMPLIED_SIDE, (kind.name, t)
+            assert names_side(t) or (kind.name, t) in IMPLIED_SIDE or words.side(t, kind.sides), (kind.name, t)
 
 
 @pytest.mark.parametrize("kind", sorted(REPEATING))
@@ -212,3 +213,30 @@ def test_dataset_is_deterministic_and_tagged(tmp_path):
 )
 def test_right_now_and_all_right_name_no_side(text, side):
     assert words.side(text, ("left", "right")) == side
+
+
+@pytest.mark.parametrize(
+    "text, side",
+    [
+        ("lower your arms to your sides", "both"),
+        ("hands up", "both"),
+        ("curl your arms", "both"),
+        ("raise your left arm", "left"),
+        ("lower the raised arm", None),
+    ],
+)
+def test_plural_arms_name_both_sides(text, side):
+    assert words.side(text, ("left", "right", "both")) == side
+
+
+def test_captions_that_say_arms_caption_clips_of_both_arms_only():
+    kind = KINDS["lower"]
+    plural = kind.templates.index("bring your arms down")
+    assert plural in template_pool(kind, "train", "both")
+    assert plural not in template_pool(kind, "train", "left") + template_pool(kind, "train", "right")
+
+
+def test_five_bows_fit_one_clip():
+    for seed in range(5):
+        clip = sample_clip(np.random.default_rng(seed), kind="bow", count=5)
+        assert clip.tags["count"] == 5 and semantics.count(clip.motion, "bow") == 5

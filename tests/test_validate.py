@@ -1,6 +1,7 @@
 import json
 
 import numpy as np
+import pytest
 
 from textmotion.cli import main
 from textmotion.motion import Motion
@@ -107,9 +108,12 @@ def test_a_walk_is_not_replayed_standing_whatever_its_text_says():
     assert report.stance == "locomotion" and "standing" not in [c.name for c in report.checks]
 
 
-def test_sitting_down_is_replayed_with_a_seat():
-    clip = sample_clip(np.random.default_rng(0), kind="sit_down")
-    report = validate(clip.motion)
-    standing = report.check("standing")
-    assert report.stance == "seated" and standing.details["seat"]["top_m"] > 0.2
-    assert not standing.details["fell"]
+@pytest.mark.parametrize("kind", ["sit_down", "stand_up"])
+def test_sitting_down_and_standing_up_pass_with_a_seat(kind):
+    # the seated pose is perched over the feet (this body's hips flex at most 1.2 rad): rising from
+    # a seat under level thighs, the trunk tipped back, fell in every replay
+    for seed in range(2):
+        report = validate(sample_clip(np.random.default_rng(seed), kind=kind).motion)
+        standing = report.check("standing")
+        assert report.stance == "seated" and standing.details["seat"]["top_m"] > 0.2
+        assert report.passed, standing.summary

@@ -74,19 +74,19 @@ class Motion:
         limit: a smooth curve through a ramp at the limit that stops overshoots it (by up to a
         third), while a straight line is never faster than its frames. A motion whose frames keep
         the velocity limits keeps them at any rate."""
-        from scipy.interpolate import CubicSpline
-
         if fps == self.fps:
             return Motion(self.positions.copy(), self.fps, self.text, dict(self.metadata))
         n = max(2, round(self.num_frames * fps / self.fps))
+        h = 1.0 / self.fps
         t_new = np.minimum(np.arange(n) / fps, self.times[-1])
         q = self.positions.astype(np.float64)
-        spline = CubicSpline(self.times, q, axis=0, bc_type="natural")
-        out = spline(t_new)
-        too_fast = _peak_speed(spline.c, 1.0 / self.fps) > VELOCITY_LIMIT  # [intervals, J]
+        c = natural_spline(q, h)
+        interval = np.clip((t_new / h).astype(int), 0, len(q) - 2)
+        dt = (t_new - interval * h)[:, None]
+        out = ((c[0, interval] * dt + c[1, interval]) * dt + c[2, interval]) * dt + c[3, interval]
+        too_fast = _peak_speed(c, h) > VELOCITY_LIMIT  # [intervals, J]
         if too_fast.any():
-            interval = np.clip(np.searchsorted(self.times, t_new, side="right") - 1, 0, len(too_fast) - 1)
-            linear = np.stack([np.interp(t_new, self.times, q[:, j]) for j in range(q.shape[1])], axis=1)
+            linear = q[interval] + (q[interval + 1] - q[interval]) * dt / h
             out = np.where(too_fast[interval], linear, out)
         return Motion(out, fps, self.text, dict(self.metadata))
 
@@ -292,10 +292,24 @@ RESAMPLE_SPEED = 0.85
 _VELOCITY_SLACK = 1e-4
 
 
+def natural_spline(q: np.ndarray, h: float) -> np.ndarray:
+    """Coefficients [4, intervals, J] (highest power first, in the time since each interval's
+    start) of the natural cubic spline through frames ``q`` [T, J] ``h`` seconds apart: scipy's
+    ``CubicSpline(bc_type="natural")``, without the second of a cold start that importing scipy's
+    interpolation costs."""
+    curvature = np.zeros_like(q)  # second derivatives at the frames; natural: zero at the ends
+    if len(q) > 2:
+        inner = len(q) - 2
+        system = 4.0 * np.eye(inner) + np.eye(inner, k=1) + np.eye(inner, k=-1)
+        curvature[1:-1] = np.linalg.solve(system, 6.0 / h**2 * (q[2:] - 2.0 * q[1:-1] + q[:-2]))
+    a, b = curvature[:-1], curvature[1:]
+    return np.stack([(b - a) / (6.0 * h), a / 2.0, (q[1:] - q[:-1]) / h - h * (2.0 * a + b) / 6.0, q[:-1]])
+
+
 def _peak_speed(c: np.ndarray, h: float) -> np.ndarray:
     """The fastest |dq/dt| [intervals, J] of a piecewise cubic with coefficients ``c`` [4, intervals,
-    J] (scipy's, highest power first) over intervals of ``h`` seconds: at an end or where the
-    derivative, a quadratic, turns."""
+    J] (highest power first) over intervals of ``h`` seconds: at an end or where the derivative, a
+    quadratic, turns."""
     a, b, d = 3 * c[0], 2 * c[1], c[2]
     ends = np.maximum(np.abs(d), np.abs(a * h * h + b * h + d))
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -109,8 +109,10 @@ class MotionDiffusion(nn.Module):
         # whether the words fix how many times ("nod three times"): then the action keeps its own
         # length and a longer clip holds still after it. A logistic probe fitted after training
         # (``training.fit_counted_head``); until then it answers "no" (zero weights, bias -10).
-        # (skip_init: drawing initial weights would shift the random stream of training)
-        self.counted_head = nn.utils.skip_init(nn.Linear, config.text_dim, 1).requires_grad_(False)
+        # (a forked random stream: drawing its initial weights would shift training's; skip_init
+        # would do too, but its meta-device path imports sympy, 0.6 s of every cold start)
+        with torch.random.fork_rng(devices=[]):
+            self.counted_head = nn.Linear(config.text_dim, 1).requires_grad_(False)
         nn.init.zeros_(self.counted_head.weight)
         nn.init.constant_(self.counted_head.bias, -10.0)
         if config.kind_labels:

@@ -64,6 +64,7 @@ ALLOWED_CONTACTS = {frozenset(("l_forearm", "r_forearm"))}
 SEAT_DEPTH, SEAT_WIDTH = 0.4, 0.5  # m: the seat box of seated motions (behind the robot)
 PELVIS_BELOW = 0.1  # m: how far the seat's top lies below the pelvis origin of the seated pose
 SEAT_FRONT = 0.05  # m: the seat's front edge ahead of the seated pelvis origin
+SEAT_CLEAR = 0.03  # m: ... but at least this far behind the heels (a perched pelvis sits above them)
 PHYSICS_HZ = 240
 # Kinds this body cannot do standing still, and why (the README's list): no draw of them passes
 # the standing replay, so draws are not chosen by it, and the 97% target is over the others.
@@ -361,10 +362,12 @@ def _hull(points: np.ndarray) -> np.ndarray:
 
 def seat_for(st: Stance) -> tuple[float, float]:
     """(front edge x, top height) of a seat under the pelvis of a motion's seated frames, in the
-    frame of its first grounded pose (where the standing replay starts)."""
+    frame of its first grounded pose (where the standing replay starts). The seat stays clear of
+    the legs: a box through the calves would push the robot off its feet."""
     root = st.grounded.root_position
     seated = root[st.on_seat]
-    return float(seated[:, 0].max() - root[0, 0] + SEAT_FRONT), float(max(0.1, seated[:, 2].min() - PELVIS_BELOW))
+    front = min(seated[:, 0].max() + SEAT_FRONT, float(np.nanmin(st.support_x[:, 0])) - SEAT_CLEAR)
+    return float(front - root[0, 0]), float(max(0.1, seated[:, 2].min() - PELVIS_BELOW))
 
 
 def sideways(st: Stance) -> float:

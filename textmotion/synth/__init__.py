@@ -18,6 +18,7 @@ from .. import atomic
 from ..dataset import existing_lines, write_part
 from ..motion import Motion
 from ..timing import MAX_DURATION, MIN_DURATION
+from ..understanding import words
 from . import everyday_kinds  # noqa: F401  (registers the everyday kinds beside the foundation's)
 from .kinds import KINDS, SPEED_FACTOR, Kind, Params
 from .phrasings import HELD_OUT, IMPLIED_SIDE
@@ -122,8 +123,9 @@ def template_pool(kind: Kind, split: str, side: str | None) -> list[int]:
     for i in indices:
         template = kind.templates[i]
         implied = IMPLIED_SIDE.get((kind.name, template))
-        if implied is None and kind.unnamed_side and not names_side(template):
-            implied = kind.unnamed_side
+        if implied is None and not names_side(template):
+            # the words may say it without a placeholder ("lower your arms": both)
+            implied = words.side(template, kind.sides) or kind.unnamed_side
         if implied is not None and implied != side:
             continue
         pool.append(i)

@@ -70,42 +70,33 @@ def _run(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.05, 0.15))
 
 
-SEATED = {"hip": (1.1, 1.19), "knee": (1.35, 1.6)}
+SEATED = {"hip": (1.1, 1.19), "knee": (1.25, 1.35)}
 
 
-def _seated(p: Params) -> dict[str, float]:
-    pose: dict[str, float] = {}
+def _seated(tl: Timeline, p: Params) -> dict[str, float]:
+    """Perched on the front of a seat with the weight over flat feet, arms down. This body's hips
+    flex at most 1.2 rad, so a seat under level thighs would tip its trunk back and its centre of
+    mass behind the heels, where it could not stand up again: the thighs slope down to the knees
+    instead and the pelvis leans in (``over_feet``), as people sit just before they rise."""
+    legs = {}
     for side in ARM_SIDES:
-        hip, knee, ankle = _leg(side)
-        h, k = p.u(*SEATED["hip"]), p.u(*SEATED["knee"])
-        pose.update({hip: h, knee: k, ankle: min(k - h, 0.45)})
-    return pose
-
-
-def _over_the_seat(tl: Timeline, p: Params) -> dict[str, float]:
-    """The crouch just above the seat, the trunk leaning in over the feet: people pass through it
-    sitting down and standing up, where the weight moves between the seat and the feet."""
-    hip, knee = p.u(0.8, 0.95), p.u(1.05, 1.2)
-    arms = {_arm(s)[0]: p.u(-1.0, -0.6) for s in ARM_SIDES}
-    return over_feet(tl, fold=0.3, **_both(hip_pitch=hip, knee_pitch=knee), **arms)
+        hip, knee, _ = _leg(side)
+        legs.update({hip: p.u(*SEATED["hip"]), knee: p.u(*SEATED["knee"])})
+    return over_feet(tl, **legs, **_arms_down(p))
 
 
 @kind("sit_down", speeds=("slow",))
 def _sit_down(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.5, 0.9))
-    tl.move(p.dur(0.8, 1.1), **_over_the_seat(tl, p))
-    tl.move(p.dur(0.5, 0.7), **_seated(p))
-    tl.move(p.u(0.5, 0.8), **_arms_down(p))
+    tl.move(p.dur(1.2, 1.7), **_seated(tl, p))
     tl.hold(p.u(1.8, 2.8))
 
 
 @kind("stand_up", speeds=("slow",))
 def _stand_up(tl: Timeline, p: Params) -> None:
-    tl.start_at(**_seated(p))
+    tl.start_at(**_seated(tl, p))
     tl.hold(p.u(0.5, 0.9))
-    tl.move(p.dur(0.5, 0.7), **_over_the_seat(tl, p))
-    tl.move(p.dur(0.8, 1.1), **_stand(tl, p))
-    tl.move(p.u(0.5, 0.8), **_arms_down(p))
+    tl.move(p.dur(1.2, 1.7), **_stand(tl, p, **_arms_down(p)))
     tl.hold(p.u(1.5, 2.5))
 
 

@@ -487,19 +487,22 @@ def _twist(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("bow", counts=(1, 2, 3), sizes={"big": ["deeply", "low"]})
+@kind("bow", counts=(1, 2, 3, 4, 5), sizes={"big": ["deeply", "low"]})
 def _bow(tl: Timeline, p: Params) -> None:
+    # a slow bow takes 2.6-4.1 s: four or five of them are quick nods of the trunk, so that they fit
+    # one 10-s clip (people bow quickly when they bow again and again, too)
+    pace = 1.0 if p.count <= 3 else 0.55
     tl.hold(p.u(0.2, 0.4))
     for _ in range(p.count):
         hip = p.u(0.7, 0.8) if p.size == "big" else p.u(0.5, 0.7)
         knee = p.u(0.0, 0.12)
         # the trunk tips forward over straight legs, the hips going back to keep the body over the feet
         tl.move(
-            p.dur(0.8, 1.1),
+            pace * p.dur(0.8, 1.1),
             **over_feet(tl, **_both(hip_pitch=hip, knee_pitch=knee), neck_pitch=p.u(0.3, 0.6)),
         )
-        tl.hold(p.u(0.8, 1.5))
-        tl.move(p.dur(0.8, 1.1), **_stand(tl, p, neck_pitch=0.0))
+        tl.hold(pace * p.u(0.8, 1.5))
+        tl.move(pace * p.dur(0.8, 1.1), **_stand(tl, p, neck_pitch=0.0))
         tl.hold(p.u(0.2, 0.4))
 
 

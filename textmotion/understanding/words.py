@@ -40,6 +40,7 @@ _NUMBER_NOUN = re.compile(
 # "right now", "right away", "all right" name no side: "lunge with your left leg right now" is a left lunge
 _SIDE = re.compile(r"(?<!all )\b(left|right)\b(?!\s+(?:now|away|here|there|back|after|then|on)\b)", re.I)
 _BOTH = re.compile(r"\b(both|two) (arms|hands|legs|feet)\b|\bboth\b", re.I)
+_PLURAL = re.compile(r"\b(arms|hands)\b", re.I)  # "lower your arms", "hands up": both, where no side is named
 _UP = re.compile(r"\b(up|upward|upwards|sky|ceiling|chin|stars|overhead)\b", re.I)
 _DOWN = re.compile(r"\b(down|downward|downwards|feet|floor|ground|shoes)\b", re.I)
 
@@ -77,6 +78,8 @@ def side(text: str, sides: tuple[str | None, ...]) -> str | None:
     found = _SIDE.findall(text)
     if found and found[-1].lower() in sides:
         return found[-1].lower()
+    if "both" in sides and not found and _PLURAL.search(text):
+        return "both"
     if "up" in sides or "down" in sides:
         up, down = _UP.search(text), _DOWN.search(text)
         if up and not down:
