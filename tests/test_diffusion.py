@@ -332,3 +332,12 @@ def test_the_shipped_model_is_pinned_by_its_hash(monkeypatch):
     monkeypatch.setattr(api, "DEFAULT_MODEL_SHA256", "0" * 64)
     with pytest.raises(GenerationError, match="pinned sha256"):
         api.TextMotionModel()
+
+
+def test_the_shipped_understanding_classifier_is_pinned_by_its_hash(monkeypatch):
+    from textmotion.understanding import classifier
+
+    classifier.KindClassifier.load()  # the file as shipped
+    monkeypatch.setattr(classifier, "DEFAULT_SHA256", "0" * 64)
+    with pytest.raises(classifier.ClassifierError, match="pinned sha256"):
+        classifier.KindClassifier.load()

@@ -73,6 +73,8 @@ def test_bad_motions_are_refused(tmp_path):
     (tmp_path / "broken.npz").write_bytes(b"not a zip")
     with pytest.raises(MotionError, match="cannot read"):
         Motion.load(tmp_path / "broken.npz")
+    with pytest.raises(MotionError, match="is a folder"):
+        Motion.load(tmp_path)
 
 
 def test_resample_keeps_the_curve():

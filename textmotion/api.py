@@ -67,9 +67,9 @@ def default_model_path() -> Path:
 
 
 def _check_default_model(path: Path) -> None:
-    import hashlib
+    from .text import file_sha256
 
-    digest = hashlib.sha256(path.read_bytes()).hexdigest() if path.exists() else "missing"
+    digest = file_sha256(path) if path.exists() else "missing"
     if digest != DEFAULT_MODEL_SHA256:
         raise GenerationError(
             f"{path}: the shipped model's weights do not match their pinned sha256 "

@@ -754,7 +754,7 @@ def _explain_parser(sub) -> None:
 
 
 def cmd_understanding_fit(args: argparse.Namespace) -> int:
-    from .text import TextEncoder
+    from .text import TextEncoder, file_sha256
     from .understanding.classifier import FitConfig, fit
 
     encoder = TextEncoder(args.text_encoder)
@@ -767,7 +767,7 @@ def cmd_understanding_fit(args: argparse.Namespace) -> int:
             f"{100 * r['positives_refused']:.2f}% of them refused; {100 * r['negatives_refused']:.1f}% of "
             f"{r['negatives']} prompts to refuse refused"
         )
-    print(f"wrote {args.out}")
+    print(f"wrote {args.out} (sha256 {file_sha256(Path(args.out))}: the pin of a shipped one)")
     return 0
 
 

@@ -148,6 +148,8 @@ class Motion:
         (source name -> robot name); unmapped extra columns are ignored."""
         path = Path(path)
         suffix = path.suffix.lower()
+        if path.is_dir():
+            raise MotionError(f"{path}: is a folder, not a motion file ({', '.join(FORMATS)})")
         if suffix not in FORMATS:
             raise MotionError(f"{path}: unknown motion format {suffix!r}; use one of {', '.join(FORMATS)}")
         try:

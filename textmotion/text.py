@@ -197,16 +197,15 @@ class TextEncoder:
             self._counter.no_truncation()
         return len(self._counter.encode(text).ids)
 
-    def uncached(self, texts: list[str]) -> list[str]:
-        """The texts ``encode`` would have to run the encoder for."""
-        return [t for t in texts if t not in self._recent and not self._cache_path(t).exists()]
-
     def _cache_path(self, text: str) -> Path:
         key = hashlib.sha256(text.encode("utf-8")).hexdigest()[:32]
         return cache_dir() / "embeddings" / self.info.sha256[:16] / f"{key}.npz"
 
-    def encode(self, texts: list[str], use_cache: bool = True) -> list[Embedding]:
-        """Embeddings of ``texts``, from the cache where present (and written to it otherwise)."""
+    def encode(self, texts: list[str], use_cache: bool = True, progress: bool = False) -> list[Embedding]:
+        """Embeddings of ``texts``, from the cache where present (and written to it otherwise);
+        ``progress`` shows a bar while it runs the encoder on many."""
+        from tqdm import tqdm
+
         out: list[Embedding | None] = [None] * len(texts)
         missing = []
         for i, text in enumerate(texts):
@@ -220,12 +219,15 @@ class TextEncoder:
                         out[i] = self._remember(text, Embedding(z["pooled"], z["tokens"]))
                         continue
             missing.append(i)
+        bar = tqdm(total=len(missing), desc="encode", unit="text", disable=not progress or len(missing) < 512)
         for start in range(0, len(missing), 256):
             chunk = missing[start : start + 256]
             for i, emb in zip(chunk, self._encode([texts[i] for i in chunk]), strict=False):
                 out[i] = self._remember(texts[i], emb)
                 if use_cache:
                     self._store(texts[i], emb)
+            bar.update(len(chunk))
+        bar.close()
         return out  # type: ignore[return-value]
 
     def _remember(self, text: str, emb: Embedding) -> Embedding:

@@ -152,10 +152,7 @@ class ClipBank:
         self.counts = caption_counts(unique, count_levels)
         index = {t: i for i, t in enumerate(unique)}
         self.caption_ids = [[index[t] for t in texts] for texts in self.captions]
-        missing = len(encoder.uncached(unique)) if progress else 0
-        if missing:
-            print(f"encoding {missing} captions ({len(unique) - missing} cached)", flush=True)
-        embs = encoder.encode(unique)
+        embs = encoder.encode(unique, progress=progress)
         self.pooled = torch.from_numpy(np.stack([e.pooled for e in embs]))
         tokens, pad = pad_tokens([e.tokens for e in embs], max_tokens)
         self.tokens, self.pad = torch.from_numpy(tokens).half(), torch.from_numpy(pad)  # half: the bank stays small

@@ -22,10 +22,13 @@ from torch.nn import functional as F
 
 from .. import atomic
 from ..errors import TextMotionError
-from ..text import TextEncoder, check_compatible
+from ..text import TextEncoder, check_compatible, file_sha256
 from .negatives import REASONS, gibberish, split
 
 REFUSE_AT = 0.5
+# sha256 of the shipped classifier (`textmotion understanding fit`'s run, train/README.md): a changed
+# or damaged file is refused, as the diffusion model's and the text encoder's are
+DEFAULT_SHA256 = "ca5ef936784b9fc97de1b4f62ed2c64975294d72c1b19036777cccdbd5983883"
 HIDDEN = 256
 
 
@@ -81,7 +84,15 @@ class KindClassifier(nn.Module):
     def load(cls, path: str | Path | None = None, encoder: TextEncoder | None = None) -> tuple[KindClassifier, dict]:
         from safetensors import safe_open
 
-        path = Path(path) if path else default_path()
+        if not path:
+            path = default_path()
+            digest = file_sha256(path) if path.exists() else "missing"
+            if digest != DEFAULT_SHA256:
+                raise ClassifierError(
+                    f"{path}: the shipped understanding model does not match its pinned sha256 "
+                    f"({digest[:12]}... instead of {DEFAULT_SHA256[:12]}...): reinstall textmotion"
+                )
+        path = Path(path)
         try:
             with safe_open(str(path), "pt") as f:
                 meta = f.metadata()
@@ -123,11 +134,11 @@ def examples(part: str, cfg: FitConfig, rng: np.random.Generator) -> tuple[list[
     return texts, labels
 
 
-def embed(encoder: TextEncoder, texts: list[str]) -> torch.Tensor:
+def embed(encoder: TextEncoder, texts: list[str], progress: bool = False) -> torch.Tensor:
     """Pooled embeddings [N, D] of ``texts`` (each distinct text encoded once)."""
     unique = sorted(set(texts))
     index = {t: i for i, t in enumerate(unique)}
-    pooled = np.stack([e.pooled for e in encoder.encode(unique)])
+    pooled = np.stack([e.pooled for e in encoder.encode(unique, progress=progress)])
     return torch.from_numpy(pooled[[index[t] for t in texts]])
 
 
@@ -140,11 +151,8 @@ def fit(encoder: TextEncoder, cfg: FitConfig | None = None, progress: bool = Tru
     torch.manual_seed(cfg.seed)
     labels = sorted(KINDS) + list(REASONS)
     parts = {part: examples(part, cfg, rng) for part in ("train", "heldout")}
-    missing = len(encoder.uncached(sorted({t for texts, _ in parts.values() for t in texts}))) if progress else 0
-    if missing:
-        print(f"encoding {missing} prompts (the others are cached)", flush=True)
     data = {
-        part: (embed(encoder, texts), torch.tensor([labels.index(y) for y in ys]))
+        part: (embed(encoder, texts, progress), torch.tensor([labels.index(y) for y in ys]))
         for part, (texts, ys) in parts.items()
     }
     x, y = data["train"]
