@@ -3,11 +3,10 @@ import json
 import numpy as np
 import pytest
 
-from textmotion import semantics
+from textmotion import semantics, words
 from textmotion.motion import project
 from textmotion.synth import KINDS, names_side, sample_clip, template_pool, write_dataset
 from textmotion.synth.phrasings import HELD_OUT, IMPLIED_SIDE
-from textmotion.understanding import words
 
 TABLE_KINDS = {
     "wave",

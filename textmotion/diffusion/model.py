@@ -49,7 +49,7 @@ class ModelConfig:
     kind_count: int = 0  # how many of kind_labels are kinds
     kind_drop: float = 0.15  # share of training rows whose kind is hidden, so the text alone still works
     # repetition counts 1..count_levels the UNet is told apart from the text ("nod three times":
-    # 3, read by ``understanding.words.count``; 0 = none named); 0 levels: not conditioned on counts.
+    # 3, read by ``words.count``; 0 = none named); 0 levels: not conditioned on counts.
     # Hidden with the kind (kind_drop) and with the text (cond_drop).
     count_levels: int = 0
 
@@ -79,9 +79,9 @@ def _blur(pooled, pad, noise: float, drop: float, generator=None):
 
 
 def caption_counts(texts: list[str], levels: int) -> torch.Tensor:
-    """[B] count levels of captions: the repetitions their words count (``understanding.words``),
+    """[B] count levels of captions: the repetitions their words count (``words``),
     1..``levels``, else 0 (none named, or more than the model knows)."""
-    from ..understanding.words import count
+    from ..words import count
 
     found = [count(t) or 0 for t in texts]
     return torch.tensor([n if n <= levels else 0 for n in found], dtype=torch.long)

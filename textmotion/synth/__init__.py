@@ -14,11 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import atomic
+from .. import atomic, words
 from ..dataset import existing_lines, write_part
 from ..motion import Motion
 from ..timing import MAX_DURATION, MIN_DURATION
-from ..understanding import words
 from . import everyday_kinds  # noqa: F401  (registers the everyday kinds beside the foundation's)
 from .kinds import KINDS, SPEED_FACTOR, Kind, Params
 from .phrasings import HELD_OUT, IMPLIED_SIDE

@@ -2,7 +2,7 @@
 action, side, count, tempo and size, or a refusal that says why this body cannot do it.
 
 ``interpret(text)`` reads a prompt with the shipped classifier (``classifier.py``) and the word
-rules (``words.py``); ``generate``, ``sequence`` and ``edit`` refuse through it
+rules (``textmotion.words``); ``generate``, ``sequence`` and ``edit`` refuse through it
 (``UnknownActionError``), and ``textmotion explain`` prints it.
 """
 
@@ -12,9 +12,10 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from .. import words
 from ..errors import UnknownActionError
 from ..robot import JOINT_NAMES
-from . import segments, words
+from . import segments
 from .negatives import REASONS
 from .tracks import moved_joints
 
