@@ -59,7 +59,7 @@ def _check_candidates(candidates: int) -> None:
 
 
 # sha256 of the shipped model's weights (train/default.toml's run): a changed or damaged file is refused
-DEFAULT_MODEL_SHA256 = "d4fdf957fdbd598469e7c7500be011c786181e8cb132a626d267db2d71a940d5"
+DEFAULT_MODEL_SHA256 = "aa27f5b9117da39472fd1d9482c46a49e37e28fb64a1a0070a02b502191e99ef"
 
 
 def default_model_path() -> Path:
