@@ -67,14 +67,9 @@ def default_model_path() -> Path:
 
 
 def _check_default_model(path: Path) -> None:
-    from .text import file_sha256
+    from .text import check_pinned
 
-    digest = file_sha256(path) if path.exists() else "missing"
-    if digest != DEFAULT_MODEL_SHA256:
-        raise GenerationError(
-            f"{path}: the shipped model's weights do not match their pinned sha256 "
-            f"({digest[:12]}... instead of {DEFAULT_MODEL_SHA256[:12]}...): reinstall textmotion"
-        )
+    check_pinned(path, DEFAULT_MODEL_SHA256, "the shipped model's weights file", GenerationError)
 
 
 class TextMotionModel:

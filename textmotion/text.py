@@ -47,6 +47,17 @@ def file_sha256(path: Path) -> str:
     return h.hexdigest()
 
 
+def check_pinned(path: Path, expected: str, what: str, error: type[Exception]) -> None:
+    """Raise ``error`` unless the file at ``path`` (``what`` it is, in words) has the sha256 it is
+    pinned to: a changed or damaged shipped file is refused."""
+    digest = file_sha256(path) if path.exists() else "missing"
+    if digest != expected:
+        raise error(
+            f"{path}: {what} does not match its pinned sha256 "
+            f"({digest[:12]}... instead of {expected[:12]}...): reinstall textmotion"
+        )
+
+
 def cache_dir() -> Path:
     return Path(os.environ.get("TEXTMOTION_CACHE", Path.home() / ".cache" / "textmotion"))
 

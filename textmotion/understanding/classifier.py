@@ -22,7 +22,7 @@ from torch.nn import functional as F
 
 from .. import atomic
 from ..errors import TextMotionError
-from ..text import TextEncoder, check_compatible, file_sha256
+from ..text import TextEncoder, check_compatible, check_pinned
 from .negatives import REASONS, gibberish, split
 
 REFUSE_AT = 0.5
@@ -86,12 +86,7 @@ class KindClassifier(nn.Module):
 
         if not path:
             path = default_path()
-            digest = file_sha256(path) if path.exists() else "missing"
-            if digest != DEFAULT_SHA256:
-                raise ClassifierError(
-                    f"{path}: the shipped understanding model does not match its pinned sha256 "
-                    f"({digest[:12]}... instead of {DEFAULT_SHA256[:12]}...): reinstall textmotion"
-                )
+            check_pinned(path, DEFAULT_SHA256, "the shipped understanding model", ClassifierError)
         path = Path(path)
         try:
             with safe_open(str(path), "pt") as f:
