@@ -72,7 +72,7 @@ def test_the_kept_draw_stands_up_in_physics_where_the_first_falls(model):
 
 
 def test_more_candidates_keep_a_draw_that_passes_where_the_first_fails(model):
-    text = "clap your hands twice"
+    text = "throw a ball with your right hand"  # 3 of the shipped model's first 6 draws are no throw
     reading = model.interpret(text)[0]
     first = model.generate(text, num_samples=6, seed=0, candidates=1)
     failing = [i for i, m in enumerate(first) if choice.verdict(m, reading)]
@@ -90,3 +90,15 @@ def test_a_count_that_needs_more_time_than_asked_lengthens_the_clip_and_says_so(
     assert m.duration > 2.0 and m.metadata["lengthened"].startswith("5 repetitions take")
     assert choice.found(m, model.interpret("jump five times")[0]) == 5 and m.metadata["checks"]["failed"] == []
     assert model.generate("jump five times", duration=2.0, seed=0, candidates=1)[0].duration == 2.0
+
+
+def test_the_pose_held_after_a_counted_action_is_not_judged_by_its_words():
+    from textmotion.api import TextMotionModel
+    from textmotion.motion import Motion
+    from textmotion.timing import hold_last
+
+    clap = _clip("clap", count=3).motion
+    held = Motion(hold_last(clap.positions, round(10 * clap.fps)), clap.fps)
+    reading = Reading("clap three times", "clap", 1.0, count=3)
+    assert TextMotionModel._failures(held, [reading])  # the claps' raised hands are not held for 10 s
+    assert TextMotionModel._failures(held, [reading], clap.num_frames) == []

@@ -8,11 +8,12 @@ import torch
 
 from textmotion.api import GenerationError, load_model
 from textmotion.cli import main
-from textmotion.diffusion.model import MotionDiffusion, _blur
+from textmotion.diffusion.model import ModelConfig, MotionDiffusion, _blur, caption_counts
 from textmotion.diffusion.schedule import SAMPLERS, Schedule
 from textmotion.motion import Motion, project
 from textmotion.synth import write_dataset
-from textmotion.training import TrainConfig, train
+from textmotion.text import TextEncoder
+from textmotion.training import TrainConfig, fit_duration_head, refit_heads, train
 
 TINY = Path(__file__).parent.parent / "train" / "tiny.toml"
 
@@ -176,7 +177,7 @@ def test_the_counted_head_tells_named_counts_and_the_action_keeps_its_length(tin
     natural = model.predict_duration("nod three times")
     assert natural < 6.0
     # within COUNT_SLACK of the predicted length the requested length may be the action's own
-    assert model.action_seconds("nod three times", natural * 1.4) == pytest.approx(natural * 1.4)
+    assert model.action_seconds("nod three times", natural * 1.15) == pytest.approx(natural * 1.15)
     # (without the balance projection: its smoothed ankle changes need not be constant along a hold)
     counted = model.generate("nod three times", duration=10.0, seed=0, balance=False)[0]
     active = model.action_seconds("nod three times", 10.0)
@@ -341,3 +342,36 @@ def test_the_shipped_understanding_classifier_is_pinned_by_its_hash(monkeypatch)
     monkeypatch.setattr(classifier, "DEFAULT_SHA256", "0" * 64)
     with pytest.raises(classifier.ClassifierError, match="pinned sha256"):
         classifier.KindClassifier.load()
+
+
+def test_the_duration_head_reads_the_count_the_words_name():
+    model = MotionDiffusion(ModelConfig(dims=(16, 32), cond_dim=32, attention_levels=1, count_levels=5))
+    encoder = TextEncoder()
+    forms = ("{n} times", "{n} times in a row", "for me {n} times")
+    per_repetition = {"kick with your right foot": 1.7, "nod": 0.5}
+    rows = [
+        (f"{action} {form.format(n=n)}", {"count_named": True}, 0.4 + seconds * n)
+        for action, seconds in per_repetition.items()
+        for form in forms
+        for n in range(1, 6)
+    ]
+    fitted = fit_duration_head(model, encoder, {"train": rows, "heldout": []})
+    assert fitted["train_error"] < 0.1
+    # the same words, told another count: the head reads the count input, not only the text
+    pooled = torch.from_numpy(encoder.encode(["kick with your right foot 3 times"])[0].pooled)[None]
+    once, five = (model.predict_duration(pooled, torch.tensor([n])).item() for n in (1, 5))
+    assert five > 2 * once
+    assert caption_counts(["nod 3 times"], 5).tolist() == [3]
+
+
+def test_refitting_the_heads_keeps_the_unet_bit_for_bit(tiny_run, tmp_path, capsys):
+    data, out, _ = tiny_run
+    refit = refit_heads(out, data, tmp_path / "refit")
+    before, _ = MotionDiffusion.load(out)
+    after, config = MotionDiffusion.load(refit)
+    assert config["duration_understanding"] and config["heads_refit_from"] == str(out)
+    assert 0 <= config["duration_head"]["heldout_error"] < 1
+    unet = after.unet.state_dict()
+    assert all(torch.equal(v, unet[k]) for k, v in before.unet.state_dict().items())
+    assert main(["train", "--data", str(data), "--out", str(tmp_path / "r"), "--heads-only"]) == 2
+    assert "--init" in capsys.readouterr().err

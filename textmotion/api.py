@@ -36,9 +36,10 @@ DEFAULT_CANDIDATES = 8
 TRACK_GUIDANCE = 3.0
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 # A clip this many times the predicted length of a counted action is longer than the action
-# itself: 95% of the training clips whose words name a count last at most 1.49x the prediction.
-# Within it the requested length is kept (it may be the action's true length).
-COUNT_SLACK = 1.5
+# itself: 95% of the training clips whose words name a count last at most 1.17x the shipped
+# model's prediction (1.22x of the held-out ones). Within it the requested length is kept (it
+# may be the action's true length).
+COUNT_SLACK = 1.2
 
 
 class GenerationError(TextMotionError):
@@ -59,7 +60,7 @@ def _check_candidates(candidates: int) -> None:
 
 
 # sha256 of the shipped model's weights (train/default.toml's run): a changed or damaged file is refused
-DEFAULT_MODEL_SHA256 = "aa27f5b9117da39472fd1d9482c46a49e37e28fb64a1a0070a02b502191e99ef"
+DEFAULT_MODEL_SHA256 = "7d8d1e5060a5e34f2c717a4e252239d811e1065f15614130aa8d2aacb7e614dc"
 
 
 def default_model_path() -> Path:
@@ -305,12 +306,12 @@ class TextMotionModel:
 
     def _reading_seconds(self, reading) -> float:
         """``predict_duration`` of what the understanding read (its tracks' texts, if any)."""
-        pooled, _, _ = self._text_batch([t["text"] for t in reading.tracks] or [reading.text])
-        return self._predicted_seconds(pooled)
+        return self._predicted_seconds([t["text"] for t in reading.tracks] or [reading.text])
 
-    def _predicted_seconds(self, pooled) -> float:
+    def _predicted_seconds(self, texts: list[str]) -> float:
         """The longest of the texts' predicted lengths, in seconds within the limits."""
-        seconds = self.model.predict_duration(pooled).max().item()
+        pooled, _, _ = self._text_batch(texts)
+        seconds = self.model.predict_duration(pooled, self._counts(texts)).max().item()
         return float(np.clip(seconds, MIN_DURATION, MAX_DURATION))
 
     def action_seconds(self, text: str, duration: float) -> float:
@@ -318,10 +319,11 @@ class TextMotionModel:
         words fix how many times (the counted head) and the clip is over ``COUNT_SLACK`` times the
         predicted length (the duration head); "nod three times" in 4 s is three nods in about
         2.2 s, then standing still."""
-        pooled, _, _ = self._text_batch([self._nonempty(text)])
+        text = self._nonempty(text)
+        pooled, _, _ = self._text_batch([text])
         if self.model.counted(pooled)[0].item() <= 0.5:
             return duration
-        natural = self._predicted_seconds(pooled)
+        natural = self._predicted_seconds([text])
         return duration if duration <= COUNT_SLACK * natural else natural
 
     def action_frames(self, text: str, duration: float, frames: int) -> int:
@@ -404,25 +406,28 @@ class TextMotionModel:
         return out
 
     @staticmethod
-    def _failures(motion: Motion, readings: list) -> list[str]:
-        """What ``motion`` fails of what the readings ask: of its one action, or of each segment
-        on that segment's frames."""
+    def _failures(motion: Motion, readings: list, action: int | None = None) -> list[str]:
+        """What ``motion`` fails of what the readings ask: of its one action (on its first
+        ``action`` frames where the rest holds the last pose: "hold your arms up" is not asked of
+        the stillness after three claps), or of each segment on that segment's frames."""
         if "segments" not in motion.metadata:
-            return verdict(motion, readings[0])
+            return verdict(motion if action is None else Motion(motion.positions[:action], motion.fps), readings[0])
         return [
             f"segment {i + 1}: {f}"
             for i, (seg, r) in enumerate(zip(motion.metadata["segments"], readings, strict=True))
             for f in verdict(Motion(motion.positions[seg["start_frame"] : seg["end_frame"]], motion.fps, r.text), r)
         ]
 
-    def _balance(self, motion: Motion, readings: list, failed: list[str]) -> tuple[Motion, list[str]]:
+    def _balance(
+        self, motion: Motion, readings: list, failed: list[str], action: int | None = None
+    ) -> tuple[Motion, list[str]]:
         """``balance.balance`` applied where it does not make the motion fail more of what the
-        words ask; its report goes into ``metadata["balance"]`` either way."""
+        words ask (``_failures``); its report goes into ``metadata["balance"]`` either way."""
         from .balance import balance
 
         balanced, report = balance(motion)
         if report.frames_changed:
-            after = self._failures(balanced, readings)
+            after = self._failures(balanced, readings, action)
             if len(after) <= len(failed):
                 balanced.metadata = {**motion.metadata, "balance": report.to_dict()}
                 return balanced, after
@@ -485,6 +490,10 @@ class TextMotionModel:
 
         judged_by_physics = physics and candidates > 1 and reading.kind not in INFEASIBLE
 
+        def shown(active: int, clip: int) -> int | None:
+            """The action's frames in the output, where a held pose follows them (else None)."""
+            return round(active * fps / model_fps) if clip > active else None
+
         def judge_at(active: int) -> Callable:
             # a predicted length is the action's; a requested one holds the last pose after it, or
             # grows to the action's where the count needs more time than was asked
@@ -492,10 +501,10 @@ class TextMotionModel:
 
             def judge(r: np.ndarray):
                 projected, report = project(Motion(hold_last(r, clip), model_fps, text).resample(fps))
-                failed = verdict(projected, reading)
+                failed = self._failures(projected, [reading], shown(active, clip))
                 if not failed:  # right by its words: balanced, then does it stand up in physics?
                     if balance:
-                        projected, failed = self._balance(projected, [reading], failed)
+                        projected, failed = self._balance(projected, [reading], failed, shown(active, clip))
                     if judged_by_physics and not failed:
                         failed = standing_failures(projected)
                 return (projected, report, active), failed
@@ -515,9 +524,9 @@ class TextMotionModel:
             )
         out = []
         for i, ((projected, report, action), failed) in enumerate(drawn):
-            if balance and "balance" not in projected.metadata:  # a best effort, failing its words
-                projected, failed = self._balance(projected, [reading], failed)
             clip = projected.num_frames * model_fps / fps
+            if balance and "balance" not in projected.metadata:  # a best effort, failing its words
+                projected, failed = self._balance(projected, [reading], failed, shown(action, round(clip)))
             projected.metadata = {
                 **projected.metadata,  # the balance projection's report
                 "model": str(self.path),

@@ -840,35 +840,39 @@ def _edit_parser(sub) -> None:
 
 
 def cmd_train(args: argparse.Namespace) -> int:
-    from .training import TrainConfig, train
+    from .api import default_model_path
+    from .training import TrainConfig, refit_heads, train
 
-    if args.config:
-        config = TrainConfig.from_toml(args.config)
-    elif args.resume and (args.out / "train_state.safetensors").exists():
-        config = TrainConfig.from_run(args.out)  # the run's own recipe: a default one would not fit its weights
-    else:
-        config = TrainConfig()
-    if args.steps:
-        config.steps = args.steps
-    if args.seed is not None:
-        config.seed = args.seed
     init = None
     if args.init:
-        from .api import default_model_path
-
         init = default_model_path() if args.init == "default" else Path(args.init)
-    if args.mix is not None and len(args.mix) != len(args.data):
-        raise TextMotionError(f"--mix needs one share per --data ({len(args.data)}), got {len(args.mix)}")
-    out = train(
-        args.data,
-        args.out,
-        config,
-        resume=args.resume,
-        init=init,
-        text_encoder=args.text_encoder,
-        device=args.device,
-        mix=args.mix,
-    )
+    if args.heads_only:
+        if init is None:
+            raise TextMotionError("--heads-only fits the heads of a trained model: give it with --init")
+        out = refit_heads(init, args.data, args.out, args.text_encoder)
+    else:
+        if args.config:
+            config = TrainConfig.from_toml(args.config)
+        elif args.resume and (args.out / "train_state.safetensors").exists():
+            config = TrainConfig.from_run(args.out)  # the run's own recipe: a default one would not fit its weights
+        else:
+            config = TrainConfig()
+        if args.steps:
+            config.steps = args.steps
+        if args.seed is not None:
+            config.seed = args.seed
+        if args.mix is not None and len(args.mix) != len(args.data):
+            raise TextMotionError(f"--mix needs one share per --data ({len(args.data)}), got {len(args.mix)}")
+        out = train(
+            args.data,
+            args.out,
+            config,
+            resume=args.resume,
+            init=init,
+            text_encoder=args.text_encoder,
+            device=args.device,
+            mix=args.mix,
+        )
     print(f"model written to {out / 'model.safetensors'} (config: {out / 'config.json'})")
     return 0
 
@@ -888,6 +892,11 @@ def _train_parser(sub) -> None:
     p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
     p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
     p.add_argument("--init", help="start from a model: 'default' (the shipped one) or a checkpoint path")
+    p.add_argument(
+        "--heads-only",
+        action="store_true",
+        help="no training steps: fit the duration and counted heads of the --init model on --data again",
+    )
     p.add_argument("--steps", type=_count, help="override the recipe's number of steps")
     p.add_argument("--seed", type=_seed)
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")

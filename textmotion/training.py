@@ -8,6 +8,7 @@ in one file so that a kill between writes can never pair mismatched halves).
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import math
@@ -104,7 +105,7 @@ class TrainConfig:
             raise ConfigError(f"{state}: cannot read the run's saved recipe ({e}); give --config") from None
         model = d.pop("model")
         cfg = cls(**{k: v for k, v in d.items() if k in cls.__dataclass_fields__})
-        cfg.model = ModelConfig.from_dict(model)
+        cfg.model = ModelConfig.from_saved(model)
         return cfg
 
 
@@ -441,19 +442,51 @@ def train(
         "train_config": asdict(cfg) | {"model": None},
     }
     step, loss = _loop(model, ema, opt, bank, rng, cfg, step, dev, out, extra, rank, world, progress)
-    counted = fit_counted_head(ema, encoder, sources)  # on every rank, so that the replicas stay equal
-    if rank == 0 and counted is not None:
-        ema.save(out, extra | {"step": step, "counted_head": counted})
+    rows = labelled_captions(sources)  # the heads are fitted on every rank, so the replicas stay equal
+    duration = fit_duration_head(ema, encoder, rows)
+    counted = fit_counted_head(ema, encoder, rows)
+    if rank == 0:
+        ema.save(out, extra | {"step": step, "duration_head": duration, "counted_head": counted})
         if progress:
+            counted_error = duration["heldout_counted_error"]
             print(
-                f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
-                f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out",
+                f"duration head: median error {100 * duration['train_error']:.1f}% on the training captions, "
+                f"{100 * duration['heldout_error']:.1f}% held-out"
+                + ("" if math.isnan(counted_error) else f" ({100 * counted_error:.1f}% of those naming a count)"),
                 flush=True,
             )
+            if counted is not None:
+                print(
+                    f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
+                    f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out",
+                    flush=True,
+                )
     if world > 1:
         print(f"rank {rank}/{world}: {step} steps, loss {loss:.4f}, weights {state_digest(ema)}", flush=True)
         dist.destroy_process_group()
     return out
+
+
+def refit_heads(
+    model_path: str | Path, data: str | Path | list[str | Path], out: str | Path, text_encoder: str | Path | None = None
+) -> Path:
+    """The checkpoint at ``model_path`` with its heads fitted again on ``data`` (``fit_duration_head``,
+    ``fit_counted_head``), its duration head reading the count and the kind where the model is
+    conditioned on them (``ModelConfig.duration_understanding``), written to ``out``; the UNet's
+    weights are kept bit for bit. Returns the run folder."""
+    loaded, saved = MotionDiffusion.load(model_path)
+    encoder = TextEncoder(text_encoder)
+    check_compatible(saved["encoder"], encoder.info)
+    model = MotionDiffusion(replace(loaded.config, duration_understanding=True))
+    kept = {k: v for k, v in loaded.state_dict().items() if not k.startswith("duration_head.")}
+    missing, unexpected = model.load_state_dict(kept, strict=False)
+    assert not unexpected and all(k.startswith("duration_head.") for k in missing), (missing, unexpected)
+    rows = labelled_captions([data] if isinstance(data, (str, Path)) else list(data))
+    duration = fit_duration_head(model, encoder, rows)
+    counted = fit_counted_head(model, encoder, rows)
+    record = {k: saved[k] for k in ("data", "mix", "clips", "world_size", "train_config", "step") if k in saved}
+    model.save(out, record | {"duration_head": duration, "counted_head": counted, "heads_refit_from": str(model_path)})
+    return Path(out)
 
 
 def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) -> MotionDiffusion:
@@ -610,32 +643,42 @@ def _repair_log(path: Path) -> None:
         atomic.write_with(path, lambda tmp: tmp.write_bytes(data[: data.rfind(b"\n") + 1]))
 
 
-def fit_counted_head(
-    model: MotionDiffusion, encoder: TextEncoder, sources: list[str | Path], steps: int = 300
-) -> dict | None:
-    """Fit ``model.counted_head``, a logistic probe on the pooled text embedding, to whether each
-    caption names its repetition count (the ``count_named`` tag of the synthetic data; clips
-    without tags count as not named). Returns its accuracy on the training and held-out captions,
-    or None (the head left as it was) when the data has no captions of one of the two classes."""
-    labels: dict[str, dict[str, bool]] = {"train": {}, "heldout": {}}
+def labelled_captions(sources: list[str | Path]) -> dict[str, list[tuple[str, dict, float]]]:
+    """Every caption of the datasets' clips by split ("train", "heldout"): its text, its clip's
+    tags and the clip's length in seconds (what the heads fitted after training learn from)."""
+    rows: dict[str, list[tuple[str, dict, float]]] = {"train": [], "heldout": []}
     for d in sources:
         for e in read_manifest(d):
+            frames = e.rows[1] - e.rows[0] if e.rows is not None else load_entry(e).num_frames
             split = "heldout" if e.tags.get("split") == "heldout" else "train"
-            for text in e.texts:
-                labels[split][text] = bool(e.tags.get("count_named"))
+            rows[split] += [(text, e.tags, frames / e.fps) for text in e.texts]
+    return rows
+
+
+def _embed_pooled(encoder: TextEncoder, texts: list[str], dim: int) -> torch.Tensor:
+    """[N, dim] pooled embeddings of ``texts``, each distinct text encoded once."""
+    if not texts:
+        return torch.zeros(0, dim)
+    unique = sorted(set(texts))
+    pooled = torch.from_numpy(np.stack([e.pooled for e in encoder.encode(unique)]))
+    index = {t: i for i, t in enumerate(unique)}
+    return pooled[torch.tensor([index[t] for t in texts])]
+
+
+def fit_counted_head(
+    model: MotionDiffusion, encoder: TextEncoder, rows: dict[str, list[tuple[str, dict, float]]], steps: int = 300
+) -> dict | None:
+    """Fit ``model.counted_head``, a logistic probe on the pooled text embedding, to whether each
+    caption (``labelled_captions``) names its repetition count (the ``count_named`` tag of the
+    synthetic data; clips without tags count as not named). Returns its accuracy on the training
+    and held-out captions, or None (the head left as it was) when the data has no captions of one
+    of the two classes."""
+    labels = {split: {text: bool(tags.get("count_named")) for text, tags, _ in r} for split, r in rows.items()}
     train_texts = sorted(labels["train"])
     y = torch.tensor([labels["train"][t] for t in train_texts], dtype=torch.float32)
     if not 0 < y.sum() < len(y):
         return None
-
-    def embed(texts: list[str]) -> torch.Tensor:
-        return (
-            torch.from_numpy(np.stack([e.pooled for e in encoder.encode(texts)]))
-            if texts
-            else torch.zeros(0, model.config.text_dim)
-        )
-
-    x = embed(train_texts)
+    x = _embed_pooled(encoder, train_texts, model.config.text_dim)
     head = torch.nn.Linear(x.shape[1], 1)
     for p in head.parameters():  # a convex problem: zero start, the same fit on every rank and run
         torch.nn.init.zeros_(p)
@@ -661,7 +704,69 @@ def fit_counted_head(
         "train_captions": len(train_texts),
         "train_accuracy": accuracy(x, y),
         "heldout_captions": len(heldout),
-        "heldout_accuracy": accuracy(embed(heldout), truth),
+        "heldout_accuracy": accuracy(_embed_pooled(encoder, heldout, model.config.text_dim), truth),
+    }
+
+
+def fit_duration_head(
+    model: MotionDiffusion,
+    encoder: TextEncoder,
+    rows: dict[str, list[tuple[str, dict, float]]],
+    steps: int = 2000,
+    batch_size: int = 2048,
+    lr: float = 3e-3,
+    seed: int = 0,
+) -> dict:
+    """Fit ``model.duration_head`` to the log length of each caption's clip (``labelled_captions``)
+    from the clean pooled embedding and (``duration_features``) the count the words name and the
+    kinds the classifier reads: Adam on
+    batches drawn by ``seed``, from ``seed``'s initial weights, so every rank and run fits the
+    same head (on the CPU, whatever the model's device). Returns the median relative error of the
+    predicted length on the training and held-out captions, and on the held-out ones that name a
+    count."""
+    levels = model.config.count_levels
+    device = next(model.parameters()).device
+
+    def features(split: str) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        texts = [t for t, _, _ in rows[split]]
+        pooled = _embed_pooled(encoder, texts, model.config.text_dim).to(device)
+        with torch.no_grad():  # (the kind probabilities come from the model's classifier copy, on its device)
+            x = model.duration_features(pooled, caption_counts(texts, levels).to(device)).cpu()
+        seconds = torch.tensor([s for _, _, s in rows[split]], dtype=torch.float32)
+        named = torch.tensor([bool(tags.get("count_named")) for _, tags, _ in rows[split]], dtype=torch.bool)
+        return x, seconds, named
+
+    x, seconds, _ = features("train")
+    head = copy.deepcopy(model.duration_head).cpu().requires_grad_(True)
+    generator = torch.Generator().manual_seed(seed)
+    for layer in head:
+        if isinstance(layer, torch.nn.Linear):  # the default initialisation, from the seed's stream
+            bound = 1 / math.sqrt(layer.in_features)
+            with torch.no_grad():
+                layer.weight.uniform_(-bound, bound, generator=generator)
+                layer.bias.uniform_(-bound, bound, generator=generator)
+    opt = torch.optim.Adam(head.parameters(), lr=lr)
+    with torch.enable_grad():
+        for _ in range(steps):
+            pick = torch.randint(len(x), (min(batch_size, len(x)),), generator=generator)
+            opt.zero_grad()
+            torch.nn.functional.mse_loss(head(x[pick])[:, 0], seconds[pick].log()).backward()
+            opt.step()
+    with torch.no_grad():
+        model.duration_head.load_state_dict(head.state_dict())
+
+    def error(x: torch.Tensor, seconds: torch.Tensor) -> float:
+        if not len(x):
+            return float("nan")
+        with torch.no_grad():
+            predicted = head(x)[:, 0].exp()
+        return float(((predicted - seconds).abs() / seconds).median())
+
+    held_x, held_seconds, named = features("heldout")
+    return {
+        "train_error": error(x, seconds),
+        "heldout_error": error(held_x, held_seconds),
+        "heldout_counted_error": error(held_x[named], held_seconds[named]),
     }
 
 

@@ -41,7 +41,6 @@ class ModelConfig:
     max_tokens: int = 32
     num_train_steps: int = 1000
     velocity_weight: float = 5.0  # joint steps are small next to angles: weigh them up
-    duration_weight: float = 0.1
     encoder: dict = field(default_factory=dict)  # name, sha256, dim of the text encoder
     # The understanding classifier's labels (kinds, then refusal reasons), when the UNet is also
     # conditioned on its probabilities of the kinds; empty: conditioned on the text alone.
@@ -52,6 +51,11 @@ class ModelConfig:
     # 3, read by ``words.count``; 0 = none named); 0 levels: not conditioned on counts.
     # Hidden with the kind (kind_drop) and with the text (cond_drop).
     count_levels: int = 0
+    # the duration head also reads what the understanding reads: the count level (one-hot, with
+    # count_levels) and the kind probabilities (with kind_labels). The pooled embedding alone
+    # hardly tells "kick three times" (5.3 s in the data) from "kick twice" (3.7 s), and reads the
+    # kind of a phrasing it has never seen worse than the classifier does.
+    duration_understanding: bool = True
 
     @classmethod
     def from_dict(cls, d: dict) -> ModelConfig:
@@ -60,6 +64,12 @@ class ModelConfig:
             if key in known:
                 known[key] = tuple(known[key])
         return cls(**known)
+
+    @classmethod
+    def from_saved(cls, d: dict) -> ModelConfig:
+        """The config a checkpoint or run saved: those from before ``duration_understanding``
+        read the text alone."""
+        return cls.from_dict({"duration_understanding": False} | d)
 
 
 def _blur(pooled, pad, noise: float, drop: float, generator=None):
@@ -104,8 +114,13 @@ class MotionDiffusion(nn.Module):
             config.clock_bands,
         )
         # how long a caption's motion lasts in the data (log seconds): "nod twice" takes 1.7 s there,
-        # and asked to fill 4 s the UNet would nod on; sequences and `--duration auto` ask this head
-        self.duration_head = nn.Sequential(nn.Linear(config.text_dim, 128), nn.Mish(), nn.Linear(128, 1))
+        # and asked to fill 4 s the UNet would nod on; sequences and `--duration auto` ask this head.
+        # A regression fitted after training (``training.fit_duration_head``) on the clean embedding.
+        inputs = config.text_dim
+        if config.duration_understanding:
+            inputs += (config.count_levels + 1 if config.count_levels else 0) + config.kind_count
+        # (frozen in the training loop, so that DDP does not wait for gradients it never gets)
+        self.duration_head = nn.Sequential(nn.Linear(inputs, 128), nn.Mish(), nn.Linear(128, 1)).requires_grad_(False)
         # whether the words fix how many times ("nod three times"): then the action keeps its own
         # length and a longer clip holds still after it. A logistic probe fitted after training
         # (``training.fit_counted_head``); until then it answers "no" (zero weights, bias -10).
@@ -203,10 +218,26 @@ class MotionDiffusion(nn.Module):
         pooled, tokens, pad = self._text(pooled, tokens, pad, drop)
         return self.unet(x_t.transpose(1, 2), t, length, pooled, tokens, pad, extra).transpose(1, 2)
 
+    def duration_features(self, pooled: torch.Tensor, count: torch.Tensor | None = None) -> torch.Tensor:
+        """The duration head's input [B, D]: the pooled embedding [B, text_dim] and, where the head
+        reads the understanding (``duration_understanding``), the one-hot count level
+        (``caption_counts``, [B]; None: none named) and the kind probabilities."""
+        if not self.config.duration_understanding:
+            return pooled
+        parts = [pooled]
+        if self.config.count_levels:
+            if count is None:
+                count = torch.zeros(len(pooled), dtype=torch.long, device=pooled.device)
+            parts.append(F.one_hot(count.to(pooled.device), self.config.count_levels + 1).to(pooled.dtype))
+        if self.config.kind_labels:
+            parts.append(self.kind_probabilities(pooled))
+        return torch.cat(parts, dim=-1)
+
     @torch.inference_mode()
-    def predict_duration(self, pooled: torch.Tensor) -> torch.Tensor:
-        """Seconds [B] that motions of these captions last in the training data."""
-        return self.duration_head(pooled)[:, 0].exp()
+    def predict_duration(self, pooled: torch.Tensor, count: torch.Tensor | None = None) -> torch.Tensor:
+        """Seconds [B] that motions of these captions (their count levels ``count`` [B]) last in
+        the training data."""
+        return self.duration_head(self.duration_features(pooled, count))[:, 0].exp()
 
     @torch.inference_mode()
     def counted(self, pooled: torch.Tensor) -> torch.Tensor:
@@ -230,12 +261,10 @@ class MotionDiffusion(nn.Module):
         generator=None,
         count=None,
     ) -> torch.Tensor:
-        """Masked x0 loss (plus a velocity term and the duration head's) on a batch of radians
-        [B, T, J], ``mask`` [B, T]. ``text_noise`` and ``token_drop`` blur the text the UNet sees
-        (see ``_blur``); the duration head gets it clean. ``count`` [B]: the captions' count
-        levels (``caption_counts``), for a model conditioned on them."""
+        """Masked x0 loss (plus a velocity term) on a batch of radians [B, T, J], ``mask`` [B, T].
+        ``text_noise`` and ``token_drop`` blur the text the UNet sees (see ``_blur``). ``count``
+        [B]: the captions' count levels (``caption_counts``), for a model conditioned on them."""
         x0 = self.normalize(motion)
-        clean_pooled = pooled
         pooled, pad = _blur(pooled, pad, text_noise, token_drop, generator)
         length = mask.sum(1)
         b = x0.shape[0]
@@ -253,8 +282,7 @@ class MotionDiffusion(nn.Module):
             mv = m[:, 1:] * m[:, :-1]
             dv = F.mse_loss(pred[:, 1:] - pred[:, :-1], x0[:, 1:] - x0[:, :-1], reduction="none")
             loss = loss + self.config.velocity_weight * (dv * mv).sum() / (mv.sum() * x0.shape[-1])
-        log_seconds = (length.float() / self.config.fps).log()
-        return loss + self.config.duration_weight * F.mse_loss(self.duration_head(clean_pooled)[:, 0], log_seconds)
+        return loss
 
     def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None, count=None, chains: int = 1):
         """The denoised prediction at one sampler step. With ``part_masks`` [K, J] the text
@@ -409,7 +437,7 @@ class MotionDiffusion(nn.Module):
             raise CheckpointError(f"{weights}: not a textmotion checkpoint (no config in its metadata)") from e
         except Exception as e:  # safetensors raises its own error types for a corrupt header
             raise CheckpointError(f"{weights}: cannot read checkpoint: {e}") from e
-        model = cls(ModelConfig.from_dict(config))
+        model = cls(ModelConfig.from_saved(config))
         missing, unexpected = model.load_state_dict(state, strict=False)
         missing = [k for k in missing if not k.startswith("counted_head.")]  # older checkpoints: never counted
         if missing or unexpected:
