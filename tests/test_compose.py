@@ -93,6 +93,22 @@ def test_the_shipped_duration_head_follows_tempo_and_count_words(model):
     assert m.metadata["duration_predicted"] and abs(m.duration - d("nod twice")) < 0.05
 
 
+@pytest.mark.parametrize(
+    "kind, text",
+    [
+        ("kick", "kick with your right foot three times"),
+        ("clap", "clap your hands three times"),
+        ("jump", "jump three times"),
+        ("step", "take three steps forward"),
+    ],
+)
+def test_the_shipped_duration_head_gives_a_counted_action_the_librarys_length(model, kind, text):
+    """Three kicks take 5.3 s in the library; the head on the embedding alone gave them 2.6 s."""
+    rng = np.random.default_rng(0)
+    library = np.median([sample_clip(rng, kind=kind, count=3, speed=None).motion.duration for _ in range(9)])
+    assert model.predict_duration(text) == pytest.approx(library, rel=0.2)
+
+
 def test_a_counted_segment_keeps_its_length_and_then_holds(model):
     assert model.action_seconds("nod three times", 6.0) == pytest.approx(model.predict_duration("nod three times"))
     assert model.action_seconds("walk forward", 6.0) == 6.0  # no count named: the walk fills the time
