@@ -13,7 +13,7 @@ from textmotion.diffusion.schedule import SAMPLERS, Schedule
 from textmotion.motion import Motion, project
 from textmotion.synth import write_dataset
 from textmotion.text import TextEncoder
-from textmotion.training import TrainConfig, fit_duration_head, refit_heads, train
+from textmotion.training import TrainConfig, embed_captions, fit_duration_head, refit_heads, train
 
 TINY = Path(__file__).parent.parent / "train" / "tiny.toml"
 
@@ -355,7 +355,7 @@ def test_the_duration_head_reads_the_count_the_words_name():
         for form in forms
         for n in range(1, 6)
     ]
-    fitted = fit_duration_head(model, encoder, {"train": rows, "heldout": []})
+    fitted = fit_duration_head(model, embed_captions({"train": rows, "heldout": []}, encoder, 384))
     assert fitted["train_error"] < 0.1
     # the same words, told another count: the head reads the count input, not only the text
     pooled = torch.from_numpy(encoder.encode(["kick with your right foot 3 times"])[0].pooled)[None]

@@ -306,11 +306,12 @@ class TextMotionModel:
 
     def _reading_seconds(self, reading) -> float:
         """``predict_duration`` of what the understanding read (its tracks' texts, if any)."""
-        return self._predicted_seconds([t["text"] for t in reading.tracks] or [reading.text])
+        texts = [t["text"] for t in reading.tracks] or [reading.text]
+        return self._predicted_seconds(texts, self._text_batch(texts)[0])
 
-    def _predicted_seconds(self, texts: list[str]) -> float:
-        """The longest of the texts' predicted lengths, in seconds within the limits."""
-        pooled, _, _ = self._text_batch(texts)
+    def _predicted_seconds(self, texts: list[str], pooled) -> float:
+        """The longest of the texts' (pooled embeddings ``pooled``) predicted lengths, in seconds
+        within the limits."""
         seconds = self.model.predict_duration(pooled, self._counts(texts)).max().item()
         return float(np.clip(seconds, MIN_DURATION, MAX_DURATION))
 
@@ -323,7 +324,7 @@ class TextMotionModel:
         pooled, _, _ = self._text_batch([text])
         if self.model.counted(pooled)[0].item() <= 0.5:
             return duration
-        natural = self._predicted_seconds([text])
+        natural = self._predicted_seconds([text], pooled)
         return duration if duration <= COUNT_SLACK * natural else natural
 
     def action_frames(self, text: str, duration: float, frames: int) -> int:

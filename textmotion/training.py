@@ -442,9 +442,10 @@ def train(
         "train_config": asdict(cfg) | {"model": None},
     }
     step, loss = _loop(model, ema, opt, bank, rng, cfg, step, dev, out, extra, rank, world, progress)
-    rows = labelled_captions(sources)  # the heads are fitted on every rank, so the replicas stay equal
-    duration = fit_duration_head(ema, encoder, rows)
-    counted = fit_counted_head(ema, encoder, rows)
+    # the heads are fitted on every rank, so the replicas stay equal
+    captions = embed_captions(labelled_captions(sources), encoder, ema.config.text_dim)
+    duration = fit_duration_head(ema, captions)
+    counted = fit_counted_head(ema, captions)
     if rank == 0:
         ema.save(out, extra | {"step": step, "duration_head": duration, "counted_head": counted})
         if progress:
@@ -481,9 +482,10 @@ def refit_heads(
     kept = {k: v for k, v in loaded.state_dict().items() if not k.startswith("duration_head.")}
     missing, unexpected = model.load_state_dict(kept, strict=False)
     assert not unexpected and all(k.startswith("duration_head.") for k in missing), (missing, unexpected)
-    rows = labelled_captions([data] if isinstance(data, (str, Path)) else list(data))
-    duration = fit_duration_head(model, encoder, rows)
-    counted = fit_counted_head(model, encoder, rows)
+    sources = [data] if isinstance(data, (str, Path)) else list(data)
+    captions = embed_captions(labelled_captions(sources), encoder, model.config.text_dim)
+    duration = fit_duration_head(model, captions)
+    counted = fit_counted_head(model, captions)
     record = {k: saved[k] for k in ("data", "mix", "clips", "world_size", "train_config", "step") if k in saved}
     model.save(out, record | {"duration_head": duration, "counted_head": counted, "heads_refit_from": str(model_path)})
     return Path(out)
@@ -655,30 +657,52 @@ def labelled_captions(sources: list[str | Path]) -> dict[str, list[tuple[str, di
     return rows
 
 
-def _embed_pooled(encoder: TextEncoder, texts: list[str], dim: int) -> torch.Tensor:
-    """[N, dim] pooled embeddings of ``texts``, each distinct text encoded once."""
-    if not texts:
-        return torch.zeros(0, dim)
-    unique = sorted(set(texts))
-    pooled = torch.from_numpy(np.stack([e.pooled for e in encoder.encode(unique)]))
-    index = {t: i for i, t in enumerate(unique)}
-    return pooled[torch.tensor([index[t] for t in texts])]
+@dataclass
+class Captions:
+    """One split's captions (``labelled_captions``) with their pooled embeddings, one row each."""
+
+    texts: list[str]
+    pooled: torch.Tensor  # [N, text_dim]
+    named: torch.Tensor  # [N] bool: the words name the repetition count (the ``count_named`` tag)
+    seconds: torch.Tensor  # [N] the clip's length
+
+    def distinct(self) -> list[int]:
+        """Row indices of the distinct texts in sorted order, each text's last row."""
+        last = {t: i for i, t in enumerate(self.texts)}
+        return [last[t] for t in sorted(last)]
 
 
-def fit_counted_head(
-    model: MotionDiffusion, encoder: TextEncoder, rows: dict[str, list[tuple[str, dict, float]]], steps: int = 300
-) -> dict | None:
+def embed_captions(
+    rows: dict[str, list[tuple[str, dict, float]]], encoder: TextEncoder, dim: int
+) -> dict[str, Captions]:
+    """``labelled_captions`` with their pooled embeddings, each distinct text encoded once, for
+    both heads' fits."""
+    out = {}
+    for split, r in rows.items():
+        texts = [t for t, _, _ in r]
+        unique = sorted(set(texts))
+        if unique:
+            embedded = torch.from_numpy(np.stack([e.pooled for e in encoder.encode(unique)]))
+            index = {t: i for i, t in enumerate(unique)}
+            pooled = embedded[torch.tensor([index[t] for t in texts])]
+        else:
+            pooled = torch.zeros(0, dim)
+        named = torch.tensor([bool(tags.get("count_named")) for _, tags, _ in r], dtype=torch.bool)
+        seconds = torch.tensor([s for _, _, s in r], dtype=torch.float32)
+        out[split] = Captions(texts, pooled, named, seconds)
+    return out
+
+
+def fit_counted_head(model: MotionDiffusion, captions: dict[str, Captions], steps: int = 300) -> dict | None:
     """Fit ``model.counted_head``, a logistic probe on the pooled text embedding, to whether each
-    caption (``labelled_captions``) names its repetition count (the ``count_named`` tag of the
-    synthetic data; clips without tags count as not named). Returns its accuracy on the training
-    and held-out captions, or None (the head left as it was) when the data has no captions of one
-    of the two classes."""
-    labels = {split: {text: bool(tags.get("count_named")) for text, tags, _ in r} for split, r in rows.items()}
-    train_texts = sorted(labels["train"])
-    y = torch.tensor([labels["train"][t] for t in train_texts], dtype=torch.float32)
+    distinct caption (``embed_captions``) names its repetition count (the ``count_named`` tag of
+    the synthetic data; clips without tags count as not named). Returns its accuracy on the
+    training and held-out captions, or None (the head left as it was) when the data has no
+    captions of one of the two classes."""
+    train = captions["train"].distinct()
+    x, y = captions["train"].pooled[train], captions["train"].named[train].float()
     if not 0 < y.sum() < len(y):
         return None
-    x = _embed_pooled(encoder, train_texts, model.config.text_dim)
     head = torch.nn.Linear(x.shape[1], 1)
     for p in head.parameters():  # a convex problem: zero start, the same fit on every rank and run
         torch.nn.init.zeros_(p)
@@ -698,45 +722,38 @@ def fit_counted_head(
             ((model.counted(x.to(model.counted_head.weight.device)).cpu() > 0.5) == truth.bool()).float().mean()
         )
 
-    heldout = sorted(labels["heldout"])
-    truth = torch.tensor([labels["heldout"][t] for t in heldout])
+    heldout = captions["heldout"].distinct()
     return {
-        "train_captions": len(train_texts),
+        "train_captions": len(train),
         "train_accuracy": accuracy(x, y),
         "heldout_captions": len(heldout),
-        "heldout_accuracy": accuracy(_embed_pooled(encoder, heldout, model.config.text_dim), truth),
+        "heldout_accuracy": accuracy(captions["heldout"].pooled[heldout], captions["heldout"].named[heldout]),
     }
 
 
 def fit_duration_head(
     model: MotionDiffusion,
-    encoder: TextEncoder,
-    rows: dict[str, list[tuple[str, dict, float]]],
+    captions: dict[str, Captions],
     steps: int = 2000,
     batch_size: int = 2048,
     lr: float = 3e-3,
     seed: int = 0,
 ) -> dict:
-    """Fit ``model.duration_head`` to the log length of each caption's clip (``labelled_captions``)
+    """Fit ``model.duration_head`` to the log length of each caption's clip (``embed_captions``)
     from the clean pooled embedding and (``duration_features``) the count the words name and the
-    kinds the classifier reads: Adam on
-    batches drawn by ``seed``, from ``seed``'s initial weights, so every rank and run fits the
-    same head (on the CPU, whatever the model's device). Returns the median relative error of the
-    predicted length on the training and held-out captions, and on the held-out ones that name a
-    count."""
+    kinds the classifier reads: Adam on batches drawn by ``seed``, from ``seed``'s initial
+    weights, so every rank and run fits the same head (on the CPU, whatever the model's device).
+    Returns the median relative error of the predicted length on the training and held-out
+    captions, and on the held-out ones that name a count."""
     levels = model.config.count_levels
     device = next(model.parameters()).device
 
-    def features(split: str) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        texts = [t for t, _, _ in rows[split]]
-        pooled = _embed_pooled(encoder, texts, model.config.text_dim).to(device)
+    def features(c: Captions) -> torch.Tensor:
         with torch.no_grad():  # (the kind probabilities come from the model's classifier copy, on its device)
-            x = model.duration_features(pooled, caption_counts(texts, levels).to(device)).cpu()
-        seconds = torch.tensor([s for _, _, s in rows[split]], dtype=torch.float32)
-        named = torch.tensor([bool(tags.get("count_named")) for _, tags, _ in rows[split]], dtype=torch.bool)
-        return x, seconds, named
+            return model.duration_features(c.pooled.to(device), caption_counts(c.texts, levels).to(device)).cpu()
 
-    x, seconds, _ = features("train")
+    train, heldout = captions["train"], captions["heldout"]
+    x, seconds = features(train), train.seconds
     head = copy.deepcopy(model.duration_head).cpu().requires_grad_(True)
     generator = torch.Generator().manual_seed(seed)
     for layer in head:
@@ -762,11 +779,11 @@ def fit_duration_head(
             predicted = head(x)[:, 0].exp()
         return float(((predicted - seconds).abs() / seconds).median())
 
-    held_x, held_seconds, named = features("heldout")
+    held_x = features(heldout)
     return {
         "train_error": error(x, seconds),
-        "heldout_error": error(held_x, held_seconds),
-        "heldout_counted_error": error(held_x[named], held_seconds[named]),
+        "heldout_error": error(held_x, heldout.seconds),
+        "heldout_counted_error": error(held_x[heldout.named], heldout.seconds[heldout.named]),
     }
 
 
