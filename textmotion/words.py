@@ -33,8 +33,20 @@ _COUNT = [
     (re.compile(r"\btwice\b", re.I), 2),
     (re.compile(r"\bthrice\b", re.I), 3),
 ]
+# Words that may stand between a count and its noun ("four big claps", "3 jumping squats", "two
+# quick left jabs"), up to two of them: adjectives of size, tempo and side, not nouns, so that
+# "stand on one leg and squat" names no count.
+COUNT_MODIFIERS = (
+    "big|small|little|quick|fast|slow|short|long|deep|high|low|hard|soft|gentle|light|loud|tiny|huge|full|"
+    "nice|good|strong|powerful|proper|jumping|left|right|side|front|forward"
+)
 _NUMBER_NOUN = re.compile(
-    r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:" + COUNT_NOUNS + r")\b", re.I
+    r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:(?:"
+    + COUNT_MODIFIERS
+    + r")\s+){0,2}(?:"
+    + COUNT_NOUNS
+    + r")\b",
+    re.I,
 )
 
 # "right now", "right away", "all right" name no side: "lunge with your left leg right now" is a left lunge
