@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from textmotion.motion import Motion, MotionError, project
+from textmotion.motion import _VELOCITY_SLACK, Motion, MotionError, limit_steps, project
 from textmotion.robot import JOINT_NAMES, LOWER, UPPER, VELOCITY_LIMIT
 
 
@@ -124,6 +124,28 @@ def test_projection_clamps_and_limits_velocity_without_jumps():
     assert (out.positions >= LOWER).all() and (out.positions <= UPPER).all()
     assert report.velocity_clipped > 0 and report.position_clipped == 50
     assert out.positions[-1, 1] == pytest.approx(1.0)  # reaches the target, later
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([(40, 14), (3, 60, 14), (2, 2, 30, 14)]), st.floats(0.01, 0.5))
+def test_limit_steps_is_the_frame_by_frame_projection(seed, shape, scale):
+    """The batched projection that skips frames already on their clip gives what moving each
+    frame from the projected one before gives, jumps, bound hits and all."""
+    rng = np.random.default_rng(seed)
+    q = np.cumsum(rng.normal(0.0, scale, size=shape), axis=-2)
+    q[..., shape[-2] // 2 :, :] += rng.normal(0.0, 1.0, size=shape[-1])  # a jump half way
+    step, lo, hi = VELOCITY_LIMIT.astype(np.float64) / 25.0, LOWER.astype(np.float64), UPPER.astype(np.float64)
+    expected = np.empty_like(q)
+    expected[..., 0, :] = np.clip(q[..., 0, :], lo, hi)
+    for t in range(1, shape[-2]):
+        delta = q[..., t, :] - expected[..., t - 1, :]
+        fast = np.abs(delta) > step * (1 + _VELOCITY_SLACK)  # a step within rounding of the limit is kept
+        moved = np.where(fast, expected[..., t - 1, :] + np.sign(delta) * step, q[..., t, :])
+        expected[..., t, :] = np.clip(moved, lo, hi)
+    out, position_hit, velocity_hit = limit_steps(q, 25.0)
+    np.testing.assert_allclose(out, expected, atol=1e-9)
+    assert (position_hit == ((q < LOWER) | (q > UPPER))).all()
+    assert velocity_hit.any()
 
 
 motions = st.builds(

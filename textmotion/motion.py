@@ -326,18 +326,29 @@ def limit_steps(q: np.ndarray, fps: float, velocity_scale: float = 1.0) -> tuple
     per-frame steps onto ``velocity_scale`` times the velocity limits, in float64, with where
     each bound was hit (bool, same shape). See ``project``."""
     q = np.asarray(q, dtype=np.float64)
-    out = np.empty_like(q)
     step = VELOCITY_LIMIT.astype(np.float64) * velocity_scale / fps
     lo, hi = LOWER.astype(np.float64), UPPER.astype(np.float64)
     pos_clip = (q < lo) | (q > hi)
     vel_clip = np.zeros_like(pos_clip)
-    out[..., 0, :] = np.clip(q[..., 0, :], lo, hi)
-    for t in range(1, q.shape[-2]):
+    clipped = np.clip(q, lo, hi)
+    out = clipped.copy()
+    # Frames are projected one after another, but only where the result can differ from the
+    # position clip: while every trajectory is on its clipped self, the next frame is too unless
+    # it is too far from it. The sampler projects every step's prediction, most of them valid, so
+    # this skips nearly all of a clip the frame-by-frame loop would walk.
+    far = np.abs(q[..., 1:, :] - clipped[..., :-1, :]) > step * (1 + _VELOCITY_SLACK)
+    starts = 1 + np.flatnonzero(far.reshape(-1, *far.shape[-2:]).any(axis=(0, 2)))
+    t, frames = (int(starts[0]) if len(starts) else q.shape[-2]), q.shape[-2]
+    while t < frames:
         delta = q[..., t, :] - out[..., t - 1, :]
         fast = np.abs(delta) > step * (1 + _VELOCITY_SLACK)
         vel_clip[..., t, :] = fast
-        target = np.where(fast, out[..., t - 1, :] + np.sign(delta) * step, q[..., t, :])
-        out[..., t, :] = np.clip(target, lo, hi)
+        out[..., t, :] = np.clip(np.where(fast, out[..., t - 1, :] + np.sign(delta) * step, q[..., t, :]), lo, hi)
+        if np.array_equal(out[..., t, :], clipped[..., t, :]):  # back on the clip: skip to the next jump
+            later = starts[starts > t]
+            t = int(later[0]) if len(later) else frames
+        else:
+            t += 1
     return out, pos_clip, vel_clip
 
 

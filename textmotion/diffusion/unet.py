@@ -19,6 +19,7 @@ import math
 from typing import cast
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from ..robot import NUM_JOINTS
@@ -67,18 +68,57 @@ class ResBlock(nn.Module):
         return self.block2(h) + self.skip(x)
 
 
+class Attention(nn.Module):
+    """Multi-head attention of queries [B, T, C] over a context [B, L, D] (the queries themselves
+    when ``context_dim`` is None), with the parameters and checkpoint names of
+    ``nn.MultiheadAttention`` and its initialisation. Written out on
+    ``F.scaled_dot_product_attention`` because the module's checks of a padding mask import
+    sympy on their first call, most of a second of a cold ``textmotion sample``."""
+
+    def __init__(self, channels: int, heads: int = 4, context_dim: int | None = None):
+        super().__init__()
+        self.heads = heads
+        self.out_proj = nn.Linear(channels, channels)
+        if context_dim is None:
+            self.in_proj_weight = nn.Parameter(torch.empty(3 * channels, channels))
+            nn.init.xavier_uniform_(self.in_proj_weight)
+        else:
+            self.q_proj_weight = nn.Parameter(torch.empty(channels, channels))
+            self.k_proj_weight = nn.Parameter(torch.empty(channels, context_dim))
+            self.v_proj_weight = nn.Parameter(torch.empty(channels, context_dim))
+            for w in (self.q_proj_weight, self.k_proj_weight, self.v_proj_weight):
+                nn.init.xavier_uniform_(w)
+        self.in_proj_bias = nn.Parameter(torch.zeros(3 * channels))
+        nn.init.zeros_(self.out_proj.bias)
+
+    def _heads(self, x: torch.Tensor) -> torch.Tensor:
+        """[B, N, C] -> [B, heads, N, C / heads]."""
+        return x.unflatten(-1, (self.heads, -1)).transpose(1, 2)
+
+    def forward(self, x: torch.Tensor, context: torch.Tensor | None = None, pad: torch.Tensor | None = None):
+        """x [B, T, C]; ``context`` [B, L, D] (None: self-attention); ``pad`` [B, L] (True: a
+        padding position, never attended to). Returns [B, T, C]."""
+        bq, bk, bv = self.in_proj_bias.chunk(3)
+        if context is None:
+            q, k, v = F.linear(x, self.in_proj_weight, self.in_proj_bias).chunk(3, dim=-1)
+        else:
+            q = F.linear(x, self.q_proj_weight, bq)
+            k, v = F.linear(context, self.k_proj_weight, bk), F.linear(context, self.v_proj_weight, bv)
+        keep = None if pad is None else ~pad[:, None, None, :]
+        out = F.scaled_dot_product_attention(self._heads(q), self._heads(k), self._heads(v), attn_mask=keep)
+        return self.out_proj(out.transpose(1, 2).flatten(2))
+
+
 class CrossAttention(nn.Module):
     """Motion features (queries) attend to the caption's token embeddings (keys, values)."""
 
     def __init__(self, channels: int, text_dim: int, heads: int = 4):
         super().__init__()
         self.norm = nn.GroupNorm(_groups(channels), channels)
-        self.attn = nn.MultiheadAttention(channels, heads, kdim=text_dim, vdim=text_dim, batch_first=True)
+        self.attn = Attention(channels, heads, context_dim=text_dim)
 
     def forward(self, x: torch.Tensor, tokens: torch.Tensor, pad: torch.Tensor) -> torch.Tensor:
-        q = self.norm(x).transpose(1, 2)
-        out, _ = self.attn(q, tokens, tokens, key_padding_mask=pad, need_weights=False)
-        return x + out.transpose(1, 2)
+        return x + self.attn(self.norm(x).transpose(1, 2), tokens, pad).transpose(1, 2)
 
 
 class SelfAttention(nn.Module):
@@ -87,12 +127,10 @@ class SelfAttention(nn.Module):
     def __init__(self, channels: int, heads: int = 4):
         super().__init__()
         self.norm = nn.GroupNorm(_groups(channels), channels)
-        self.attn = nn.MultiheadAttention(channels, heads, batch_first=True)
+        self.attn = Attention(channels, heads)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        h = self.norm(x).transpose(1, 2)
-        out, _ = self.attn(h, h, h, need_weights=False)
-        return x + out.transpose(1, 2)
+        return x + self.attn(self.norm(x).transpose(1, 2)).transpose(1, 2)
 
 
 class MotionUNet(nn.Module):
