@@ -364,6 +364,23 @@ def test_the_duration_head_reads_the_count_the_words_name():
     assert caption_counts(["nod 3 times"], 5).tolist() == [3]
 
 
+def test_refitting_the_heads_takes_the_recipes_classifier_as_it_is_now(tiny_run, tmp_path):
+    from textmotion.understanding.classifier import KindClassifier
+
+    data = tiny_run[0]
+    cfg = TrainConfig.from_toml(TINY)
+    cfg.steps, cfg.checkpoint_every, cfg.understanding = 2, 2, "default"
+    run = train(data, tmp_path / "run", cfg, progress=False)
+    stale, saved = MotionDiffusion.load(run)
+    for w in stale.kind_head.parameters():  # as if the classifier had been fitted again since
+        w.data.zero_()
+    stale.save(tmp_path / "stale", {k: saved[k] for k in ("train_config", "step")})
+    refit, _ = MotionDiffusion.load(refit_heads(tmp_path / "stale", data, tmp_path / "refit"))
+    shipped, _ = KindClassifier.load()
+    heads = refit.kind_head.state_dict()
+    assert all(torch.equal(v, heads[k.removeprefix("net.")]) for k, v in shipped.state_dict().items())
+
+
 def test_refitting_the_heads_keeps_the_unet_bit_for_bit(tiny_run, tmp_path, capsys):
     data, out, _ = tiny_run
     refit = refit_heads(out, data, tmp_path / "refit")

@@ -474,7 +474,9 @@ def refit_heads(
     """The checkpoint at ``model_path`` with its heads fitted again on ``data`` (``fit_duration_head``,
     ``fit_counted_head``), its duration head reading the count and the kind where the model is
     conditioned on them (``ModelConfig.duration_understanding``), written to ``out``; the UNet's
-    weights are kept bit for bit. Returns the run folder."""
+    weights are kept bit for bit. A model that reads the understanding's kind probabilities takes
+    its recipe's classifier as it is now (``TrainConfig.understanding``: a refitted one reads
+    phrasings better). Returns the run folder."""
     loaded, saved = MotionDiffusion.load(model_path)
     encoder = TextEncoder(text_encoder)
     check_compatible(saved["encoder"], encoder.info)
@@ -482,6 +484,9 @@ def refit_heads(
     kept = {k: v for k, v in loaded.state_dict().items() if not k.startswith("duration_head.")}
     missing, unexpected = model.load_state_dict(kept, strict=False)
     assert not unexpected and all(k.startswith("duration_head.") for k in missing), (missing, unexpected)
+    understanding = (saved.get("train_config") or {}).get("understanding")
+    if model.config.kind_labels and understanding:
+        model.use_classifier(_classifier(understanding, encoder))
     sources = [data] if isinstance(data, (str, Path)) else list(data)
     captions = embed_captions(labelled_captions(sources), encoder, model.config.text_dim)
     duration = fit_duration_head(model, captions)
@@ -503,14 +508,19 @@ def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) 
     cfg.model.text_dim = encoder.info.dim
     classifier = None
     if cfg.understanding:
-        from .understanding.classifier import KindClassifier
-
-        classifier, _ = KindClassifier.load(None if cfg.understanding == "default" else cfg.understanding, encoder)
+        classifier = _classifier(cfg.understanding, encoder)
         cfg.model.kind_labels, cfg.model.kind_count = tuple(classifier.labels), len(classifier.kinds)
     model = MotionDiffusion(cfg.model)
     if classifier is not None:
         model.use_classifier(classifier)
     return model
+
+
+def _classifier(understanding: str | Path, encoder: TextEncoder):
+    """The understanding classifier a recipe names ("default": the shipped one)."""
+    from .understanding.classifier import KindClassifier
+
+    return KindClassifier.load(None if understanding == "default" else understanding, encoder)[0]
 
 
 def _data(

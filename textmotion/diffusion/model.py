@@ -22,7 +22,7 @@ from torch.nn import functional as F
 from ..errors import TextMotionError
 from ..robot import NUM_JOINTS
 from .schedule import SAMPLERS, Schedule
-from .unet import MotionUNet
+from .unet import Condition, MotionUNet
 
 
 class CheckpointError(TextMotionError):
@@ -206,17 +206,21 @@ class MotionDiffusion(nn.Module):
             count = torch.where(hide, torch.zeros_like(count), count)
         return self.count_embedding(count)
 
-    def denoise(self, x_t, t, length, pooled, tokens, pad, drop=None, hide_kind=None, count=None):
-        """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J] whose first
-        ``length`` [B] frames are motion. ``drop``: rows without text (and kind and count);
-        ``hide_kind``: rows with the text but no kind or count; ``count`` [B]: count levels."""
+    def condition(self, length, frames: int, pooled, tokens, pad, drop=None, hide_kind=None, count=None) -> Condition:
+        """The UNet's condition of clips of ``frames`` frames whose first ``length`` [B] are
+        motion. ``drop``: rows without text (and kind and count); ``hide_kind``: rows with the
+        text but no kind or count; ``count`` [B]: count levels."""
         hide = drop if hide_kind is None else (hide_kind if drop is None else drop | hide_kind)
         extra = self._kind(pooled, hide)
         counted = self._count(count, hide)
         if counted is not None:
             extra = counted if extra is None else extra + counted
         pooled, tokens, pad = self._text(pooled, tokens, pad, drop)
-        return self.unet(x_t.transpose(1, 2), t, length, pooled, tokens, pad, extra).transpose(1, 2)
+        return self.unet.condition(length, frames, pooled, tokens, pad, extra)
+
+    def denoise(self, x_t: torch.Tensor, t: torch.Tensor, condition: Condition) -> torch.Tensor:
+        """Predicted normalised x0 [B, T, J] from normalised noisy motion [B, T, J]."""
+        return self.unet(x_t.transpose(1, 2), t, condition).transpose(1, 2)
 
     def duration_features(self, pooled: torch.Tensor, count: torch.Tensor | None = None) -> torch.Tensor:
         """The duration head's input [B, D]: the pooled embedding [B, text_dim] and, where the head
@@ -275,7 +279,7 @@ class MotionDiffusion(nn.Module):
         hide_kind = None
         if self.config.kind_labels or self.config.count_levels:
             hide_kind = torch.rand(b, device=x0.device, generator=generator) < self.config.kind_drop
-        pred = self.denoise(x_t, t, length, pooled, tokens, pad, drop, hide_kind, count)
+        pred = self.denoise(x_t, t, self.condition(length, x0.shape[1], pooled, tokens, pad, drop, hide_kind, count))
         m = mask[..., None].float()
         loss = (F.mse_loss(pred, x0, reduction="none") * m).sum() / (m.sum() * x0.shape[-1])
         if self.config.velocity_weight:
@@ -284,50 +288,50 @@ class MotionDiffusion(nn.Module):
             loss = loss + self.config.velocity_weight * (dv * mv).sum() / (mv.sum() * x0.shape[-1])
         return loss
 
-    def _x0(self, x, t, length, pooled, tokens, pad, guidance: float, part_masks=None, count=None, chains: int = 1):
-        """The denoised prediction at one sampler step. With ``part_masks`` [K, J] the text
-        tensors carry a leading track dimension K and each track predicts its own joints,
-        composed at every step (STMC's composition of body parts). With ``chains`` 2, ``x``
-        [2B, T, J] holds two chains: the composed motion, then the lead's own (the first track,
-        which drives the most joints). The lead reads its own chain, where what others drive
-        (another track's joints, a sequence's held pose) is left free, so a nodding head does not
-        unsettle a run it never saw one with; the other tracks read the composed motion, so they
-        move with the lead's timing and pose (DiffCollage's conditioning of one part on
-        another). Returns x0 for every row of ``x``: the composed, then the lead's whole body."""
+    def _condition(self, frames: int, padded: int, pooled, tokens, pad, guidance: float, count=None) -> Condition:
+        """The condition of every row of a sampler step's pass (``_x0``) on clips of ``frames``
+        frames padded to ``padded``, computed once per sample: each row's text (the tracks'
+        texts one after another, with ``part_masks``), then, for classifier-free ``guidance``,
+        the same rows without text."""
+        if pooled.dim() == 3:  # [K, B, D]: the tracks' rows one after another
+            pooled, tokens, pad = pooled.flatten(0, 1), tokens.flatten(0, 1), pad.flatten(0, 1)
+            count = None if count is None else count.flatten(0, 1)
+        length = torch.full((len(pooled),), frames, device=pooled.device)
+        if guidance == 1.0:
+            return self.condition(length, padded, pooled, tokens, pad, count=count)
+        drop = torch.arange(2 * len(pooled), device=pooled.device) >= len(pooled)
+        pooled, tokens, pad, length = (torch.cat([a, a]) for a in (pooled, tokens, pad, length))
+        return self.condition(
+            length, padded, pooled, tokens, pad, drop, count=None if count is None else count.repeat(2)
+        )
+
+    def _x0(self, x, t: int, condition: Condition, guidance: float, part_masks=None, chains: int = 1):
+        """The denoised prediction at one sampler step (at diffusion time ``t``), on the rows of
+        ``condition`` (``_condition``). With ``part_masks`` [K, J] the condition holds K tracks'
+        texts and each track predicts its own joints, composed at every step (STMC's
+        composition of body parts). With ``chains`` 2, ``x`` [2B, T, J] holds two chains: the
+        composed motion, then the lead's own (the first track, which drives the most joints).
+        The lead reads its own chain, where what others drive (another track's joints, a
+        sequence's held pose) is left free, so a nodding head does not unsettle a run it never
+        saw one with; the other tracks read the composed motion, so they move with the lead's
+        timing and pose (DiffCollage's conditioning of one part on another). Returns x0 for
+        every row of ``x``: the composed, then the lead's whole body."""
         if part_masks is None:
-            return self._guided(x, t, length, pooled, tokens, pad, guidance, count)
+            return self._guided(x, t, condition, guidance)
         k, b = part_masks.shape[0], x.shape[0] // chains
         composed, lead = (x, x) if chains == 1 else x.chunk(2)
-        preds = self._guided(
-            torch.cat([lead] + [composed] * (k - 1)),
-            t[:b].repeat(k),
-            length[:b].repeat(k),
-            pooled.flatten(0, 1),
-            tokens.flatten(0, 1),
-            pad.flatten(0, 1),
-            guidance,
-            None if count is None else count.flatten(0, 1),
-        ).view(k, b, *x.shape[1:])
+        preds = self._guided(torch.cat([lead] + [composed] * (k - 1)), t, condition, guidance).view(k, b, *x.shape[1:])
         out = (preds * part_masks[:, None, None, :].to(preds.dtype)).sum(0)
         return out if chains == 1 else torch.cat([out, preds[0]])
 
-    def _guided(self, x, t, length, pooled, tokens, pad, guidance: float, count=None):
-        """x0 of one text per row, with classifier-free ``guidance``."""
+    def _guided(self, x, t: int, condition: Condition, guidance: float):
+        """x0 of one text per row, with classifier-free ``guidance``: one batched pass for the
+        conditional and unconditional predictions."""
+        rows = x if guidance == 1.0 else torch.cat([x, x])
+        pred = self.denoise(rows, torch.full((len(rows),), t, device=x.device, dtype=torch.long), condition)
         if guidance == 1.0:
-            return self.denoise(x, t, length, pooled, tokens, pad, count=count)
-        b = x.shape[0]  # one batched pass for the conditional and unconditional predictions
-        drop = torch.cat([torch.zeros(b, dtype=torch.bool), torch.ones(b, dtype=torch.bool)]).to(x.device)
-        both = self.denoise(
-            torch.cat([x, x]),
-            torch.cat([t, t]),
-            torch.cat([length, length]),
-            torch.cat([pooled, pooled]),
-            torch.cat([tokens, tokens]),
-            torch.cat([pad, pad]),
-            drop,
-            count=None if count is None else torch.cat([count, count]),
-        )
-        cond, uncond = both.chunk(2)
+            return pred
+        cond, uncond = pred.chunk(2)
         return uncond + guidance * (cond - uncond)
 
     @torch.inference_mode()
@@ -384,10 +388,9 @@ class MotionDiffusion(nn.Module):
             kmask = F.pad(known_mask.float(), (0, 0, 0, n - frames)).bool() if n > frames else known_mask
         s = SAMPLERS[sampler](self.schedule)
         s.set_timesteps(steps)
-        length = torch.full((b,), frames, device=device)
+        condition = self._condition(frames, n, pooled, tokens, pad, guidance, count)
         for i, t in enumerate(s.timesteps):
-            tt = torch.full((b,), int(t), device=device, dtype=torch.long)
-            x0 = self._x0(x, tt, length, pooled, tokens, pad, guidance, part_masks, count, chains)
+            x0 = self._x0(x, int(t), condition, guidance, part_masks, chains)
             if known is not None:
                 x0 = torch.where(kmask, known_n, x0)
             if constrain is not None:

@@ -16,6 +16,7 @@ across the whole clip.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import cast
 
 import torch
@@ -68,6 +69,25 @@ class ResBlock(nn.Module):
         return self.block2(h) + self.skip(x)
 
 
+@dataclass
+class CrossContext:
+    """One cross-attention layer's view of the caption tokens."""
+
+    keys_values: tuple[torch.Tensor, torch.Tensor]  # [B, heads, L, C / heads] each
+    keep: torch.Tensor  # [B, 1, 1, L]: True where a token is not padding
+
+
+@dataclass
+class Condition:
+    """The part of the UNet's input that stays the same over a sample's steps (the text, the
+    clip length, the clock, what the attention layers read of the tokens), computed once by
+    ``MotionUNet.condition`` and not again at every step."""
+
+    text: torch.Tensor  # [B, cond_dim]: the FiLM condition from the text, clip length and extra
+    clock: torch.Tensor  # [B, 2 * clock_bands, T]: each frame's phase within its clip
+    contexts: dict[CrossAttention, CrossContext]  # each cross-attention layer's keys and values
+
+
 class Attention(nn.Module):
     """Multi-head attention of queries [B, T, C] over a context [B, L, D] (the queries themselves
     when ``context_dim`` is None), with the parameters and checkpoint names of
@@ -95,17 +115,26 @@ class Attention(nn.Module):
         """[B, N, C] -> [B, heads, N, C / heads]."""
         return x.unflatten(-1, (self.heads, -1)).transpose(1, 2)
 
-    def forward(self, x: torch.Tensor, context: torch.Tensor | None = None, pad: torch.Tensor | None = None):
-        """x [B, T, C]; ``context`` [B, L, D] (None: self-attention); ``pad`` [B, L] (True: a
-        padding position, never attended to). Returns [B, T, C]."""
-        bq, bk, bv = self.in_proj_bias.chunk(3)
-        if context is None:
-            q, k, v = F.linear(x, self.in_proj_weight, self.in_proj_bias).chunk(3, dim=-1)
+    def keys_values(self, context: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The keys and values [B, heads, L, C / heads] of a context [B, L, D] (cross-attention)."""
+        _, bk, bv = self.in_proj_bias.chunk(3)
+        return self._heads(F.linear(context, self.k_proj_weight, bk)), self._heads(
+            F.linear(context, self.v_proj_weight, bv)
+        )
+
+    def forward(
+        self,
+        x: torch.Tensor,
+        keys_values: tuple[torch.Tensor, torch.Tensor] | None = None,
+        keep: torch.Tensor | None = None,
+    ) -> torch.Tensor:
+        """x [B, T, C] attends to ``keys_values`` (``keys_values(context)``; None: to itself),
+        where ``keep`` [B, 1, 1, L] (None: everywhere). Returns [B, T, C]."""
+        if keys_values is None:
+            q, k, v = (self._heads(a) for a in F.linear(x, self.in_proj_weight, self.in_proj_bias).chunk(3, dim=-1))
         else:
-            q = F.linear(x, self.q_proj_weight, bq)
-            k, v = F.linear(context, self.k_proj_weight, bk), F.linear(context, self.v_proj_weight, bv)
-        keep = None if pad is None else ~pad[:, None, None, :]
-        out = F.scaled_dot_product_attention(self._heads(q), self._heads(k), self._heads(v), attn_mask=keep)
+            q, (k, v) = self._heads(F.linear(x, self.q_proj_weight, self.in_proj_bias[: x.shape[-1]])), keys_values
+        out = F.scaled_dot_product_attention(q, k, v, attn_mask=keep)
         return self.out_proj(out.transpose(1, 2).flatten(2))
 
 
@@ -117,8 +146,13 @@ class CrossAttention(nn.Module):
         self.norm = nn.GroupNorm(_groups(channels), channels)
         self.attn = Attention(channels, heads, context_dim=text_dim)
 
-    def forward(self, x: torch.Tensor, tokens: torch.Tensor, pad: torch.Tensor) -> torch.Tensor:
-        return x + self.attn(self.norm(x).transpose(1, 2), tokens, pad).transpose(1, 2)
+    def context(self, tokens: torch.Tensor, pad: torch.Tensor) -> CrossContext:
+        """What this layer attends to: the keys and values of the tokens [B, L, text_dim], and
+        where they are not padding (``pad`` [B, L], True: padding)."""
+        return CrossContext(self.attn.keys_values(tokens), ~pad[:, None, None, :])
+
+    def forward(self, x: torch.Tensor, context: CrossContext) -> torch.Tensor:
+        return x + self.attn(self.norm(x).transpose(1, 2), context.keys_values, context.keep).transpose(1, 2)
 
 
 class SelfAttention(nn.Module):
@@ -196,36 +230,45 @@ class MotionUNet(nn.Module):
             )
         self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel), nn.Conv1d(dims[0], joints, 1))
 
-    def forward(
+    def condition(
         self,
-        x: torch.Tensor,
-        t: torch.Tensor,
         length: torch.Tensor,
+        frames: int,
         pooled: torch.Tensor,
         tokens: torch.Tensor,
         token_pad: torch.Tensor,
         extra: torch.Tensor | None = None,
-    ) -> torch.Tensor:
-        """``length`` [B]: the frames of each clip that are motion (the rest is padding); ``extra``
-        [B, cond_dim]: more condition, added to the text's (the kind of action, when known)."""
+    ) -> Condition:
+        """The condition of clips of ``frames`` frames whose first ``length`` [B] are motion (the
+        rest is padding), captioned by ``pooled`` [B, text_dim] and ``tokens`` [B, L, text_dim]
+        (``token_pad`` [B, L], True: padding); ``extra`` [B, cond_dim]: more condition, added to
+        the text's (the kind of action, when known)."""
         text = self.text_mlp(pooled) + self.length_mlp(timestep_embedding(length, self.cond_dim))
         if extra is not None:
             text = text + extra
-        cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)), text], dim=-1)
+        layers = [m for m in self.modules() if isinstance(m, CrossAttention)]
+        return Condition(
+            text, clock(length, frames, self.clock_bands), {m: m.context(tokens, token_pad) for m in layers}
+        )
+
+    def forward(self, x: torch.Tensor, t: torch.Tensor, condition: Condition) -> torch.Tensor:
+        """x0 [B, J, T] predicted from noisy motion ``x`` [B, J, T] at diffusion time ``t`` [B]."""
+        cond = torch.cat([self.time_mlp(timestep_embedding(t, self.cond_dim)), condition.text], dim=-1)
+        contexts = condition.contexts
         skips = []
-        h = torch.cat([x, clock(length, x.shape[-1], self.clock_bands)], dim=1)
+        h = torch.cat([x, condition.clock], dim=1)
         for res1, res2, attn, down in cast(list[nn.ModuleList], self.down):
             h = res2(res1(h, cond), cond)
             if isinstance(attn, CrossAttention):
-                h = attn(h, tokens, token_pad)
+                h = attn(h, contexts[attn])
             skips.append(h)
             h = down(h)
         res1, self_attn, attn, res2 = self.mid
-        h = res2(attn(self_attn(res1(h, cond)), tokens, token_pad), cond)
+        h = res2(attn(self_attn(res1(h, cond)), contexts[attn]), cond)
         skips.pop()  # the deepest level's features are already h
         for up, res1, res2, attn in cast(list[nn.ModuleList], self.up):
             h = up(h)
             h = res2(res1(torch.cat([h, skips.pop()], dim=1), cond), cond)
             if isinstance(attn, CrossAttention):
-                h = attn(h, tokens, token_pad)
+                h = attn(h, contexts[attn])
         return self.final(h)
