@@ -263,8 +263,8 @@ class MotionUNet(nn.Module):
                 h = attn(h, contexts[attn])
             skips.append(h)
             h = down(h)
-        res1, self_attn, attn, res2 = self.mid
-        h = res2(attn(self_attn(res1(h, cond)), contexts[attn]), cond)
+        res1, self_attn, mid_attn, res2 = self.mid
+        h = res2(mid_attn(self_attn(res1(h, cond)), contexts[cast(CrossAttention, mid_attn)]), cond)
         skips.pop()  # the deepest level's features are already h
         for up, res1, res2, attn in cast(list[nn.ModuleList], self.up):
             h = up(h)
