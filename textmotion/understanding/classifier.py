@@ -28,16 +28,18 @@ from .negatives import REASONS, gibberish, split
 REFUSE_AT = 0.5
 # sha256 of the shipped classifier (`textmotion understanding fit`'s run, train/README.md): a changed
 # or damaged file is refused, as the diffusion model's and the text encoder's are
-DEFAULT_SHA256 = "ca5ef936784b9fc97de1b4f62ed2c64975294d72c1b19036777cccdbd5983883"
+DEFAULT_SHA256 = "1ad780296398891c2037afd45679297298f2657aae86908ba3e127a1ef1d8c07"
 HIDDEN = 256
 
 
 @dataclass
 class FitConfig:
-    captions_per_template: int = 8  # captions drawn (side, modifiers, frames) from each training template
-    negatives_per_phrase: int = 8  # framed variants of each refusal phrasing
+    # captions drawn (side, modifiers, frames) from each training template: 32 read held-out
+    # phrasings better than 8 did (95.5% of kinds right against 94.9%)
+    captions_per_template: int = 32
+    negatives_per_phrase: int = 32  # framed variants of each refusal phrasing, as many as for a template
     gibberish: int = 600  # random keyboard mashes and emoji strings among the "not an action" examples
-    steps: int = 3000  # AdamW steps
+    steps: int = 6000  # AdamW steps
     batch_size: int = 512
     lr: float = 2e-3
     weight_decay: float = 1e-2
