@@ -18,9 +18,11 @@ from .errors import TextMotionError
 from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
-# The fewest DPM-Solver++ steps that scored as more steps do (eval/results/benchmark.md: 92.2% of
-# 129 held-out captions at 8, 93.0% at 10 and 50, 92.2% at 20). Without guidance a step is one UNet pass
-# (guidance 1.5 gained nothing for that model; simultaneous tracks use TRACK_GUIDANCE).
+# DPM-Solver++ steps. Fewer cost less and scored the same at the default settings (2026-12-17, 215
+# held-out captions: 94.4% at 4, 5 and 6 steps, 93.5% at 8), but their first draws are worse
+# (344 captions: 81.1% at 4, 83.1% at 5, 84.0% at 6, 85.5% at 8) and at 5 steps five throws came
+# out right in 45% of the compose evaluation's draws against 100%. Without guidance a step is one
+# UNet pass (guidance 1.5 gained nothing; simultaneous tracks use TRACK_GUIDANCE).
 DEFAULT_STEPS = 8
 DEFAULT_GUIDANCE = 1.0
 DEFAULT_SAMPLER = "dpmpp"
@@ -60,7 +62,7 @@ def _check_candidates(candidates: int) -> None:
 
 
 # sha256 of the shipped model's weights (train/default.toml's run): a changed or damaged file is refused
-DEFAULT_MODEL_SHA256 = "7d8d1e5060a5e34f2c717a4e252239d811e1065f15614130aa8d2aacb7e614dc"
+DEFAULT_MODEL_SHA256 = "11d72d2ffe5393d42985db396726ec96eb13be0186320db4d443c85bb6a060c2"
 
 
 def default_model_path() -> Path:
