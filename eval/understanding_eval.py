@@ -18,7 +18,7 @@ import numpy as np
 from textmotion import atomic
 from textmotion.text import TextEncoder
 from textmotion.understanding import Interpreter
-from textmotion.understanding.classifier import FitConfig, embed, examples, measure
+from textmotion.understanding.classifier import FitConfig, examples, measure
 
 EVERYDAY = [
     "sit down",
@@ -52,7 +52,7 @@ def main() -> None:
     encoder = TextEncoder()
     interpreter = Interpreter(encoder)
     texts, truth = examples("heldout", FitConfig(), np.random.default_rng(args.seed))
-    result = measure(interpreter.classifier, embed(encoder, texts).numpy(), truth)
+    result = measure(interpreter.classifier, encoder.pooled(texts), truth)
     everyday = [r.to_dict() | {"line": r.describe()} for r in interpreter.read(EVERYDAY)]
     lines = [
         f"Held-out: {result['positives']} captions of unseen templates, {result['negatives']} prompts to refuse.",

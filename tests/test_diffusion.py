@@ -363,7 +363,7 @@ def test_the_duration_head_reads_the_count_the_words_name():
         for form in forms
         for n in range(1, 6)
     ]
-    fitted = fit_duration_head(model, embed_captions({"train": rows, "heldout": []}, encoder, 384))
+    fitted = fit_duration_head(model, embed_captions({"train": rows, "heldout": []}, encoder))
     assert fitted["train_error"] < 0.1
     # the same words, told another count: the head reads the count input, not only the text
     pooled = torch.from_numpy(encoder.encode(["kick with your right foot 3 times"])[0].pooled)[None]

@@ -241,6 +241,16 @@ class TextEncoder:
         bar.close()
         return out  # type: ignore[return-value]
 
+    def pooled(self, texts: list[str], progress: bool = False) -> np.ndarray:
+        """Pooled embeddings [N, dim] of ``texts``, each distinct text encoded once (captions
+        repeat: a clip's texts are drawn from a few templates)."""
+        unique = sorted(set(texts))
+        if not unique:
+            return np.zeros((0, self.info.dim), dtype=np.float32)
+        index = {t: i for i, t in enumerate(unique)}
+        embedded = np.stack([e.pooled for e in self.encode(unique, progress=progress)])
+        return embedded[[index[t] for t in texts]]
+
     def _remember(self, text: str, emb: Embedding) -> Embedding:
         if len(self._recent) >= RECENT:
             self._recent.pop(next(iter(self._recent)))  # the oldest first

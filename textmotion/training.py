@@ -442,26 +442,9 @@ def train(
         "train_config": asdict(cfg) | {"model": None},
     }
     step, loss = _loop(model, ema, opt, bank, rng, cfg, step, dev, out, extra, rank, world, progress)
-    # the heads are fitted on every rank, so the replicas stay equal
-    captions = embed_captions(labelled_captions(sources), encoder, ema.config.text_dim)
-    duration = fit_duration_head(ema, captions)
-    counted = fit_counted_head(ema, captions)
+    heads = fit_heads(ema, sources, encoder, progress and rank == 0)  # on every rank: the replicas stay equal
     if rank == 0:
-        ema.save(out, extra | {"step": step, "duration_head": duration, "counted_head": counted})
-        if progress:
-            counted_error = duration["heldout_counted_error"]
-            print(
-                f"duration head: median error {100 * duration['train_error']:.1f}% on the training captions, "
-                f"{100 * duration['heldout_error']:.1f}% held-out"
-                + ("" if math.isnan(counted_error) else f" ({100 * counted_error:.1f}% of those naming a count)"),
-                flush=True,
-            )
-            if counted is not None:
-                print(
-                    f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
-                    f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out",
-                    flush=True,
-                )
+        ema.save(out, extra | {"step": step} | heads)
     if world > 1:
         print(f"rank {rank}/{world}: {step} steps, loss {loss:.4f}, weights {state_digest(ema)}", flush=True)
         dist.destroy_process_group()
@@ -469,14 +452,19 @@ def train(
 
 
 def refit_heads(
-    model_path: str | Path, data: str | Path | list[str | Path], out: str | Path, text_encoder: str | Path | None = None
+    model_path: str | Path,
+    data: str | Path | list[str | Path],
+    out: str | Path,
+    text_encoder: str | Path | None = None,
+    progress: bool = True,
 ) -> Path:
     """The checkpoint at ``model_path`` with its heads fitted again on ``data`` (``fit_duration_head``,
     ``fit_counted_head``), its duration head reading the count and the kind where the model is
     conditioned on them (``ModelConfig.duration_understanding``), written to ``out``; the UNet's
     weights are kept bit for bit. A model that reads the understanding's kind probabilities takes
     its recipe's classifier as it is now (``TrainConfig.understanding``: a refitted one reads
-    phrasings better). Returns the run folder."""
+    phrasings better). ``progress`` prints the heads' figures, as ``train`` does. Returns the run
+    folder."""
     loaded, saved = MotionDiffusion.load(model_path)
     encoder = TextEncoder(text_encoder)
     check_compatible(saved["encoder"], encoder.info)
@@ -487,13 +475,34 @@ def refit_heads(
     understanding = (saved.get("train_config") or {}).get("understanding")
     if model.config.kind_labels and understanding:
         model.use_classifier(_classifier(understanding, encoder))
-    sources = [data] if isinstance(data, (str, Path)) else list(data)
-    captions = embed_captions(labelled_captions(sources), encoder, model.config.text_dim)
+    heads = fit_heads(model, [data] if isinstance(data, (str, Path)) else list(data), encoder, progress)
+    record = {k: saved[k] for k in ("data", "mix", "clips", "world_size", "train_config", "step") if k in saved}
+    model.save(out, record | heads | {"heads_refit_from": str(model_path)})
+    return Path(out)
+
+
+def fit_heads(model: MotionDiffusion, sources: list[str | Path], encoder: TextEncoder, progress: bool) -> dict:
+    """Fit the heads fitted after training (``fit_duration_head``, ``fit_counted_head``) on the
+    captions of ``sources``, embedded once for both; returns their figures as a checkpoint
+    records them, and with ``progress`` prints them."""
+    captions = embed_captions(labelled_captions(sources), encoder)
     duration = fit_duration_head(model, captions)
     counted = fit_counted_head(model, captions)
-    record = {k: saved[k] for k in ("data", "mix", "clips", "world_size", "train_config", "step") if k in saved}
-    model.save(out, record | {"duration_head": duration, "counted_head": counted, "heads_refit_from": str(model_path)})
-    return Path(out)
+    if progress:
+        counted_error = duration["heldout_counted_error"]
+        print(
+            f"duration head: median error {100 * duration['train_error']:.1f}% on the training captions, "
+            f"{100 * duration['heldout_error']:.1f}% held-out"
+            + ("" if math.isnan(counted_error) else f" ({100 * counted_error:.1f}% of those naming a count)"),
+            flush=True,
+        )
+        if counted is not None:
+            print(
+                f"counted head: {100 * counted['train_accuracy']:.1f}% of {counted['train_captions']} training "
+                f"captions, {100 * counted['heldout_accuracy']:.1f}% of {counted['heldout_captions']} held-out",
+                flush=True,
+            )
+    return {"duration_head": duration, "counted_head": counted}
 
 
 def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) -> MotionDiffusion:
@@ -682,21 +691,13 @@ class Captions:
         return [last[t] for t in sorted(last)]
 
 
-def embed_captions(
-    rows: dict[str, list[tuple[str, dict, float]]], encoder: TextEncoder, dim: int
-) -> dict[str, Captions]:
+def embed_captions(rows: dict[str, list[tuple[str, dict, float]]], encoder: TextEncoder) -> dict[str, Captions]:
     """``labelled_captions`` with their pooled embeddings, each distinct text encoded once, for
     both heads' fits."""
     out = {}
     for split, r in rows.items():
         texts = [t for t, _, _ in r]
-        unique = sorted(set(texts))
-        if unique:
-            embedded = torch.from_numpy(np.stack([e.pooled for e in encoder.encode(unique)]))
-            index = {t: i for i, t in enumerate(unique)}
-            pooled = embedded[torch.tensor([index[t] for t in texts])]
-        else:
-            pooled = torch.zeros(0, dim)
+        pooled = torch.from_numpy(encoder.pooled(texts))
         named = torch.tensor([bool(tags.get("count_named")) for _, tags, _ in r], dtype=torch.bool)
         seconds = torch.tensor([s for _, _, s in r], dtype=torch.float32)
         out[split] = Captions(texts, pooled, named, seconds)

@@ -131,14 +131,6 @@ def examples(part: str, cfg: FitConfig, rng: np.random.Generator) -> tuple[list[
     return texts, labels
 
 
-def embed(encoder: TextEncoder, texts: list[str], progress: bool = False) -> torch.Tensor:
-    """Pooled embeddings [N, D] of ``texts`` (each distinct text encoded once)."""
-    unique = sorted(set(texts))
-    index = {t: i for i, t in enumerate(unique)}
-    pooled = np.stack([e.pooled for e in encoder.encode(unique, progress=progress)])
-    return torch.from_numpy(pooled[[index[t] for t in texts]])
-
-
 def fit(encoder: TextEncoder, cfg: FitConfig | None = None, progress: bool = True) -> tuple[KindClassifier, dict]:
     """Train the classifier on the training templates and phrasings; measure it on the held-out ones."""
     from ..synth import KINDS
@@ -149,7 +141,7 @@ def fit(encoder: TextEncoder, cfg: FitConfig | None = None, progress: bool = Tru
     labels = sorted(KINDS) + list(REASONS)
     parts = {part: examples(part, cfg, rng) for part in ("train", "heldout")}
     data = {
-        part: (embed(encoder, texts, progress), torch.tensor([labels.index(y) for y in ys]))
+        part: (torch.from_numpy(encoder.pooled(texts, progress)), torch.tensor([labels.index(y) for y in ys]))
         for part, (texts, ys) in parts.items()
     }
     x, y = data["train"]
@@ -201,7 +193,6 @@ __all__ = [
     "FitConfig",
     "KindClassifier",
     "default_path",
-    "embed",
     "examples",
     "fit",
     "measure",
