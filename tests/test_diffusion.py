@@ -170,6 +170,27 @@ def test_generate_from_a_checkpoint(tiny_run):
             model.generate(**bad)
 
 
+def test_the_traced_unet_samples_what_the_module_samples(tiny_run):
+    """One trace serves every later pass: other batch sizes, lengths, captions and tracks."""
+    _, out, _ = tiny_run
+    eager, traced = load_model(out, jit=False), load_model(out, jit=True)
+    cases = [("wave goodbye", 2.0, 1), ("nod three times slowly", 3.3, 3), ("walk while waving", 1.5, 2)]
+    for text, duration, n in cases:
+        for a, b in zip(
+            eager.generate(text, duration=duration, num_samples=n, seed=1),
+            traced.generate(text, duration=duration, num_samples=n, seed=1),
+            strict=True,
+        ):
+            np.testing.assert_allclose(a.positions, b.positions, atol=1e-5)
+    assert traced.model._traced is not None and traced.model._traced.graph is not None
+    # where a gradient is wanted (training) the module runs, not the trace's frozen weights
+    x = torch.randn(2, 16, 14)
+    pooled, tokens, pad = torch.randn(2, 384), torch.randn(2, 5, 384), torch.zeros(2, 5, dtype=torch.bool)
+    condition = traced.model.condition(torch.tensor([16, 16]), 16, pooled, tokens, pad)
+    traced.model.denoise(x, torch.tensor([3, 500]), condition).sum().backward()
+    assert traced.model.unet.final[1].weight.grad is not None
+
+
 def test_the_counted_head_tells_named_counts_and_the_action_keeps_its_length(tiny_run):
     _, out, _ = tiny_run
     fitted = json.loads((out / "config.json").read_text())["counted_head"]

@@ -78,7 +78,16 @@ def _check_default_model(path: Path) -> None:
 class TextMotionModel:
     """A loaded diffusion checkpoint together with the text encoder it was trained with."""
 
-    def __init__(self, path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu"):
+    def __init__(
+        self,
+        path: str | Path | None = None,
+        text_encoder: str | Path | None = None,
+        device: str = "cpu",
+        jit: bool = True,
+    ):
+        """``jit``: sample with the UNet traced by TorchScript (``MotionDiffusion.trace``), traced
+        at the first sample (about 0.4 s on 2 CPU cores), after which a draw costs about 40% less;
+        False for a process that samples once."""
         from .diffusion.model import MotionDiffusion
         from .text import TextEncoder, check_compatible
 
@@ -86,6 +95,8 @@ class TextMotionModel:
         if path is None:
             _check_default_model(self.path)
         self.model, self.config = MotionDiffusion.load(self.path, device=device)
+        if jit:
+            self.model.trace()
         self.encoder = TextEncoder(text_encoder)
         check_compatible(self.config.get("encoder", {}), self.encoder.info)
         self.device = device
@@ -636,10 +647,11 @@ _DEFAULT: TextMotionModel | None = None
 
 
 def load_model(
-    path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu"
+    path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu", jit: bool = True
 ) -> TextMotionModel:
-    """Load a checkpoint (a run folder or its model.safetensors); the default model when ``path`` is None."""
-    return TextMotionModel(path, text_encoder, device)
+    """Load a checkpoint (a run folder or its model.safetensors); the default model when ``path`` is
+    None. ``jit``: see ``TextMotionModel``."""
+    return TextMotionModel(path, text_encoder, device, jit)
 
 
 def default_model() -> TextMotionModel:

@@ -593,7 +593,8 @@ def cmd_sample(args: argparse.Namespace) -> int:
     n = args.num_samples
     paths = [out] if n == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(n)]
     _fresh(args, *paths)
-    model = TextMotionModel(args.model, args.text_encoder)
+    # one command, one prompt: tracing the UNet would cost more than its few passes save
+    model = TextMotionModel(args.model, args.text_encoder, jit=False)
     readings = model.interpret(args.text)
     _print_understanding(readings)
     motions = model.generate(
@@ -796,7 +797,7 @@ def cmd_edit(args: argparse.Namespace) -> int:
             "--keep and --end do not go together: --keep edits FILE in place, --end in-betweens after it"
         )
     _fresh(args, args.out)
-    model = TextMotionModel(args.model)
+    model = TextMotionModel(args.model, jit=False)  # one edit: see cmd_sample
     motion = Motion.load(args.file)
     options = {"guidance": args.guidance, "steps": args.steps, "sampler": args.sampler, "candidates": args.candidates}
     if args.keep:

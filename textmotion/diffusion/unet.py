@@ -229,6 +229,8 @@ class MotionUNet(nn.Module):
                 )
             )
         self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel), nn.Conv1d(dims[0], joints, 1))
+        # (a plain list, not registered twice; walking the module tree per sample costs a millisecond)
+        self.cross_layers = [m for m in self.modules() if isinstance(m, CrossAttention)]
 
     def condition(
         self,
@@ -246,9 +248,8 @@ class MotionUNet(nn.Module):
         text = self.text_mlp(pooled) + self.length_mlp(timestep_embedding(length, self.cond_dim))
         if extra is not None:
             text = text + extra
-        layers = [m for m in self.modules() if isinstance(m, CrossAttention)]
         return Condition(
-            text, clock(length, frames, self.clock_bands), {m: m.context(tokens, token_pad) for m in layers}
+            text, clock(length, frames, self.clock_bands), {m: m.context(tokens, token_pad) for m in self.cross_layers}
         )
 
     def forward(self, x: torch.Tensor, t: torch.Tensor, condition: Condition) -> torch.Tensor:
