@@ -129,6 +129,15 @@ def test_a_dataset_is_not_overwritten_without_overwrite(tmp_path):
     assert len(read_manifest(out)) == 2 and len(list((out / "clips").iterdir())) == 2
 
 
+def test_the_classifier_fit_keeps_a_file_the_user_has(tmp_path, capsys):
+    from textmotion.cli import main
+
+    out = tmp_path / "mine.safetensors"
+    out.write_bytes(b"the user's classifier")
+    assert main(["understanding", "fit", "--out", str(out)]) == 2  # refused before any fitting
+    assert "pass --overwrite" in capsys.readouterr().err and out.read_bytes() == b"the user's classifier"
+
+
 def test_recipes_are_read_strictly(tmp_path):
     from textmotion.training import ConfigError, TrainConfig
 

@@ -758,6 +758,7 @@ def cmd_understanding_fit(args: argparse.Namespace) -> int:
     from .text import TextEncoder, file_sha256
     from .understanding.classifier import FitConfig, fit
 
+    _fresh(args, args.out)
     encoder = TextEncoder(args.text_encoder)
     model, report = fit(encoder, FitConfig(seed=args.seed))
     model.save(args.out, {"encoder": encoder.info.to_dict(), "report": report})
@@ -785,6 +786,7 @@ def _understanding_parser(sub) -> None:
     p.add_argument("--out", type=_safetensors_path, required=True, help="the classifier file (.safetensors)")
     p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    _add_overwrite(p)
     p.set_defaults(func=cmd_understanding_fit)
 
 
