@@ -2,12 +2,15 @@
 
     python eval/benchmark.py --data data/synthetic [--model M] [--out eval/results/benchmark.md]
 
-Prints, per number of sampler steps: ms per 4-second clip of one draw at batch 1 and clips/s at
-batch 64 (the sampler's own speed: one candidate, no balance projection), and, at the default
-settings (up to 8 draws checked by their words and the standing replay, the balance
-projection), the semantic accuracy on held-out
-captions and the mean ms per motion; then the cold `textmotion sample` wall time, with the
-prompt's embedding uncached and cached. CPU timings unless a GPU is present.
+Prints, per number of sampler steps: ms per 4-second clip of one draw at batch 1, with the UNet
+traced as the API runs it and eager as a one-off `textmotion sample` runs it (the mean of 50
+draws after 3 to warm up), and clips/s at batch 64 (the sampler's own speed: one candidate, no
+balance projection); at the default settings (up to 8 draws checked by their words and the
+standing replay, the balance projection), the semantic accuracy on held-out captions and the mean
+ms per motion; then the cold `textmotion sample` wall time, with the prompt's embedding uncached
+and cached, textmotion's bytecode compiled first as `pip install` compiles it (where
+PYTHONDONTWRITEBYTECODE is set, as on this project's machines, every run would otherwise compile
+textmotion's modules again). CPU timings unless a GPU is present.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+import textmotion
 from textmotion import atomic, semantics
 from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
@@ -55,6 +59,7 @@ def accuracy(model: TextMotionModel, cases: list, steps: int) -> tuple[float, fl
 
 
 def cold_sample(env: dict) -> float:
+    """Seconds of a `textmotion sample` in a new process."""
     started = time.perf_counter()
     subprocess.run(
         [
@@ -82,7 +87,7 @@ def main() -> None:
     p.add_argument("--out", type=Path, default=Path("eval/results/benchmark.md"))
     args = p.parse_args()
 
-    model = TextMotionModel(args.model)
+    model, eager = TextMotionModel(args.model), TextMotionModel(args.model, jit=False)
     by_kind: dict[str, list] = {}
     for clip in load_dataset(args.data, split="heldout"):
         by_kind.setdefault(clip[2]["kind"], [])
@@ -94,16 +99,21 @@ def main() -> None:
         f"Device: {device}. Model: {model.path}. "
         f"Accuracy on {len(cases)} held-out captions ({args.per_kind} per kind).",
         "",
-        "| steps | ms per 4 s clip, one draw (batch 1) | clips/s, one draw (batch 64) | semantic accuracy, "
-        "default settings | ms per motion, default settings |",
-        "|---|---|---|---|---|",
+        "| steps | ms per 4 s clip, one draw (batch 1) | the same, eager (one-off CLI sample) | clips/s, one draw "
+        "(batch 64) | semantic accuracy, default settings | ms per motion, default settings |",
+        "|---|---|---|---|---|---|",
     ]
     for steps in args.steps:
-        one = time_generate(model, 1, steps, repeats=50 if steps <= 50 else 2)
+        repeats = 50 if steps <= 50 else 2
+        one, one_eager = time_generate(model, 1, steps, repeats), time_generate(eager, 1, steps, repeats)
         many = time_generate(model, 64, steps, repeats=2 if steps <= 50 else 1)
         acc, per_motion = accuracy(model, cases if steps <= 50 else cases[:: max(1, len(cases) // 22)], steps)
-        lines.append(f"| {steps} | {1000 * one:.1f} | {64 / many:.1f} | {100 * acc:.1f}% | {1000 * per_motion:.0f} |")
+        lines.append(
+            f"| {steps} | {1000 * one:.1f} | {1000 * one_eager:.1f} | {64 / many:.1f} | {100 * acc:.1f}% "
+            f"| {1000 * per_motion:.0f} |"
+        )
         print(lines[-1], flush=True)
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(Path(textmotion.__file__).parent)], check=True)
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, TEXTMOTION_CACHE=cache)
         uncached = cold_sample(env)
