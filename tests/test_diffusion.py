@@ -70,12 +70,13 @@ def tiny_run(tmp_path_factory):
     return data, out, cfg
 
 
-def test_the_30_minute_recipe_is_the_default_recipe_with_fewer_steps():
+@pytest.mark.parametrize("name", ["fast", "hour"])
+def test_the_shorter_recipes_are_the_default_recipe_with_fewer_steps(name):
     from dataclasses import asdict
 
-    default, fast = (TrainConfig.from_toml(TINY.parent / f"{name}.toml") for name in ("default", "fast"))
-    assert fast.steps < default.steps
-    assert {**asdict(fast), "steps": default.steps} == asdict(default)
+    default, short = (TrainConfig.from_toml(TINY.parent / f"{n}.toml") for n in ("default", name))
+    assert short.steps < default.steps
+    assert {**asdict(short), "steps": default.steps} == asdict(default)
 
 
 def test_training_writes_a_safetensors_checkpoint_with_its_config(tiny_run):
