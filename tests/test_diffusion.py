@@ -171,6 +171,21 @@ def test_generate_from_a_checkpoint(tiny_run):
             model.generate(**bad)
 
 
+def test_the_sampler_pads_past_the_clip_by_at_least_one_multiple(tiny_run):
+    """Sampled flush with the window, a clip's last frames jumped: training saw ends followed by
+    padding. Every length, a multiple of the UNet's or not, gets frames past it."""
+    _, out, _ = tiny_run
+    model = load_model(out, jit=False)
+    seen = []
+    unet_forward = model.model.unet.forward
+    model.model.unet.forward = lambda x, t, condition: seen.append(x.shape[-1]) or unet_forward(x, t, condition)
+    multiple = model.model.frame_multiple
+    for frames in (4 * multiple, 4 * multiple + 1, 5 * multiple - 1):
+        seen.clear()
+        assert model.sample_raw("wave goodbye", frames, seed=0).shape == (frames, 14)
+        assert set(seen) == {-(-(frames + multiple) // multiple) * multiple}
+
+
 def test_the_traced_unet_samples_what_the_module_samples(tiny_run):
     """One trace serves every later pass: other batch sizes, lengths, captions and tracks."""
     _, out, _ = tiny_run

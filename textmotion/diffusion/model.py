@@ -361,9 +361,10 @@ class MotionDiffusion(nn.Module):
         count: torch.Tensor | None = None,
         constrain: Callable[[torch.Tensor], torch.Tensor] | None = None,
     ) -> torch.Tensor:
-        """Motions [B, frames, J] in radians. ``frames`` is padded up to the UNet's multiple and the
-        padding cut off. ``known``/``known_mask`` ([B, frames, J], radians and bool) fix parts of
-        the motion (inpainting): after each step the known entries are put back at that noise level.
+        """Motions [B, frames, J] in radians. ``frames`` is padded by at least the UNet's multiple,
+        up to a multiple of it, and the padding cut off. ``known``/``known_mask`` ([B, frames, J],
+        radians and bool) fix parts of the motion (inpainting): after each step the known entries
+        are put back at that noise level.
         ``part_masks`` [K, J] (bool, each joint in one track): pooled [K, B, D], tokens [K, B, L, D]
         and pad [K, B, L] hold K tracks' texts, each driving its joints (``_x0``).
         ``lead_known_mask`` (a subset of ``known_mask``): what of the known entries the lead
@@ -375,7 +376,11 @@ class MotionDiffusion(nn.Module):
         projects onto physics, so the sample comes out within it rather than being clamped after."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
-        n = -(-frames // self.frame_multiple) * self.frame_multiple
+        # padded by at least one multiple: a batch's training clips are padded to its longest, so
+        # the model learned a clip's end with padding after it; sampled flush with the window, the
+        # last two frames jumped (2026-12-17, a caption of each kind: 0.008 rad a frame against
+        # 0.004 with 4 frames past the clip; a seated pose's hips fell from 1.18 to 0.98)
+        n = -(-(frames + self.frame_multiple) // self.frame_multiple) * self.frame_multiple
         device = pooled.device
         if lead_known_mask is not None and (part_masks is None or known_mask is None):
             raise ValueError("lead_known_mask needs part_masks and known_mask: it is what the lead keeps of them")
