@@ -20,7 +20,7 @@ REASONS: dict[str, str] = {
     "shoulder_abduction": (
         "the shoulders only pitch and twist: there is no abduction to raise the arms out to the sides"
     ),
-    "hands": "this robot has no fingers and no wrists",
+    "hands": "this robot has no fingers, no wrists and no toes",
     "hip_abduction": (
         "the hips only pitch: there is no hip roll or abduction for splits, side steps or leg raises to the side"
     ),
