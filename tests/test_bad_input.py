@@ -146,6 +146,7 @@ def test_recipes_are_read_strictly(tmp_path):
         ("steps = 'many'\n", "steps"),
         ("lr = -1\n", "lr"),
         ("batch_size = 0\n", "batch_size"),
+        ("[model]\nactivation = 'relu'\n", "activation"),
         ("steps = = 1", "TOML"),
     ]:
         (tmp_path / "r.toml").write_text(text)

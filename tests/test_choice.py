@@ -63,10 +63,10 @@ def test_generate_reports_what_the_kept_draw_fails(model):
 
 
 def test_the_kept_draw_stands_up_in_physics_where_the_first_falls(model):
-    text = "touch your toes"  # its first draw's centre of mass leaves the support in 13% of the frames
-    first = model.generate(text, seed=1, physics=False)[0]
+    text = "touch your toes"  # its first draw's centre of mass leaves the support in 22% of the frames
+    first = model.generate(text, seed=0, physics=False)[0]
     assert standing_failures(first), "the first draw stands: pick a harder prompt or seed for this test"
-    judged = model.generate(text, seed=1)[0]
+    judged = model.generate(text, seed=0)[0]
     assert standing_failures(judged) == [] and choice.verdict(judged, model.interpret(text)[0]) == []
     assert judged.metadata["checks"]["failed"] == []
 

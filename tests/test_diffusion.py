@@ -70,13 +70,24 @@ def tiny_run(tmp_path_factory):
     return data, out, cfg
 
 
-@pytest.mark.parametrize("name", ["fast", "hour"])
-def test_the_shorter_recipes_are_the_default_recipe_with_fewer_steps(name):
-    from dataclasses import asdict
+def test_the_30_minute_recipe_is_the_default_recipe_with_fewer_steps_and_mish():
+    from dataclasses import asdict, replace
 
-    default, short = (TrainConfig.from_toml(TINY.parent / f"{n}.toml") for n in ("default", name))
-    assert short.steps < default.steps
-    assert {**asdict(short), "steps": default.steps} == asdict(default)
+    default, short = (TrainConfig.from_toml(TINY.parent / f"{n}.toml") for n in ("default", "fast"))
+    assert short.steps < default.steps and (short.model.activation, default.model.activation) == ("mish", "silu")
+    assert {**asdict(short), "steps": default.steps} == asdict(
+        replace(default, model=replace(default.model, activation="mish"))
+    )
+
+
+def test_the_unet_activation_is_a_setting_and_older_checkpoints_read_as_mish():
+    small = {"dims": (16, 32), "cond_dim": 32, "attention_levels": 1}
+    kinds = {type(m) for m in MotionDiffusion(ModelConfig(**small, activation="silu")).unet.modules()}
+    assert torch.nn.SiLU in kinds and torch.nn.Mish not in kinds
+    assert ModelConfig.from_saved({}).activation == "mish"  # saved before the setting existed
+    assert ModelConfig.from_saved({"activation": "silu"}).activation == "silu"
+    with pytest.raises(ValueError, match="activation"):
+        MotionDiffusion(ModelConfig(**small, activation="relu"))
 
 
 def test_training_writes_a_safetensors_checkpoint_with_its_config(tiny_run):

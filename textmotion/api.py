@@ -62,7 +62,7 @@ def _check_candidates(candidates: int) -> None:
 
 
 # sha256 of the shipped model's weights (train/default.toml's run): a changed or damaged file is refused
-DEFAULT_MODEL_SHA256 = "11d72d2ffe5393d42985db396726ec96eb13be0186320db4d443c85bb6a060c2"
+DEFAULT_MODEL_SHA256 = "9a38ea9a215c01b1a5ce5581ed6026c774480a875c75267ac4ceae1031aa7ffa"
 
 
 def default_model_path() -> Path:

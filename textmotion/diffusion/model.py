@@ -37,6 +37,9 @@ class ModelConfig:
     kernel: int = 5
     attention_levels: int = 2
     clock_bands: int = 8
+    # the UNet's nonlinearity (unet.ACTIVATIONS): Mish by default, as every checkpoint from before
+    # the setting; the default recipe chooses SiLU, a training step 10-14% cheaper on a CPU
+    activation: str = "mish"
     fps: float = 25.0  # the model's own frame rate; outputs are resampled to what the user asks
     text_dim: int = 384
     max_tokens: int = 32
@@ -69,8 +72,8 @@ class ModelConfig:
     @classmethod
     def from_saved(cls, d: dict) -> ModelConfig:
         """The config a checkpoint or run saved: those from before ``duration_understanding``
-        read the text alone."""
-        return cls.from_dict({"duration_understanding": False} | d)
+        read the text alone, and those from before ``activation`` used Mish."""
+        return cls.from_dict({"duration_understanding": False, "activation": "mish"} | d)
 
 
 def _blur(pooled, pad, noise: float, drop: float, generator=None):
@@ -113,6 +116,7 @@ class MotionDiffusion(nn.Module):
             config.kernel,
             config.attention_levels,
             config.clock_bands,
+            config.activation,
         )
         # how long a caption's motion lasts in the data (log seconds): "nod twice" takes 1.7 s there,
         # and asked to fill 4 s the UNet would nod on; sequences and `--duration auto` ask this head.

@@ -3,7 +3,7 @@
 A pass of the default UNet at batch 1 is about 550 small ATen ops, and in eager mode the Python
 around each op is most of the pass on a CPU (2026-12-17, 2 cores: 7.7 ms eager, 4.4 ms traced).
 ``torch.jit.trace`` records the ops once; ``torch.jit.freeze`` then folds the weights into the
-graph as constants, which also computes the FiLM layers' twelve identical Mish(condition) once.
+graph as constants, which also computes the FiLM layers' twelve identical activation(condition) once.
 So a traced UNet is a snapshot of the weights it was traced with. Tracing costs about 0.4 s, what
 some 130 passes save: worth it in a process that samples many motions, not in a one-off sample.
 

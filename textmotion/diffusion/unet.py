@@ -1,8 +1,8 @@
 """A 1D temporal UNet over joint trajectories [B, 14, T], conditioned by FiLM and cross-attention.
 
-After Diffusion Policy's ConditionalUnet1D: residual blocks of Conv1d-GroupNorm-Mish whose
-features are scaled and shifted (FiLM) by a vector made of the diffusion-time embedding and the
-pooled sentence embedding. Pooled MiniLM embeddings of "left" and "right" variants of a caption
+After Diffusion Policy's ConditionalUnet1D: residual blocks of Conv1d-GroupNorm-Mish (or SiLU)
+whose features are scaled and shifted (FiLM) by a vector made of the diffusion-time embedding and
+the pooled sentence embedding. Pooled MiniLM embeddings of "left" and "right" variants of a caption
 have cosine ~0.98, so the coarse levels also cross-attend to the caption's token embeddings,
 where the side and count words keep their own vectors.
 
@@ -41,25 +41,31 @@ def clock(length: torch.Tensor, frames: int, bands: int) -> torch.Tensor:
     return torch.cat([args.sin(), args.cos()], dim=1)
 
 
+# The UNet's nonlinearity. Mish is Diffusion Policy's; SiLU's forward and backward cost a fifth of
+# Mish's on a CPU (2026-12-18, 2 cores: a training step of the default widths 10-14% less,
+# eval/results/train_step.md).
+ACTIVATIONS: dict[str, type[nn.Module]] = {"mish": nn.Mish, "silu": nn.SiLU}
+
+
 def _groups(channels: int) -> int:
     return 8 if channels % 8 == 0 else 1
 
 
 class ConvBlock(nn.Sequential):
-    def __init__(self, c_in: int, c_out: int, kernel: int):
+    def __init__(self, c_in: int, c_out: int, kernel: int, act: type[nn.Module]):
         super().__init__(
-            nn.Conv1d(c_in, c_out, kernel, padding=kernel // 2), nn.GroupNorm(_groups(c_out), c_out), nn.Mish()
+            nn.Conv1d(c_in, c_out, kernel, padding=kernel // 2), nn.GroupNorm(_groups(c_out), c_out), act()
         )
 
 
 class ResBlock(nn.Module):
     """Two conv blocks; the condition scales and shifts the features between them (FiLM)."""
 
-    def __init__(self, c_in: int, c_out: int, cond_dim: int, kernel: int = 5):
+    def __init__(self, c_in: int, c_out: int, cond_dim: int, kernel: int, act: type[nn.Module]):
         super().__init__()
-        self.block1 = ConvBlock(c_in, c_out, kernel)
-        self.block2 = ConvBlock(c_out, c_out, kernel)
-        self.film = nn.Sequential(nn.Mish(), nn.Linear(cond_dim, 2 * c_out))
+        self.block1 = ConvBlock(c_in, c_out, kernel, act)
+        self.block2 = ConvBlock(c_out, c_out, kernel, act)
+        self.film = nn.Sequential(act(), nn.Linear(cond_dim, 2 * c_out))
         self.skip = nn.Conv1d(c_in, c_out, 1) if c_in != c_out else nn.Identity()
 
     def forward(self, x: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:
@@ -182,13 +188,17 @@ class MotionUNet(nn.Module):
         kernel: int = 5,
         attention_levels: int = 2,
         clock_bands: int = 8,
+        activation: str = "mish",
     ):
         super().__init__()
+        if activation not in ACTIVATIONS:
+            raise ValueError(f"activation must be one of {sorted(ACTIVATIONS)}, got {activation!r}")
+        act = ACTIVATIONS[activation]
         self.downsample = 2 ** (len(dims) - 1)
         self.clock_bands = clock_bands
-        self.time_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim * 2), nn.Mish(), nn.Linear(cond_dim * 2, cond_dim))
-        self.length_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim), nn.Mish(), nn.Linear(cond_dim, cond_dim))
-        self.text_mlp = nn.Sequential(nn.Linear(text_dim, cond_dim), nn.Mish(), nn.Linear(cond_dim, cond_dim))
+        self.time_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim * 2), act(), nn.Linear(cond_dim * 2, cond_dim))
+        self.length_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim), act(), nn.Linear(cond_dim, cond_dim))
+        self.text_mlp = nn.Sequential(nn.Linear(text_dim, cond_dim), act(), nn.Linear(cond_dim, cond_dim))
         self.cond_dim = cond_dim
         full = 2 * cond_dim
         self.down = nn.ModuleList()
@@ -199,8 +209,8 @@ class MotionUNet(nn.Module):
             self.down.append(
                 nn.ModuleList(
                     [
-                        ResBlock(c_prev, c, full, kernel),
-                        ResBlock(c, c, full, kernel),
+                        ResBlock(c_prev, c, full, kernel, act),
+                        ResBlock(c, c, full, kernel, act),
                         CrossAttention(c, text_dim) if attend else nn.Identity(),
                         nn.Conv1d(c, c, 3, stride=2, padding=1) if i < n - 1 else nn.Identity(),
                     ]
@@ -209,10 +219,10 @@ class MotionUNet(nn.Module):
             c_prev = c
         self.mid = nn.ModuleList(
             [
-                ResBlock(dims[-1], dims[-1], full, kernel),
+                ResBlock(dims[-1], dims[-1], full, kernel, act),
                 SelfAttention(dims[-1]),
                 CrossAttention(dims[-1], text_dim),
-                ResBlock(dims[-1], dims[-1], full, kernel),
+                ResBlock(dims[-1], dims[-1], full, kernel, act),
             ]
         )
         self.up = nn.ModuleList()
@@ -222,13 +232,13 @@ class MotionUNet(nn.Module):
                 nn.ModuleList(
                     [
                         nn.ConvTranspose1d(dims[i + 1], dims[i + 1], 4, stride=2, padding=1),
-                        ResBlock(dims[i + 1] + dims[i], dims[i], full, kernel),
-                        ResBlock(dims[i], dims[i], full, kernel),
+                        ResBlock(dims[i + 1] + dims[i], dims[i], full, kernel, act),
+                        ResBlock(dims[i], dims[i], full, kernel, act),
                         CrossAttention(dims[i], text_dim) if attend else nn.Identity(),
                     ]
                 )
             )
-        self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel), nn.Conv1d(dims[0], joints, 1))
+        self.final = nn.Sequential(ConvBlock(dims[0], dims[0], kernel, act), nn.Conv1d(dims[0], joints, 1))
         # (a plain list, not registered twice; walking the module tree per sample costs a millisecond)
         self.cross_layers = [m for m in self.modules() if isinstance(m, CrossAttention)]
 
