@@ -25,7 +25,7 @@ import torch
 from . import atomic
 from .dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
 from .diffusion.model import ModelConfig, MotionDiffusion, caption_counts
-from .diffusion.unet import ACTIVATIONS
+from .diffusion.unet import resolve_activation
 from .errors import TextMotionError
 from .motion import pad_motions
 from .text import TextEncoder, check_compatible, pad_tokens
@@ -91,10 +91,10 @@ class TrainConfig:
                 raise ConfigError(f"{where}: {name} = {getattr(cfg, name)!r} is out of range")
         if not cfg.model.dims or not all(isinstance(c, int) and c > 0 for c in cfg.model.dims):
             raise ConfigError(f"{where} [model]: dims must be a list of positive integers, got {list(cfg.model.dims)}")
-        if cfg.model.activation not in ACTIVATIONS:
-            raise ConfigError(
-                f"{where} [model]: activation must be one of {sorted(ACTIVATIONS)}, got {cfg.model.activation!r}"
-            )
+        try:
+            resolve_activation(cfg.model.activation)
+        except ValueError as e:
+            raise ConfigError(f"{where} [model]: {e}") from None
         return cfg
 
     @classmethod

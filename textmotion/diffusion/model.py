@@ -37,8 +37,8 @@ class ModelConfig:
     kernel: int = 5
     attention_levels: int = 2
     clock_bands: int = 8
-    # the UNet's nonlinearity (unet.ACTIVATIONS): Mish by default, as every checkpoint from before
-    # the setting; the default recipe chooses SiLU, a training step 10-14% cheaper on a CPU
+    # the UNet's nonlinearity (unet.ACTIVATIONS, where its cost is): Mish by default, as every
+    # checkpoint from before the setting; the default recipe chooses SiLU
     activation: str = "mish"
     fps: float = 25.0  # the model's own frame rate; outputs are resampled to what the user asks
     text_dim: int = 384

@@ -47,6 +47,13 @@ def clock(length: torch.Tensor, frames: int, bands: int) -> torch.Tensor:
 ACTIVATIONS: dict[str, type[nn.Module]] = {"mish": nn.Mish, "silu": nn.SiLU}
 
 
+def resolve_activation(name: str) -> type[nn.Module]:
+    """The nonlinearity ``name`` names in ``ACTIVATIONS``; any other name is a ValueError."""
+    if name not in ACTIVATIONS:
+        raise ValueError(f"activation must be one of {sorted(ACTIVATIONS)}, got {name!r}")
+    return ACTIVATIONS[name]
+
+
 def _groups(channels: int) -> int:
     return 8 if channels % 8 == 0 else 1
 
@@ -191,9 +198,7 @@ class MotionUNet(nn.Module):
         activation: str = "mish",
     ):
         super().__init__()
-        if activation not in ACTIVATIONS:
-            raise ValueError(f"activation must be one of {sorted(ACTIVATIONS)}, got {activation!r}")
-        act = ACTIVATIONS[activation]
+        act = resolve_activation(activation)
         self.downsample = 2 ** (len(dims) - 1)
         self.clock_bands = clock_bands
         self.time_mlp = nn.Sequential(nn.Linear(cond_dim, cond_dim * 2), act(), nn.Linear(cond_dim * 2, cond_dim))
