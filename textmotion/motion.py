@@ -294,6 +294,24 @@ RESAMPLE_SPEED = 0.85
 _VELOCITY_SLACK = 1e-4
 
 
+def _solve_141(rhs: np.ndarray) -> np.ndarray:
+    """x [n, J] with (x[i-1] + 4 x[i] + x[i+1]) = rhs[i] (x[-1] = x[n] = 0): the spline's
+    tridiagonal system by the Thomas algorithm, linear in n where a dense solve is cubic (a minute
+    of 100-fps capture is 6000 frames)."""
+    n = len(rhs)
+    diag = np.empty(n)  # the diagonal after elimination
+    d = np.array(rhs, dtype=np.float64)
+    diag[0] = 4.0
+    for i in range(1, n):
+        diag[i] = 4.0 - 1.0 / diag[i - 1]
+        d[i] -= d[i - 1] / diag[i - 1]
+    x = np.empty_like(d)
+    x[-1] = d[-1] / diag[-1]
+    for i in range(n - 2, -1, -1):
+        x[i] = (d[i] - x[i + 1]) / diag[i]
+    return x
+
+
 def natural_spline(q: np.ndarray, h: float) -> np.ndarray:
     """Coefficients [4, intervals, J] (highest power first, in the time since each interval's
     start) of the natural cubic spline through frames ``q`` [T, J] ``h`` seconds apart: scipy's
@@ -301,9 +319,7 @@ def natural_spline(q: np.ndarray, h: float) -> np.ndarray:
     interpolation costs."""
     curvature = np.zeros_like(q)  # second derivatives at the frames; natural: zero at the ends
     if len(q) > 2:
-        inner = len(q) - 2
-        system = 4.0 * np.eye(inner) + np.eye(inner, k=1) + np.eye(inner, k=-1)
-        curvature[1:-1] = np.linalg.solve(system, 6.0 / h**2 * (q[2:] - 2.0 * q[1:-1] + q[:-2]))
+        curvature[1:-1] = _solve_141(6.0 / h**2 * (q[2:] - 2.0 * q[1:-1] + q[:-2]))
     a, b = curvature[:-1], curvature[1:]
     return np.stack([(b - a) / (6.0 * h), a / 2.0, (q[1:] - q[:-1]) / h - h * (2.0 * a + b) / 6.0, q[:-1]])
 
