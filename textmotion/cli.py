@@ -7,9 +7,13 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .errors import TextMotionError, UnknownActionError
-from .timing import MAX_DURATION, MAX_TOTAL, MIN_DURATION
+from .timing import FPS, MAX_DURATION, MAX_TOTAL, MIN_DURATION
+
+if TYPE_CHECKING:
+    from .retarget import RetargetReport
 
 
 def _positive(text: str) -> float:
@@ -194,14 +198,9 @@ def cmd_data_check(args: argparse.Namespace) -> int:
     return 0 if report.ok(args.strict) else 1
 
 
-def _print_import(out: Path, reports: list[dict]) -> None:
+def _print_import(out: Path, reports: list[RetargetReport]) -> None:
     for r in reports:
-        clipped = {k: v["max_rad"] if isinstance(v, dict) else v for k, v in r["clipped"].items()}
-        worst = {k: round(v, 3) for k, v in clipped.items() if v > 1e-3}
-        print(
-            f"{r['file']}: {r['frames']} frames ({r['seconds']:.2f} s); clipped by the limits (max rad): "
-            + (", ".join(f"{k} {v}" for k, v in worst.items()) or "nothing")
-        )
+        print(r.summary())
     print(f"wrote {len(reports)} clips to {out} (manifest: {out / 'manifest.jsonl'})")
 
 
@@ -215,20 +214,38 @@ def cmd_import_deepmimic(args: argparse.Namespace) -> int:
     return 0
 
 
-def _joint_map(path: Path) -> dict[str, str]:
+def _name_map(path: Path, what: str) -> dict[str, str]:
+    """A JSON object of names to names (a joint map, a bone map), or one line saying what is wrong."""
     try:
         mapping = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise TextMotionError(f"{path}: cannot read the joint map: {e}") from None
+        raise TextMotionError(f"{path}: cannot read the {what}: {e}") from None
     if not isinstance(mapping, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in mapping.items()):
-        raise TextMotionError(f"{path}: a joint map is a JSON object of their joint name -> ours")
+        raise TextMotionError(f"{path}: a {what} is a JSON object of names to names")
     return mapping
+
+
+def cmd_import_bvh(args: argparse.Namespace) -> int:
+    from .mocap import import_bvh, read_captions
+
+    out, reports = import_bvh(
+        args.files,
+        args.out,
+        text=args.text,
+        captions=read_captions(args.captions) if args.captions else None,
+        bone_map=_name_map(args.bone_map, "bone map (role -> bone)") if args.bone_map else None,
+        fps=args.fps,
+        shard_size=args.shard_size,
+        mode=args.mode,
+    )
+    _print_import(out, reports)
+    return 0
 
 
 def cmd_import_csv(args: argparse.Namespace) -> int:
     from .mocap import import_csv
 
-    joint_map = _joint_map(args.joint_map) if args.joint_map else None
+    joint_map = _name_map(args.joint_map, "joint map (their joint -> ours)") if args.joint_map else None
     out, reports = import_csv(
         args.files, args.out, joint_map, args.text, fps=args.fps, shard_size=args.shard_size, mode=args.mode
     )
@@ -237,7 +254,7 @@ def cmd_import_csv(args: argparse.Namespace) -> int:
 
 
 def _data_parser(sub) -> None:
-    """The parser of `data synth`, `data check`, `data import-deepmimic`, `data import-csv`."""
+    """The parser of `data synth`, `data check` and the importers (`data import-bvh`, `-deepmimic`, `-csv`)."""
     data = sub.add_parser("data", help="make, import and check datasets").add_subparsers(
         dest="data_command", required=True, metavar="ACTION"
     )
@@ -254,10 +271,20 @@ def _data_parser(sub) -> None:
     p.add_argument("--strict", action="store_true", help="values outside the limits are errors")
     p.set_defaults(func=cmd_data_check)
 
+    p = data.add_parser("import-bvh", help="retarget BVH motion capture of any human skeleton into a dataset")
+    p.add_argument("files", type=Path, nargs="+", metavar="FILE_OR_DIR", help=".bvh files, or folders of them")
+    caption = p.add_mutually_exclusive_group()
+    caption.add_argument("--text", help="caption for every clip (default: the file name's words)")
+    caption.add_argument("--captions", type=Path, help="CSV of file,text rows: each clip's caption")
+    p.add_argument("--bone-map", type=Path, help="JSON object: role (l_thigh, l_forearm, head, ...) -> bone name")
+    p.add_argument("--fps", type=_fps, default=FPS)
+    _add_dataset_out(p)
+    p.set_defaults(func=cmd_import_bvh)
+
     p = data.add_parser("import-deepmimic", help="retarget DeepMimic motion files into a dataset")
     p.add_argument("files", type=Path, nargs="+")
     p.add_argument("--text", help="caption for every clip (default: from the file name, e.g. 'walk like a person')")
-    p.add_argument("--fps", type=_fps, default=50.0)
+    p.add_argument("--fps", type=_fps, default=FPS)
     _add_dataset_out(p)
     p.set_defaults(func=cmd_import_deepmimic)
 
@@ -265,7 +292,7 @@ def _data_parser(sub) -> None:
     p.add_argument("files", type=Path, nargs="+")
     p.add_argument("--text", required=True, help="caption for the clips")
     p.add_argument("--joint-map", type=Path, help="JSON object: their joint name -> ours")
-    p.add_argument("--fps", type=_fps, default=50.0)
+    p.add_argument("--fps", type=_fps, default=FPS)
     _add_dataset_out(p)
     p.set_defaults(func=cmd_import_csv)
 
@@ -288,7 +315,7 @@ def _script_parser(sub) -> None:
     _add_overwrite(p)
     p.add_argument("file", type=Path)
     p.add_argument("--out", type=_out_path, required=True)
-    p.add_argument("--fps", type=_fps, default=50.0)
+    p.add_argument("--fps", type=_fps, default=FPS)
     p.add_argument("--text", help="text stored with the motion")
     _add_viz(p)
     p.set_defaults(func=cmd_script)
@@ -684,7 +711,7 @@ def _sample_parser(sub) -> None:
     p.add_argument("--num-samples", type=_count, default=1)
     p.add_argument("--seed", type=_seed)
     _add_sampling(p)
-    p.add_argument("--fps", type=_fps, default=50.0)
+    p.add_argument("--fps", type=_fps, default=FPS)
     p.add_argument(
         "--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1"
     )

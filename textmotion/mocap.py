@@ -1,40 +1,30 @@
-"""Importers for users' own recordings: DeepMimic motion files and CSV with a joint-name map,
-retargeted to the 14-joint robot and written as a dataset folder.
+"""Importers for users' own recordings: DeepMimic motion files, BVH motion capture and CSV with a
+joint-name map, retargeted to the 14-joint robot (``retarget``) and written as a dataset folder.
 
 DeepMimic frames (``humanoid3d_*.txt`` in pybullet_data): duration, root position (3), root
 rotation, then chest, neck, right hip, right knee, right ankle, right shoulder, right elbow, left
-hip, left knee, left ankle, left shoulder, left elbow; spherical joints are w, x, y, z quaternions.
-Its frame is y up, x forward (the walk advances along +x), so z points to the character's right.
-
-Retargeting: a pitch is the sagittal angle (about z) of the direction the limb points to (thighs
-and arms rest pointing down, feet forward, chest and head up); a yaw is the twist about the limb's
-own long or vertical axis (swing-twist decomposition). What remains, abduction and roll, has no
-joint on the robot and is dropped. Clips that DeepMimic marks ``"Loop": "wrap"`` (the walk, the
-run) are one cycle and are repeated to at least ``MIN_LOOP_SECONDS``.
-
-| robot joint | from | sign | why |
-|---|---|---|---|
-| hip_pitch | thigh direction about z | + | rotating the leg about z (right) swings it forward |
-| knee_pitch | knee | - | DeepMimic knees are negative when bent |
-| ankle_pitch | foot direction about z | + | +z lifts the toes (dorsiflexion), as ours |
-| shoulder_pitch | arm elevation from hanging | - forward or sideways, + back | no abduction: side raises go in front |
-| shoulder_yaw | twist about the arm (y) | + left, - right | +y turns a forearm to the left: outward for the left arm |
-| elbow_pitch | elbow | + | both positive when bent |
-| waist_yaw | chest twist about y | + | +y turns the chest to the left |
-| neck_pitch | head direction about z | - | +z tilts the head back; ours tilts it down |
+hip, left knee, left ankle, left shoulder, left elbow; spherical joints are w, x, y, z quaternions,
+knees and elbows one angle about z. Its frame is y up, x forward (the walk advances along +x), so z
+points to the character's right: ``retarget.HumanPose``'s body frame as it is. Clips that
+DeepMimic marks ``"Loop": "wrap"`` (the walk, the run) are one cycle.
 """
 
 from __future__ import annotations
 
+import csv
+import io
 import json
+import re
 from pathlib import Path
 
 import numpy as np
 
+from .bvh_import import BvhError, bvh_pose, read_bvh
 from .dataset import write_clips
 from .errors import TextMotionError
-from .motion import Motion, project
-from .robot import JOINT_NAMES
+from .motion import Motion
+from .retarget import LIMBS, HumanPose, RetargetReport, project_clipped, to_motion
+from .timing import FPS
 
 # (name, number of values) in a DeepMimic frame, after the duration
 _LAYOUT = [
@@ -54,7 +44,6 @@ _LAYOUT = [
     ("l_elbow", 1),
 ]
 FRAME_SIZE = 1 + sum(n for _, n in _LAYOUT)
-MIN_LOOP_SECONDS = 4.0
 
 
 class MocapError(TextMotionError):
@@ -83,91 +72,18 @@ def read_deepmimic(path: str | Path) -> tuple[dict[str, np.ndarray], np.ndarray,
     return fields, times, data.get("Loop") == "wrap"
 
 
-def _rotations(quat_wxyz: np.ndarray):
-    from scipy.spatial.transform import Rotation
-
-    return Rotation.from_quat(quat_wxyz[:, [1, 2, 3, 0]])
-
-
-def _swing_pitch(quat_wxyz: np.ndarray, rest: np.ndarray) -> np.ndarray:
-    """Sagittal angle (about z) of a limb whose rest direction is ``rest``: the direction it
-    points to, projected on the x-y plane. Robust where Euler angles mix pitch into roll."""
-    d = _rotations(quat_wxyz).apply(rest)
-    return np.arctan2(np.cross(rest, d)[:, 2], (d[:, :2] * rest[:2]).sum(1))
-
-
-def _arm_pitch(quat_wxyz: np.ndarray) -> np.ndarray:
-    """Shoulder pitch (robot sign) that keeps the arm's elevation: the robot has no abduction, so
-    an arm raised to the side becomes one raised as high in front; one swung back stays back."""
-    d = _rotations(quat_wxyz).apply(_DOWN)
-    elevation = np.arccos(np.clip(-d[:, 1], -1.0, 1.0))
-    backward = (d[:, 0] < 0) & (np.abs(d[:, 0]) > np.abs(d[:, 2]))
-    return np.where(backward, elevation, -elevation)
-
-
-def _twist(quat_wxyz: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    """Rotation about ``axis`` (swing-twist decomposition), in radians."""
-    q = quat_wxyz / np.linalg.norm(quat_wxyz, axis=1, keepdims=True)
-    proj = q[:, 1:] @ axis
-    return 2 * np.arctan2(proj, q[:, 0])
-
-
-_DOWN = np.array([0.0, -1.0, 0.0])
-_FORWARD = np.array([1.0, 0.0, 0.0])
-_UP = np.array([0.0, 1.0, 0.0])
-
-
-def retarget_deepmimic(path: str | Path, fps: float = 50.0, text: str = "") -> tuple[Motion, dict]:
-    """The clip as a robot ``Motion`` at ``fps``, projected onto the limits, and a per-joint report
-    of how much the projection clipped (max rad and share of frames)."""
+def deepmimic_pose(path: str | Path) -> HumanPose:
+    """A DeepMimic clip as the retargeting's ``HumanPose`` (its frame is already the body frame)."""
     fields, times, loops = read_deepmimic(path)
-    q = np.zeros((len(times), len(JOINT_NAMES)))
-    col = {n: i for i, n in enumerate(JOINT_NAMES)}
-    for s in "lr":
-        q[:, col[f"{s}_hip_pitch"]] = _swing_pitch(fields[f"{s}_hip"], _DOWN)
-        q[:, col[f"{s}_knee_pitch"]] = -fields[f"{s}_knee"][:, 0]
-        q[:, col[f"{s}_ankle_pitch"]] = _swing_pitch(fields[f"{s}_ankle"], _FORWARD)
-        q[:, col[f"{s}_shoulder_pitch"]] = _arm_pitch(fields[f"{s}_shoulder"])
-        q[:, col[f"{s}_shoulder_yaw"]] = _twist(fields[f"{s}_shoulder"], _UP) * (1 if s == "l" else -1)
-        q[:, col[f"{s}_elbow_pitch"]] = fields[f"{s}_elbow"][:, 0]
-    q[:, col["waist_yaw"]] = _twist(fields["chest"], _UP)
-    q[:, col["neck_pitch"]] = -_swing_pitch(fields["neck"], _UP)
-    root_pos = fields["root_pos"]
-    if loops:  # one cycle whose last frame is its first: repeat it, carrying the root forward
-        reps = int(np.ceil(MIN_LOOP_SECONDS / times[-1]))
-        shift = root_pos[-1] - root_pos[0]
-        shift[1] = 0.0  # height does not accumulate
-        q = np.concatenate([q[:-1]] * reps + [q[-1:]])
-        root_pos = np.concatenate(
-            [root_pos[:-1] + k * shift for k in range(reps)] + [root_pos[-1:] + (reps - 1) * shift]
-        )
-        times = np.concatenate(
-            [times[:-1] + k * times[-1] for k in range(reps)] + [times[-1:] + (reps - 1) * times[-1]]
-        )
-    # the file's frames may be unevenly spaced: interpolate to an even grid first
-    native = 1.0 / float(np.median(np.diff(times)))
-    grid = np.arange(round(times[-1] * native) + 1) / native
-    even = np.stack([np.interp(grid, times, q[:, j]) for j in range(q.shape[1])], axis=1)
-    root = np.stack([np.interp(grid, times, root_pos[:, j]) for j in range(3)], axis=1)
-    meta = {
-        "source": str(Path(path).name),
-        "format": "deepmimic",
-        # root in the robot's frame (x forward, y left, z up) for walking references
-        "root_position": np.stack([root[:, 0], -root[:, 2], root[:, 1]], axis=1)[:: max(1, int(native // 10))]
-        .round(4)
-        .tolist(),
-    }
-    motion = Motion(even, native, text, meta).resample(fps)
-    projected, report = project(motion)
-    clipped = {
-        n: {
-            "max_rad": report.per_joint_max_change[n],
-            "share_frames": float((np.abs(projected.positions[:, i] - motion.positions[:, i]) > 1e-6).mean()),
-        }
-        for i, n in enumerate(JOINT_NAMES)
-    }
-    projected.metadata["clipped"] = clipped
-    return projected, clipped
+    limbs = {limb: fields[limb] for limb in LIMBS}
+    knee = {s: fields[f"{s}_knee"][:, 0] for s in "lr"}
+    elbow = {s: fields[f"{s}_elbow"][:, 0] for s in "lr"}
+    return HumanPose(limbs, knee, elbow, fields["root_pos"], fields["root_rot"], times, loops)
+
+
+def retarget_deepmimic(path: str | Path, fps: float = FPS, text: str = "") -> tuple[Motion, RetargetReport]:
+    """The clip as a robot ``Motion`` at ``fps``, projected onto the limits, and its report."""
+    return to_motion(deepmimic_pose(path), fps, text, Path(path).name, "deepmimic")
 
 
 def default_caption(path: Path) -> str:
@@ -176,21 +92,100 @@ def default_caption(path: Path) -> str:
     return f"{word} like a person"
 
 
+def caption_from_name(path: Path) -> str:
+    """'walk_fast_01.bvh' -> 'walk fast': the file name's words, without numbers."""
+    words = [w for w in re.split(r"[\s_\-.]+", path.stem.lower()) if w and not any(c.isdigit() for c in w)]
+    return " ".join(words)
+
+
+def read_captions(path: str | Path) -> dict[str, str]:
+    """A captions CSV of ``file,text`` rows (a header row naming them is allowed): file name -> text."""
+    path = Path(path)
+    try:
+        rows = list(csv.reader(io.StringIO(path.read_text(encoding="utf-8"))))
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise MocapError(f"{path}: cannot read the captions: {e}") from None
+    if rows and [c.strip().lower() for c in rows[0][:2]] == ["file", "text"]:
+        rows = rows[1:]
+    captions = {}
+    for line, row in enumerate(rows, start=1):
+        if not row:
+            continue
+        if len(row) < 2 or not row[0].strip() or not row[1].strip():
+            raise MocapError(f"{path}:{line}: a captions row is file,text")
+        captions[Path(row[0].strip()).name] = row[1].strip()
+    return captions
+
+
+def bvh_files(paths: list[str | Path]) -> list[Path]:
+    """The BVH files given, folders searched recursively (sorted)."""
+    found: list[Path] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            inside = sorted(f for f in p.rglob("*") if f.suffix.lower() == ".bvh")
+            if not inside:
+                raise MocapError(f"{p}: a folder with no .bvh file")
+            found += inside
+        elif p.is_file():
+            found.append(p)
+        else:
+            raise MocapError(f"{p}: no such file or folder")
+    return found
+
+
+def retarget_bvh(
+    path: str | Path, fps: float = FPS, text: str = "", bone_map: dict[str, str] | None = None
+) -> tuple[Motion, RetargetReport]:
+    """A BVH capture of any human skeleton (``bvh_import``) as a robot ``Motion``, and its report."""
+    try:
+        pose = bvh_pose(read_bvh(path), bone_map)
+    except BvhError as e:
+        raise BvhError(str(e) if str(e).startswith(str(path)) else f"{path}: {e}") from None
+    return to_motion(pose, fps, text, Path(path).name, "bvh")
+
+
+def _caption(path: Path, text: str | None, captions: dict[str, str] | None) -> str:
+    caption = text or (captions or {}).get(path.name) or caption_from_name(path)
+    if not caption:
+        raise MocapError(f"{path}: no caption (its name has no words): give --text or a --captions row for it")
+    return caption
+
+
+def import_bvh(
+    paths: list[str | Path],
+    out: str | Path,
+    text: str | None = None,
+    captions: dict[str, str] | None = None,
+    bone_map: dict[str, str] | None = None,
+    fps: float = FPS,
+    shard_size: int | None = None,
+    mode: str = "new",
+) -> tuple[Path, list[RetargetReport]]:
+    """BVH files (and folders of them) retargeted into a dataset. Each clip's caption is ``text``,
+    else its row in ``captions`` (file name -> text), else its file name's words."""
+    clips, reports = [], []
+    for f in bvh_files(paths):
+        caption = _caption(f, text, captions)
+        motion, report = retarget_bvh(f, fps, caption, bone_map)
+        clips.append((motion, [caption], {"source": f.name, "split": "train"}))
+        reports.append(report)
+    return write_clips(clips, out, shard_size, mode), reports
+
+
 def import_deepmimic(
     files: list[str | Path],
     out: str | Path,
     text: str | None = None,
-    fps: float = 50.0,
+    fps: float = FPS,
     shard_size: int | None = None,
     mode: str = "new",
-) -> tuple[Path, list[dict]]:
+) -> tuple[Path, list[RetargetReport]]:
     clips, reports = [], []
-    for f in files:
-        f = Path(f)
+    for f in map(Path, files):
         caption = text or default_caption(f)
-        motion, clipped = retarget_deepmimic(f, fps, caption)
+        motion, report = retarget_deepmimic(f, fps, caption)
         clips.append((motion, [caption], {"source": f.name, "split": "train"}))
-        reports.append({"file": str(f), "frames": motion.num_frames, "seconds": motion.duration, "clipped": clipped})
+        reports.append(report)
     return write_clips(clips, out, shard_size, mode), reports
 
 
@@ -199,23 +194,16 @@ def import_csv(
     out: str | Path,
     joint_map: dict[str, str] | None,
     text: str,
-    fps: float = 50.0,
+    fps: float = FPS,
     shard_size: int | None = None,
     mode: str = "new",
-) -> tuple[Path, list[dict]]:
+) -> tuple[Path, list[RetargetReport]]:
     """CSV clips (a ``time`` column, then joint columns named as in ``joint_map`` or as the robot's)."""
     clips, reports = [], []
     for f in files:
         motion = Motion.load(f, joint_map=joint_map).resample(fps)
         motion.text = text
-        projected, report = project(motion)
+        projected, clipped = project_clipped(motion)
         clips.append((projected, [text], {"source": Path(f).name, "split": "train"}))
-        reports.append(
-            {
-                "file": str(f),
-                "frames": projected.num_frames,
-                "seconds": projected.duration,
-                "clipped": report.per_joint_max_change,
-            }
-        )
+        reports.append(RetargetReport(Path(f).name, projected.num_frames, projected.duration, clipped))
     return write_clips(clips, out, shard_size, mode), reports

@@ -89,6 +89,7 @@ EFFORT_LIMIT = np.array([_TYPE_EFFORT[_joint_type(n)] for n in JOINT_NAMES], dty
 
 # Standing height of the pelvis origin with all joints at zero and the soles on the ground.
 STANDING_PELVIS_HEIGHT = 0.79
+LEG_LENGTH = 0.68  # hip to knee to ankle (the URDF's 0.34 + 0.34): the scale a capture's travel is brought to
 # Points of interest, as (link, offset in that link's frame).
 POINTS: dict[str, tuple[str, tuple[float, float, float]]] = {
     "pelvis": ("pelvis", (0.0, 0.0, 0.0)),

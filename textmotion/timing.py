@@ -2,8 +2,9 @@
 
 One action (one segment of a prompt) lasts ``MIN_DURATION`` to ``MAX_DURATION`` seconds; a prompt
 of several takes at most ``MAX_SEGMENTS`` of them and ``MAX_TOTAL`` seconds in all; motions are
-written at ``MIN_FPS`` to ``MAX_FPS`` frames per second. ``hold_last`` lengthens a motion by
-holding its last pose (a counted action in a longer clip, a segment given more time).
+written at ``MIN_FPS`` to ``MAX_FPS`` frames per second, ``FPS`` unless asked otherwise.
+``hold_last`` lengthens a motion by holding its last pose (a counted action in a longer clip, a
+segment given more time).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import numpy as np
 MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
 MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
 MIN_FPS, MAX_FPS = 1.0, 1000.0  # frame rates a motion is written at
+FPS = 50.0  # the rate of every motion written unless asked otherwise: the synthetic library's, the control loop's
 
 
 def clip_duration(seconds: float) -> float:
