@@ -1,8 +1,12 @@
-"""Fine-tune the shipped model on PyBullet's motion capture and measure what changed.
+"""Fine-tune the shipped model on real motion capture and measure what changed.
 
     python eval/finetune_mocap.py --synthetic data/synthetic [--steps 1000] [--out eval/results/finetune.md]
 
-1. imports humanoid3d_walk, _kick and _punch with new captions ("walk like a person", ...);
+1. imports the captures, each with a new caption ("walk like a person", ...): every DeepMimic clip
+   of PyBullet's that stays upright and in the sagittal plane (walk, run, jump, kick, punch; not
+   the flips, cartwheels, crawls, get-ups, rolls, spins and the turning dances), by
+   ``import-deepmimic``, and the Mixamo walk of ``tests/data/bvh`` (bvhtoolbox's example capture,
+   MIT) by ``import-bvh``. Its MocapBank sit is left out: 15.2 s, over one action's 10 s;
 2. fine-tunes the default model on them mixed with the synthetic data (``--mix``);
 3. for each new caption, compares samples of the default and the fine-tuned model with the
    imported clip: the contrastive evaluator's motion-embedding cosine, and the distance between
@@ -23,15 +27,19 @@ from textmotion import atomic, evaluator
 from textmotion.api import TextMotionModel, default_model_path
 from textmotion.dataset import load_dataset
 from textmotion.evaluation import evaluate
-from textmotion.mocap import import_deepmimic
+from textmotion.mocap import import_bvh, import_deepmimic
 from textmotion.timing import clip_duration
 from textmotion.training import TrainConfig, train
 
-CLIPS = {
+DEEPMIMIC = {
     "humanoid3d_walk": "walk like a person",
+    "humanoid3d_run": "run like a person",
+    "humanoid3d_jump": "jump like a person",
     "humanoid3d_kick": "kick like a person",
     "humanoid3d_punch": "punch like a person",
 }
+BVH = {"mixamo_walk_turn_around": "stroll about like a person"}
+CLIPS = DEEPMIMIC | BVH
 
 
 def profile(positions: np.ndarray) -> np.ndarray:
@@ -53,9 +61,12 @@ def main() -> None:
     args = p.parse_args()
 
     motions = Path(pybullet_data.getDataPath()) / "data" / "motions"
+    bvh = Path(__file__).resolve().parents[1] / "tests" / "data" / "bvh"
     mocap = args.work / "mocap"
-    for name, text in CLIPS.items():  # one dataset per clip keeps its own caption
-        import_deepmimic([motions / f"{name}.txt"], mocap / name, text=text)
+    for name, text in DEEPMIMIC.items():  # one dataset per clip keeps its own caption
+        import_deepmimic([motions / f"{name}.txt"], mocap / name, text=text, mode="overwrite")
+    for name, text in BVH.items():
+        import_bvh([bvh / f"{name}.bvh"], mocap / name, text=text, mode="overwrite")
     cfg = TrainConfig(steps=args.steps, warmup=50, lr=3e-4, checkpoint_every=args.steps)
     started = time.time()
     shares = [args.mix[0] / len(CLIPS)] * len(CLIPS) + [args.mix[1]]

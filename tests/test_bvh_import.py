@@ -106,3 +106,32 @@ def test_bad_bvh_input_is_one_line_and_exit_2(tmp_path, capsys):
     (tmp_path / "map.json").write_text('{"left_foot": "LeftPaw"}')
     assert main([*args, "--overwrite", "--bone-map", str(tmp_path / "map.json")]) == 2
     assert "unknown role 'left_foot'" in capsys.readouterr().err
+
+
+REAL = Path(__file__).parent / "data" / "bvh"  # bvhtoolbox's example captures (MIT; README there)
+
+
+def test_real_captures_of_other_skeletons(tmp_path):
+    """A Mixamo walk that turns around (fingers, eyes, 'mixamorig:' names) and a MocapBank sit
+    (LeftCollar, LeftShoulder, LeftElbow, LeftHip, LeftKnee, LeftAnkle) read as what they show."""
+    _, reports = import_bvh(sorted(REAL.glob("*.bvh")), tmp_path / "real")
+    assert check_dataset(tmp_path / "real").ok(strict=True)
+    walk, sit = (c[0] for c in load_dataset(tmp_path / "real"))
+    assert [c[1][0] for c in load_dataset(tmp_path / "real")] == [
+        "mixamo walk turn around",
+        "mocapbank sit down stand up",
+    ]
+    root = np.array(walk.metadata["root_position"])
+    assert root[:, 0].max() - root[0, 0] > 0.5  # it goes forward, then comes back
+    assert reports[0].lost["pelvis_turn"] > 0.5  # turning around: this body has no hip yaw
+    for side in "lr":  # legs in anti-phase
+        assert np.ptp(walk.joint(f"{side}_hip_pitch")) > 0.4 and walk.joint(f"{side}_knee_pitch").max() > 0.9
+    assert np.corrcoef(walk.joint("l_hip_pitch"), walk.joint("r_hip_pitch"))[0, 1] < 0
+    seated = slice(int(6 * sit.fps), int(10 * sit.fps))
+    for side in "lr":
+        assert (
+            sit.joint(f"{side}_hip_pitch")[seated].mean() > 1.0 and sit.joint(f"{side}_knee_pitch")[seated].mean() > 1.5
+        )
+        assert sit.joint(f"{side}_knee_pitch")[:10].max() < 0.4  # standing at the start (knees at 0.33)
+    root = np.array(sit.metadata["root_position"])
+    assert root[:, 2].max() - root[:, 2].min() > 0.2  # the pelvis goes down and up again

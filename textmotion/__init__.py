@@ -22,6 +22,13 @@ __all__ = [
 
 
 def __getattr__(name: str):
+    if name == "__version__":  # read from the installed package's metadata, on first use
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            return version("textmotion")
+        except PackageNotFoundError:
+            return "unknown"
     if name in ("generate", "interpret", "load_model", "default_model"):
         from . import api
 

@@ -460,6 +460,36 @@ def _view_parser(sub) -> None:
     p.set_defaults(func=cmd_view)
 
 
+def cmd_serve(args: argparse.Namespace) -> int:
+    try:
+        from .server import serve
+    except ImportError:
+        raise TextMotionError("the server needs fastapi and uvicorn: pip install 'textmotion[serve]'") from None
+    if args.host not in ("127.0.0.1", "localhost", "::1"):
+        print(f"warning: serving on {args.host}: any machine that reaches it can use the model", file=sys.stderr)
+    limits = {k: v for k, v in (("max_body_bytes", args.max_body), ("queue_timeout_s", args.queue_timeout)) if v}
+    serve(args.model, args.host, args.port, **limits)
+    return 0
+
+
+def _port(text: str) -> int:
+    value = _count(text)
+    if value > 65535:
+        raise argparse.ArgumentTypeError(f"a port is 1 to 65535, got {text}")
+    return value
+
+
+def _serve_parser(sub) -> None:
+    """The parser of `serve` (its limits' defaults are the server's: ``server.MAX_BODY_BYTES``, ...)."""
+    p = sub.add_parser("serve", help="a local HTTP server: POST /generate, POST /explain, GET /health")
+    p.add_argument("--host", default="127.0.0.1", help="address to bind (default: this machine only)")
+    p.add_argument("--port", type=_port, default=8000)
+    p.add_argument("--model", help="run folder or checkpoint (default: the shipped model)")
+    p.add_argument("--max-body", type=_count, help="largest request body, bytes (default 65536)")
+    p.add_argument("--queue-timeout", type=_positive, help="seconds a request may wait, then 503 (default 30)")
+    p.set_defaults(func=cmd_serve)
+
+
 def _reference(path: Path | None):
     from .motion import Motion
 
@@ -950,15 +980,6 @@ def _after_motion(args: argparse.Namespace, motions: list, validation: list | No
             print(f"wrote recording {args.rerun}")
 
 
-def _version() -> str:
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("textmotion")
-    except PackageNotFoundError:
-        return "unknown"
-
-
 def _add_overwrite(p: argparse.ArgumentParser) -> None:
     p.add_argument("--overwrite", action="store_true", help="replace output files that already exist")
 
@@ -1037,7 +1058,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Offline text-to-motion for a 14-joint humanoid.",
         epilog="exit codes: 0 done, 1 a --strict check failed, 2 bad input, 3 a refused prompt",
     )
-    parser.add_argument("--version", action="version", version=f"textmotion {_version()}")
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"textmotion {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
     _data_parser(sub)
     _sample_parser(sub)
@@ -1052,6 +1075,7 @@ def build_parser() -> argparse.ArgumentParser:
     _script_parser(sub)
     _view_parser(sub)
     _plot_parser(sub)
+    _serve_parser(sub)
     return parser
 
 

@@ -115,19 +115,18 @@ class Motion:
         elif suffix == ".csv":
             atomic.write_text(path, self._to_csv())
         else:
-            atomic.write_text(
-                path,
-                json.dumps(
-                    {
-                        "fps": self.fps,
-                        "text": self.text,
-                        "joint_names": list(JOINT_NAMES),
-                        "metadata": self.metadata,
-                        "positions": self.positions.tolist(),
-                    }
-                ),
-            )
+            atomic.write_text(path, json.dumps(self.to_dict()))
         return path
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``.json`` file's object: fps, text, joint_names, metadata and positions ([T][14] rad)."""
+        return {
+            "fps": self.fps,
+            "text": self.text,
+            "joint_names": list(JOINT_NAMES),
+            "metadata": self.metadata,
+            "positions": self.positions.tolist(),
+        }
 
     def _to_csv(self) -> str:
         out = io.StringIO()
