@@ -13,7 +13,6 @@ by one numpy read of the MOTION block.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 import tempfile
@@ -100,7 +99,7 @@ def main() -> None:
         f"| bvhio `readAsBvh` with keyframes (parse only) | {bvhio_s:.3f} | {args.seconds / bvhio_s:.0f}x |",
     ]
     atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_text(args.out.with_suffix(".json"), json.dumps(result, indent=2) + "\n")
+    atomic.write_json(args.out.with_suffix(".json"), result)
     print("\n".join(lines))
 
 

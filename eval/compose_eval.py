@@ -313,7 +313,7 @@ def main() -> None:
     }
     print(json.dumps(report["summary"]))
     atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_text(args.out.with_suffix(".json"), json.dumps(report, indent=1))
+    atomic.write_json(args.out.with_suffix(".json"), report, indent=1)
     print(f"wrote {args.out}")
 
 

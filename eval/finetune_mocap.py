@@ -17,7 +17,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from pathlib import Path
 
@@ -71,7 +70,12 @@ def main() -> None:
     started = time.time()
     shares = [args.mix[0] / len(CLIPS)] * len(CLIPS) + [args.mix[1]]
     run = train(
-        [mocap / n for n in CLIPS] + [args.synthetic], args.work / "run", cfg, init=default_model_path(), mix=shares
+        [mocap / n for n in CLIPS] + [args.synthetic],
+        args.work / "run",
+        cfg,
+        init=default_model_path(),
+        mix=shares,
+        overwrite=True,
     )
     train_s = time.time() - started
 
@@ -135,11 +139,9 @@ def main() -> None:
             f"{100 * q['count_accuracy']:.1f}% | {q['fid']:.3f} |"
         )
     atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_text(
+    atomic.write_json(
         args.out.with_suffix(".json"),
-        json.dumps(
-            {"rows": rows, "quality": quality, "train_s": train_s, "steps": args.steps, "mix": list(args.mix)}, indent=2
-        ),
+        {"rows": rows, "quality": quality, "train_s": train_s, "steps": args.steps, "mix": list(args.mix)},
     )
     print(f"wrote {args.out}")
 

@@ -10,7 +10,6 @@ issue, read one by one. Writes a Markdown table and the JSON beside it.
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
@@ -69,7 +68,7 @@ def main() -> None:
     lines += [f"| {k} | {100 * v:.0f}% |" for k, v in result["per_kind"].items()]
     lines += ["", "Everyday prompts:", ""] + [f"- {e['line']}" for e in everyday]
     atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_text(args.out.with_suffix(".json"), json.dumps({"heldout": result, "everyday": everyday}, indent=1))
+    atomic.write_json(args.out.with_suffix(".json"), {"heldout": result, "everyday": everyday}, indent=1)
     print("\n".join(lines))
 
 

@@ -11,7 +11,6 @@ standing-replay frames whose centre of pressure is at the support's edge, and fo
 from __future__ import annotations
 
 import argparse
-import json
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -119,7 +118,7 @@ def main() -> None:
     ]
     report["infeasible"] = INFEASIBLE
     atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_text(args.out.with_suffix(".json"), json.dumps(report, indent=1))
+    atomic.write_json(args.out.with_suffix(".json"), report, indent=1)
     print(f"wrote {args.out}")
 
 

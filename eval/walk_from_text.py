@@ -9,7 +9,6 @@ policy on it for 20 s (one episode each, no randomisation).
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
@@ -41,7 +40,7 @@ def main() -> None:
         "mean_speed_mps": float(np.mean([r.get("mean_speed_mps", 0.0) for r in runs])),
         "runs": runs,
     }
-    atomic.write_text(args.out, json.dumps(summary, indent=2))
+    atomic.write_json(args.out, summary)
     print(
         f"{100 * summary['without_fall']:.0f}% of {args.samples} sampled walks executed without a fall; "
         f"wrote {args.out}"

@@ -66,6 +66,7 @@ CASES = [
     "sample wave --duration 12",
     "sample 'wave, then nod' --durations 3",
     "train --data ds --out afile",
+    "train --data ds --out adir --resume",
     "train --data ds --out r1 --config bad.toml",
     "train --data ds --out r1 --config unknown.toml",
     "train --data ds --out r1 --config type.toml",
@@ -152,3 +153,18 @@ def test_recipes_are_read_strictly(tmp_path):
         (tmp_path / "r.toml").write_text(text)
         with pytest.raises(ConfigError, match=word):
             TrainConfig.from_toml(tmp_path / "r.toml")
+
+
+def test_a_trained_run_is_not_replaced_without_overwrite(tmp_path, capsys):
+    from textmotion.cli import main
+
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "model.safetensors").write_bytes(b"the user's model")
+    for extra in ([], ["--init", "default", "--heads-only"]):
+        assert main(["train", "--data", str(tmp_path), "--out", str(run), *extra]) == 2  # refused before any work
+        err = capsys.readouterr().err
+        assert "already holds a trained run" in err and "--overwrite replaces it" in err
+    assert (run / "model.safetensors").read_bytes() == b"the user's model"
+    assert main(["train", "--data", str(tmp_path), "--out", str(tmp_path / "none"), "--resume"]) == 2
+    assert "holds no run to resume" in capsys.readouterr().err

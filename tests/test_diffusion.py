@@ -18,6 +18,12 @@ from textmotion.training import TrainConfig, embed_captions, fit_duration_head, 
 TINY = Path(__file__).parent.parent / "train" / "tiny.toml"
 
 
+def test_the_api_names_every_sampler():
+    from textmotion.defaults import DEFAULT_SAMPLER, SAMPLER_NAMES
+
+    assert sorted(SAMPLER_NAMES) == sorted(SAMPLERS) and DEFAULT_SAMPLER in SAMPLERS
+
+
 @pytest.mark.parametrize("name", sorted(SAMPLERS))
 @pytest.mark.parametrize("steps, tolerance", [(200, 0.02), (20, 0.12)])
 def test_samplers_recover_a_gaussian_with_the_exact_denoiser(name, steps, tolerance):

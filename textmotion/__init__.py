@@ -1,12 +1,19 @@
 """textmotion: turn a sentence into a whole-body motion for a 14-joint humanoid, offline.
 
-``textmotion.generate("wave goodbye")`` returns a list of :class:`Motion`. Heavy parts (torch,
-the text encoder) load on first use, so ``import textmotion`` stays fast.
+``textmotion.generate("wave goodbye")`` returns a list of :class:`Motion`. Everything but the
+errors loads on first use (numpy with ``Motion``, torch and the text encoder with ``generate``), so
+``import textmotion`` and the CLI's ``--version`` and ``--help`` stay fast.
 """
 
+from typing import TYPE_CHECKING
+
 from .errors import TextMotionError, UnknownActionError
-from .motion import Motion, project
-from .robot import JOINT_NAMES
+
+__version__ = "0.1.0"  # the one place it is written: pyproject.toml reads it (tool.setuptools.dynamic)
+
+if TYPE_CHECKING:
+    from .motion import Motion, project
+    from .robot import JOINT_NAMES
 
 __all__ = [
     "JOINT_NAMES",
@@ -22,15 +29,16 @@ __all__ = [
 
 
 def __getattr__(name: str):
-    if name == "__version__":  # read from the installed package's metadata, on first use
-        from importlib.metadata import PackageNotFoundError, version
-
-        try:
-            return version("textmotion")
-        except PackageNotFoundError:
-            return "unknown"
     if name in ("generate", "interpret", "load_model", "default_model"):
         from . import api
 
         return getattr(api, name)
+    if name in ("Motion", "project"):
+        from . import motion
+
+        return getattr(motion, name)
+    if name == "JOINT_NAMES":
+        from .robot import JOINT_NAMES
+
+        return JOINT_NAMES
     raise AttributeError(f"module 'textmotion' has no attribute {name!r}")

@@ -14,28 +14,17 @@ from typing import Any
 import numpy as np
 
 from .choice import found, verdict
+from .defaults import (
+    DEFAULT_CANDIDATES,
+    DEFAULT_GUIDANCE,
+    DEFAULT_SAMPLER,
+    DEFAULT_STEPS,
+    TRACK_GUIDANCE,
+)
 from .errors import TextMotionError
 from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
-# DPM-Solver++ steps. Fewer cost less and scored the same at the default settings (2026-12-17, 215
-# held-out captions: 94.4% at 4, 5 and 6 steps, 93.5% at 8), but their first draws are worse
-# (344 captions: 81.1% at 4, 83.1% at 5, 84.0% at 6, 85.5% at 8) and at 5 steps five throws came
-# out right in 45% of the compose evaluation's draws against 100%. Without guidance a step is one
-# UNet pass (guidance 1.5 gained nothing; simultaneous tracks use TRACK_GUIDANCE).
-DEFAULT_STEPS = 8
-DEFAULT_GUIDANCE = 1.0
-DEFAULT_SAMPLER = "dpmpp"
-# At most this many draws per motion asked for: one first, and where it fails the rule checks of
-# what the words asked (``choice``), the rest in one batch, keeping the first that passes.
-DEFAULT_CANDIDATES = 8
-# Simultaneous tracks ("walk while waving") are each sampled with this classifier-free guidance
-# unless one is given: for the previous model, on the 22 simultaneous prompts of
-# eval/compose_eval.py (4 samples each, one draw), 45% of tracks were right at guidance 1, 64% at
-# 3, 66% at 4, 56% at 5; for this one, on 12 other prompts (2 samples each), 13 of 24 motions
-# passed at the default settings at guidance 3 and at 5 alike. Both before the lead track read
-# its own chain (``MotionDiffusion._x0``), which was not re-tuned.
-TRACK_GUIDANCE = 3.0
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 # A clip this many times the predicted length of a counted action is longer than the action
 # itself: 95% of the training clips whose words name a count last at most 1.17x the shipped

@@ -3,12 +3,15 @@ never leaves a half-written file behind (write to a temporary file beside it, th
 
 from __future__ import annotations
 
+import json
+import math
 import os
 import re
 import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 
 @contextmanager
@@ -32,6 +35,27 @@ def atomic_path(path: str | os.PathLike, suffix: str | None = None) -> Iterator[
 def write_text(path: str | os.PathLike, text: str) -> None:
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
+
+
+def strict(obj: Any) -> Any:
+    """``obj`` with every NaN or infinite float as None: JSON has no such numbers, and a bare
+    ``NaN`` in a file is not JSON for any reader but Python's."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: strict(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [strict(v) for v in obj]
+    return obj
+
+
+def to_json(obj: Any, indent: int | None = None) -> str:
+    """Strict JSON text (``strict``): what checkpoints, reports and results are written as."""
+    return json.dumps(strict(obj), indent=indent, allow_nan=False)
+
+
+def write_json(path: str | os.PathLike, obj: Any, indent: int | None = 2) -> None:
+    write_text(path, to_json(obj, indent) + "\n")
 
 
 def write_with(path: str | os.PathLike, writer: Callable[[Path], object]) -> None:

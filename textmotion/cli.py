@@ -568,9 +568,7 @@ def cmd_walk_eval(args: argparse.Namespace) -> int:
     )
     _print_walk(result)
     if args.json:
-        import json
-
-        atomic.write_text(args.json, json.dumps(result, indent=2))
+        atomic.write_json(args.json, result)
         print(f"wrote {args.json}")
     return 0
 
@@ -909,7 +907,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     if args.heads_only:
         if init is None:
             raise TextMotionError("--heads-only fits the heads of a trained model: give it with --init")
-        out = refit_heads(init, args.data, args.out, args.text_encoder)
+        out = refit_heads(init, args.data, args.out, args.text_encoder, overwrite=args.overwrite)
     else:
         if args.config:
             config = TrainConfig.from_toml(args.config)
@@ -932,6 +930,7 @@ def cmd_train(args: argparse.Namespace) -> int:
             text_encoder=args.text_encoder,
             device=args.device,
             mix=args.mix,
+            overwrite=args.overwrite,
         )
     print(f"model written to {out / 'model.safetensors'} (config: {out / 'config.json'})")
     return 0
@@ -950,7 +949,9 @@ def _train_parser(sub) -> None:
     )
     p.add_argument("--out", type=_folder_out, required=True, help="run folder, e.g. runs/NAME")
     p.add_argument("--config", type=Path, help="a train/<name>.toml recipe")
-    p.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
+    run = p.add_mutually_exclusive_group()
+    run.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
+    run.add_argument("--overwrite", action="store_true", help="replace the run already in --out")
     p.add_argument("--init", help="start from a model: 'default' (the shipped one) or a checkpoint path")
     p.add_argument(
         "--heads-only",
@@ -1028,8 +1029,14 @@ def _add_shard_size(p: argparse.ArgumentParser) -> None:
 
 def _add_sampling(p: argparse.ArgumentParser) -> None:
     """The options of every command that samples the diffusion model."""
-    from .api import DEFAULT_CANDIDATES, DEFAULT_GUIDANCE, DEFAULT_SAMPLER, DEFAULT_STEPS, TRACK_GUIDANCE
-    from .diffusion.schedule import SAMPLERS
+    from .defaults import (
+        DEFAULT_CANDIDATES,
+        DEFAULT_GUIDANCE,
+        DEFAULT_SAMPLER,
+        DEFAULT_STEPS,
+        SAMPLER_NAMES,
+        TRACK_GUIDANCE,
+    )
 
     p.add_argument(
         "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
@@ -1041,7 +1048,7 @@ def _add_sampling(p: argparse.ArgumentParser) -> None:
         help=f"classifier-free guidance scale (default {DEFAULT_GUIDANCE:g}: none; "
         f"{TRACK_GUIDANCE:g} for actions at the same time)",
     )
-    p.add_argument("--sampler", choices=sorted(SAMPLERS), default=DEFAULT_SAMPLER)
+    p.add_argument("--sampler", choices=SAMPLER_NAMES, default=DEFAULT_SAMPLER)
     p.add_argument(
         "--candidates",
         type=_count,

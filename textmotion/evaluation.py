@@ -10,7 +10,6 @@
 
 from __future__ import annotations
 
-import json
 from collections import defaultdict
 from pathlib import Path
 
@@ -176,7 +175,7 @@ def evaluate(
         }
     result = {"summary": summary, "kinds": kinds, "rows": rows}
     out.mkdir(parents=True, exist_ok=True)
-    atomic.write_text(out / "results.json", json.dumps(result, indent=2))
+    atomic.write_json(out / "results.json", result)
     atomic.write_text(out / "results.md", to_markdown(result))
     return result
 

@@ -9,7 +9,10 @@ segment given more time).
 
 from __future__ import annotations
 
-import numpy as np
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the CLI reads these limits while it builds its options: no numpy at import
+    import numpy as np
 
 MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
 MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
@@ -19,10 +22,12 @@ FPS = 50.0  # the rate of every motion written unless asked otherwise: the synth
 
 def clip_duration(seconds: float) -> float:
     """``seconds`` brought into the range of one action (``MIN_DURATION`` to ``MAX_DURATION``)."""
-    return float(np.clip(seconds, MIN_DURATION, MAX_DURATION))
+    return float(min(max(seconds, MIN_DURATION), MAX_DURATION))
 
 
 def hold_last(raw: np.ndarray, frames: int) -> np.ndarray:
     """``raw`` ([..., T, J]) lengthened to ``frames`` by holding its last pose."""
+    import numpy as np
+
     tail = np.repeat(raw[..., -1:, :], frames - raw.shape[-2], axis=-2)
     return np.concatenate([raw, tail], axis=-2)

@@ -357,8 +357,8 @@ def _save_state(
     meta = {
         "step": str(step),
         "rng": json.dumps(rng.bit_generator.state),
-        "train_config": json.dumps(asdict(cfg)),
-        "extra": json.dumps(extra),
+        "train_config": atomic.to_json(asdict(cfg)),
+        "extra": atomic.to_json(extra),
     }
     atomic.write_with(path, lambda tmp: save_file(tensors, str(tmp), metadata=meta))
 
@@ -393,15 +393,19 @@ def train(
     device: str | None = None,
     progress: bool = True,
     mix: list[float] | None = None,
+    overwrite: bool = False,
 ) -> Path:
     """Train (or fine-tune from ``init``) on one or more datasets; returns the run folder.
     ``mix`` (one share per dataset, default: by clip count) sets how often each dataset is drawn:
-    a handful of motion-capture clips beside 18 000 synthetic ones would otherwise hardly be seen."""
+    a handful of motion-capture clips beside 18 000 synthetic ones would otherwise hardly be seen.
+    A folder that holds a run is continued with ``resume`` or replaced with ``overwrite``, never
+    replaced by default (``check_run_folder``)."""
     import torch.distributed as dist
 
     cfg = replace(config) if config else TrainConfig()  # the caller's config stays as it was
     cfg.model = replace(cfg.model)
     out = Path(out)
+    check_run_folder(out, resume, overwrite)
     rank, world = _distributed()
     dev = _device(device)
     torch.manual_seed(cfg.seed)  # the same initial weights on every rank
@@ -456,12 +460,24 @@ def train(
     return out
 
 
+def check_run_folder(out: Path, resume: bool = False, overwrite: bool = False) -> None:
+    """Raise ``ConfigError`` where training into ``out`` would lose a run (it holds one, and
+    neither ``resume`` nor ``overwrite`` says what to do with it) or would not do what was asked
+    (``resume`` with no run to resume)."""
+    state, weights = out / "train_state.safetensors", out / "model.safetensors"
+    if resume and not state.exists():
+        raise ConfigError(f"--resume: {out} holds no run to resume (no {state.name}); leave out --resume to start one")
+    if not resume and not overwrite and (state.exists() or weights.exists()):
+        raise ConfigError(f"{out} already holds a trained run: --resume continues it, --overwrite replaces it")
+
+
 def refit_heads(
     model_path: str | Path,
     data: str | Path | list[str | Path],
     out: str | Path,
     text_encoder: str | Path | None = None,
     progress: bool = True,
+    overwrite: bool = False,
 ) -> Path:
     """The checkpoint at ``model_path`` with its heads fitted again on ``data`` (``fit_duration_head``,
     ``fit_counted_head``), its duration head reading the count and the kind where the model is
@@ -469,7 +485,8 @@ def refit_heads(
     weights are kept bit for bit. A model that reads the understanding's kind probabilities takes
     its recipe's classifier as it is now (``TrainConfig.understanding``: a refitted one reads
     phrasings better). ``progress`` prints the heads' figures, as ``train`` does. Returns the run
-    folder."""
+    folder; one that holds a run is replaced only with ``overwrite``."""
+    check_run_folder(Path(out), overwrite=overwrite)
     loaded, saved = MotionDiffusion.load(model_path)
     encoder = TextEncoder(text_encoder)
     check_compatible(saved["encoder"], encoder.info)

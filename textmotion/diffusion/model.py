@@ -434,9 +434,9 @@ class MotionDiffusion(nn.Module):
         # the JSON config travels inside the weights file too, so a lone .safetensors is usable
         atomic.write_with(
             folder / "model.safetensors",
-            lambda tmp: save_file(state, str(tmp), metadata={"config": json.dumps(config)}),
+            lambda tmp: save_file(state, str(tmp), metadata={"config": atomic.to_json(config)}),
         )
-        atomic.write_text(folder / "config.json", json.dumps(config, indent=2))
+        atomic.write_json(folder / "config.json", config)
         return folder / "model.safetensors"
 
     @classmethod

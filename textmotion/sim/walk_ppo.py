@@ -237,7 +237,7 @@ def save_policy(model, venv, out: Path, info: dict) -> None:
         "epsilon": venv.epsilon,
         "info": info,
     }
-    atomic.write_text(out / "vecnormalize.json", json.dumps(stats))
+    atomic.write_json(out / "vecnormalize.json", stats, indent=None)
 
 
 @dataclass
