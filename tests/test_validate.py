@@ -117,3 +117,22 @@ def test_sitting_down_and_standing_up_pass_with_a_seat(kind):
         standing = report.check("standing")
         assert report.stance == "seated" and standing.details["seat"]["top_m"] > 0.2
         assert report.passed, standing.summary
+
+
+def test_the_screen_passes_a_still_upper_body_motion_without_the_replay(monkeypatch):
+    """A wave on still legs stands well inside its support: no PyBullet replay is run for it. A
+    squat moves the legs, a bow's trunk takes the weight forward: both go to the replay."""
+    from textmotion.sim import validate as v
+    from textmotion.stance import stance
+
+    replayed = []
+    monkeypatch.setattr(v, "check_standing", lambda m, st=None: replayed.append(m.text) or pytest.fail("replayed"))
+    wave = sample_clip(np.random.default_rng(0), "wave").motion
+    assert v.support_margin(wave, stance(wave)) >= v.SCREEN_MARGIN_M
+    assert standing_failures(wave) == [] and not replayed
+    squat = sample_clip(np.random.default_rng(0), "squat").motion
+    assert v.support_margin(squat, stance(squat)) is None  # the legs fold: the screen does not judge it
+    q = np.zeros((100, 14), np.float32)
+    q[:, JOINT_INDEX["l_ankle_pitch"]] = q[:, JOINT_INDEX["r_ankle_pitch"]] = np.linspace(0, -0.2, 100)
+    leaning = Motion(q, 50.0, "lean back on still legs")  # the body tips back over the heels
+    assert v.support_margin(leaning, stance(leaning)) < v.SCREEN_MARGIN_M

@@ -362,8 +362,10 @@ class TextMotionModel:
         ``UnknownActionError`` unless ``allow_unknown``. Each motion (each segment of a sequence)
         is the first of ``candidates`` draws that passes the rule checks of what its words ask
         (``choice``) and, for one action with ``physics``, stays up in the validator's standing
-        replay where it stands or sits (``sim.validate.standing_failures``, about 0.5 s a draw on
-        2 CPU cores; not for the kinds this body cannot do, ``INFEASIBLE``);
+        check where it stands or sits (``sim.validate.standing_failures``: a draw on still legs
+        well inside its support passes by the centre of mass and zero-moment point, any other is
+        replayed in PyBullet, about 0.5 s on 2 CPU cores; not for the kinds this body cannot do,
+        ``INFEASIBLE``);
         ``metadata["checks"]`` lists what the kept one fails, if any."""
         segments = self.segments(text)
         readings = self.interpreter.read(segments) if allow_unknown else self.interpreter.check(segments)

@@ -22,7 +22,6 @@ the motion's own frame rate. Thresholds are in ``THRESHOLDS``.
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -76,6 +75,15 @@ INFEASIBLE = {
     **dict.fromkeys(("tiptoe", "jump"), "on the toes the rigid sole's support is a line"),
 }
 REPLAY_FAILED = "standing replay: "  # how a failure of the replay starts, among a draw's failures
+GRAVITY = 9.81
+# m: a motion on both feet whose centre of mass and zero-moment point stay this far inside the
+# support passes the standing check without the replay (``standing_failures``)
+SCREEN_MARGIN_M = 0.03
+SCREEN_SMOOTHING_S = 0.05  # s: the Gaussian over the centre of mass before its acceleration is taken
+# rad: legs that move more than this (a squat, touching the toes) swing the trunk's momentum past
+# what the screen's cart-table model sees: such draws go to the replay whatever their margin
+SCREEN_LEG_RANGE_RAD = 0.3
+_LEG_JOINTS = [i for i, n in enumerate(JOINT_NAMES) if n.split("_", 1)[1] in ("hip_pitch", "knee_pitch", "ankle_pitch")]
 
 
 @dataclass
@@ -476,14 +484,60 @@ def _edge_distance(point: np.ndarray, polygon: np.ndarray) -> float:
     return float(np.linalg.norm(a + t[:, None] * edge - point, axis=1).min())
 
 
+def _smooth(x: np.ndarray, sigma_frames: float) -> np.ndarray:
+    """``x`` [T, D] under a Gaussian of ``sigma_frames``, its ends held (as scipy's mode "nearest")."""
+    radius = max(1, int(np.ceil(3 * sigma_frames)))
+    kernel = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma_frames) ** 2)
+    kernel /= kernel.sum()
+    padded = np.concatenate([np.repeat(x[:1], radius, 0), x, np.repeat(x[-1:], radius, 0)])
+    return np.stack([np.convolve(padded[:, d], kernel, mode="valid") for d in range(x.shape[1])], axis=1)
+
+
+def support_margin(motion: Motion, st: Stance) -> float | None:
+    """How far inside the support (m, negative: outside) the centre of mass and the zero-moment
+    point stay over the whole motion, for a motion that stands on both feet throughout with its
+    legs nearly still (each leg joint within ``SCREEN_LEG_RANGE_RAD``); None for any other. The ZMP
+    is the cart-table model's, from the grounded centre of mass smoothed over
+    ``SCREEN_SMOOTHING_S``: ``com - z / g * com''``, which leaves out the angular momentum of the
+    limbs (draws that swing the arms fast fail the replay with the ZMP up to 2 cm inside: hence
+    the margin; eval/results/standing_screen.md)."""
+    if st.kind != "standing" or not st.contact.all() or len(st.com) < 3:
+        return None
+    if np.ptp(motion.positions[:, _LEG_JOINTS], axis=0).max() > SCREEN_LEG_RANGE_RAD:
+        return None
+    fps = motion.fps
+    # the motors track the motion through their own dynamics: its frame-to-frame jitter, which a
+    # second difference turns into metres of ZMP, is not what the body feels
+    com = _smooth(st.com, SCREEN_SMOOTHING_S * fps)
+    acc = np.zeros_like(com[:, :2])
+    acc[1:-1] = com[2:, :2] - 2 * com[1:-1, :2] + com[:-2, :2]
+    zmp = com[:, :2] - com[:, 2:3] / GRAVITY * acc * fps**2
+    edges = []
+    for p in (st.com[:, :2], zmp):
+        edges += [p[:, 0] - st.support_x[:, 0], st.support_x[:, 1] - p[:, 0]]
+        edges += [p[:, 1] - st.support_y[:, 0], st.support_y[:, 1] - p[:, 1]]
+    return float(np.min(edges))
+
+
 def standing_failures(motion: Motion) -> list[str]:
     """What the standing replay finds wrong with ``motion``, in a line (none where it passes), for
     choosing among draws. Locomotion is not replayed (a gait's business, as in ``validate``); a
     draw of a two-footed kind that lifts a foot fails as ``validate`` fails it (the caller leaves
-    out the kinds no draw of which could pass, ``INFEASIBLE``)."""
+    out the kinds no draw of which could pass, ``INFEASIBLE``). A motion whose centre of mass and
+    zero-moment point stay ``SCREEN_MARGIN_M`` inside the feet's support on both feet throughout,
+    its legs nearly still, passes without the replay (``support_margin``; its verdicts against the replay's:
+    ``eval/results/standing_screen.md``)."""
     st = stance(motion)
     if st.kind == "locomotion":
         return []
+    margin = support_margin(motion, st)
+    if margin is not None and margin >= SCREEN_MARGIN_M:
+        return []
+    return replay_failures(motion, st)
+
+
+def replay_failures(motion: Motion, st: Stance) -> list[str]:
+    """What the standing replay (``check_standing``) finds wrong, in a line; none where it passes."""
     r = check_standing(motion, st)
     if r.passed:
         return []
@@ -549,4 +603,4 @@ def write_json(reports: list[ValidationReport], path: str | Path) -> None:
     from .. import atomic
 
     data = reports[0].to_dict() if len(reports) == 1 else {"motions": [r.to_dict() for r in reports]}
-    atomic.write_text(path, json.dumps(data, indent=2))
+    atomic.write_json(path, data)
