@@ -98,9 +98,7 @@ def main() -> None:
         f"| `read_bvh`: parse and Euler angles to rotations | {read_s:.3f} | {args.seconds / read_s:.0f}x |",
         f"| bvhio `readAsBvh` with keyframes (parse only) | {bvhio_s:.3f} | {args.seconds / bvhio_s:.0f}x |",
     ]
-    atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_json(args.out.with_suffix(".json"), result)
-    print("\n".join(lines))
+    atomic.write_results(args.out, lines, result)
 
 
 if __name__ == "__main__":

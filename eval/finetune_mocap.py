@@ -138,12 +138,11 @@ def main() -> None:
             f"| {label} | {100 * q['semantic_accuracy']:.1f}% | {100 * q['side_error_rate']:.1f}% | "
             f"{100 * q['count_accuracy']:.1f}% | {q['fid']:.3f} |"
         )
-    atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_json(
-        args.out.with_suffix(".json"),
+    atomic.write_results(
+        args.out,
+        lines,
         {"rows": rows, "quality": quality, "train_s": train_s, "steps": args.steps, "mix": list(args.mix)},
     )
-    print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":

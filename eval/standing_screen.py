@@ -120,9 +120,7 @@ def main() -> None:
         "The smallest margins among the draws the replay passes: "
         + ", ".join(f"{r['margin_m']:.3f}" for r in near if r["replay_pass"])[:200],
     ]
-    atomic.write_text(args.out, "\n".join(lines) + "\n")
-    atomic.write_json(args.out.with_suffix(".json"), {"summary": summary, "rows": rows})
-    print("\n".join(lines))
+    atomic.write_results(args.out, lines, {"summary": summary, "rows": rows})
 
 
 if __name__ == "__main__":

@@ -58,6 +58,15 @@ def write_json(path: str | os.PathLike, obj: Any, indent: int | None = 2) -> Non
     write_text(path, to_json(obj, indent) + "\n")
 
 
+def write_results(path: str | os.PathLike, lines: list[str], data: Any) -> None:
+    """A results pair, as the scripts in ``eval/`` write them: the Markdown ``lines`` at ``path``,
+    ``data`` as JSON beside it (the same name, ``.json``), and the lines printed."""
+    path = Path(path)
+    write_text(path, "\n".join(lines) + "\n")
+    write_json(path.with_suffix(".json"), data)
+    print("\n".join(lines))
+
+
 def write_with(path: str | os.PathLike, writer: Callable[[Path], object]) -> None:
     """Call ``writer(tmp_path)`` and move the result into place atomically."""
     with atomic_path(path) as tmp:
