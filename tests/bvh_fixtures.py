@@ -78,6 +78,21 @@ class Layout:
     arm: float
 
 
+RIGIFY = {
+    "hips": "spine", "head": "spine.006", "left": "L", "right": "R", "thigh": "thigh.{s}", "shin": "shin.{s}",
+    "foot": "foot.{s}", "toe": "toe.{s}", "clavicle": "shoulder.{s}", "arm": "upper_arm.{s}",
+    "forearm": "forearm.{s}", "hand": "hand.{s}",
+}  # fmt: skip
+# Blender's metarig: Z-up, facing -Y, metres, a T-pose, channels X Y Z; the head is not called head
+RIGIFY_LAYOUT = Layout(
+    np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]]),
+    1.0,
+    "XYZ",
+    RIGIFY,
+    ["spine.001", "spine.002", "spine.003"],
+    ["spine.004", "spine.005"],
+    np.pi / 2,
+)
 # CMU: Z-up, facing -Y, centimetres, a T-pose, channels Z Y X
 CMU_LAYOUT = Layout(
     np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]]),

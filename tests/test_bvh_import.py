@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pybullet_data
 import pytest
-from bvh_fixtures import CMU_LAYOUT, MIXAMO_LAYOUT, write_from_deepmimic
+from bvh_fixtures import CMU_LAYOUT, MIXAMO_LAYOUT, RIGIFY_LAYOUT, write_from_deepmimic
 
 from textmotion.bvh_import import bvh_pose, read_bvh
 from textmotion.cli import main
@@ -16,7 +16,7 @@ from textmotion.retarget import joint_angles
 from textmotion.synth import sample_clip
 
 MOTIONS = Path(pybullet_data.getDataPath()) / "data" / "motions"
-LAYOUTS = {"cmu": CMU_LAYOUT, "mixamo": MIXAMO_LAYOUT}
+LAYOUTS = {"cmu": CMU_LAYOUT, "mixamo": MIXAMO_LAYOUT, "rigify": RIGIFY_LAYOUT}
 
 
 def _imported(folder: Path) -> list[Motion]:
@@ -26,8 +26,9 @@ def _imported(folder: Path) -> list[Motion]:
 @pytest.mark.parametrize("clip", ["walk", "kick", "punch", "jump", "dance_a"])
 @pytest.mark.parametrize("layout", LAYOUTS)
 def test_a_capture_in_another_skeleton_reads_as_the_original(tmp_path, clip, layout):
-    """CMU (Z-up, cm, T-pose, Z Y X) and Mixamo (mixamorig:, Y-up, A-pose, Z X Y) files written
-    from a DeepMimic capture give its joint angles, before any looping or resampling."""
+    """CMU (Z-up, cm, T-pose, Z Y X), Mixamo (mixamorig:, Y-up, A-pose, Z X Y) and Blender metarig
+    (thigh.L, m, X Y Z, no bone called head) files written from a DeepMimic capture give its joint
+    angles, before any looping or resampling."""
     path = write_from_deepmimic(MOTIONS / f"humanoid3d_{clip}.txt", tmp_path / f"{clip}.bvh", LAYOUTS[layout])
     got = joint_angles(bvh_pose(read_bvh(path)))
     want = joint_angles(deepmimic_pose(MOTIONS / f"humanoid3d_{clip}.txt"))

@@ -10,7 +10,8 @@ Bones are placed by their names in the common schemes and then by the skeleton's
 - a foot is a bone named foot or ankle; its parent is the shin and the shin's parent the thigh;
 - a forearm is named forearm, lowerarm or elbow (else it is the parent of a hand or wrist); its
   parent is the upper arm;
-- the head is named head; the pelvis is where the two thighs meet, the chest where the arms meet;
+- the pelvis is where the two thighs meet, the chest where the arms meet; the head is named head,
+  else it is the end of the chain above the chest that leads to neither arm;
 - the side is a left/right or L/R word at either end ("LeftUpLeg", "mixamorig:LeftArm",
   "thigh.L", "l_foot", "LHipJoint"); a ``mixamorig:``-style namespace is dropped.
 So CMU, LAFAN1, Mixamo, Rokoko, Xsens, Blender/Rigify and this project's own export are read as
@@ -192,13 +193,17 @@ def place_bones(names: list[str], parents: list[int], bone_map: dict[str, str] |
     if head is not None:
         roles["head"] = head
 
-    def meet(a: str, b: str) -> int | None:
-        if a not in roles or b not in roles:
-            return None
-        chain, i = [], roles[a]
+    def ancestors(i: int) -> list[int]:
+        chain = []
         while i >= 0:
             chain.append(i)
             i = parents[i]
+        return chain
+
+    def meet(a: str, b: str) -> int | None:
+        if a not in roles or b not in roles:
+            return None
+        chain = ancestors(roles[a])
         i = parents[roles[b]]
         while i >= 0 and i not in chain:
             i = parents[i]
@@ -208,6 +213,17 @@ def place_bones(names: list[str], parents: list[int], bone_map: dict[str, str] |
         where = roles.get(role, meet(a, b))
         if where is not None:
             roles[role] = where
+    if "head" not in roles and "chest" in roles:  # unnamed (Blender's metarig: spine.006): the spine's end
+        arms = {roles[r] for r in ("l_upper_arm", "r_upper_arm")}
+        above = [
+            i
+            for i in range(len(names))
+            if roles["chest"] in ancestors(i)[1:]
+            and not arms & set(ancestors(i))
+            and not any(i in ancestors(a) for a in arms)
+        ]
+        if above:
+            roles["head"] = max(above, key=lambda i: len(ancestors(i)))
     # the pelvis and chest follow from the legs and arms: name them only where those were placed
     follows = {"pelvis": ("l_thigh", "r_thigh"), "chest": ("l_upper_arm", "r_upper_arm")}
     missing = [r for r in ROLES if r not in roles and all(p in roles for p in follows.get(r, ()))]
