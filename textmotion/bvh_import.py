@@ -34,7 +34,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .errors import TextMotionError
-from .retarget import DOWN, HumanPose, swing_pitch
+from .retarget import DOWN, HumanPose, swing_pitch, wxyz
 from .robot import LEG_LENGTH
 
 SIDED_ROLES = ("thigh", "shin", "foot", "upper_arm", "forearm")
@@ -292,8 +292,7 @@ def bvh_pose(clip: BvhClip, bone_map: dict[str, str] | None = None) -> HumanPose
             body[role] = body[role] * _hanging(axes @ (_child_position(clip, rest, j) - rest[j]))
 
     def local(child: str, parent: str) -> np.ndarray:
-        q = (body[parent].inv() * body[child]).as_quat()
-        return q[:, [3, 0, 1, 2]]
+        return wxyz(body[parent].inv() * body[child])
 
     rotations = {
         "chest": local("chest", "pelvis"),
@@ -312,5 +311,5 @@ def bvh_pose(clip: BvhClip, bone_map: dict[str, str] | None = None) -> HumanPose
     scale = LEG_LENGTH / float(np.mean(legs))
     root = clip.root_position @ axes.T * scale
     times = np.arange(clip.num_frames) * clip.frame_time
-    pelvis = body["pelvis"].as_quat()[:, [3, 0, 1, 2]]
+    pelvis = wxyz(body["pelvis"])
     return HumanPose(rotations, knee, elbow, root, pelvis, times)

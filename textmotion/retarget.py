@@ -41,7 +41,6 @@ MATTERS_RAD = 0.2  # a dropped degree of freedom beyond this (about 11 degrees) 
 DOWN = np.array([0.0, -1.0, 0.0])
 FORWARD = np.array([1.0, 0.0, 0.0])
 UP = np.array([0.0, 1.0, 0.0])
-RIGHT = np.array([0.0, 0.0, 1.0])
 
 # the limbs a HumanPose carries a rotation for, each relative to its parent limb
 LIMBS = ("chest", "neck", "l_hip", "l_ankle", "l_shoulder", "r_hip", "r_ankle", "r_shoulder")
@@ -105,6 +104,11 @@ def rotations(quat_wxyz: np.ndarray) -> Rotation:
     return Rotation.from_quat(quat_wxyz[:, [1, 2, 3, 0]])
 
 
+def wxyz(rotation: Rotation) -> np.ndarray:
+    """[T, 4] w, x, y, z quaternions (the order of DeepMimic files and ``HumanPose``) of ``rotation``."""
+    return rotation.as_quat()[:, [3, 0, 1, 2]]
+
+
 def swing_pitch(quat_wxyz: np.ndarray, rest: np.ndarray) -> np.ndarray:
     """Sagittal angle (about z) of a limb whose rest direction is ``rest``: the direction it
     points to, projected on the x-y plane."""
@@ -144,7 +148,7 @@ def _lost(pose: HumanPose) -> dict[str, float]:
     # the pelvis turning about the vertical or tipping sideways: a Motion carries no root orientation
     heading = rotations(pose.root_rotation[:1]).inv() * rotations(pose.root_rotation)
     return {
-        "pelvis_turn": share(twist(heading.as_quat()[:, [3, 0, 1, 2]], UP)),
+        "pelvis_turn": share(twist(wxyz(heading), UP)),
         "pelvis_tilt_sideways": share(_out_of_plane(pose.root_rotation, UP)),
         "hip_abduction": share(*(_out_of_plane(r[f"{s}_hip"], DOWN) for s in "lr")),
         "hip_twist": share(*(twist(r[f"{s}_hip"], UP) for s in "lr")),
