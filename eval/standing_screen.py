@@ -21,7 +21,8 @@ from pathlib import Path
 from textmotion import atomic
 from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
-from textmotion.sim.validate import INFEASIBLE, SCREEN_MARGIN_M, replay_failures, support_margin
+from textmotion.kinds import INFEASIBLE
+from textmotion.sim.validate import SCREEN_MARGIN_M, replay_failures, support_margin
 from textmotion.stance import stance
 from textmotion.timing import clip_duration
 

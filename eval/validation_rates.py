@@ -20,8 +20,9 @@ from textmotion import atomic
 from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
 from textmotion.grounding import foot_skating
+from textmotion.kinds import INFEASIBLE
 from textmotion.motion import project
-from textmotion.sim.validate import INFEASIBLE, validate
+from textmotion.sim.validate import validate
 from textmotion.synth import KINDS, sample_clip
 from textmotion.timing import clip_duration
 

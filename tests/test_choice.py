@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from textmotion import choice, semantics
+from textmotion.failure import Failure, texts
 from textmotion.sim.validate import standing_failures
 from textmotion.synth import sample_clip
 from textmotion.understanding import Reading
@@ -16,7 +17,7 @@ def _clip(kind, **modifiers):
 def test_a_count_is_exact_not_a_minimum():
     four = _clip("clap", count=4).motion
     assert semantics.check(four, "clap", None, 2) == []  # the rule checks ask for at least two
-    assert choice.failures(four, "clap", None, 2) == ["4 repetitions, not 2"]
+    assert choice.failures(four, "clap", None, 2) == [Failure("words", "4 repetitions, not 2")]
     assert choice.failures(four, "clap", None, 4) == []
     assert choice.found(four, Reading("clap twice", "clap", 1.0, count=2)) == 4
 
@@ -41,7 +42,7 @@ def test_a_track_is_judged_on_the_joints_it_drives():
         1.0,
         tracks=[{"text": "walk", "kind": "walk", "side": None, "joints": arms_elsewhere}],
     )
-    assert all(f.startswith("walk: ") for f in choice.verdict(still, reading))
+    assert all(f.text.startswith("walk: ") for f in choice.verdict(still, reading))
 
 
 def test_a_refusal_forced_through_has_nothing_to_judge_by():
@@ -59,7 +60,7 @@ def test_generate_reports_what_the_kept_draw_fails(model):
     for text in ("clap your hands twice", "squat", "walk while waving with your right hand"):
         reading = model.interpret(text)[0]
         for m in model.generate(text, num_samples=2, seed=3):
-            assert m.metadata["checks"]["failed"] == (choice.verdict(m, reading) or standing_failures(m)), text
+            assert m.metadata["checks"]["failed"] == texts(choice.verdict(m, reading) or standing_failures(m)), text
 
 
 def test_the_kept_draw_stands_up_in_physics_where_the_first_falls(model):

@@ -8,10 +8,10 @@ from textmotion.api import GenerationError
 from textmotion.cli import main
 from textmotion.compose import ComposeError
 from textmotion.motion import Motion
-from textmotion.robot import JOINT_NAMES, VELOCITY_LIMIT
+from textmotion.robot import BODY_PARTS, JOINT_NAMES, VELOCITY_LIMIT
 from textmotion.synth import sample_clip
 from textmotion.understanding import Reading
-from textmotion.understanding.segments import BODY_PARTS, SegmentError, moved_joints, resolve_pronouns, split_prompt
+from textmotion.understanding.segments import SegmentError, moved_joints, resolve_pronouns, split_prompt
 
 
 @pytest.fixture(scope="module")

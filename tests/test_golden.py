@@ -3,7 +3,6 @@
 
 import numpy as np
 import pytest
-
 from golden import CASES, GOLDEN, generate_cases
 
 

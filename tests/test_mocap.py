@@ -9,6 +9,7 @@ import pybullet_data
 from textmotion import semantics
 from textmotion.cli import main
 from textmotion.dataset import check_dataset, load_dataset
+from textmotion.failure import texts
 from textmotion.mocap import retarget_deepmimic
 from textmotion.robot import JOINT_NAMES
 
@@ -31,12 +32,13 @@ def test_the_kick_is_a_left_kick():
     flexed in a fighting crouch (range 0.97 rad, so the table's 'other hip < 0.4' does not hold)."""
     m = clip("kick")
     left, right = m.joint("l_hip_pitch"), m.joint("r_hip_pitch")
-    fail = semantics.check(m, "kick", "left")
+    fail = texts(semantics.check(m, "kick", "left"))
     assert fail == ["right hip moves < 0.4"]
     assert left.max() >= 0.9 and (np.diff(left) * m.fps).max() >= 2.5
     assert left.max() > right.max() + 0.3  # the left leg is the one kicking high
     assert (
-        "left hip reaches >= 0.9" not in fail and semantics.check(m, "kick", "right")[0] == "right hip reaches >= 0.9"
+        "left hip reaches >= 0.9" not in fail
+        and semantics.check(m, "kick", "right")[0].text == "right hip reaches >= 0.9"
     )
 
 

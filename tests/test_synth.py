@@ -83,16 +83,18 @@ def test_all_43_kinds_exist_with_60_distinct_templates():
 
 def test_held_out_templates_of_sided_kinds_name_the_side():
     for kind in KINDS.values():
-        if kind.sides == (None,):
+        if kind.spec.sides == (None,):
             continue
-        for i in template_pool(kind, "heldout", kind.sides[0]) + template_pool(kind, "heldout", kind.sides[-1]):
+        for i in template_pool(kind, "heldout", kind.spec.sides[0]) + template_pool(
+            kind, "heldout", kind.spec.sides[-1]
+        ):
             t = kind.templates[i]
-            assert names_side(t) or (kind.name, t) in IMPLIED_SIDE or words.side(t, kind.sides), (kind.name, t)
+            assert names_side(t) or (kind.name, t) in IMPLIED_SIDE or words.side(t, kind.spec.sides), (kind.name, t)
 
 
 @pytest.mark.parametrize("kind", sorted(REPEATING))
 def test_repeating_kinds_take_counts_one_to_five(kind):
-    assert KINDS[kind].counts == (1, 2, 3, 4, 5)
+    assert KINDS[kind].spec.counts == (1, 2, 3, 4, 5)
     for count in (1, 5):
         clip = sample_clip(np.random.default_rng(count), kind=kind, count=count, speed=None)
         assert semantics.count(clip.motion, kind, clip.tags["side"]) == clip.tags["count"]
@@ -128,15 +130,17 @@ def test_every_clip_means_its_kind_and_stays_in_limits(kind):
 
 @pytest.mark.parametrize("kind", sorted(semantics.COUNTERS))
 def test_counts_named_in_the_caption_are_the_counts_in_the_motion(kind):
-    for count in KINDS[kind].counts:
+    for count in KINDS[kind].spec.counts:
         for seed in range(10):
             clip = sample_clip(np.random.default_rng(seed), kind=kind, count=count, speed=None)
             assert semantics.count(clip.motion, kind, clip.tags["side"]) == clip.tags["count"] == count
 
 
 def test_the_checks_tell_sides_apart():
-    for kind in sorted(k for k in KINDS if KINDS[k].sides != (None,) and k not in ("raise", "lower", "bicep_curl")):
-        for side in KINDS[kind].sides:
+    for kind in sorted(
+        k for k in KINDS if KINDS[k].spec.sides != (None,) and k not in ("raise", "lower", "bicep_curl")
+    ):
+        for side in KINDS[kind].spec.sides:
             clip = sample_clip(np.random.default_rng(1), kind=kind, side=side)
             assert semantics.check(clip.motion, kind, semantics.opposite_side(kind, side)), (kind, side)
 
@@ -144,7 +148,7 @@ def test_the_checks_tell_sides_apart():
 def test_the_checks_tell_kinds_apart():
     idle = sample_clip(np.random.default_rng(0), kind="idle").motion
     for kind in sorted(set(KINDS) - {"idle", "lower"}):
-        side = KINDS[kind].sides[0]
+        side = KINDS[kind].spec.sides[0]
         assert semantics.check(idle, kind, side), kind
     # the pairs that are easy to confuse are kept apart
     for kind, other in [
@@ -160,7 +164,7 @@ def test_the_checks_tell_kinds_apart():
     ]:
         for seed in range(10):
             clip = sample_clip(np.random.default_rng(seed), kind=kind)
-            side = clip.tags["side"] if clip.tags["side"] in KINDS[other].sides else KINDS[other].sides[0]
+            side = clip.tags["side"] if clip.tags["side"] in KINDS[other].spec.sides else KINDS[other].spec.sides[0]
             assert semantics.check(clip.motion, other, side), (kind, other, seed)
 
 
@@ -182,7 +186,7 @@ def test_modifiers_change_motion_and_text_together():
 def test_held_out_templates_never_caption_training_clips():
     for kind in KINDS.values():
         n = len(kind.templates)
-        for side in kind.sides:
+        for side in kind.spec.sides:
             assert set(template_pool(kind, "train", side)).isdisjoint(range(n - HELD_OUT, n))
             assert template_pool(kind, "heldout", side), (kind.name, side)
 

@@ -83,12 +83,12 @@ def test_standing_on_one_leg_names_the_missing_hip_roll():
     # leaves the one-leg kinds out, as no draw of them could pass; a squat that lifts a foot is
     # replaced by one that does not)
     (failure,) = standing_failures(clip.motion)
-    assert "cannot shift its weight sideways" in failure
+    assert failure.source == "physics" and "cannot shift its weight sideways" in failure.text
 
 
 def test_the_judge_of_draws_reports_a_fall_in_a_line():
     (failure,) = standing_failures(ramp(l_hip_pitch=1.2, r_hip_pitch=1.2))  # a deep bend at the hips
-    assert failure.startswith("standing replay: fell at ")
+    assert failure.source == "physics" and failure.text.startswith("standing replay: fell at ")
     assert standing_failures(sample_clip(np.random.default_rng(0), kind="wave").motion) == []
 
 

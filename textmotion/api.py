@@ -22,6 +22,7 @@ from .defaults import (
     TRACK_GUIDANCE,
 )
 from .errors import TextMotionError
+from .failure import Failure, rank, texts
 from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
 from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
@@ -35,14 +36,6 @@ COUNT_SLACK = 1.2
 
 class GenerationError(TextMotionError):
     """Bad arguments to generate(); the message says which and why."""
-
-
-def _rank(failed: list[str]) -> tuple[int, int]:
-    """Draws compared by what they fail: the checks of the words first, then the physics replay."""
-    from .sim.validate import REPLAY_FAILED  # (PyBullet's checks load only where a motion is judged)
-
-    replay = sum(f.startswith(REPLAY_FAILED) for f in failed)
-    return len(failed) - replay, replay
 
 
 def _check_candidates(candidates: int) -> None:
@@ -236,13 +229,13 @@ class TextMotionModel:
         num_samples: int,
         candidates: int,
         seed: int | None,
-        judge: Callable[[np.ndarray], tuple[Any, list[str]]],
+        judge: Callable[[np.ndarray], tuple[Any, list[Failure]]],
         **sampling,
-    ) -> list[tuple[Any, list[str]]]:
+    ) -> list[tuple[Any, list[Failure]]]:
         """``num_samples`` judged draws: ``judge`` turns a raw sample [frames, 14] into what is
         kept and the conditions it fails. A draw that fails is replaced by the first of
         ``candidates - 1`` more (drawn for all such at once) that passes, or else by the one
-        failing the fewest conditions (``_rank``); so a prompt the model gets right costs one draw."""
+        failing the fewest conditions (``failure.rank``); so a prompt the model gets right costs one draw."""
         generator = self._generator(seed)
         results = [judge(r) for r in self._sample(reading, frames, num_samples, generator, **sampling)]
         again = [i for i, (_, failed) in enumerate(results) if failed]
@@ -251,7 +244,7 @@ class TextMotionModel:
             for i, group in zip(again, more.reshape(len(again), candidates - 1, *more.shape[1:]), strict=False):
                 for r in group:
                     kept, failed = judge(r)
-                    if _rank(failed) < _rank(results[i][1]):
+                    if rank(failed) < rank(results[i][1]):
                         results[i] = (kept, failed)
                     if not failed:
                         break
@@ -282,7 +275,7 @@ class TextMotionModel:
             reading = self.interpreter.read([text])[0]
         fps = self.model.config.fps
 
-        def judge(r: np.ndarray) -> tuple[np.ndarray, list[str]]:
+        def judge(r: np.ndarray) -> tuple[np.ndarray, list[Failure]]:
             return r, verdict(Motion(r[judge_from:], fps, text), reading)
 
         return self._draw(
@@ -399,7 +392,7 @@ class TextMotionModel:
                 failed = self._failures(m, readings)
                 if balance:
                     out[i], failed = self._balance(m, readings, failed)
-                out[i].metadata["checks"] = {"candidates": candidates, "failed": failed}
+                out[i].metadata["checks"] = {"candidates": candidates, "failed": texts(failed)}
         else:
             out = self._generate_one(
                 readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics
@@ -411,21 +404,21 @@ class TextMotionModel:
         return out
 
     @staticmethod
-    def _failures(motion: Motion, readings: list, action: int | None = None) -> list[str]:
+    def _failures(motion: Motion, readings: list, action: int | None = None) -> list[Failure]:
         """What ``motion`` fails of what the readings ask: of its one action (on its first
         ``action`` frames where the rest holds the last pose: "hold your arms up" is not asked of
         the stillness after three claps), or of each segment on that segment's frames."""
         if "segments" not in motion.metadata:
             return verdict(motion if action is None else Motion(motion.positions[:action], motion.fps), readings[0])
         return [
-            f"segment {i + 1}: {f}"
+            f.within(f"segment {i + 1}")
             for i, (seg, r) in enumerate(zip(motion.metadata["segments"], readings, strict=True))
             for f in verdict(Motion(motion.positions[seg["start_frame"] : seg["end_frame"]], motion.fps, r.text), r)
         ]
 
     def _balance(
-        self, motion: Motion, readings: list, failed: list[str], action: int | None = None
-    ) -> tuple[Motion, list[str]]:
+        self, motion: Motion, readings: list, failed: list[Failure], action: int | None = None
+    ) -> tuple[Motion, list[Failure]]:
         """``balance.balance`` applied where it does not make the motion fail more of what the
         words ask (``_failures``); its report goes into ``metadata["balance"]`` either way."""
         from .balance import balance
@@ -436,7 +429,7 @@ class TextMotionModel:
             if len(after) <= len(failed):
                 balanced.metadata = {**motion.metadata, "balance": report.to_dict()}
                 return balanced, after
-            report.skipped = f"not applied: it would change what the motion means ({'; '.join(after[:2])})"
+            report.skipped = f"not applied: it would change what the motion means ({'; '.join(texts(after[:2]))})"
         motion.metadata["balance"] = report.to_dict()
         return motion, failed
 
@@ -491,7 +484,8 @@ class TextMotionModel:
             "sampler": sampler,
         }
 
-        from .sim.validate import INFEASIBLE, standing_failures
+        from .kinds import INFEASIBLE
+        from .sim.validate import standing_failures
 
         judged_by_physics = physics and candidates > 1 and reading.kind not in INFEASIBLE
 
@@ -544,7 +538,7 @@ class TextMotionModel:
                 "duration_predicted": predicted,
                 "held_s": (clip - action) / model_fps,
                 "projection": report.to_dict(),
-                "checks": {"candidates": candidates, "failed": failed},
+                "checks": {"candidates": candidates, "failed": texts(failed)},
             }
             if clip > frames and not predicted:
                 projected.metadata["lengthened"] = (
@@ -581,7 +575,7 @@ class TextMotionModel:
             redrawn = self._draw(
                 reading, retimed, 1, candidates, None if seed is None else seed + attempt, judge_at(retimed), **sampling
             )[0]
-            if _rank(redrawn[1]) < _rank(failed):
+            if rank(redrawn[1]) < rank(failed):
                 drawn = redrawn
         return drawn
 

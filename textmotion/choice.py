@@ -12,33 +12,26 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from . import semantics
+from .failure import Failure
+from .kinds import KINDS
 from .motion import Motion
-from .synth import KINDS
-
-# conditions of a kind's check that are about joints a simultaneous track may leave to another
-# track ("walk while waving": the walk's "arms swing opposite" belongs to the wave's arm)
-ABOUT_ARMS = ("arms swing opposite", "arm stays down", "arms pump")
-ABOUT_LEGS = ("hips move", "hips still", "hips lean", "knee bounces")
 
 
 def failures(
     motion: Motion, kind: str, side: str | None = None, count: int | None = None, joints: Sequence[str] | None = None
-) -> list[str]:
+) -> list[Failure]:
     """The conditions of ``kind`` that ``motion`` fails, with exactly ``count`` repetitions where
     the words name one. Where the words name no side of a sided kind ("wave hello") either side
-    will do; ``joints``: only the conditions about the joints a track drives."""
-    ignored: tuple[str, ...] = ()
-    if joints is not None:
-        arms = all(any(j.startswith(s) for j in joints) for s in ("l_shoulder", "r_shoulder"))
-        legs = any("hip" in j for j in joints)
-        ignored = (() if arms else ABOUT_ARMS) + (() if legs else ABOUT_LEGS)
+    will do; ``joints``: only the conditions about the joints a track drives (a walk's "arms swing
+    opposite to the legs" belongs to the wave's arm in "walk while waving")."""
+    driven = set(joints) if joints is not None else None
     sides = [side] if side is not None or KINDS[kind].sides == (None,) else list(KINDS[kind].sides)
-    best: list[str] | None = None
+    best: list[Failure] | None = None
     for s in sides:
-        failed = [f for f in semantics.check(motion, kind, s, count) if not any(w in f for w in ignored)]
+        failed = [f for f in semantics.check(motion, kind, s, count) if driven is None or set(f.joints) <= driven]
         # the checks ask for at least ``count``; "clap twice" is two claps, not four
         if count is not None and kind in semantics.COUNTERS and (found := semantics.count(motion, kind, s)) > count:
-            failed.append(f"{found} repetitions, not {count}")
+            failed.append(Failure("words", f"{found} repetitions, not {count}"))
         if best is None or len(failed) < len(best):
             best = failed
     return best or []
@@ -53,7 +46,7 @@ def found(motion: Motion, reading) -> int | None:
     return min((semantics.count(motion, reading.kind, s) for s in sides), key=lambda n: abs(n - reading.count))
 
 
-def verdict(motion: Motion, reading) -> list[str]:
+def verdict(motion: Motion, reading) -> list[Failure]:
     """The conditions ``motion`` fails of what ``reading`` (an ``understanding.Reading``) asks:
     its kind, side and count, or each of its tracks on its joints (prefixed with the track's kind).
     A reading without a kind (a refusal overridden by ``allow_unknown``) has nothing to judge by."""
@@ -61,7 +54,7 @@ def verdict(motion: Motion, reading) -> list[str]:
         return []
     if reading.tracks:
         return [
-            f"{t['kind']}: {f}"
+            f.within(t["kind"])
             for t in reading.tracks
             for f in failures(motion, t["kind"], t["side"], None, t["joints"])
         ]

@@ -5,7 +5,7 @@
   given), and generates them one after the other:
   each segment's first ``SEAM`` seconds are inpainted from the end of the previous one, so it
   starts where that one ended and blends smoothly; joints a segment's action does not move (its
-  kind's, ``understanding.tracks.moved_joints``) keep the pose the previous segment left them in
+  kind's, ``kinds.moved_joints``) keep the pose the previous segment left them in
   (an arm raised stays raised while the legs step; a run swings the arms too). A
   segment whose words name a count ("nod twice") and that is given more time than the action
   takes holds its last pose for the rest, as ``generate`` does.
@@ -21,9 +21,8 @@ import numpy as np
 
 from .errors import TextMotionError
 from .motion import RESAMPLE_SPEED, Motion, project
-from .robot import JOINT_NAMES, VELOCITY_LIMIT
+from .robot import BODY_PARTS, JOINT_NAMES, VELOCITY_LIMIT
 from .timing import MAX_DURATION, MIN_DURATION, hold_last
-from .understanding.segments import BODY_PARTS
 
 if TYPE_CHECKING:
     from .diffusion.model import MotionDiffusion

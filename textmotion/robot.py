@@ -42,6 +42,15 @@ JOINT_NAMES: tuple[str, ...] = (
 )
 NUM_JOINTS = len(JOINT_NAMES)
 JOINT_INDEX: dict[str, int] = {name: i for i, name in enumerate(JOINT_NAMES)}
+# the body parts words name ("keep your legs", "walk while waving" gives the arms to the wave)
+BODY_PARTS: dict[str, list[str]] = {
+    "arms": [n for n in JOINT_NAMES if "shoulder" in n or "elbow" in n],
+    "left_arm": ["l_shoulder_pitch", "l_shoulder_yaw", "l_elbow_pitch"],
+    "right_arm": ["r_shoulder_pitch", "r_shoulder_yaw", "r_elbow_pitch"],
+    "legs": [n for n in JOINT_NAMES if "hip" in n or "knee" in n or "ankle" in n],
+    "waist": ["waist_yaw"],
+    "head": ["neck_pitch"],
+}
 
 # (lower, upper) in radians, by joint type; the contract of the foundation issue.
 _TYPE_LIMITS = {

@@ -12,8 +12,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .failure import Failure
 from .motion import Motion
-from .robot import JOINT_INDEX
+from .robot import BODY_PARTS, JOINT_INDEX
 
 HELD = 0.4  # "held" = for at least this share of the clip
 
@@ -136,12 +137,21 @@ def _other(side: str | None) -> str:
     return "right" if _sided(side) == "left" else "left"
 
 
-def _need(failures: list[str], ok: bool | np.bool_, what: str) -> None:
+def _need(failures: list[Failure], ok: bool | np.bool_, what: str, about: str | None = None) -> None:
+    """``what`` failed unless ``ok``; ``about``: the body part (``robot.BODY_PARTS``) the condition
+    is about, where it is not the kind's own (a walk's "arms swing opposite to the legs")."""
     if not ok:
-        failures.append(what)
+        failures.append(Failure("words", what, tuple(BODY_PARTS[about]) if about else ()))
 
 
-CHECKS: dict[str, Callable[[_Q, str | None], list[str]]] = {}
+def _only(ok: bool | np.bool_, what: str) -> list[Failure]:
+    """A check of one condition: ``what`` failed unless ``ok``."""
+    f: list[Failure] = []
+    _need(f, ok, what)
+    return f
+
+
+CHECKS: dict[str, Callable[[_Q, str | None], list[Failure]]] = {}
 
 
 def _check(name: str):
@@ -161,29 +171,29 @@ def _wave_cycles(q: _Q, side: str | None) -> int:
 
 
 @_check("wave")
-def _wave(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _wave(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     sp, _, _ = q.arm(side)
     _need(f, (sp <= -1.0).mean() >= HELD, f"{side} shoulder_pitch <= -1.0 held")
     _need(f, _wave_cycles(q, side) >= q.reps(2), f">= {q.reps(2)} oscillations of the {side} shoulder_yaw or elbow")
-    _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down")
+    _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down", f"{_other(side)}_arm")
     return f
 
 
 @_check("raise")
-def _raise(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _raise(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     arms = ["left", "right"] if side == "both" else [side]
     for s in arms:
         _need(f, (q.arm(s)[0] <= -1.4).mean() >= HELD, f"{s} shoulder_pitch <= -1.4 held")
     if side != "both":
-        _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down")
+        _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down", f"{_other(side)}_arm")
     return f
 
 
 @_check("lower")
-def _lower(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _lower(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     tail = slice(int(0.6 * len(q.p)), None)
     for s in ["left", "right"] if side == "both" else [side]:
         _need(f, q.arm(s)[0][tail].min() >= -0.45, f"{s} arm at the side over the last 40%")
@@ -191,23 +201,23 @@ def _lower(q: _Q, side: str | None) -> list[str]:
 
 
 @_check("point")
-def _point(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _point(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     sp, _, el = q.arm(side)
     _need(
         f,
         ((sp >= -1.95) & (sp <= -1.15) & (el <= 0.45)).mean() >= HELD,
         f"{side} shoulder_pitch in [-1.95, -1.15] with elbow <= 0.45, held",
     )
-    _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down")
+    _need(f, q.arm(_other(side))[0].min() > -0.8, f"{_other(side)} arm stays down", f"{_other(side)}_arm")
     return f
 
 
 @_check("reach_up")
-def _reach_up(q: _Q, side: str | None) -> list[str]:
+def _reach_up(q: _Q, side: str | None) -> list[Failure]:
     (lp, _, le), (rp, _, re) = q.arm("left"), q.arm("right")
     both = (lp <= -1.7) & (rp <= -1.7) & (le <= 0.5) & (re <= 0.5)
-    return [] if both.mean() >= 0.25 else ["both shoulder_pitch <= -1.7 with elbows <= 0.5"]
+    return _only(both.mean() >= 0.25, "both shoulder_pitch <= -1.7 with elbows <= 0.5")
 
 
 def _clap_cycles(q: _Q, side: str) -> int:
@@ -216,8 +226,8 @@ def _clap_cycles(q: _Q, side: str) -> int:
 
 
 @_check("clap")
-def _clap(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _clap(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     lp, rp = q.arm("left")[0], q.arm("right")[0]
     _need(f, ((lp <= -0.9) & (rp <= -0.9)).mean() >= HELD, "both shoulder_pitch <= -0.9 held")
     _need(
@@ -243,8 +253,8 @@ def _punches(q: _Q, side: str | None) -> int:
 
 
 @_check("punch")
-def _punch(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _punch(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(
         f,
         _punches(q, side) >= q.reps(1),
@@ -254,7 +264,7 @@ def _punch(q: _Q, side: str | None) -> list[str]:
     return f
 
 
-def _gait(q: _Q, f: list[str]) -> None:
+def _gait(q: _Q, f: list[Failure]) -> None:
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     _need(f, _corr(lh, rh) <= -0.4, "hips in anti-phase (correlation <= -0.4)")
     for s, h in (("left", lh), ("right", rh)):
@@ -264,19 +274,20 @@ def _gait(q: _Q, f: list[str]) -> None:
         f,
         _corr(lh, q["l_shoulder_pitch"]) >= 0.3 and _corr(rh, q["r_shoulder_pitch"]) >= 0.3,
         "arms swing opposite to the legs",
+        "arms",
     )
 
 
 @_check("walk")
-def _walk(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _walk(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _gait(q, f)
     return f
 
 
 @_check("march")
-def _march(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _march(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _gait(q, f)
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     _need(f, min(lh.max(), rh.max()) >= 0.9, "hips >= 0.9 at the top")
@@ -289,8 +300,8 @@ def _squats(q: _Q) -> int:
 
 
 @_check("squat")
-def _squat(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _squat(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     _need(f, ((lk >= 1.0) & (rk >= 1.0) & (lh >= 0.7) & (rh >= 0.7)).any(), "knees >= 1.0 and hips >= 0.7 together")
     _need(f, _corr(lk, rk) >= 0.8, "knees symmetric (correlation >= 0.8)")
@@ -305,8 +316,8 @@ def _kicks(q: _Q, side: str | None) -> int:
 
 
 @_check("kick")
-def _kick(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _kick(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     hip = q.leg(side)[0]
     speed = np.diff(hip) * q.fps
     _need(f, hip.max() >= 0.9, f"{side} hip reaches >= 0.9")
@@ -333,8 +344,8 @@ def _steps(q: _Q) -> int:
 
 
 @_check("step")
-def _step(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _step(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     hip, knee, _ = q.leg(side)
     other = q.leg(_other(side))[0]
     lead = _first_above(hip, 0.3)
@@ -347,11 +358,11 @@ def _step(q: _Q, side: str | None) -> list[str]:
 
 
 @_check("balance")
-def _balance(q: _Q, side: str | None) -> list[str]:
+def _balance(q: _Q, side: str | None) -> list[Failure]:
     sh, sk, _ = q.leg(side)
     oh, ok, _ = q.leg(_other(side))
     held = (sh <= 0.35) & (sk <= 0.35) & (oh >= 0.5) & (ok >= 0.6)
-    return [] if held.mean() >= HELD else [f"stand on the {side} leg with the other lifted, held"]
+    return _only(held.mean() >= HELD, f"stand on the {side} leg with the other lifted, held")
 
 
 def _nods(q: _Q) -> int:
@@ -359,27 +370,27 @@ def _nods(q: _Q) -> int:
 
 
 @_check("nod")
-def _nod(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _nod(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(f, _nods(q) >= q.reps(2), f">= {q.reps(2)} neck oscillations of >= 0.25")
     _need(f, np.ptp(q["neck_pitch"]) >= 0.35, "neck range >= 0.35")
     return f
 
 
-def _held_beyond(q: _Q, joint: str, positive: bool, limit: float = 0.35) -> list[str]:
+def _held_beyond(q: _Q, joint: str, positive: bool, limit: float = 0.35) -> list[Failure]:
     """The joint held at >= ``limit`` (``positive``) or <= -``limit``."""
     x = q[joint]
     held = (x >= limit) if positive else (x <= -limit)
-    return [] if held.mean() >= HELD else [f"{joint} {'>= ' if positive else '<= -'}{limit:g} held"]
+    return _only(held.mean() >= HELD, f"{joint} {'>= ' if positive else '<= -'}{limit:g} held")
 
 
 @_check("look")
-def _look(q: _Q, side: str | None) -> list[str]:
+def _look(q: _Q, side: str | None) -> list[Failure]:
     return _held_beyond(q, "neck_pitch", side == "down")
 
 
 @_check("turn")
-def _turn(q: _Q, side: str | None) -> list[str]:
+def _turn(q: _Q, side: str | None) -> list[Failure]:
     return _held_beyond(q, "waist_yaw", side == "left")
 
 
@@ -388,8 +399,8 @@ def _twists(q: _Q) -> int:
 
 
 @_check("twist")
-def _twist(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _twist(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     waist = q["waist_yaw"]
     _need(f, len(zigzag(waist, 0.4)) >= 2, ">= 2 waist swings of >= 0.4")
     _need(f, np.ptp(waist) >= 0.6, "waist range >= 0.6")
@@ -402,8 +413,8 @@ def _bows(q: _Q) -> int:
 
 
 @_check("bow")
-def _bow(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _bow(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     bowed = (lh >= 0.45) & (rh >= 0.45) & (lk <= 0.4) & (rk <= 0.4)
     _need(f, bowed.mean() >= 0.2, "hips >= 0.45 with knees <= 0.4 for >= 20% of the clip")
@@ -414,8 +425,8 @@ def _bow(q: _Q, side: str | None) -> list[str]:
 
 
 @_check("idle")
-def _idle(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _idle(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(f, np.ptp(q.p, axis=0).max() <= 0.2, "every joint's range <= 0.2")
     _need(f, np.abs(q.p).max() <= 0.35, "every joint within 0.35 of zero")
     return f
@@ -430,9 +441,9 @@ def _jumps(q: _Q) -> int:
 
 
 @_check("jump")
-def _jump(q: _Q, side: str | None) -> list[str]:
+def _jump(q: _Q, side: str | None) -> list[Failure]:
     n = q.reps(1)
-    return [] if _jumps(q) >= n else [f"{n} x (knees >= 0.7, then within 0.7 s knees <= 0.3 with ankles <= -0.3)"]
+    return _only(_jumps(q) >= n, f"{n} x (knees >= 0.7, then within 0.7 s knees <= 0.3 with ankles <= -0.3)")
 
 
 def _arm_swings(q: _Q) -> int:
@@ -440,21 +451,26 @@ def _arm_swings(q: _Q) -> int:
 
 
 @_check("swing_arms")
-def _swing_arms(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _swing_arms(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     lp, rp = q["l_shoulder_pitch"], q["r_shoulder_pitch"]
     _need(f, _corr(lp, rp) <= -0.4, "shoulders in anti-phase (correlation <= -0.4)")
     _need(f, min(len(zigzag(lp, 0.3)), len(zigzag(rp, 0.3))) >= 2, ">= 2 swings of each arm")
-    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) < 0.25, "hips move < 0.25")
+    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) < 0.25, "hips move < 0.25", "legs")
     return f
 
 
 @_check("dance")
-def _dance(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _dance(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(f, len(zigzag(q["waist_yaw"], 0.4)) >= 2, ">= 2 waist swings of >= 0.4")
-    _need(f, min(len(zigzag(q["l_knee_pitch"], 0.2)), len(zigzag(q["r_knee_pitch"], 0.2))) >= 3, ">= 3 knee bounces")
-    _need(f, _corr(q["l_shoulder_pitch"], q["r_shoulder_pitch"]) <= -0.2, "arms pump in anti-phase")
+    _need(
+        f,
+        min(len(zigzag(q["l_knee_pitch"], 0.2)), len(zigzag(q["r_knee_pitch"], 0.2))) >= 3,
+        ">= 3 knee bounces",
+        "legs",
+    )
+    _need(f, _corr(q["l_shoulder_pitch"], q["r_shoulder_pitch"]) <= -0.2, "arms pump in anti-phase", "arms")
     return f
 
 
@@ -470,8 +486,8 @@ def _rises(x: np.ndarray, threshold: float) -> int:
 
 
 @_check("run")
-def _run(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _run(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     (lh, lk, _), (rh, rk, _) = q.leg("left"), q.leg("right")
     seconds = len(q.p) / q.fps
     _need(f, _corr(lh, rh) <= -0.4, "hips in anti-phase (correlation <= -0.4)")
@@ -495,8 +511,8 @@ def _seated(q: _Q, frames: slice) -> bool:
 
 
 @_check("sit_down")
-def _sit_down(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _sit_down(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     n = len(q.p)
     _need(f, _standing(q, slice(0, int(0.15 * n))), "standing over the first 15%")
     _need(f, _seated(q, slice(int(0.7 * n), None)), "seated over the last 30% (hips >= 1.0, knees >= 1.2)")
@@ -504,8 +520,8 @@ def _sit_down(q: _Q, side: str | None) -> list[str]:
 
 
 @_check("stand_up")
-def _stand_up(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _stand_up(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     n = len(q.p)
     _need(f, _seated(q, slice(0, int(0.15 * n))), "seated over the first 15% (hips >= 1.0, knees >= 1.2)")
     _need(f, _standing(q, slice(int(0.7 * n), None)), "standing over the last 30%")
@@ -513,14 +529,13 @@ def _stand_up(q: _Q, side: str | None) -> list[str]:
 
 
 @_check("lunge")
-def _lunge(q: _Q, side: str | None) -> list[str]:
+def _lunge(q: _Q, side: str | None) -> list[Failure]:
     fh, fk, _ = q.leg(side)
     bh, bk, _ = q.leg(_other(side))
     held = (fh >= 0.7) & (fk >= 0.8) & (bh <= -0.1) & (bk >= 0.5)
-    return (
-        []
-        if held.mean() >= 0.2
-        else [f"{side} leg in front (hip >= 0.7, knee >= 0.8), the other behind (hip <= -0.1, knee >= 0.5), for >= 20%"]
+    return _only(
+        held.mean() >= 0.2,
+        f"{side} leg in front (hip >= 0.7, knee >= 0.8), the other behind (hip <= -0.1, knee >= 0.5), for >= 20%",
     )
 
 
@@ -533,39 +548,35 @@ def _wiggles(q: _Q, side: str | None, held: np.ndarray, threshold: float) -> int
 
 
 @_check("salute")
-def _salute(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _salute(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     sp, _, el = q.arm(side)
     held = (sp <= -1.3) & (el >= 1.8)
     _need(f, held.mean() >= HELD, f"{side} shoulder_pitch <= -1.3 with elbow >= 1.8, held")
     # one swing in and one out are the salute itself; more is a repeated movement
     _need(f, _wiggles(q, side, held, 0.12) < 2, "the hand steady at the brow (no repeated movement >= 0.12)")
-    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down", f"{_other(side)}_arm")
     return f
 
 
 @_check("scratch_head")
-def _scratch_head(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _scratch_head(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     sp, _, el = q.arm(side)
     held = (sp <= -1.5) & (el >= 1.5)
     _need(f, held.mean() >= HELD, f"{side} shoulder_pitch <= -1.5 with elbow >= 1.5, held")
     _need(f, _wiggles(q, side, held, 0.12) >= 3, ">= 3 small oscillations (>= 0.12) of the elbow or shoulder_yaw")
-    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down", f"{_other(side)}_arm")
     return f
 
 
 @_check("cross_arms")
-def _cross_arms(q: _Q, side: str | None) -> list[str]:
+def _cross_arms(q: _Q, side: str | None) -> list[Failure]:
     held = np.ones(len(q.p), dtype=bool)
     for s in ("left", "right"):
         sp, sy, el = q.arm(s)
         held &= (el >= 1.7) & (sp >= -1.3) & (sp <= -0.1) & (sy <= -0.3)
-    return (
-        []
-        if held.mean() >= HELD
-        else ["both elbows >= 1.7, shoulder_pitch in [-1.3, -0.1], shoulder_yaw <= -0.3, held"]
-    )
+    return _only(held.mean() >= HELD, "both elbows >= 1.7, shoulder_pitch in [-1.3, -0.1], shoulder_yaw <= -0.3, held")
 
 
 def _throws(q: _Q, side: str | None) -> int:
@@ -578,16 +589,16 @@ def _throws(q: _Q, side: str | None) -> int:
 
 
 @_check("throw")
-def _throw(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _throw(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(f, _throws(q, side) >= q.reps(1), f"{q.reps(1)} x {side} arm from a wind-up to a release within 0.5 s")
     _need(f, _throws(q, _other(side)) == 0, f"no {_other(side)} throw")
     return f
 
 
 @_check("drink")
-def _drink(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _drink(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     sp, _, el = q.arm(side)
     _need(
         f,
@@ -609,8 +620,8 @@ def _box_punches(q: _Q) -> int:
 
 
 @_check("box")
-def _box(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _box(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     lp, rp = q.arm("left")[0], q.arm("right")[0]
     guard = (lp <= -0.7) & (rp <= -0.7)
     _need(f, guard.mean() >= 0.6, "both shoulder_pitch <= -0.7 for >= 60% (guard)")
@@ -625,8 +636,8 @@ def _strokes(q: _Q, side: str) -> int:
 
 
 @_check("swim")
-def _swim(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _swim(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     lp, rp = q.arm("left")[0], q.arm("right")[0]
     _need(f, min(np.ptp(lp), np.ptp(rp)) >= 2.2, "each shoulder_pitch sweeps >= 2.2")
     _need(f, min(_strokes(q, "left"), _strokes(q, "right")) >= 2, ">= 2 stroke cycles per arm")
@@ -640,14 +651,14 @@ def _pulls(q: _Q) -> int:
 
 
 @_check("row")
-def _row(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _row(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(f, _corr(q["l_shoulder_pitch"], q["r_shoulder_pitch"]) >= 0.7, "shoulders in phase (correlation >= 0.7)")
     _need(f, _pulls(q) >= q.reps(2), f">= {q.reps(2)} pulls (shoulder swings >= 0.5)")
     for s in ("left", "right"):
         el = q.arm(s)[2]
         _need(f, el.max() >= 1.3 and el.min() <= 0.6, f"{s} elbow reaches >= 1.3 and <= 0.6")
-    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) >= 0.25, "hips lean (range >= 0.25)")
+    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) >= 0.25, "hips lean (range >= 0.25)", "legs")
     return f
 
 
@@ -657,8 +668,8 @@ def _stomps(q: _Q, side: str | None) -> int:
 
 
 @_check("stomp")
-def _stomp(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _stomp(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(
         f,
         _stomps(q, side) >= q.reps(1),
@@ -673,8 +684,8 @@ def _taps(q: _Q, side: str | None) -> int:
 
 
 @_check("tap_foot")
-def _tap_foot(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _tap_foot(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(f, _taps(q, side) >= q.reps(3), f">= {q.reps(3)} {side} ankle oscillations of >= 0.2")
     legs = [q[f"{s}_{j}_pitch"] for s in "lr" for j in ("hip", "knee")]
     _need(f, max(np.ptp(x) for x in legs) < 0.25, "hips and knees move < 0.25")
@@ -683,7 +694,7 @@ def _tap_foot(q: _Q, side: str | None) -> list[str]:
 
 
 @_check("tiptoe")
-def _tiptoe(q: _Q, side: str | None) -> list[str]:
+def _tiptoe(q: _Q, side: str | None) -> list[Failure]:
     # upright (hips <= 0.3) as well: a bow's flat feet also tip the ankles back past -0.3
     held = (
         (q["l_ankle_pitch"] <= -0.3)
@@ -693,7 +704,7 @@ def _tiptoe(q: _Q, side: str | None) -> list[str]:
         & (q["l_hip_pitch"] <= 0.3)
         & (q["r_hip_pitch"] <= 0.3)
     )
-    return [] if held.mean() >= HELD else ["both ankles <= -0.3 with knees <= 0.35 and hips <= 0.3, held"]
+    return _only(held.mean() >= HELD, "both ankles <= -0.3 with knees <= 0.35 and hips <= 0.3, held")
 
 
 def _toe_touches(q: _Q) -> int:
@@ -702,8 +713,8 @@ def _toe_touches(q: _Q) -> int:
 
 
 @_check("touch_toes")
-def _touch_toes(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _touch_toes(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     down = (
         (q["l_hip_pitch"] >= 1.0)
         & (q["r_hip_pitch"] >= 1.0)
@@ -723,15 +734,15 @@ def _curls(q: _Q, side: str | None) -> int:
 
 
 @_check("bicep_curl")
-def _bicep_curl(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _bicep_curl(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     arms = ["left", "right"] if side == "both" else [side]
     _need(f, _curls(q, side) >= q.reps(2), f">= {q.reps(2)} curls (elbow from <= 0.6 to >= 1.8)")
     for s in arms:
         sp = q.arm(s)[0]
         _need(f, sp.min() >= -0.7 and sp.max() <= 0.5, f"{s} shoulder_pitch within [-0.7, 0.5]")
     if side != "both":
-        _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+        _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down", f"{_other(side)}_arm")
     return f
 
 
@@ -744,11 +755,11 @@ def _pushes(q: _Q) -> int:
 
 
 @_check("push")
-def _push(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _push(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     _need(f, _pushes(q) >= q.reps(1), f"{q.reps(1)} x both elbows >= 1.2 to <= 0.4 within 0.6 s, shoulders <= -1.1")
     _need(f, _corr(q["l_elbow_pitch"], q["r_elbow_pitch"]) >= 0.6, "elbows in phase (correlation >= 0.6)")
-    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) < 0.2, "hips still (< 0.2)")
+    _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) < 0.2, "hips still (< 0.2)", "legs")
     return f
 
 
@@ -759,26 +770,24 @@ def _beckons(q: _Q, side: str | None) -> int:
 
 
 @_check("beckon")
-def _beckon(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _beckon(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     sp, sy, _ = q.arm(side)
     _need(f, ((sp >= -1.0) & (sp <= -0.3)).mean() >= HELD, f"{side} shoulder_pitch in [-1.0, -0.3], held")
     _need(f, _beckons(q, side) >= q.reps(2), f">= {q.reps(2)} elbow oscillations of >= 0.4")
     _need(f, np.ptp(sy) <= 0.35, f"{side} shoulder_yaw range <= 0.35")
-    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down")
+    _need(f, _arm_down(q, _other(side)), f"{_other(side)} arm stays down", f"{_other(side)}_arm")
     return f
 
 
 @_check("hug")
-def _hug(q: _Q, side: str | None) -> list[str]:
+def _hug(q: _Q, side: str | None) -> list[Failure]:
     held = np.ones(len(q.p), dtype=bool)
     for s in ("left", "right"):
         sp, sy, el = q.arm(s)
         held &= (sp >= -1.8) & (sp <= -0.9) & (el >= 0.5) & (el <= 1.7) & (sy <= -0.2)
-    return (
-        []
-        if held.mean() >= HELD
-        else ["both shoulder_pitch in [-1.8, -0.9], elbows in [0.5, 1.7], shoulder_yaw <= -0.2, held"]
+    return _only(
+        held.mean() >= HELD, "both shoulder_pitch in [-1.8, -0.9], elbows in [0.5, 1.7], shoulder_yaw <= -0.2, held"
     )
 
 
@@ -787,8 +796,8 @@ def _bounces(q: _Q) -> int:
 
 
 @_check("bounce")
-def _bounce(q: _Q, side: str | None) -> list[str]:
-    f: list[str] = []
+def _bounce(q: _Q, side: str | None) -> list[Failure]:
+    f: list[Failure] = []
     lk, rk = q["l_knee_pitch"], q["r_knee_pitch"]
     _need(f, _corr(lk, rk) >= 0.8, "knees in phase (correlation >= 0.8)")
     _need(f, _bounces(q) >= q.reps(3), f">= {q.reps(3)} knee bends of >= 0.15")
@@ -822,7 +831,7 @@ COUNTERS: dict[str, Callable[[_Q, str | None], int]] = {
 }
 
 
-def check(motion: Motion, kind: str, side: str | None = None, count: int | None = None) -> list[str]:
+def check(motion: Motion, kind: str, side: str | None = None, count: int | None = None) -> list[Failure]:
     """Conditions of ``kind`` (on ``side``) that ``motion`` fails; empty when it is that motion.
     ``count``: the repetitions the words named, asked for instead of the kind's minimum."""
     if kind not in CHECKS:

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from ..failure import Failure
 from ..grounding import ground
 from ..motion import Motion, MotionError
 from ..robot import (
@@ -65,16 +66,7 @@ PELVIS_BELOW = 0.1  # m: how far the seat's top lies below the pelvis origin of 
 SEAT_FRONT = 0.05  # m: the seat's front edge ahead of the seated pelvis origin
 SEAT_CLEAR = 0.03  # m: ... but at least this far behind the heels (a perched pelvis sits above them)
 PHYSICS_HZ = 240
-# Kinds this body cannot do standing still, and why (the README's list): no draw of them passes
-# the standing replay, so draws are not chosen by it, and the 97% target is over the others.
-INFEASIBLE = {
-    **dict.fromkeys(
-        ("balance", "kick", "lunge", "step", "stomp", "tap_foot"),
-        "a one-foot phase: the weight must move sideways over the foot, and there is no hip roll",
-    ),
-    **dict.fromkeys(("tiptoe", "jump"), "on the toes the rigid sole's support is a line"),
-}
-REPLAY_FAILED = "standing replay: "  # how a failure of the replay starts, among a draw's failures
+REPLAY_FAILED = "standing replay: "  # how a failure of the replay reads, among a draw's failures
 GRAVITY = 9.81
 # m: a motion on both feet whose centre of mass and zero-moment point stay this far inside the
 # support passes the standing check without the replay (``standing_failures``)
@@ -519,11 +511,11 @@ def support_margin(motion: Motion, st: Stance) -> float | None:
     return float(np.min(edges))
 
 
-def standing_failures(motion: Motion) -> list[str]:
+def standing_failures(motion: Motion) -> list[Failure]:
     """What the standing replay finds wrong with ``motion``, in a line (none where it passes), for
     choosing among draws. Locomotion is not replayed (a gait's business, as in ``validate``); a
     draw of a two-footed kind that lifts a foot fails as ``validate`` fails it (the caller leaves
-    out the kinds no draw of which could pass, ``INFEASIBLE``). A motion whose centre of mass and
+    out the kinds no draw of which could pass, ``kinds.INFEASIBLE``). A motion whose centre of mass and
     zero-moment point stay ``SCREEN_MARGIN_M`` inside the feet's support on both feet throughout,
     its legs nearly still, passes without the replay (``support_margin``; its verdicts against the replay's:
     ``eval/results/standing_screen.md``)."""
@@ -536,7 +528,7 @@ def standing_failures(motion: Motion) -> list[str]:
     return replay_failures(motion, st)
 
 
-def replay_failures(motion: Motion, st: Stance) -> list[str]:
+def replay_failures(motion: Motion, st: Stance) -> list[Failure]:
     """What the standing replay (``check_standing``) finds wrong, in a line; none where it passes."""
     r = check_standing(motion, st)
     if r.passed:
@@ -548,7 +540,7 @@ def replay_failures(motion: Motion, st: Stance) -> list[str]:
         why = f"fell at {d['fell_at_s']:.2f} s"
     else:
         why = f"centre of mass outside the support {100 * d['com_outside_share']:.0f}% of frames"
-    return [REPLAY_FAILED + why]
+    return [Failure("physics", REPLAY_FAILED + why)]
 
 
 def validate(motion: Motion, standing: bool | None = None) -> ValidationReport:

@@ -124,7 +124,7 @@ def template_pool(kind: Kind, split: str, side: str | None) -> list[int]:
         implied = IMPLIED_SIDE.get((kind.name, template))
         if implied is None and not names_side(template):
             # the words may say it without a placeholder ("lower your arms": both)
-            implied = words.side(template, kind.sides) or kind.unnamed_side
+            implied = words.side(template, kind.spec.sides) or kind.spec.unnamed_side
         if implied is not None and implied != side:
             continue
         pool.append(i)
@@ -148,13 +148,13 @@ def caption(kind: Kind, template: int, tags: dict, rng: np.random.Generator) -> 
         text = kind.templates[template]
         if tags.get("count_named"):
             words.append(str(rng.choice(COUNT_WORDS[tags["count"]])))
-        elif kind.counts and rng.random() < 0.1:
+        elif kind.spec.counts and rng.random() < 0.1:
             words.append(str(rng.choice(UNCOUNTED_WORDS)))
     text = text.format(**side_phrases(tags.get("side")))
     if tags.get("speed"):
         words.append(str(rng.choice(SPEED_WORDS[tags["speed"]])))
     if tags.get("size"):
-        words.append(str(rng.choice(kind.sizes[tags["size"]])))
+        words.append(str(rng.choice(kind.spec.sizes[tags["size"]])))
     rng.shuffle(words)
     body = " ".join([text.rstrip("?"), *words])
     prefix, suffix = str(rng.choice(PREFIXES)), str(rng.choice(SUFFIXES))
@@ -175,14 +175,18 @@ class Clip:
 def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifiers) -> dict:
     """A clip's modifiers, drawn at random except those given in ``modifiers`` (side, count, speed,
     size); a count given is named in the captions."""
-    side = modifiers.get("side", str(rng.choice(np.asarray(k.sides))) if k.sides != (None,) else None)
-    count_named = "count" in modifiers or (bool(k.counts) and rng.random() < 0.45)
+    side = modifiers.get("side", str(rng.choice(np.asarray(k.spec.sides))) if k.spec.sides != (None,) else None)
+    count_named = "count" in modifiers or (bool(k.spec.counts) and rng.random() < 0.45)
     if "count" in modifiers:
         count = int(modifiers["count"])
     else:
-        count = int(rng.choice(k.counts) if count_named else rng.integers(k.default_count[0], k.default_count[1] + 1))
-    speed = modifiers.get("speed", rng.choice(k.speeds) if k.speeds and rng.random() < 0.3 else None)
-    size = modifiers.get("size", rng.choice(sorted(k.sizes)) if k.sizes and rng.random() < 0.3 else None)
+        count = int(
+            rng.choice(k.spec.counts)
+            if count_named
+            else rng.integers(k.spec.default_count[0], k.spec.default_count[1] + 1)
+        )
+    speed = modifiers.get("speed", rng.choice(k.spec.speeds) if k.spec.speeds and rng.random() < 0.3 else None)
+    size = modifiers.get("size", rng.choice(sorted(k.spec.sizes)) if k.spec.sizes and rng.random() < 0.3 else None)
     return {
         "kind": k.name,
         "side": None if side is None else str(side),

@@ -12,12 +12,10 @@ with the hips still, a row pulls them back with the hips leaning.
 
 from __future__ import annotations
 
-from .kinds import ARM_SIDES, Params, _arm, _arms, _both, _leg, _other, _stand, kind
+from ..kinds import ARM_SIDES
+from .kinds import Params, _arm, _arms, _both, _leg, _other, _stand, kind
 from .posture import flat_ankle, over_feet
 from .timeline import Timeline
-
-REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
-SIZES_SMALL_BIG = {"small": ["slightly", "a little"], "big": ["big", "as far as you can"]}
 
 
 def _arms_down(p: Params, sides=ARM_SIDES) -> dict[str, float]:
@@ -38,7 +36,7 @@ def _maybe_return(tl: Timeline, p: Params, share: float, duration: tuple[float, 
 # -- legs and whole body --------------------------------------------------------------------------
 
 
-@kind("run", default_count=(6, 9), speeds=("fast",), sizes={"small": ["lightly"], "big": ["with high knees", "hard"]})
+@kind("run")
 def _run(tl: Timeline, p: Params) -> None:
     """Run in place: each leg's knee folds up and comes down within one stride, the two legs half a
     stride apart, elbows bent at about 90 degrees pumping opposite to the legs."""
@@ -85,14 +83,14 @@ def _seated(tl: Timeline, p: Params) -> dict[str, float]:
     return over_feet(tl, **legs, **_arms_down(p))
 
 
-@kind("sit_down", speeds=("slow",))
+@kind("sit_down")
 def _sit_down(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.5, 0.9))
     tl.move(p.dur(1.2, 1.7), **_seated(tl, p))
     tl.hold(p.u(1.8, 2.8))
 
 
-@kind("stand_up", speeds=("slow",))
+@kind("stand_up")
 def _stand_up(tl: Timeline, p: Params) -> None:
     tl.start_at(**_seated(tl, p))
     tl.hold(p.u(0.5, 0.9))
@@ -100,7 +98,7 @@ def _stand_up(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(1.5, 2.5))
 
 
-@kind("lunge", sides=ARM_SIDES, sizes={"big": ["deep", "as low as you can"]})
+@kind("lunge")
 def _lunge(tl: Timeline, p: Params) -> None:
     """Front leg (the side named) bent and forward, back leg behind with its knee bent and heel up."""
     fh, fk, fa = _leg(p.side)
@@ -123,7 +121,7 @@ def _lunge(tl: Timeline, p: Params) -> None:
     _maybe_return(tl, p, 0.6, (0.9, 1.2), **_stand(tl, p))
 
 
-@kind("stomp", sides=ARM_SIDES, counts=REPS, default_count=(1, 3), speeds=("slow",), sizes={"big": ["hard", "loudly"]})
+@kind("stomp")
 def _stomp(tl: Timeline, p: Params) -> None:
     hip, knee, ankle = _leg(p.side)
     standing_hip, standing_knee, standing_ankle = (tl.value(j) for j in _leg(_other(p.side)))
@@ -139,7 +137,7 @@ def _stomp(tl: Timeline, p: Params) -> None:
         tl.hold(p.dur(0.25, 0.45))
 
 
-@kind("tap_foot", sides=ARM_SIDES, counts=REPS, default_count=(3, 5), sizes={"small": ["lightly", "softly"]})
+@kind("tap_foot")
 def _tap_foot(tl: Timeline, p: Params) -> None:
     """Toes up and down on one foot, heel on the ground: only that ankle moves."""
     ankle = _leg(p.side)[2]
@@ -152,7 +150,7 @@ def _tap_foot(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.2, 0.5))
 
 
-@kind("tiptoe", sizes={"big": ["as high as you can", "up high"]})
+@kind("tiptoe")
 def _tiptoe(tl: Timeline, p: Params) -> None:
     rise = p.u(-0.6, -0.5) if p.size == "big" else p.u(-0.5, -0.36)
     tl.hold(p.u(0.2, 0.4))
@@ -163,7 +161,7 @@ def _tiptoe(tl: Timeline, p: Params) -> None:
     _maybe_return(tl, p, 0.4, (0.5, 0.8), **_stand(tl, p))
 
 
-@kind("touch_toes", counts=(1, 2, 3), sizes={"big": ["all the way down"]})
+@kind("touch_toes")
 def _touch_toes(tl: Timeline, p: Params) -> None:
     """Fold at the hips with straight knees and reach the hands down past the knees; the hips move
     back so the body stays over the feet."""
@@ -189,7 +187,7 @@ def _touch_toes(tl: Timeline, p: Params) -> None:
         tl.hold(p.u(0.1, 0.3))
 
 
-@kind("bounce", counts=(3, 4, 5), default_count=(3, 6), sizes={"small": ["gently", "lightly"]})
+@kind("bounce")
 def _bounce(tl: Timeline, p: Params) -> None:
     """Small springy knee bends of both legs together, feet flat."""
     depth = p.u(0.25, 0.3) if p.size == "small" else p.u(0.3, 0.6)
@@ -206,7 +204,7 @@ def _bounce(tl: Timeline, p: Params) -> None:
 # -- arms ---------------------------------------------------------------------------------------
 
 
-@kind("salute", sides=ARM_SIDES, speeds=("fast",), unnamed_side="right")
+@kind("salute")
 def _salute(tl: Timeline, p: Params) -> None:
     """The hand snaps to the brow (upper arm raised, forearm folded in) and stays still."""
     sp, sy, el = _arm(p.side)
@@ -216,7 +214,7 @@ def _salute(tl: Timeline, p: Params) -> None:
     _maybe_return(tl, p, 0.6, (0.4, 0.7), **_arms_down(p, [p.side]))
 
 
-@kind("scratch_head", sides=ARM_SIDES)
+@kind("scratch_head")
 def _scratch_head(tl: Timeline, p: Params) -> None:
     """The hand goes up on top of the head and rubs: small quick elbow and forearm wiggles."""
     sp, sy, el = _arm(p.side)
@@ -259,14 +257,7 @@ def _cross_arms(tl: Timeline, p: Params) -> None:
     _hold_arms(tl, p, pitch=(-0.75, -0.45), elbow=(1.9, 2.2), yaw_in=(0.45, 0.7), back=0.3)
 
 
-@kind(
-    "throw",
-    sides=ARM_SIDES,
-    counts=REPS,
-    default_count=(1, 2),
-    speeds=("slow",),
-    sizes={"big": ["hard", "as far as you can"]},
-)
+@kind("throw")
 def _throw(tl: Timeline, p: Params) -> None:
     """Overarm: wind up with the arm high and the elbow bent, whip it forward and down as the
     elbow straightens (the release), follow through, come back."""
@@ -282,7 +273,7 @@ def _throw(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("drink", sides=ARM_SIDES)
+@kind("drink")
 def _drink(tl: Timeline, p: Params) -> None:
     """A cup to the mouth: upper arm forward and down, forearm folded up to the face, a sip held."""
     sp, sy, el = _arm(p.side)
@@ -294,7 +285,7 @@ def _drink(tl: Timeline, p: Params) -> None:
     _maybe_return(tl, p, 0.6, (0.4, 0.6), **_arms_down(p, [p.side]))
 
 
-@kind("box", counts=(2, 3, 4), default_count=(3, 4), speeds=("fast",))
+@kind("box")
 def _box(tl: Timeline, p: Params) -> None:
     """A guard with both fists up, then alternating straight punches (``count`` per arm)."""
     guard = {}
@@ -313,7 +304,7 @@ def _box(tl: Timeline, p: Params) -> None:
     _maybe_return(tl, p, 0.5, (0.5, 0.7), **_arms_down(p))
 
 
-@kind("swim", default_count=(2, 4), speeds=("slow",))
+@kind("swim")
 def _swim(tl: Timeline, p: Params) -> None:
     """Front crawl: the arms windmill in opposition, from overhead to behind the hip."""
     top, back = p.u(-1.97, -1.85), p.u(0.45, 0.6)
@@ -335,7 +326,7 @@ def _swim(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("row", counts=(2, 3, 4), default_count=(2, 4), sizes={"big": ["hard", "with long strokes"]})
+@kind("row")
 def _row(tl: Timeline, p: Params) -> None:
     """Pull the oars: reach forward leaning from the hips with straight arms, then lean back and
     pull the hands to the chest, both arms together."""
@@ -374,7 +365,7 @@ def _row(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("bicep_curl", sides=("left", "right", "both"), counts=REPS, default_count=(2, 4))
+@kind("bicep_curl")
 def _bicep_curl(tl: Timeline, p: Params) -> None:
     """Upper arm at the side, the forearm curls up to the shoulder and lowers again."""
     tl.hold(p.u(0.1, 0.3))
@@ -395,7 +386,7 @@ def _bicep_curl(tl: Timeline, p: Params) -> None:
     tl.move(p.u(0.3, 0.5), **_arms_down(p, arms))
 
 
-@kind("push", counts=REPS, default_count=(1, 2), speeds=("slow",))
+@kind("push")
 def _push(tl: Timeline, p: Params) -> None:
     """Both hands from the chest straight forward, arms together, the legs still."""
     tl.hold(p.u(0.1, 0.3))
@@ -416,7 +407,7 @@ def _push(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("beckon", sides=ARM_SIDES, counts=(2, 3, 4), default_count=(2, 4))
+@kind("beckon")
 def _beckon(tl: Timeline, p: Params) -> None:
     """'Come here': the arm half raised in front, the forearm curling in and out."""
     sp, sy, el = _arm(p.side)

@@ -14,10 +14,11 @@ held-out templates name the side, so side accuracy can be measured on them.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from ..kinds import ARM_SIDES, KindSpec, spec
 from .phrasings import MIN_TEMPLATES, TEMPLATES
 from .posture import over_feet
 from .timeline import Timeline
@@ -46,28 +47,29 @@ class Params:
 
 @dataclass
 class Kind:
-    name: str
+    """A kind's facts (``textmotion.kinds``), its program and its caption templates."""
+
+    spec: KindSpec
     program: Callable[[Timeline, Params], None]
     templates: list[str]
-    sides: tuple[str | None, ...] = (None,)
-    counts: tuple[int, ...] = ()  # counts a caption may name; empty when counting makes no sense
-    default_count: tuple[int, int] = (1, 1)  # inclusive range when the caption names none
-    speeds: tuple[str, ...] = ("slow", "fast")
-    sizes: dict[str, list[str]] = field(default_factory=dict)  # size -> phrases
-    unnamed_side: str | None = None  # the side a caption that names none means ("salute": right); None: any
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
 
 
 KINDS: dict[str, Kind] = {}
 
 
-def kind(name: str, **options) -> Callable:
-    """Register a kind's program; its caption templates are ``phrasings.TEMPLATES[name]``."""
+def kind(name: str) -> Callable:
+    """Register the program of the kind ``name`` of the registry; its caption templates are
+    ``phrasings.TEMPLATES[name]``."""
 
     def register(program: Callable[[Timeline, Params], None]) -> Callable:
         templates = TEMPLATES[name]
         if len(templates) < MIN_TEMPLATES:
             raise ValueError(f"kind {name!r} needs at least {MIN_TEMPLATES} caption templates, has {len(templates)}")
-        KINDS[name] = Kind(name, program, templates, **options)
+        KINDS[name] = Kind(spec(name), program, templates)
         return program
 
     return register
@@ -110,21 +112,10 @@ def _arms(side: str | None) -> list[str]:
     return ["left", "right"] if side == "both" else [_sided(side)]
 
 
-ARM_SIDES = ("left", "right")
-
-
 # -- arm kinds --------------------------------------------------------------------------------
 
-REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
 
-
-@kind(
-    "wave",
-    sides=ARM_SIDES,
-    counts=REPS,
-    default_count=(2, 4),
-    sizes={"small": ["slightly", "a little"], "big": ["big", "enthusiastically"]},
-)
+@kind("wave")
 def _wave(tl: Timeline, p: Params) -> None:
     sp, sy, el = _arm(p.side)
     amp = {"small": (0.2, 0.26), None: (0.3, 0.45), "big": (0.5, 0.6)}[p.size]
@@ -139,7 +130,7 @@ def _wave(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("raise", sides=("left", "right", "both"), sizes={"big": ["as high as you can", "all the way up"]})
+@kind("raise")
 def _raise(tl: Timeline, p: Params) -> None:
     low = -1.97 if p.size == "big" else -1.85
     high = -1.9 if p.size == "big" else -1.5
@@ -151,7 +142,7 @@ def _raise(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(1.2, 2.5))
 
 
-@kind("lower", sides=("left", "right", "both"))
+@kind("lower")
 def _lower(tl: Timeline, p: Params) -> None:
     arms = _arms(p.side)
     for side in arms:  # start from a raised arm, as after "raise"
@@ -165,7 +156,7 @@ def _lower(tl: Timeline, p: Params) -> None:
     tl.hold(max(p.u(1.0, 2.0), 0.9 * tl.t))
 
 
-@kind("point", sides=ARM_SIDES)
+@kind("point")
 def _point(tl: Timeline, p: Params) -> None:
     sp, sy, el = _arm(p.side)
     tl.hold(p.u(0.1, 0.4))
@@ -176,7 +167,7 @@ def _point(tl: Timeline, p: Params) -> None:
         tl.hold(p.u(0.1, 0.3))
 
 
-@kind("reach_up", sizes={"big": ["on your toes", "as high as you can"]})
+@kind("reach_up")
 def _reach_up(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.4))
     targets = {}
@@ -195,7 +186,7 @@ def _reach_up(tl: Timeline, p: Params) -> None:
         tl.move(p.dur(0.7, 1.0), **(_stand(tl, p, **rest) if p.size == "big" else rest))
 
 
-@kind("clap", counts=REPS, default_count=(3, 5), sizes={"big": ["loudly", "enthusiastically"]})
+@kind("clap")
 def _clap(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
     pitch, elbow = p.u(-1.45, -1.1), p.u(0.6, 1.0)
@@ -220,7 +211,7 @@ def _clap(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("punch", sides=ARM_SIDES, counts=REPS, default_count=(1, 2), speeds=("fast",))
+@kind("punch")
 def _punch(tl: Timeline, p: Params) -> None:
     sp, sy, el = _arm(p.side)
     tl.hold(p.u(0.1, 0.3))
@@ -236,12 +227,7 @@ def _punch(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind(
-    "swing_arms",
-    counts=(2, 3, 4),
-    default_count=(2, 4),
-    sizes={"small": ["slightly", "gently"], "big": ["big", "as far as you can"]},
-)
+@kind("swing_arms")
 def _swing_arms(tl: Timeline, p: Params) -> None:
     amp = {"small": (0.35, 0.45), None: (0.5, 0.8), "big": (0.9, 1.1)}[p.size]
     a = p.u(*amp)
@@ -303,7 +289,7 @@ def _gait(
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("walk", default_count=(2, 4), sizes={"small": ["with small steps"], "big": ["with long strides"]})
+@kind("walk")
 def _walk(tl: Timeline, p: Params) -> None:
     reach = {"small": (0.25, 0.3), None: (0.3, 0.45), "big": (0.5, 0.6)}[p.size]
     front = p.u(*reach)
@@ -317,7 +303,7 @@ def _walk(tl: Timeline, p: Params) -> None:
     )
 
 
-@kind("march", default_count=(3, 4))
+@kind("march")
 def _march(tl: Timeline, p: Params) -> None:
     _gait(
         tl,
@@ -329,7 +315,7 @@ def _march(tl: Timeline, p: Params) -> None:
     )
 
 
-@kind("squat", counts=REPS, default_count=(1, 2), sizes={"big": ["deep", "as low as you can"]})
+@kind("squat")
 def _squat(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.4))
     for _ in range(p.count):
@@ -346,7 +332,7 @@ def _squat(tl: Timeline, p: Params) -> None:
         tl.hold(p.u(0.1, 0.3))
 
 
-@kind("kick", sides=ARM_SIDES, counts=REPS, speeds=("fast",), sizes={"big": ["high", "as high as you can"]})
+@kind("kick")
 def _kick(tl: Timeline, p: Params) -> None:
     hip, knee, ankle = _leg(p.side)
     tl.hold(p.u(0.2, 0.5))
@@ -361,7 +347,7 @@ def _kick(tl: Timeline, p: Params) -> None:
         tl.hold(p.u(0.2, 0.5))
 
 
-@kind("step", sides=ARM_SIDES, counts=REPS)
+@kind("step")
 def _step(tl: Timeline, p: Params) -> None:
     """Steps forward from a standing start, leading with ``side``; more than one alternate legs."""
     tl.hold(p.u(0.2, 0.5))
@@ -383,7 +369,7 @@ def _step(tl: Timeline, p: Params) -> None:
         tl.hold(p.u(0.6, 1.5) if i == p.count - 1 else p.u(0.1, 0.3))
 
 
-@kind("balance", sides=ARM_SIDES)
+@kind("balance")
 def _balance(tl: Timeline, p: Params) -> None:
     hip, knee, ankle = _leg(_other(p.side))  # the lifted leg
     tl.hold(p.u(0.2, 0.4))
@@ -394,7 +380,7 @@ def _balance(tl: Timeline, p: Params) -> None:
         tl.move(p.dur(0.6, 0.9), **_stand(tl, p, l_shoulder_pitch=0.0, r_shoulder_pitch=0.0))
 
 
-@kind("jump", counts=REPS)
+@kind("jump")
 def _jump(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
     for _ in range(p.count):
@@ -430,7 +416,7 @@ def _jump(tl: Timeline, p: Params) -> None:
 # -- head and torso kinds -----------------------------------------------------------------------
 
 
-@kind("nod", counts=REPS, default_count=(2, 3), sizes={"small": ["slightly", "a little"], "big": ["deeply", "firmly"]})
+@kind("nod")
 def _nod(tl: Timeline, p: Params) -> None:
     amp = {"small": (0.4, 0.46), None: (0.5, 0.62), "big": (0.68, 0.76)}[p.size]
     start = tl.value("neck_pitch")
@@ -461,20 +447,18 @@ def _hold_away(
         tl.move(p.dur(*back), **{joint: 0.0})
 
 
-@kind("look", sides=("up", "down"), sizes={"big": ["as far as you can"]})
+@kind("look")
 def _look(tl: Timeline, p: Params) -> None:
     # templates that name no side may imply it ("lift your chin"): phrasings.IMPLIED_SIDE
     _hold_away(tl, p, "neck_pitch", 1 if p.side == "down" else -1, (0.45, 0.65, 0.76), (0.5, 0.8), (0.5, 0.8))
 
 
-@kind("turn", sides=ARM_SIDES, sizes={"big": ["as far as you can"]})
+@kind("turn")
 def _turn(tl: Timeline, p: Params) -> None:
     _hold_away(tl, p, "waist_yaw", 1 if p.side == "left" else -1, (0.45, 0.68, 0.76), (0.6, 1.0), (0.6, 0.9))
 
 
-@kind(
-    "twist", counts=(2, 3), default_count=(2, 3), sizes={"small": ["slightly", "gently"], "big": ["as far as you can"]}
-)
+@kind("twist")
 def _twist(tl: Timeline, p: Params) -> None:
     amp = {"small": (0.33, 0.4), None: (0.45, 0.62), "big": (0.66, 0.76)}[p.size]
     a = p.u(*amp)
@@ -487,7 +471,7 @@ def _twist(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.1, 0.3))
 
 
-@kind("bow", counts=(1, 2, 3, 4, 5), sizes={"big": ["deeply", "low"]})
+@kind("bow")
 def _bow(tl: Timeline, p: Params) -> None:
     # a slow bow takes 2.6-4.1 s: four or five of them are quick nods of the trunk, so that they fit
     # one 10-s clip (people bow quickly when they bow again and again, too)
@@ -506,7 +490,7 @@ def _bow(tl: Timeline, p: Params) -> None:
         tl.hold(p.u(0.2, 0.4))
 
 
-@kind("idle", speeds=())
+@kind("idle")
 def _idle(tl: Timeline, p: Params) -> None:
     # a slight breathing-like sway of the head and arms
     for _ in range(int(p.rng.integers(1, 3))):
@@ -516,7 +500,7 @@ def _idle(tl: Timeline, p: Params) -> None:
     tl.hold(p.u(0.5, 1.5))
 
 
-@kind("dance", default_count=(2, 3))
+@kind("dance")
 def _dance(tl: Timeline, p: Params) -> None:
     """Bounce the knees, swing the waist and pump the arms in time: twist plus swing_arms, bent knees.
     The arms pump in front of the body with the elbows well bent: swung back, a forearm would sweep

@@ -14,10 +14,10 @@ import numpy as np
 
 from .. import words
 from ..errors import UnknownActionError
+from ..kinds import moved_joints
 from ..robot import JOINT_NAMES
 from . import segments
 from .negatives import REASONS
-from .tracks import moved_joints
 
 NEAREST = 3  # known actions a refusal names
 CONFLICT = "same_joints"  # the refusal of two simultaneous actions that need the same joints
@@ -45,7 +45,7 @@ class Reading:
         return self.kind is None
 
     def joints(self) -> list[str]:
-        """The joints this segment moves: its kind's (``tracks.moved_joints``), its tracks', or,
+        """The joints this segment moves: its kind's (``kinds.moved_joints``), its tracks', or,
         refused, those its words name (``segments.moved_joints``)."""
         if self.tracks:
             moved = {j for t in self.tracks for j in t["joints"]}
@@ -85,7 +85,7 @@ class Interpreter:
     """The classifier and the word rules over a text encoder."""
 
     def __init__(self, encoder, path=None):
-        from ..synth import KINDS
+        from ..kinds import KINDS
         from .classifier import KindClassifier
 
         self.encoder = encoder
@@ -189,7 +189,7 @@ class Interpreter:
 
 def _parts(joints: list[str]) -> str:
     """Joint names said as body parts where a part is whole ("legs", "right_arm")."""
-    from .segments import BODY_PARTS
+    from ..robot import BODY_PARTS
 
     rest, named = list(joints), []
     for part in ("arms", "legs", "left_arm", "right_arm", "head", "waist"):

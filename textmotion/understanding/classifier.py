@@ -133,7 +133,7 @@ def examples(part: str, cfg: FitConfig, rng: np.random.Generator) -> tuple[list[
 
 def fit(encoder: TextEncoder, cfg: FitConfig | None = None, progress: bool = True) -> tuple[KindClassifier, dict]:
     """Train the classifier on the training templates and phrasings; measure it on the held-out ones."""
-    from ..synth import KINDS
+    from ..kinds import KINDS
 
     cfg = cfg or FitConfig()
     rng = np.random.default_rng(cfg.seed)

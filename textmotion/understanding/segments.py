@@ -12,16 +12,8 @@ import re
 from collections.abc import Callable
 
 from ..errors import TextMotionError
-from ..robot import JOINT_NAMES
+from ..robot import BODY_PARTS
 
-BODY_PARTS = {
-    "arms": [n for n in JOINT_NAMES if "shoulder" in n or "elbow" in n],
-    "left_arm": ["l_shoulder_pitch", "l_shoulder_yaw", "l_elbow_pitch"],
-    "right_arm": ["r_shoulder_pitch", "r_shoulder_yaw", "r_elbow_pitch"],
-    "legs": [n for n in JOINT_NAMES if "hip" in n or "knee" in n or "ankle" in n],
-    "waist": ["waist_yaw"],
-    "head": ["neck_pitch"],
-}
 _WORDS = {  # words that make a segment move a body part
     "arms": r"\b(arms?|hands?|wave|waving|clap|applaud|punch|jab|point|reach|raise|lift|lower|box|salute|scratch|throw|"
     r"drink|sip|curl|push|shove|beckon|hug|swim|row|fists?)\b",

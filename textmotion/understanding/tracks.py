@@ -14,7 +14,8 @@ import re
 from functools import lru_cache
 
 from ..errors import TextMotionError
-from .segments import BODY_PARTS
+from ..kinds import needed_joints, spec
+from ..robot import BODY_PARTS
 
 # "as you" joins actions ("nod as you walk") but not in "as fast as you can"
 _WHILE = re.compile(
@@ -29,87 +30,6 @@ _GERUND = re.compile(r"^(\w+?)(e?)ing\b", re.I)
 
 class TrackConflict(TextMotionError):
     pass
-
-
-def _arm(side: str | None) -> list[str]:
-    if side == "both":
-        return BODY_PARTS["arms"]
-    return BODY_PARTS["left_arm" if side == "left" else "right_arm"]
-
-
-ARMS, LEGS, HEAD, WAIST = BODY_PARTS["arms"], BODY_PARTS["legs"], BODY_PARTS["head"], BODY_PARTS["waist"]
-SIDED_ARM = {
-    "wave",
-    "point",
-    "punch",
-    "salute",
-    "scratch_head",
-    "throw",
-    "drink",
-    "beckon",
-    "raise",
-    "lower",
-    "bicep_curl",
-}
-BOTH_ARMS = {"reach_up", "clap", "swing_arms", "cross_arms", "box", "swim", "push", "hug"}
-WHOLE_LEGS = {
-    "walk",
-    "march",
-    "run",
-    "squat",
-    "jump",
-    "lunge",
-    "tiptoe",
-    "bounce",
-    "sit_down",
-    "stand_up",
-    "step",
-    "kick",
-    "stomp",
-    "tap_foot",
-    "balance",
-}
-# what a kind moves besides what it needs: a gait swings the arms, a jump swings them too
-ALSO = {
-    "walk": ARMS,
-    "march": ARMS,
-    "run": ARMS,
-    "jump": ARMS,
-    "squat": ARMS,
-    "sit_down": ARMS,
-    "stand_up": ARMS,
-    "balance": ARMS,
-    "row": LEGS,
-    "bow": HEAD,
-}
-
-
-def needed_joints(kind: str, side: str | None) -> list[str]:
-    """The joints an action of ``kind`` cannot do without."""
-    if kind in SIDED_ARM:
-        return _arm(side or "right")
-    if kind in BOTH_ARMS:
-        return ARMS
-    if kind in WHOLE_LEGS:
-        return LEGS
-    if kind in ("nod", "look"):
-        return HEAD
-    if kind in ("turn", "twist"):
-        return WAIST
-    if kind == "row":
-        return ARMS
-    if kind == "bow":
-        return LEGS
-    return ARMS + LEGS + HEAD + WAIST  # dance, idle, touch_toes: the whole body
-
-
-def moved_joints(kind: str, side: str | None) -> list[str]:
-    """The joints an action of ``kind`` moves: those it needs and those it also moves (a walk
-    swings the arms, a row leans the hips)."""
-    from ..robot import JOINT_NAMES
-
-    moved = set(needed_joints(kind, side)) | set(ALSO.get(kind, []))
-    return [j for j in JOINT_NAMES if j in moved]
 
 
 def split_tracks(segment: str) -> list[str]:
@@ -155,6 +75,6 @@ def assign_joints(tracks: list[tuple[str, str, str | None]]) -> list[list[str]]:
             owner[j] = i
     for j in JOINT_NAMES:
         if j not in owner:
-            movers = [i for i, (_, kind, _) in enumerate(tracks) if j in ALSO.get(kind, [])]
+            movers = [i for i, (_, kind, _) in enumerate(tracks) if j in BODY_PARTS.get(spec(kind).also or "", [])]
             owner[j] = movers[0] if movers else 0
     return [[j for j in JOINT_NAMES if owner[j] == i] for i in range(len(tracks))]
