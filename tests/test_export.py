@@ -158,9 +158,10 @@ def test_blender_imports_the_bvh_with_its_bones_where_our_links_are(tmp_path):
 def test_mujoco_export_without_mujoco_says_how_to_get_it(tmp_path, monkeypatch):
     import sys
 
-    from textmotion.export.mujoco import ExportError, export_mujoco
+    from textmotion.export.mujoco import export_mujoco
+    from textmotion.extras import MissingExtraError
 
     monkeypatch.setitem(sys.modules, "mujoco", None)  # as on an install without the extra
-    with pytest.raises(ExportError, match=r"textmotion\[mujoco\]"):
+    with pytest.raises(MissingExtraError, match=r"textmotion\[mujoco\]"):
         export_mujoco(sample_clip(np.random.default_rng(0), kind="wave").motion, tmp_path / "mj")
     assert not (tmp_path / "mj").exists()

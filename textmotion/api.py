@@ -38,6 +38,24 @@ class GenerationError(TextMotionError):
     """Bad arguments to generate(); the message says which and why."""
 
 
+JUDGED = "standing check"  # ``metadata["checks"]["physics"]`` of a motion chosen by physics too
+
+
+def _physics_judge(physics: bool, candidates: int, kind: str | None) -> str:
+    """Whether the draws of an action of ``kind`` are judged by the standing check (``JUDGED``), or
+    why not, as ``metadata["checks"]["physics"]`` says."""
+    from .extras import installed
+    from .kinds import INFEASIBLE
+
+    if not physics or candidates == 1:
+        return "off"
+    if kind in INFEASIBLE:
+        return f"not judged: {INFEASIBLE[kind]}"
+    if not installed("pybullet"):
+        return "not judged: PyBullet is not installed (pip install 'textmotion[sim]')"
+    return JUDGED
+
+
 def _check_candidates(candidates: int) -> None:
     if not 1 <= candidates <= 64:
         raise GenerationError(f"candidates must be in 1..64, got {candidates}")
@@ -392,7 +410,11 @@ class TextMotionModel:
                 failed = self._failures(m, readings)
                 if balance:
                     out[i], failed = self._balance(m, readings, failed)
-                out[i].metadata["checks"] = {"candidates": candidates, "failed": texts(failed)}
+                out[i].metadata["checks"] = {
+                    "candidates": candidates,
+                    "failed": texts(failed),
+                    "physics": "not judged: a sequence's segments are judged by their words",
+                }
         else:
             out = self._generate_one(
                 readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics
@@ -484,10 +506,10 @@ class TextMotionModel:
             "sampler": sampler,
         }
 
-        from .kinds import INFEASIBLE
-        from .sim.validate import standing_failures
-
-        judged_by_physics = physics and candidates > 1 and reading.kind not in INFEASIBLE
+        physics_judge = _physics_judge(physics, candidates, reading.kind)
+        judged_by_physics = physics_judge == JUDGED
+        if judged_by_physics:
+            from .sim.validate import standing_failures
 
         def shown(active: int, clip: int) -> int | None:
             """The action's frames in the output, where a held pose follows them (else None)."""
@@ -538,7 +560,7 @@ class TextMotionModel:
                 "duration_predicted": predicted,
                 "held_s": (clip - action) / model_fps,
                 "projection": report.to_dict(),
-                "checks": {"candidates": candidates, "failed": texts(failed)},
+                "checks": {"candidates": candidates, "failed": texts(failed), "physics": physics_judge},
             }
             if clip > frames and not predicted:
                 projected.metadata["lengthened"] = (

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .errors import TextMotionError
+from .extras import require
 from .retarget import DOWN, HumanPose, swing_pitch, wxyz
 from .robot import LEG_LENGTH
 
@@ -72,10 +73,8 @@ class BvhClip:
 def _hierarchy(
     path: Path, text: str
 ) -> tuple[list[str], list[int], np.ndarray, list[np.ndarray | None], list[list[str]]]:
-    try:
-        import bvhio
-    except ImportError:
-        raise BvhError("BVH import needs the bvhio package: pip install 'textmotion[mocap]'") from None
+    require("mocap", "BVH import", "bvhio")
+    import bvhio
 
     if not re.search(r"^\s*MOTION\s*$", text, re.MULTILINE):
         # bvhio reads past the end of a file cut inside its HIERARCHY for ever: say so before calling it

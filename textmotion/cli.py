@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .errors import TextMotionError, UnknownActionError
+from .extras import require
 from .timing import FPS, MAX_DURATION, MAX_TOTAL, MIN_DURATION
 
 if TYPE_CHECKING:
@@ -419,6 +420,7 @@ def _validate_parser(sub) -> None:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
+    require("viz", "the Rerun viewer", "rerun")
     from .viz.rerun import recording_of, view
 
     if args.screenshot is None:
@@ -426,6 +428,7 @@ def cmd_view(args: argparse.Namespace) -> int:
         return 0
     import tempfile
 
+    require("viz", "a screenshot of the viewer", "websockets")
     from .viz.screenshot import screenshot
 
     _fresh(args, args.screenshot)
@@ -461,10 +464,9 @@ def _view_parser(sub) -> None:
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
-    try:
-        from .server import serve
-    except ImportError:
-        raise TextMotionError("the server needs fastapi and uvicorn: pip install 'textmotion[serve]'") from None
+    require("serve", "the server", "fastapi", "uvicorn")
+    from .server import serve
+
     if args.host not in ("127.0.0.1", "localhost", "::1"):
         print(f"warning: serving on {args.host}: any machine that reaches it can use the model", file=sys.stderr)
     limits = {k: v for k, v in (("max_body_bytes", args.max_body), ("queue_timeout_s", args.queue_timeout)) if v}
@@ -496,7 +498,12 @@ def _reference(path: Path | None):
     return Motion.load(path) if path else None
 
 
+def _require_walk() -> None:
+    require("walk", "the walking policy", "gymnasium", "stable_baselines3", "pybullet")
+
+
 def cmd_walk_train(args: argparse.Namespace) -> int:
+    _require_walk()
     from .sim.walk_ppo import train_walk
 
     out = train_walk(
@@ -528,6 +535,7 @@ def _print_walk(result: dict) -> None:
 
 
 def cmd_walk_run(args: argparse.Namespace) -> int:
+    _require_walk()
     from .sim.walk_env import WalkTrackEnv
     from .sim.walk_ppo import load_policy, rollout
 
@@ -553,6 +561,8 @@ def cmd_walk_run(args: argparse.Namespace) -> int:
 
 def cmd_walk_eval(args: argparse.Namespace) -> int:
     from . import atomic
+
+    _require_walk()
     from .sim.walk_ppo import evaluate_walk, load_policy
 
     faults = dict(args.motor_strength or [])
@@ -974,6 +984,7 @@ def _after_motion(args: argparse.Namespace, motions: list, validation: list | No
         for i, report in enumerate(validation):
             print(format_report(report, title=f"sample {i}" if len(motions) > 1 else None))
     if getattr(args, "rerun", None) or getattr(args, "rerun_spawn", False):
+        require("viz", "a Rerun recording", "rerun")
         from .viz.rerun import log_motions
 
         log_motions(motions, path=args.rerun, spawn=args.rerun_spawn, validation=validation)

@@ -19,6 +19,7 @@ import numpy as np
 
 from .. import atomic
 from ..errors import TextMotionError
+from ..extras import require
 from ..grounding import ground
 from ..motion import Motion
 from ..robot import EFFORT_LIMIT, JOINT_INDEX, JOINT_NAMES, POINTS, STANDING_PELVIS_HEIGHT, load_robot, urdf_path
@@ -30,10 +31,9 @@ class ExportError(TextMotionError):
 
 def _mujoco():
     """The ``mujoco`` module, or a one-line error saying how to get it (it is an optional extra)."""
-    try:
-        import mujoco
-    except ImportError:
-        raise ExportError("MuJoCo export needs the mujoco package: pip install 'textmotion[mujoco]'") from None
+    require("mujoco", "MuJoCo export", "mujoco")
+    import mujoco
+
     return mujoco
 
 

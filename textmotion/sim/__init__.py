@@ -22,6 +22,9 @@ def pybullet():
     process's standard error on import: a line on every ``validate`` that says nothing to the user."""
     import ctypes
 
+    from ..extras import require
+
+    require("sim", "physics (validate, the standing check of generated motions)", "pybullet")
     sys.stderr.flush()
     saved = os.dup(2)
     try:
