@@ -380,6 +380,7 @@ def _eval_parser(sub) -> None:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    require("sim", "validate", "pybullet")
     from .motion import Motion
     from .sim.validate import format_report, validate, write_json
 
