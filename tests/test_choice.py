@@ -78,7 +78,9 @@ def test_more_candidates_keep_a_draw_that_passes_where_the_first_fails(model):
     first = model.generate(text, num_samples=6, seed=0, candidates=1)
     failing = [i for i, m in enumerate(first) if choice.verdict(m, reading)]
     assert failing, "the model's first draws all pass: pick a harder prompt for this test"
-    checked = model.generate(text, num_samples=6, seed=0, candidates=8)
+    # judged by the words alone, as the first draws are here (a draw that also stands up in
+    # physics is what the default asks)
+    checked = model.generate(text, num_samples=6, seed=0, candidates=8, physics=False)
     assert sum(not m.metadata["checks"]["failed"] for m in checked) > sum(not choice.verdict(m, reading) for m in first)
     # a first draw that passes is kept as it is
     for i, (a, b) in enumerate(zip(first, checked, strict=False)):

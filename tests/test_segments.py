@@ -106,7 +106,7 @@ TABLE = [
     ("wave, then make me a sandwich", ["wave", "make me a sandwich"]),
     ("clap; and then bow", ["clap", "bow"]),
     ("bend your knees and squat", ["bend your knees and squat"]),
-    ("walk and swing your arms", ["walk and swing your arms"]),
+    ("walk and swing your arms", ["walk and swing your arms at the same time"]),  # legs and arms
 ]
 
 

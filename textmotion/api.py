@@ -41,16 +41,17 @@ class GenerationError(TextMotionError):
 JUDGED = "standing check"  # ``metadata["checks"]["physics"]`` of a motion chosen by physics too
 
 
-def _physics_judge(physics: bool, candidates: int, kind: str | None) -> str:
-    """Whether the draws of an action of ``kind`` are judged by the standing check (``JUDGED``), or
-    why not, as ``metadata["checks"]["physics"]`` says."""
+def _physics_judge(physics: bool, candidates: int, kinds: list[str]) -> str:
+    """Whether the draws of an action of ``kinds`` (its tracks') are judged by the standing check
+    (``JUDGED``), or why not, as ``metadata["checks"]["physics"]`` says."""
     from .extras import installed
     from .kinds import INFEASIBLE
 
     if not physics or candidates == 1:
         return "off"
-    if kind in INFEASIBLE:
-        return f"not judged: {INFEASIBLE[kind]}"
+    for kind in kinds:
+        if kind in INFEASIBLE:
+            return f"not judged: {INFEASIBLE[kind]}"
     if not installed("pybullet"):
         return "not judged: PyBullet is not installed (pip install 'textmotion[sim]')"
     return JUDGED
@@ -118,10 +119,21 @@ class TextMotionModel:
         def is_action(parts: list[str]) -> list[bool]:
             return [r.reason != "not_an_action" for r in self.interpreter.read(parts)]
 
-        segments = split(self._nonempty(text), is_action)
+        segments = self.interpreter.second_actions(split(self._nonempty(text), is_action))
         if len(segments) > MAX_SEGMENTS:
             raise GenerationError(f"{len(segments)} segments; a prompt takes at most {MAX_SEGMENTS}")
+        self._check_tokens(segments)
         return segments
+
+    def _check_tokens(self, texts: list[str]) -> None:
+        """A ``GenerationError`` for a text longer than the model reads (``max_tokens``)."""
+        window = self.model.config.max_tokens
+        for text in texts:
+            if (n := self.encoder.count_tokens(text)) > window:
+                raise GenerationError(
+                    f"{text[:40]!r}...: {n} tokens, but the model reads at most {window} "
+                    "per action: shorten it or split it into actions with 'then'"
+                )
 
     def interpret(self, text: str):
         """What the prompt asks for, per segment (``understanding.Reading``: kind, side, count,
@@ -133,13 +145,8 @@ class TextMotionModel:
 
         from .text import pad_tokens
 
+        self._check_tokens(texts)
         window = self.model.config.max_tokens
-        for text in texts:
-            if (n := self.encoder.count_tokens(text)) > window:
-                raise GenerationError(
-                    f"{text[:40]!r}...: {n} tokens, but the model reads at most {window} "
-                    "per action: shorten it or split it into actions with 'then'"
-                )
         embs = self.encoder.encode(texts)
         tokens, pad = pad_tokens([e.tokens for e in embs], window)
         pooled = np.stack([e.pooled for e in embs])
@@ -189,7 +196,10 @@ class TextMotionModel:
         ``lead_known_mask``: see ``MotionDiffusion.sample``)."""
         import torch
 
+        from .modifiers import inpaint, realise
+
         b = num_samples
+        known, known_mask, lead_known_mask = inpaint(reading, frames, known, known_mask, lead_known_mask)
 
         def batch(a: np.ndarray | None, dtype) -> torch.Tensor | None:
             return (
@@ -208,7 +218,7 @@ class TextMotionModel:
         texts = [t["text"] for t in tracks]
         pooled, tokens, pad = self._text_batch(texts)
         masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in tracks], device=self.device)
-        count = self._counts(texts)
+        count = self._counts(texts, [reading.count if len(tracks) == 1 else None] * len(texts))
         fps = self.model.config.fps
 
         def within_limits(x0: torch.Tensor) -> torch.Tensor:
@@ -231,14 +241,21 @@ class TextMotionModel:
             count=None if count is None else count[:, None].expand(-1, b),
             constrain=within_limits,
         )
-        return raw.cpu().numpy()
+        return realise(reading, raw.cpu().numpy())
 
-    def _counts(self, texts: list[str]):
-        """The texts' count levels for a model conditioned on counts (None for one that is not)."""
+    def _counts(self, texts: list[str], read: list[int | None] | None = None):
+        """The texts' count levels for a model conditioned on counts (None for one that is not):
+        the count the understanding ``read`` where there is one ("squat": one), else the words'."""
         from .diffusion.model import caption_counts
 
         levels = self.model.config.count_levels
-        return caption_counts(texts, levels).to(self.device) if levels else None
+        if not levels:
+            return None
+        counts = caption_counts(texts, levels)
+        for i, n in enumerate(read or []):
+            if n is not None and n <= levels:
+                counts[i] = n
+        return counts.to(self.device)
 
     def _draw(
         self,
@@ -419,8 +436,10 @@ class TextMotionModel:
             out = self._generate_one(
                 readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics
             )
+        ignored = sorted({w for r in readings for w in r.ignored})
         for m in out:
             m.metadata["understanding"] = understanding
+            m.metadata["ignored"] = ignored  # words of the prompt nothing read (``Reading.ignored``)
             if len(readings) == 1 and readings[0].tracks:
                 m.metadata["tracks"] = readings[0].tracks
         return out
@@ -506,7 +525,8 @@ class TextMotionModel:
             "sampler": sampler,
         }
 
-        physics_judge = _physics_judge(physics, candidates, reading.kind)
+        kinds = [t["kind"] for t in reading.tracks] or [reading.kind]
+        physics_judge = _physics_judge(physics, candidates, kinds)
         judged_by_physics = physics_judge == JUDGED
         if judged_by_physics:
             from .sim.validate import standing_failures

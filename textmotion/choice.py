@@ -15,6 +15,7 @@ from . import semantics
 from .failure import Failure
 from .kinds import KINDS
 from .motion import Motion
+from .robot import BODY_PARTS, JOINT_NAMES
 
 
 def failures(
@@ -43,6 +44,8 @@ def found(motion: Motion, reading) -> int | None:
     if reading.kind is None or reading.tracks or reading.count is None or reading.kind not in semantics.COUNTERS:
         return None
     sides = [reading.side] if reading.side is not None else list(KINDS[reading.kind].sides)
+    if sides == ["both"] and "both" not in KINDS[reading.kind].sides:
+        sides = ["right"]  # one arm's action mirrored onto both: the right arm's count is the left's
     return min((semantics.count(motion, reading.kind, s) for s in sides), key=lambda n: abs(n - reading.count))
 
 
@@ -58,4 +61,20 @@ def verdict(motion: Motion, reading) -> list[Failure]:
             for t in reading.tracks
             for f in failures(motion, t["kind"], t["side"], None, t["joints"])
         ]
-    return failures(motion, reading.kind, reading.side, reading.count)
+    from .kinds import spec
+    from .modifiers import failures as modifier_failures
+
+    if reading.side == "both" and "both" not in spec(reading.kind).sides:
+        # one arm's action on both: each arm does it, the conditions about the other arm aside
+        done = [
+            f
+            for side, other in (("left", "right_arm"), ("right", "left_arm"))
+            for f in failures(
+                motion, reading.kind, side, reading.count, [j for j in JOINT_NAMES if j not in BODY_PARTS[other]]
+            )
+        ]
+    else:
+        done = failures(motion, reading.kind, reading.side, reading.count)
+    # a hold overrides what the kind would do with those joints ("walk without swinging your arms")
+    done = [f for f in done if not (f.joints and set(f.joints) <= set(reading.holds))]
+    return done + modifier_failures(motion, reading)

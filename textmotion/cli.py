@@ -679,6 +679,9 @@ def cmd_sample(args: argparse.Namespace) -> int:
         candidates=args.candidates,
     )
     meta = motions[0].metadata
+    if meta["ignored"]:
+        words = ", ".join(repr(w) for w in meta["ignored"])
+        print(f"warning: not understood, so not in the motion: {words}", file=sys.stderr)
     if "lengthened" in meta:
         print(f"note: {meta['lengthened']}")
     if "segments" in meta:  # "raise your arm, then step forward"

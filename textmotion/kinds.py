@@ -44,6 +44,9 @@ class KindSpec:
     unnamed_side: str | None = None  # the side words that name none mean ("salute": right); None: any
     also: str | None = None  # a ``BODY_PARTS`` part it moves besides what it needs (a walk swings the arms)
     infeasible: str | None = None  # why the standing replay fails every draw of it; None where one can pass
+    # it goes somewhere, so the words may say which way ("walk backwards"); a march is on the spot by
+    # its program (its grounded pelvis drifts as the high knees come down, which is no travel)
+    travels: bool = False
 
     @property
     def counted(self) -> bool:
@@ -83,6 +86,7 @@ KINDS: dict[str, KindSpec] = {
             default_count=(2, 4),
             sizes={"small": ["with small steps"], "big": ["with long strides"]},
             also="arms",
+            travels=True,
         ),
         KindSpec("march", "legs", default_count=(3, 4), also="arms"),
         KindSpec(
@@ -102,9 +106,9 @@ KINDS: dict[str, KindSpec] = {
             sizes={"big": ["high", "as high as you can"]},
             infeasible=ONE_FOOT,
         ),
-        KindSpec("step", "legs", sides=ARM_SIDES, counts=REPS, infeasible=ONE_FOOT),
+        KindSpec("step", "legs", sides=ARM_SIDES, counts=REPS, infeasible=ONE_FOOT, travels=True),
         KindSpec("balance", "legs", sides=ARM_SIDES, also="arms", infeasible=ONE_FOOT),
-        KindSpec("jump", "legs", counts=REPS, also="arms", infeasible=ON_TOES),
+        KindSpec("jump", "legs", counts=REPS, also="arms", infeasible=ON_TOES, travels=True),
         KindSpec(
             "nod",
             "head",
@@ -131,6 +135,7 @@ KINDS: dict[str, KindSpec] = {
             speeds=("fast",),
             sizes={"small": ["lightly"], "big": ["with high knees", "hard"]},
             also="arms",
+            travels=True,
         ),
         KindSpec("sit_down", "legs", speeds=("slow",), also="arms"),
         KindSpec("stand_up", "legs", speeds=("slow",), also="arms"),

@@ -260,7 +260,7 @@ def _punch(q: _Q, side: str | None) -> list[Failure]:
         _punches(q, side) >= q.reps(1),
         f"{q.reps(1)} x {side} elbow from >= 1.0 to <= 0.4 within 0.4 s, shoulder <= -1.0",
     )
-    _need(f, _punches(q, _other(side)) == 0, f"no {_other(side)} punch")
+    _need(f, _punches(q, _other(side)) == 0, f"no {_other(side)} punch", f"{_other(side)}_arm")
     return f
 
 
@@ -592,7 +592,7 @@ def _throws(q: _Q, side: str | None) -> int:
 def _throw(q: _Q, side: str | None) -> list[Failure]:
     f: list[Failure] = []
     _need(f, _throws(q, side) >= q.reps(1), f"{q.reps(1)} x {side} arm from a wind-up to a release within 0.5 s")
-    _need(f, _throws(q, _other(side)) == 0, f"no {_other(side)} throw")
+    _need(f, _throws(q, _other(side)) == 0, f"no {_other(side)} throw", f"{_other(side)}_arm")
     return f
 
 
@@ -605,8 +605,9 @@ def _drink(q: _Q, side: str | None) -> list[Failure]:
         ((sp >= -1.2) & (sp <= -0.2) & (el >= 2.0)).mean() >= 0.3,
         f"{side} shoulder_pitch in [-1.2, -0.2] with elbow >= 2.0 for >= 30%",
     )
-    osp, _, oel = q.arm(_other(side))
-    _need(f, osp.min() > -0.8 and oel.max() <= 1.2, f"{_other(side)} arm down with its elbow <= 1.2")
+    other = _other(side)
+    osp, _, oel = q.arm(other)
+    _need(f, osp.min() > -0.8 and oel.max() <= 1.2, f"{other} arm down with its elbow <= 1.2", f"{other}_arm")
     return f
 
 

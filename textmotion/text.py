@@ -198,15 +198,22 @@ class TextEncoder:
             self._tokenizer.enable_truncation(MAX_TOKENS)
             self._bert = _Bert(self.folder)
 
-    def count_tokens(self, text: str) -> int:
-        """Tokens of ``text`` with the special ones, untruncated (``encode`` keeps ``MAX_TOKENS``)."""
+    def _untruncated(self) -> Any:
         if self._counter is None:
             from tokenizers import Tokenizer
 
             self._counter = Tokenizer.from_file(str(self.folder / "tokenizer.json"))
             self._counter.no_padding()
             self._counter.no_truncation()
-        return len(self._counter.encode(text).ids)
+        return self._counter
+
+    def count_tokens(self, text: str) -> int:
+        """Tokens of ``text`` with the special ones, untruncated (``encode`` keeps ``MAX_TOKENS``)."""
+        return len(self._untruncated().encode(text).ids)
+
+    def vocabulary(self) -> list[str]:
+        """The tokenizer's whole-word entries (WordPiece pieces that start a word)."""
+        return [w for w in self._untruncated().get_vocab() if not w.startswith("##")]
 
     def _cache_path(self, text: str) -> Path:
         key = hashlib.sha256(text.encode("utf-8")).hexdigest()[:32]

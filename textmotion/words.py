@@ -1,4 +1,4 @@
-"""The modifier words of a prompt, read by rule: side, count, tempo and size.
+"""The modifier words of a prompt, read by rule: side, count, tempo, size and direction.
 
 These words are few and fixed ("left", "twice", "3 times", "slowly", "a little"), so rules read
 them exactly where a learned head would only be nearly right; the kind of action, which people
@@ -22,6 +22,16 @@ NUMBERS = {
     "4": 4,
     "five": 5,
     "5": 5,
+    "six": 6,
+    "6": 6,
+    "seven": 7,
+    "7": 7,
+    "eight": 8,
+    "8": 8,
+    "nine": 9,
+    "9": 9,
+    "ten": 10,
+    "10": 10,
 }
 # Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
 COUNT_NOUNS = (
@@ -41,7 +51,7 @@ COUNT_MODIFIERS = (
     "nice|good|strong|powerful|proper|jumping|left|right|side|front|forward"
 )
 _NUMBER_NOUN = re.compile(
-    r"\b(a couple of|a single|one|two|three|four|five|[1-5])\s+(?:more\s+)?(?:(?:"
+    r"\b(a couple of|a single|one|two|three|four|five|six|seven|eight|nine|ten|10|[1-9])\s+(?:more\s+)?(?:(?:"
     + COUNT_MODIFIERS
     + r")\s+){0,2}(?:"
     + COUNT_NOUNS
@@ -71,7 +81,7 @@ SIZE = {
 
 
 def count(text: str) -> int | None:
-    """How many times the words say (1 to 5), or None: "nod twice" 2, "do three squats" 3,
+    """How many times the words say (1 to 10), or None: "nod twice" 2, "do three squats" 3,
     "clap 4 times" 4, "wave a few times" None."""
     for pattern, n in _COUNT:
         if pattern.search(text):
@@ -113,3 +123,68 @@ def size(text: str) -> str | None:
         if pattern.search(text):
             return name
     return None
+
+
+# which way a motion travels; a travel verb must come before "back" ("step back", not "arms back")
+_TRAVEL = r"(?:walk|run|jog|step|stride|jump|hop|leap|move|go|march|stroll|back)\w*"
+DIRECTION = {
+    "backward": re.compile(
+        rf"\b(?:backwards?|backward|in reverse|reversing|(?:{_TRAVEL}) back\b(?! and forth| to| down| up| at))"
+        r"|\bback(?:ing)? up\b|\bretreat\w*",
+        re.I,
+    ),
+    "in_place": re.compile(r"\b(?:in place|on the spot|on the same spot|without (?:going|moving) anywhere)\b", re.I),
+    "forward": re.compile(r"\b(?:forwards?|ahead)\b", re.I),
+}
+# the plural that asks for several of a countable action without a number ("some squats", "a few
+# jumps", "keep nodding", "jump repeatedly")
+_SEVERAL = re.compile(
+    r"\b(?:some|a few|several|many|multiple|repeatedly|again and again|over and over|a bunch of|keep \w+ing|"
+    r"a series of|a set of|in a row|times|reps|squats|jumps|hops|nods|claps|waves|kicks|punches|jabs|bows|"
+    r"stomps|lunges|curls|taps|pushes|shoves|throws|pitches)\b",
+    re.I,
+)
+
+
+def direction(text: str) -> str | None:
+    """Which way the words say to travel: "backward", "in_place", "forward", or None."""
+    for name, pattern in DIRECTION.items():
+        if pattern.search(text):
+            return name
+    return None
+
+
+def both(text: str) -> bool:
+    """Whether the words ask for both arms or legs: "wave with both hands", "both arms"."""
+    return bool(_BOTH.search(text))
+
+
+_BOTH_ARMS = re.compile(r"\b(?:with |using )?both (?:of your )?(?:hands|arms)\b|\bboth\b", re.I)
+
+
+def one_arm(text: str) -> str:
+    """The words with "both hands" as the right hand: what the model draws for an action of one
+    arm that both are to do (the right arm's draw is mirrored onto the left)."""
+    return re.sub(r"\s+", " ", _BOTH_ARMS.sub("with your right hand", text, count=1)).strip()
+
+
+def without_direction(text: str) -> str:
+    """The words with "backwards" taken out: the forward action the model draws, to be played
+    backwards ("walk backwards" -> "walk", "step back with your left foot" -> "step with your left foot")."""
+    text = re.sub(r"\s*\b(?:backwards?|in reverse|reversing)\b", "", text, flags=re.I)
+    text = re.sub(rf"\b({_TRAVEL}) back\b(?! and forth| to| down| up| at)", r"\1", text, flags=re.I)
+    return re.sub(r"\s+", " ", text).strip(" ,") or text
+
+
+def several(text: str) -> bool:
+    """Whether the words ask for more than one without a number: "do some squats", "keep jumping"."""
+    return bool(_SEVERAL.search(text))
+
+
+def vocabulary() -> list[str]:
+    """The words these rules read, for the spelling correction (``understanding.wording``)."""
+    sources = [
+        p.pattern
+        for p in (_SIDE, _BOTH, _PLURAL, _UP, _DOWN, _NUMBER_NOUN, *TEMPO.values(), *SIZE.values(), *DIRECTION.values())
+    ]
+    return sorted({w for s in sources for w in re.findall(r"\b[a-z]{3,}\b", s)} - {"ing"} | set(NUMBERS) - {"single"})

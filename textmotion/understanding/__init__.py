@@ -8,7 +8,9 @@ rules (``textmotion.words``); ``generate``, ``sequence`` and ``edit`` refuse thr
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+import re
+from dataclasses import asdict, dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,8 +21,20 @@ from ..robot import JOINT_NAMES
 from . import segments
 from .negatives import REASONS
 
+if TYPE_CHECKING:
+    from .beyond import Beyond
+    from .negation import Negation
+    from .wording import Correction
+
 NEAREST = 3  # known actions a refusal names
-CONFLICT = "same_joints"  # the refusal of two simultaneous actions that need the same joints
+# refusals by rule, beside the classifier's (``negatives.REASONS``) and ``beyond``'s phrases
+CONFLICT = "same_joints"  # two simultaneous actions that need the same joints
+ONLY_FORBIDS = "only_forbids"  # the words only say what not to do
+BOTH = "both"  # "both" for a kind done with one limb while the other holds the body
+TOO_MANY = "count"  # more repetitions than fit one segment
+HELD = "held"  # a hold of the joints the action needs ("jump without moving your legs")
+SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
+_AND = re.compile(r"\s+\band\b\s+(?!then\b)", re.I)
 
 
 @dataclass
@@ -39,6 +53,12 @@ class Reading:
     # actions at the same time ("walk while waving"): each track's text, kind, side and joints
     tracks: list[dict] = field(default_factory=list)
     why: str = ""  # the refusal in words, when refused
+    direction: str | None = None  # "backward", "in_place", "forward" (kinds that travel), or None
+    holds: list[str] = field(default_factory=list)  # joints held at rest ("without moving your arms")
+    said: str = ""  # the segment as written (``text`` is what the model reads)
+    corrections: list[str] = field(default_factory=list)  # misspellings read as words: "'wvae' -> 'wave'"
+    negated: list[str] = field(default_factory=list)  # what the words forbid, and how it is done
+    ignored: list[str] = field(default_factory=list)  # words nothing here reads ("zombie")
 
     @property
     def refused(self) -> bool:
@@ -59,11 +79,19 @@ class Reading:
         """One line: 'wave (right, 3 times, slow) 97%' or 'refused: ... (nearest: ...)'."""
         if self.refused:
             nearest = f" (nearest known: {', '.join(self.nearest)})" if self.nearest else ""
-            return f"{self.text!r}: refused, {self.why}{nearest}"
+            return f"{self.text!r}: refused, {self.why}{nearest}" + self.notes()
+        travel = self.direction and self.direction.replace("_", " ")
+        held = self.holds and f"{_parts(self.holds)} held at rest"
         if self.tracks:
-            return f"{self.text!r}: at the same time " + "; ".join(
-                f"{t['kind']}{' (' + t['side'] + ')' if t['side'] else ''} on {_parts(t['joints'])}"
-                for t in self.tracks
+            also = "".join(f", {m}" for m in (travel, held) if m)
+            return (
+                f"{self.text!r}: at the same time "
+                + "; ".join(
+                    f"{t['kind']}{' (' + t['side'] + ')' if t['side'] else ''} on {_parts(t['joints'])}"
+                    for t in self.tracks
+                )
+                + also
+                + self.notes()
             )
         mods = [
             m
@@ -72,13 +100,40 @@ class Reading:
                 f"{self.count} time{'s' if self.count != 1 else ''}" if self.count else None,
                 self.tempo,
                 self.size,
+                travel,
+                held,
             )
             if m
         ]
-        return f"{self.text!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
+        line = f"{self.text!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
+        return line + self.notes()
+
+    def notes(self) -> str:
+        """What else became of the words: corrections, what they forbid, what nothing read."""
+        notes = [f"read {c}" for c in self.corrections] + [f"forbids {g}" for g in self.negated]
+        if self.said and self.said != self.text:
+            notes.insert(0, f"said {self.said!r}")
+        if self.ignored:
+            notes.append(f"not understood: {', '.join(repr(w) for w in self.ignored)}")
+        return "".join(f"\n    {n}" for n in notes)
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+@dataclass(frozen=True)
+class _Said:
+    """A segment's words, read before the classifier: what is left to do, what is forbidden."""
+
+    said: str  # as written
+    text: str  # spelling corrected, as the imperative
+    rest: str  # what is left to do once the forbidden is taken out ("" where nothing is)
+    classified: str  # what the classifier reads
+    said_as: str  # what the model reads: what is left to do, in the captions' words
+    corrections: tuple[Correction, ...]
+    negations: list[Negation]
+    beyond: Beyond | None  # a phrase this body cannot do
+    ignored: list[str]
 
 
 class Interpreter:
@@ -91,6 +146,7 @@ class Interpreter:
         self.encoder = encoder
         self.classifier, self.info = KindClassifier.load(path, encoder)
         self.kinds = KINDS
+        self._known: frozenset[str] | None = None
 
     def read(self, texts: list[str]) -> list[Reading]:
         """One reading per segment text; a segment of actions at the same time gets ``tracks``."""
@@ -102,6 +158,13 @@ class Interpreter:
                 out.append(None)
                 continue
             sub = self._read(parts)
+            # "wave while standing still": a track that only says how the body stands is no action
+            acting = [r for r in sub if r.kind != "idle"]
+            if acting and len(acting) < len(sub):
+                sub = acting
+                if len(sub) == 1:
+                    out.append(replace(sub[0], said=text))
+                    continue
             refused = next((r for r in sub if r.refused), None)
             if refused is not None:
                 out.append(
@@ -131,6 +194,12 @@ class Interpreter:
                     tempo=first.tempo,
                     size=first.size,
                     nearest=first.nearest,
+                    direction=next((r.direction for r in sub if r.direction), None),
+                    holds=[j for j in JOINT_NAMES if any(j in r.holds for r in sub)],
+                    said=text,
+                    corrections=[c for r in sub for c in r.corrections],
+                    negated=[g for r in sub for g in r.negated],
+                    ignored=[w for r in sub for w in r.ignored],
                     tracks=[
                         {"text": r.text, "kind": r.kind, "side": r.side, "joints": j}
                         for r, j in zip(sub, joints, strict=True)
@@ -146,31 +215,161 @@ class Interpreter:
 
         if not texts:
             return []
-        pooled = np.stack([e.pooled for e in self.encoder.encode(texts)])
+        said = [self._words(t) for t in texts]
+        # the classifier reads what is left to do; a prompt that only forbids ("don't move") is read
+        # whole, so that standing still is told from a refused "do not wave"
+        pooled = np.stack([e.pooled for e in self.encoder.encode([w.classified for w in said])])
         probs = self.classifier.probabilities(pooled)
         n = len(self.classifier.kinds)
         out = []
-        for text, p in zip(texts, probs, strict=False):
+        for w, p in zip(said, probs, strict=True):
             order = np.argsort(-p[:n])
             nearest = [self.classifier.kinds[i] for i in order[:NEAREST]]
             refusal = float(p[n:].sum())
-            if refusal > REFUSE_AT:
-                reason = self.classifier.labels[n + int(np.argmax(p[n:]))]
-                out.append(Reading(text, None, refusal, reason=reason, nearest=nearest, why=REASONS[reason]))
-                continue
-            kind = nearest[0]
-            out.append(
-                Reading(
-                    text,
-                    kind,
-                    float(p[order[0]]),
-                    side=words.side(text, self.kinds[kind].sides),
-                    count=words.count(text) if self.kinds[kind].counts else None,
-                    tempo=words.tempo(text),
-                    size=words.size(text),
-                    nearest=nearest,
-                )
+            reason = self.classifier.labels[n + int(np.argmax(p[n:]))] if refusal > REFUSE_AT else None
+            kind = None if reason else nearest[0]
+            reading = Reading(
+                w.said_as,
+                kind,
+                refusal if reason else float(p[order[0]]),
+                nearest=nearest,
+                said=w.said,
+                corrections=[str(c) for c in w.corrections],
+                negated=[g.describe() for g in w.negations],
+                ignored=w.ignored,
             )
+            out.append(self._refuse(reading, w, reason) or self._modify(reading, w))
+        return out
+
+    def _words(self, text: str) -> _Said:
+        from . import wording
+        from .beyond import beyond
+        from .negation import negations
+
+        w = wording.read(text, self._known_words())
+        rest, negs = negations(w.text)
+        classified = wording.renamed(rest if negs and rest else w.text)
+        vocab = wording.vocabulary()
+        ignored = [t for t in re.findall(r"[a-z]+", w.text.lower()) if t not in vocab]
+        said_as = wording.renamed(rest or w.text)
+        return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored)
+
+    def _known_words(self) -> frozenset[str]:
+        """The text encoder's whole words: real words, never corrected as misspellings."""
+        if self._known is None:
+            self._known = frozenset(w for w in self.encoder.vocabulary() if w.isalpha())
+        return self._known
+
+    def _refuse(self, r: Reading, w: _Said, reason: str | None) -> Reading | None:
+        """``r`` refused where its words ask what this body cannot do or name nothing it knows,
+        with the reason naming the phrase; None where it is not refused."""
+        from .beyond import WHY
+
+        def refused(key: str, why: str) -> Reading:
+            return replace(r, kind=None, reason=key, why=why, confidence=1.0 if key != reason else r.confidence)
+
+        if w.beyond is not None and reason in (None, "spin", "hip_abduction", "not_an_action"):
+            return refused(w.beyond.rule.replace(" ", "_"), f"{w.beyond.phrase!r}: {WHY[w.beyond.rule]}")
+        if w.negations and not w.rest and (reason is not None or r.kind != "idle"):
+            phrases = ", ".join(repr(g.phrase) for g in w.negations)
+            return refused(ONLY_FORBIDS, f"the words only say what not to do ({phrases}): nothing is asked to move")
+        if reason is not None:
+            if reason in ("not_an_action", "acrobatics") and w.ignored:
+                words_ = ", ".join(repr(t) for t in w.ignored)
+                return refused(reason, f"did not understand {words_}")
+            return refused(reason, REASONS[reason])
+        return None
+
+    def _modify(self, r: Reading, w: _Said) -> Reading:
+        """``r`` with the side, count, tempo, size, direction and holds its words name, or
+        refused where one of them is more than this body or this kind can do."""
+        from ..kinds import needed_joints, spec
+        from ..robot import BODY_PARTS
+
+        assert r.kind is not None
+        k = spec(r.kind)
+        # the side and count of what is done, not of what is forbidden ("raise your left arm but not
+        # your right"); the way and the manner of the whole
+        text = w.rest or w.text
+
+        def refused(key: str, why: str) -> Reading:
+            return replace(r, kind=None, reason=key, why=why, confidence=1.0)
+
+        side = words.side(text, k.sides)
+        if words.both(text) and side != "both" and k.sides != (None,):
+            if k.part != "arm":  # a kick, a step, a lunge: one leg moves while the other holds the body
+                return refused(BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
+            side = "both"  # one arm's draw done by both (``modifiers``: the right arm's mirrored)
+        count = words.count(text) if k.counts else None
+        if count is not None and count > max(k.counts):
+            most = max(k.counts)
+            return refused(
+                TOO_MANY,
+                f"{count} repetitions of {r.kind}: at most {most} fit one segment; ask for them in parts "
+                f'("{r.kind.replace("_", " ")} {most} times, then ...")',
+            )
+        if count is None and k.counts and k.default_count[0] == 1 and not words.several(text):
+            count = 1  # "squat", "do a squat": one; "do some squats" is the library's default
+        direction = words.direction(w.text) if k.travels else None
+        held = sorted({j for g in w.negations if g.part for j in BODY_PARTS[g.part]})
+        # standing still holds every joint at rest already: a hold asks nothing more of it
+        needs = set(needed_joints(r.kind, side)) if r.kind != "idle" else set()
+        clash = [g for g in w.negations if g.part and set(BODY_PARTS[g.part]) & needs]
+        if clash:
+            part = (clash[0].part or "").replace("_", " ")
+            return refused(HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
+        text = r.text
+        if direction == "backward":  # the forward action is drawn and played backwards (``api``)
+            text = words.without_direction(text)
+        if side == "both" and "both" not in k.sides:
+            text = words.one_arm(text)
+        return replace(
+            r,
+            text=text,
+            side=side,
+            count=count,
+            tempo=words.tempo(w.text),
+            size=words.size(w.text),
+            direction=direction,
+            holds=[j for j in JOINT_NAMES if j in held],
+        )
+
+    def second_actions(self, segments: list[str]) -> list[str]:
+        """The segments with a second action joined by a plain "and" made explicit, so that it is
+        never dropped: "crouch and jump" (both need the legs) becomes two segments, one after the
+        other; "clap and jump" (arms and legs) actions at the same time; "jump and spin in the air"
+        a segment of its own, which is then refused by name. Both halves must each name an action
+        with confidence (``SECOND_ACTION``), and a half that only says how the body stays ("and
+        wait", "and hold") is no second action."""
+        from ..kinds import needed_joints
+        from .segments import BENT, RETURN, forbids_only
+        from .tracks import split_tracks
+
+        pairs = {
+            i: halves for i, s in enumerate(segments) if len(split_tracks(s)) == 1 and len(halves := _AND.split(s)) == 2
+        }
+        readings = iter(self._read([h for halves in pairs.values() for h in halves]))
+        out: list[str] = []
+        for i, segment in enumerate(segments):
+            if i not in pairs:
+                out.append(segment)
+                continue
+            a, b = next(readings), next(readings)
+            first, second = pairs[i]
+            if forbids_only(first) or forbids_only(second) or (RETURN.match(second) and BENT.search(first)):
+                out.append(segment)  # a hold, or the way back up from a bend ("squat down and stand back up")
+                continue
+            named = [r.refused and r.reason != "not_an_action" for r in (a, b)]
+            if any(named) and not all(r.refused for r in (a, b)):
+                out += list(pairs[i])  # the refused half is refused by name
+            elif a.kind != b.kind and all(_an_action(r) for r in (a, b)):
+                assert a.kind is not None and b.kind is not None
+                if set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side)):
+                    out += list(pairs[i])
+                else:
+                    out.append(f"{segment} at the same time")
+            else:
+                out.append(segment)
         return out
 
     def check(self, texts: list[str]) -> list[Reading]:
@@ -185,6 +384,11 @@ class Interpreter:
                     r.reason,
                 )
         return readings
+
+
+def _an_action(r: Reading) -> bool:
+    """Whether a half of "A and B" names an action of its own: not a way of standing ("and wait")."""
+    return r.kind not in (None, "idle") and r.confidence >= SECOND_ACTION
 
 
 def _parts(joints: list[str]) -> str:

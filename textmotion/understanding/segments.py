@@ -88,14 +88,15 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
     pieces = _pieces(text)
     if not pieces:
         raise SegmentError("the prompt is empty")
-    flags = [sequenced or not FILLER.match(p) for p, sequenced in pieces]
+    # a piece that only forbids ("don't move your arms, just nod") goes with the action it limits
+    flags = [sequenced or not (FILLER.match(p) or forbids_only(p)) for p, sequenced in pieces]
     unsure = [i for i, f in enumerate(flags) if f and not pieces[i][1] and len(pieces[i][0].split()) <= FILLER_WORDS]
     for i, ok in zip(unsure, is_action([pieces[i][0] for i in unsure]), strict=False):
         flags[i] = ok
     out: list[str] = []
     pending = ""
     for (part, sequenced), action in zip(pieces, flags, strict=False):
-        if out and not pending and not sequenced and MODIFIER.match(part):
+        if out and not pending and not sequenced and (MODIFIER.match(part) or forbids_only(part)):
             out[-1] = f"{out[-1]}, {part}"
         elif out and not pending and (OTHER_WAY.match(part) or (RETURN.match(part) and BENT.search(out[-1]))):
             out[-1] = f"{out[-1]} then {part}"
@@ -109,7 +110,15 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
             out[-1] = f"{out[-1]}, {pending}"
         else:
             out.append(pending)
-    return resolve_pronouns(out)
+    return resolve_pronouns(resolve_ellipsis(out))
+
+
+def forbids_only(piece: str) -> bool:
+    """Whether ``piece`` only says what not to do ("don't move your arms", "keep your head still")."""
+    from .negation import negations
+
+    rest, forbidden = negations(piece)
+    return bool(forbidden) and not rest
 
 
 def moved_joints(segment: str) -> set[str]:
@@ -120,6 +129,17 @@ def moved_joints(segment: str) -> set[str]:
         if re.search(pattern, s):
             joints |= set(BODY_PARTS[part])
     return joints or set(BODY_PARTS["arms"])
+
+
+def resolve_ellipsis(segments: list[str]) -> list[str]:
+    """'kick with the left leg, then with the right leg': a segment that names only the limb takes
+    the verb of the one before it ('kick with the right leg')."""
+    out: list[str] = []
+    for seg in segments:
+        if out and re.match(r"^(?:with|using) (?:the|your|his|her|their) (?:left|right|other)\b", seg, re.I):
+            seg = f"{out[-1].split()[0]} {seg}"
+        out.append(seg)
+    return out
 
 
 def resolve_pronouns(segments: list[str]) -> list[str]:

@@ -1,0 +1,169 @@
+"""Every word of a prompt is done as asked or refused by name: spelling, third person, negation
+and holds, direction, "both", a second action, exact counts, and words nothing reads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import textmotion
+from textmotion.cli import main
+from textmotion.grounding import ground
+from textmotion.robot import BODY_PARTS, JOINT_INDEX
+from textmotion.understanding.negation import negations
+from textmotion.understanding.wording import read
+
+
+def one(text: str):
+    (reading,) = textmotion.interpret(text)
+    return reading
+
+
+@pytest.mark.parametrize(
+    ("typed", "read_as"),
+    [
+        ("wvae goodbye", "wave goodbye"),
+        ("raise ur rigth arm", "raise your right arm"),
+        ("clap twise", "clap twice"),
+        ("nod tree times", "nod three times"),
+        ("turn lfet", "turn left"),
+    ],
+)
+def test_misspellings_are_read_as_the_words_meant(typed, read_as):
+    wording = read(typed)
+    assert wording.text == read_as
+    assert wording.corrections  # and each is shown
+
+
+def test_real_words_are_not_corrected():
+    assert read("walk like a zombie", frozenset({"zombie"})).corrections == ()
+
+
+def test_a_caption_in_the_third_person_reads_as_the_imperative():
+    assert read("a person waves his right hand").text == "wave your right hand"
+    assert read("someone is jumping").text == "jump"
+    r = one("the man kicks with his left leg twice")
+    assert (r.kind, r.side, r.count) == ("kick", "left", 2)
+
+
+def test_what_is_forbidden_is_taken_out_and_a_part_held():
+    assert negations("walk without swinging your arms") == ("walk", negations("walk without swinging your arms")[1])
+    rest, forbidden = negations("don't move your arms, just nod")
+    assert rest == "nod" and [f.part for f in forbidden] == ["arms"]
+    assert negations("do not wave")[0] == ""
+
+
+def test_a_prompt_that_only_forbids_is_refused_saying_so_and_dont_move_stands_still():
+    r = one("do not wave")
+    assert r.refused and "not to do" in r.why
+    assert one("don't move").kind == "idle"
+    with pytest.raises(textmotion.UnknownActionError, match="not to do"):
+        textmotion.generate("never jump", seed=0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1])
+def test_held_joints_stay_at_rest_and_the_rest_is_done(seed):
+    (m,) = textmotion.generate("walk without swinging your arms", duration=4.0, seed=seed)
+    arms = [JOINT_INDEX[j] for j in BODY_PARTS["arms"]]
+    assert np.abs(m.positions[:, arms]).max() <= 0.05
+    assert m.metadata["checks"]["failed"] == []
+    nod = one("don't move your arms, just nod")
+    assert nod.kind == "nod" and set(BODY_PARTS["arms"]) <= set(nod.holds)
+
+
+def test_a_hold_of_what_the_action_needs_is_refused_naming_it():
+    r = one("jump without moving your legs")
+    assert r.refused and "'without moving your legs'" in r.why
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_backward_walk_travels_backwards(seed):
+    assert one("walk backwards").direction == "backward"
+    (m,) = textmotion.generate("walk backwards", duration=4.0, seed=seed)
+    assert ground(m).root_position[-1, 0] <= -0.3
+    (forward,) = textmotion.generate("walk forward", duration=4.0, seed=seed)
+    assert ground(forward).root_position[-1, 0] >= 0.3
+
+
+@pytest.mark.parametrize(
+    ("text", "phrase"),
+    [
+        ("walk in a circle", "walk in a circle"),
+        ("side step to the right", "side step"),
+        ("lean to the left", "lean to the left"),
+        ("jump and spin in the air", "spin in the air"),
+        ("turn around", "turn around"),
+    ],
+)
+def test_travel_and_leaning_this_body_cannot_do_is_refused_naming_the_phrase(text, phrase):
+    readings = textmotion.interpret(text)
+    assert any(r.refused and f"'{phrase}'" in r.why for r in readings)
+
+
+def test_a_forward_lean_is_a_bow():
+    assert one("lean forward").kind == "bow"
+
+
+@pytest.mark.slow
+def test_both_hands_wave_together():
+    r = one("wave with both hands")
+    assert (r.kind, r.side) == ("wave", "both")
+    (m,) = textmotion.generate("wave with both hands", seed=0)
+    left = [JOINT_INDEX[j] for j in BODY_PARTS["left_arm"]]
+    right = [JOINT_INDEX[j] for j in BODY_PARTS["right_arm"]]
+    np.testing.assert_allclose(m.positions[:, left], m.positions[:, right], atol=1e-5)
+    assert m.metadata["checks"]["failed"] == []
+
+
+def test_both_for_an_action_of_one_leg_is_refused():
+    r = one("kick with both legs")
+    assert r.refused and "'both'" in r.why
+
+
+def test_a_named_side_is_kept():
+    assert one("wave with your left hand").side == "left"
+    assert one("raise your left arm but not your right arm").side == "left"
+
+
+def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
+    assert [r.kind for r in textmotion.interpret("crouch and jump")] == ["squat", "jump"]
+    (tracks,) = textmotion.interpret("clap and jump")
+    assert sorted(t["kind"] for t in tracks.tracks) == ["clap", "jump"]
+    assert [r.kind for r in textmotion.interpret("wave while standing still")] == ["wave"]
+    assert len(textmotion.interpret("fold your arms and wait")) == 1  # a way of standing is no action
+
+
+@pytest.mark.parametrize(
+    ("text", "count"),
+    [("squat", 1), ("do a squat", 1), ("do some squats", None), ("do 3 squats slowly", 3), ("jump twice", 2)],
+)
+def test_counts_are_exact_including_one(text, count):
+    assert one(text).count == count
+
+
+def test_a_count_beyond_a_segment_is_refused_naming_it():
+    r = one("clap 10 times")
+    assert r.refused and "10 repetitions" in r.why
+
+
+def test_words_nothing_reads_are_named():
+    r = one("blorp the flurb")
+    assert r.refused and "did not understand 'blorp'" in r.why
+    assert one("walk like a zombie").ignored == ["zombie"]
+
+
+@pytest.mark.slow
+def test_generate_names_the_words_it_ignored(capsys, tmp_path):
+    (m,) = textmotion.generate("nod like a zombie", seed=0)
+    assert m.metadata["ignored"] == ["zombie"]
+    assert main(["sample", "nod like a zombie", "--out", str(tmp_path / "nod.npz"), "--no-physics"]) == 0
+    assert "zombie" in capsys.readouterr().err
+
+
+def test_explain_shows_each_correction_and_refuses_what_sample_refuses(capsys):
+    assert main(["explain", "wvae goodbye"]) == 0
+    assert "'wvae' -> 'wave'" in capsys.readouterr().out
+    assert main(["explain", "wave " * 2000]) == 2
+    assert main(["explain", "do a cartwheel"]) == 3

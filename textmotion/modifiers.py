@@ -1,0 +1,91 @@
+"""A draw made to do what the understanding read beyond its kind: joints held at rest ("without
+moving your arms"), travel backwards ("walk backwards": the forward action the model knows, played
+backwards, so the grounded pelvis goes back as the feet push forward; the rule checks judge the
+travel the words ask, forward, backward or on the spot), and an action of one arm
+done by both ("wave with both hands": the right arm's draw mirrored onto the left).
+
+``inpaint`` turns a reading into the sampler's known entries (held joints known at rest, in the
+draw's own time order); ``realise`` turns the sampler's raw output into the motion the words ask.
+The rule checks of the same modifiers are ``failures``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .failure import Failure
+from .motion import Motion
+from .robot import BODY_PARTS, JOINT_INDEX
+
+HELD_TOLERANCE = 0.05  # rad from rest a held joint may stray
+# m/s the grounded pelvis travels, at the least, forward or backward as the words say (0.3 m in 4 s);
+# on the spot, at most
+TRAVEL_SPEED = 0.3 / 4.0
+
+
+def _held(reading) -> list[int]:
+    return [JOINT_INDEX[j] for j in reading.holds]
+
+
+def _mirrored(reading) -> bool:
+    from .kinds import spec
+
+    return reading.kind is not None and reading.side == "both" and "both" not in spec(reading.kind).sides
+
+
+def inpaint(
+    reading, frames: int, known: np.ndarray | None, known_mask: np.ndarray | None, lead_known_mask: np.ndarray | None
+) -> tuple[np.ndarray | None, np.ndarray | None, np.ndarray | None]:
+    """The known entries [frames, 14] the sampler keeps for ``reading``: the caller's, in the
+    order the draw runs (reversed for a backward travel), with the held joints known at rest."""
+    backward = reading.direction == "backward"
+    if backward:
+        known, known_mask, lead_known_mask = (
+            None if a is None else a[::-1].copy() for a in (known, known_mask, lead_known_mask)
+        )
+    held = _held(reading)
+    if held:
+        known = np.zeros((frames, len(JOINT_INDEX)), np.float32) if known is None else known.copy()
+        known_mask = np.zeros(known.shape, bool) if known_mask is None else known_mask.copy()
+        known[:, held], known_mask[:, held] = 0.0, True
+        if lead_known_mask is not None:
+            lead_known_mask = lead_known_mask.copy()
+            lead_known_mask[:, held] = True
+    return known, known_mask, lead_known_mask
+
+
+def realise(reading, raw: np.ndarray) -> np.ndarray:
+    """Raw draws [N, frames, 14] as the words ask: played backwards, mirrored, held at rest."""
+    if reading.direction == "backward":
+        raw = raw[:, ::-1]
+    if _mirrored(reading):
+        raw = raw.copy()
+        for left, right in zip(BODY_PARTS["left_arm"], BODY_PARTS["right_arm"], strict=True):
+            # shoulder yaw turns each forearm outward for positive angles on either side: a copy mirrors
+            raw[..., JOINT_INDEX[left]] = raw[..., JOINT_INDEX[right]]
+    held = _held(reading)
+    if held:
+        raw = raw.copy()
+        raw[..., held] = 0.0
+    return np.ascontiguousarray(raw)
+
+
+def failures(motion: Motion, reading) -> list[Failure]:
+    """What ``motion`` fails of the modifiers ``reading`` asks beyond its kind."""
+    from .grounding import ground
+
+    failed = []
+    held = _held(reading)
+    if held:
+        stray = float(np.abs(motion.positions[:, held]).max())
+        if stray > HELD_TOLERANCE:
+            failed.append(Failure("words", f"held joints stray {stray:.2f} rad from rest", tuple(reading.holds)))
+    if reading.direction is not None:
+        travel = float(ground(motion).root_position[-1, 0])
+        need = TRAVEL_SPEED * motion.duration
+        ok = {"forward": travel >= need, "backward": travel <= -need, "in_place": abs(travel) <= need}
+        if not ok[reading.direction]:
+            way = {"forward": f"{need:.2f} m forward", "backward": f"{need:.2f} m backwards"}
+            asked = way.get(reading.direction, f"on the spot (within {need:.2f} m)")
+            failed.append(Failure("words", f"travels {travel:+.2f} m, not {asked}"))
+    return failed

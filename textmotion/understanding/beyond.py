@@ -1,0 +1,79 @@
+"""Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
+spins, and leaning sideways. Their words are few and fixed ("in a circle", "sideways", "spin"),
+so a rule names the very phrase in the refusal, where the classifier would only name a reason.
+
+A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
+hips do not have.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+_TRAVEL = r"(?:walk|run|jog|step|stride|jump|hop|leap|move|go|march|stroll|skip|shuffle|travel|head|dance)\w*"
+RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
+    (
+        "turning travel",
+        re.compile(
+            rf"\b{_TRAVEL}(?: \w+)?? (?:(?:around )?in (?:a )?circles?|in a loop|in loops|in a zig-?zag|in a square|"
+            r"in a figure (?:of )?eight|around (?:the room|a corner|in a circle))"
+            r"|\b(?:u-?turn|zig-?zag\w*|turn(?:ing)? (?:all the way |yourself )?around|about[- ]face|"
+            r"walk(?:ing)? in a circle|turn(?:ing)? while walking|walk and turn)\b",
+            re.I,
+        ),
+    ),
+    (
+        "sideways travel",
+        re.compile(
+            rf"\b(?:{_TRAVEL}|slide|sidle|strafe)\w*(?: \w+)?? "
+            r"(?:sideways|to the (?:left|right)(?! (?:foot|leg|arm|hand))|leftward|rightward|to one side|to the side)\b"
+            r"|\b(?:side ?steps?|sidesteps?|side-steps?|shuffle sideways|crab ?walk\w*|grapevine|side shuffle)\b",
+            re.I,
+        ),
+    ),
+    (
+        "spin",
+        re.compile(
+            r"\b(?:spin|spins|spinning|spun|twirl\w*|pirouette\w*|whirl|whirls|whirling)\b"
+            r"(?: (?:around|in the air|in place|on the spot))?",
+            re.I,
+        ),
+    ),
+    (
+        "sideways lean",
+        re.compile(
+            r"\b(?:lean\w*|bend\w*|tilt\w*|tip\w*) (?:your (?:body|torso|upper body) )?(?:over )?"
+            r"(?:to (?:the|your) (?:left|right)(?: side)?|sideways|to one side|to the side|left|right)\b"
+            r"|\bside bends?\b",
+            re.I,
+        ),
+    ),
+)
+WHY = {
+    "turning travel": "the legs only pitch: there is no hip yaw to turn while travelling",
+    "sideways travel": "the hips only pitch: there is no hip roll or abduction to travel sideways",
+    "spin": "the waist turns at most 45 degrees either way and the feet cannot pivot: no spins or turning around",
+    "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
+}
+
+
+@dataclass(frozen=True)
+class Beyond:
+    """A phrase of the prompt this body cannot do, and why."""
+
+    phrase: str
+    rule: str  # a key of ``WHY``
+
+    @property
+    def why(self) -> str:
+        return WHY[self.rule]
+
+
+def beyond(text: str) -> Beyond | None:
+    """The first phrase of ``text`` this body cannot do by rule, or None."""
+    for rule, pattern in RULES:
+        m = pattern.search(text)
+        if m:
+            return Beyond(m.group(0), rule)
+    return None

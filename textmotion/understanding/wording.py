@@ -1,0 +1,208 @@
+"""A prompt in the words the understanding reads: spelling corrected, chat shorthand spelt out,
+and a third-person caption ("a person waves his right hand") put as the imperative ("wave your
+right hand"), the field's captions and a robot's commands being the same request.
+
+A word is corrected only when it is neither in the captions' vocabulary nor an English word the
+text encoder knows whole (its WordPiece vocabulary), and a vocabulary word lies within one edit
+(two for words of six letters or more, transpositions counting one: rapidfuzz's OSA distance):
+"wvae" -> wave, "rigth" -> right, "twise" -> twice. A real word is left alone, except a number
+misheard before a count noun ("tree times" -> three times). ``explain`` shows every correction.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+
+from rapidfuzz import fuzz, process
+from rapidfuzz.distance import OSA
+
+# shorthand people type to a robot, spelt out before anything else reads the words
+SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
+NUMBER_WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
+# the words people use for the one doing it in a caption ("a person", "the man", "someone", "she")
+SUBJECT = re.compile(
+    r"^(?:(?:a|an|the|this|that) (?:person|man|woman|human|figure|guy|girl|boy|child|kid|individual|subject|"
+    r"character|dancer|athlete|robot|humanoid|people)|someone|somebody|he|she|they)"
+    r"(?: (?:is|are|then|now|also|first|slowly|quickly))*\s+",
+    re.I,
+)
+_POSSESSIVE = {"his": "your", "her": "your", "their": "your", "himself": "yourself", "herself": "yourself"}
+_CLAUSE_START = re.compile(r"(^|(?:,|;|\band\b|\bthen\b|\bwhile\b|\bbefore\b|\bafter\b)\s+)([a-z]+)", re.I)
+_WORD = re.compile(r"[A-Za-z]+")
+_GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
+
+
+# actions said in words the captions do not use for them, read as the words they do use: a
+# forward lean is a bow; going, moving or backing away is a walk backwards
+RENAMES = (
+    (re.compile(r"\blean\w* (?:your (?:body|torso|upper body) )?(?:forwards?|over|in)\b", re.I), "bow"),
+    (
+        re.compile(
+            r"^(?:please )?(?:go|move|head|get|back|retreat|step)\w*(?: \w+)?? (?:backwards?|back up)\b|"
+            r"^(?:please )?(?:back(?:ing)? up|back away|retreat\w*)\b",
+            re.I,
+        ),
+        "walk backwards",
+    ),
+)
+
+
+def renamed(text: str) -> str:
+    """``text`` with an action said in other words than the captions' put in theirs (``RENAMES``)."""
+    for pattern, words in RENAMES:
+        text = pattern.sub(words, text)
+    return text
+
+
+@dataclass(frozen=True)
+class Correction:
+    """A word of the prompt read as another: ``word`` as typed, ``to`` as read."""
+
+    word: str
+    to: str
+
+    def __str__(self) -> str:
+        return f"{self.word!r} -> {self.to!r}"
+
+
+@dataclass(frozen=True)
+class Wording:
+    """A prompt as the understanding reads it."""
+
+    text: str  # the words read
+    corrections: tuple[Correction, ...] = ()  # misspellings and shorthand, in order
+    third_person: bool = False  # a caption's subject ("a person ...") was dropped
+
+
+@lru_cache(maxsize=1)
+def vocabulary() -> dict[str, int]:
+    """Every word of the caption templates, the refusal phrasings and the modifier rules, with how
+    often the templates use it (ties between corrections go to the commoner word)."""
+    from collections import Counter
+
+    from .. import words
+    from ..kinds import KINDS
+    from ..synth.phrasings import TEMPLATES
+    from .negatives import NEGATIVES
+
+    counts: Counter[str] = Counter()
+    for texts in [*TEMPLATES.values(), *NEGATIVES.values()]:
+        for t in texts:
+            counts.update(w.lower() for w in _WORD.findall(t))
+    extra = " ".join([*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, SUBJECT.pattern])
+    counts.update(w.lower() for w in _WORD.findall(extra.replace("_", " ")))
+    return dict(counts)
+
+
+@lru_cache(maxsize=1)
+def verbs() -> frozenset[str]:
+    """The verbs that open the caption templates ("wave", "run", "sit"): a clause's first word."""
+    from ..synth.phrasings import TEMPLATES
+
+    return frozenset(t.split()[0].lower() for templates in TEMPLATES.values() for t in templates)
+
+
+def _nearest(word: str) -> str | None:
+    """The vocabulary word ``word`` was most likely meant as, or None."""
+    vocab = vocabulary()
+    limit = 1 if len(word) < 6 else 2
+    found = process.extract(word, vocab.keys(), scorer=OSA.distance, score_cutoff=limit, limit=None)
+    if not found:
+        return None
+    # among equally near words, the one that keeps the first and last letters ("twise": twice,
+    # not twist), then the length ("lfet": left, not let), then the likelier spelling, then the
+    # commoner word
+    return min(
+        found,
+        key=lambda f: (
+            f[1],
+            (f[0][0] != word[0]) + (f[0][-1] != word[-1]),
+            abs(len(f[0]) - len(word)),
+            -fuzz.ratio(word, f[0]),
+            -vocab[f[0]],
+        ),
+    )[0]
+
+
+def _count_word(word: str) -> str | None:
+    """The number word ``word`` sounds or looks like ("tree" -> three, "to" -> two), or None."""
+    near = [n for n in NUMBER_WORDS if OSA.distance(word, n) <= 1 and word != n]
+    return near[0] if len(near) == 1 else None
+
+
+def imperative(clause: str) -> str:
+    """The clause with its first word as the verb the templates open with: "waves his hand" ->
+    "waves" as "wave", "waving" -> "wave", "sits down" -> "sit down"; other words stay."""
+    m = re.match(r"\s*([a-z]+)", clause, re.I)
+    if not m:
+        return clause
+    verb = verb_of(m.group(1))
+    return clause if verb is None else clause[: m.start(1)] + verb + clause[m.end(1) :]
+
+
+def verb_of(word: str) -> str | None:
+    """The template verb ``word`` is a form of ("waves", "waving", "dances" -> dance), or None
+    where it is the verb itself or none."""
+    w, known = word.lower(), verbs()
+    if w in known:
+        return None
+    stems = []
+    if w.endswith("ies"):
+        stems.append(w[:-3] + "y")
+    if w.endswith("es"):
+        stems.append(w[:-2])
+    if w.endswith("s"):
+        stems.append(w[:-1])
+    g = _GERUND.match(w)
+    if g:
+        stem = g.group(1) + g.group(2)
+        stems += [stem, stem + "e", stem[:-1]]
+    return next((s for s in stems if s in known), None)
+
+
+def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
+    """``text`` as the understanding reads it. ``known_words`` are real words never corrected
+    (the text encoder's whole-word vocabulary)."""
+    corrections: list[Correction] = []
+    vocab = vocabulary()
+
+    def fix(m: re.Match) -> str:
+        word = m.group(0)
+        low = word.lower()
+        if low in SHORTHAND and not (low in ("r", "l") and not _side_context(text, m.end())):
+            corrections.append(Correction(word, SHORTHAND[low]))
+            return SHORTHAND[low]
+        if len(low) < 3 or low in vocab or low in known_words:
+            return word
+        to = _nearest(low)
+        if to is None:
+            return word
+        corrections.append(Correction(word, to))
+        return to
+
+    fixed = _WORD.sub(fix, text)
+
+    def count_fix(m: re.Match) -> str:
+        to = _count_word(m.group(1).lower())
+        if to is None:
+            return m.group(0)
+        corrections.append(Correction(m.group(1), to))
+        return f"{to} {m.group(2)}"
+
+    from ..words import COUNT_NOUNS
+
+    fixed = re.sub(rf"\b([a-z]+) ({COUNT_NOUNS})\b", count_fix, fixed, flags=re.I)
+    subject = SUBJECT.match(fixed.strip())
+    if subject is None:
+        return Wording(fixed, tuple(corrections))
+    rest = fixed.strip()[subject.end() :]
+    rest = re.sub(r"\b(" + "|".join(_POSSESSIVE) + r")\b", lambda m: _POSSESSIVE[m.group(1).lower()], rest, flags=re.I)
+    rest = _CLAUSE_START.sub(lambda m: m.group(1) + (verb_of(m.group(2)) or m.group(2)), rest)
+    return Wording(rest, tuple(corrections), third_person=True)
+
+
+def _side_context(text: str, end: int) -> bool:
+    """Whether a lone "r" or "l" stands for a side: "raise ur r arm", "kick w/ l leg"."""
+    return bool(re.match(r"\s+(?:arm|hand|leg|foot|side)\b", text[end:], re.I))
