@@ -17,6 +17,7 @@ import numpy as np
 
 from . import atomic, evaluator, semantics
 from .dataset import load_dataset
+from .failure import texts as failure_texts
 from .motion import Motion
 from .timing import clip_duration
 
@@ -82,7 +83,7 @@ def evaluate(
             "side": side,
             "text": texts[0],
             "passed": not failed,
-            "failed": failed,
+            "failed": failure_texts(failed),
             "refused": any(u["kind"] is None for u in understood),
             "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
             "side_error": side_error,

@@ -34,7 +34,13 @@ BOTH = "both"  # "both" for a kind done with one limb while the other holds the 
 TOO_MANY = "count"  # more repetitions than fit one segment
 HELD = "held"  # a hold of the joints the action needs ("jump without moving your legs")
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
-_AND = re.compile(r"\s+\band\b\s+(?!then\b)", re.I)
+# "and" between two clauses, not in "up and down", "back and forth", "nice and slow"
+_AND = re.compile(
+    r"(?<!\bup)(?<!\bback)(?<!\bin)(?<!\bover)(?<!\bagain)(?<!\bnice)(?<!\bleft)(?<!\bright)(?<!\bon)"
+    r"(?<!\bforward)(?<!\bforwards)"
+    r"\s+\band\b\s+(?!then\b)",
+    re.I,
+)
 
 
 @dataclass
@@ -245,12 +251,16 @@ class Interpreter:
         from . import wording
         from .beyond import beyond
         from .negation import negations
+        from .segments import FILLER
 
         w = wording.read(text, self._known_words())
         rest, negs = negations(w.text)
+        if negs:  # "okay, don't do anything": what is left is only an address or politeness
+            rest = ", ".join(p for p in re.split(r"\s*,\s*", rest) if p and not FILLER.match(p))
         classified = wording.renamed(rest if negs and rest else w.text)
         vocab = wording.vocabulary()
-        ignored = [t for t in re.findall(r"[a-z]+", w.text.lower()) if t not in vocab]
+        # whole words of three letters or more ("i'd" is no word to name)
+        ignored = [t for t in re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", w.text.lower()) if t not in vocab]
         said_as = wording.renamed(rest or w.text)
         return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored)
 
@@ -359,7 +369,12 @@ class Interpreter:
             if forbids_only(first) or forbids_only(second) or (RETURN.match(second) and BENT.search(first)):
                 out.append(segment)  # a hold, or the way back up from a bend ("squat down and stand back up")
                 continue
-            named = [r.refused and r.reason != "not_an_action" for r in (a, b)]
+            # a half refused for a body part this robot lacks, not one that only says what the hand
+            # holds ("hold the mug in your hand and drink") or names nothing
+            named = [
+                r.refused and r.reason not in ("not_an_action", "hands") and r.confidence >= SECOND_ACTION
+                for r in (a, b)
+            ]
             if any(named) and not all(r.refused for r in (a, b)):
                 out += list(pairs[i])  # the refused half is refused by name
             elif a.kind != b.kind and all(_an_action(r) for r in (a, b)):
@@ -386,9 +401,13 @@ class Interpreter:
         return readings
 
 
+def _sure(r: Reading) -> bool:
+    return r.confidence >= SECOND_ACTION
+
+
 def _an_action(r: Reading) -> bool:
     """Whether a half of "A and B" names an action of its own: not a way of standing ("and wait")."""
-    return r.kind not in (None, "idle") and r.confidence >= SECOND_ACTION
+    return r.kind not in (None, "idle") and _sure(r)
 
 
 def _parts(joints: list[str]) -> str:

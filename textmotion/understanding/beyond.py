@@ -45,6 +45,7 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         re.compile(
             r"\b(?:lean\w*|bend\w*|tilt\w*|tip\w*) (?:your (?:body|torso|upper body) )?(?:over )?"
             r"(?:to (?:the|your) (?:left|right)(?: side)?|sideways|to one side|to the side|left|right)\b"
+            r"(?!\s+(?:now|away|here|there|after|then|back)\b)"
             r"|\bside bends?\b",
             re.I,
         ),

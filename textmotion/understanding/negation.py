@@ -36,7 +36,12 @@ PARTS = {
 _PART = r"(?:your |the |his |her |their )?(?P<part>" + "|".join(sorted(PARTS, key=len, reverse=True)) + r")\b"
 # verbs that, negated with a body part, forbid moving it ("without swinging your arms")
 _MOVE = r"(?:mov|us|swing|bend|lift|rais|turn|tilt|bob|flex|shak|wav|bring|put)\w*"
-_END = r"(?=\s*(?:[,;.!]|\bjust\b|\bbut\b|\bonly\b|\binstead\b|\band\b|$))"
+# where a forbidden phrase ends: a clause boundary, or the words of how often or how fast the
+# rest is done ("bounce without leaving the floor 4 times gently")
+_END = (
+    r"(?=\s*(?:[,;.!?]|\bjust\b|\bbut\b|\bonly\b|\binstead\b|\band\b|$|"
+    r"\b(?:\w+|a couple of) times\b|\b(?:once|twice|thrice|slowly|quickly|gently|rapidly|fast)\b))"
+)
 PATTERNS = (
     # "but keep your head still", "keeping your legs straight"
     re.compile(

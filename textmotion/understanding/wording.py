@@ -82,7 +82,7 @@ def vocabulary() -> dict[str, int]:
     often the templates use it (ties between corrections go to the commoner word)."""
     from collections import Counter
 
-    from .. import words
+    from .. import synth, words
     from ..kinds import KINDS
     from ..synth.phrasings import TEMPLATES
     from .negatives import NEGATIVES
@@ -91,9 +91,31 @@ def vocabulary() -> dict[str, int]:
     for texts in [*TEMPLATES.values(), *NEGATIVES.values()]:
         for t in texts:
             counts.update(w.lower() for w in _WORD.findall(t))
-    extra = " ".join([*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, SUBJECT.pattern])
+    # the words the captions are framed and modified with ("thrice", "could you", "at a slow pace")
+    framing = [
+        synth.SPEED_WORDS,
+        synth.COUNT_WORDS,
+        synth.NUMBER_WORDS,
+        synth.UNCOUNTED_WORDS,
+        synth.NOUNS,
+        synth.PREFIXES,
+        synth.SUFFIXES,
+        [k.sizes for k in KINDS.values()],
+    ]
+    extra = " ".join([*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, SUBJECT.pattern, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(extra.replace("_", " ")))
     return dict(counts)
+
+
+def _strings(value: object) -> str:
+    """Every string inside nested lists, tuples and dicts (keys and values), joined by spaces."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, dict):
+        return " ".join(_strings(k) + " " + _strings(v) for k, v in value.items())
+    if isinstance(value, (list, tuple, set)):
+        return " ".join(_strings(v) for v in value)
+    return ""
 
 
 @lru_cache(maxsize=1)
@@ -127,8 +149,13 @@ def _nearest(word: str) -> str | None:
 
 
 def _count_word(word: str) -> str | None:
-    """The number word ``word`` sounds or looks like ("tree" -> three, "to" -> two), or None."""
-    near = [n for n in NUMBER_WORDS if OSA.distance(word, n) <= 1 and word != n]
+    """The number word ``word`` sounds or looks like ("tree" -> three, "to" -> two), or None (a
+    word the modifier rules read, "few", "many", is no misheard number)."""
+    from ..words import vocabulary as modifier_words
+
+    if word in NUMBER_WORDS or word in modifier_words():
+        return None
+    near = [n for n in NUMBER_WORDS if OSA.distance(word, n) <= 1]
     return near[0] if len(near) == 1 else None
 
 
@@ -191,9 +218,8 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         corrections.append(Correction(m.group(1), to))
         return f"{to} {m.group(2)}"
 
-    from ..words import COUNT_NOUNS
-
-    fixed = re.sub(rf"\b([a-z]+) ({COUNT_NOUNS})\b", count_fix, fixed, flags=re.I)
+    # only before "times": "a right kick" names a side, not eight kicks
+    fixed = re.sub(r"\b([a-z]+) (times)\b", count_fix, fixed, flags=re.I)
     subject = SUBJECT.match(fixed.strip())
     if subject is None:
         return Wording(fixed, tuple(corrections))
