@@ -7,7 +7,8 @@ import pytest
 
 from textmotion.cli import main
 from textmotion.robot import JOINT_INDEX
-from textmotion.sim.walk_env import WalkTrackEnv, register, stride
+from textmotion.sim.planar import register
+from textmotion.sim.walk_env import WalkTrackEnv, stride
 from textmotion.synth import sample_clip
 
 
@@ -23,6 +24,7 @@ def test_env_passes_the_gymnasium_and_sb3_checkers():
 def test_registered_and_the_reference_walks_forward():
     register()
     env = gym.make("textmotion/WalkTrack-v0")
+    assert "textmotion/TrackMotion-v0" in gym.registry
     obs, _ = env.reset(seed=0)
     assert obs.shape == env.observation_space.shape
     ref = env.unwrapped.ref
@@ -40,7 +42,8 @@ def test_the_pelvis_stays_in_the_sagittal_plane_and_falls_end_episodes():
             break
     assert terminated and info["fallen"]
     # the only base motion is through root_x, root_z, root_pitch: no lateral drift is possible
-    assert len(env.root) == 3
+    position, _ = env.sim.root()
+    assert position.shape == (3,)  # x, z, pitch
 
 
 def test_a_reference_must_be_a_walk():

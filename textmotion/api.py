@@ -377,6 +377,7 @@ class TextMotionModel:
         candidates: int = DEFAULT_CANDIDATES,
         balance: bool = True,
         physics: bool = True,
+        execute: bool = False,
     ) -> list[Motion]:
         """``num_samples`` motions for ``text``, projected onto the limits and (``balance``) kept
         balanced over the feet (``balance.balance``, where that changes no check of the words).
@@ -394,7 +395,8 @@ class TextMotionModel:
         well inside its support passes by the centre of mass and zero-moment point, any other is
         replayed in PyBullet, about 0.5 s on 2 CPU cores; not for the kinds this body cannot do,
         ``INFEASIBLE``);
-        ``metadata["checks"]`` lists what the kept one fails, if any."""
+        ``metadata["checks"]`` lists what the kept one fails, if any. ``execute``: each motion is
+        also executed by the tracking policy in physics, its report in ``metadata["execution"]``."""
         segments = self.segments(text)
         readings = self.interpreter.read(segments) if allow_unknown else self.interpreter.check(segments)
         if num_samples < 1:
@@ -442,6 +444,13 @@ class TextMotionModel:
             m.metadata["ignored"] = ignored  # words of the prompt nothing read (``Reading.ignored``)
             if len(readings) == 1 and readings[0].tracks:
                 m.metadata["tracks"] = readings[0].tracks
+        if execute:  # what the robot does with it in physics (``sim.track_ppo.execute``)
+            from .sim.track_ppo import execute as run
+            from .sim.track_ppo import load_tracker
+
+            policy = load_tracker()
+            for m in out:
+                m.metadata["execution"] = run(m, policy).to_dict()
         return out
 
     @staticmethod

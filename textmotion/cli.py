@@ -641,6 +641,77 @@ def _walk_parser(sub) -> None:
             p.set_defaults(func=cmd_walk_eval)
 
 
+def cmd_track_train(args: argparse.Namespace) -> int:
+    _require_walk()
+    from .api import TextMotionModel
+    from .sim.track_ppo import references, train_tracker
+
+    # the shipped model's own samples of every kind are trained on (the same ones when resumed)
+    clips = references(generate=None if args.no_model_samples else TextMotionModel().generate)
+    out = train_tracker(
+        args.out,
+        timesteps=args.timesteps,
+        n_envs=args.n_envs,
+        clips=clips,
+        randomize=not args.no_randomize,
+        seed=args.seed,
+        resume=args.resume,
+        validate_every=args.validate_every,
+    )
+    print(f"wrote {out}/policy.zip (best validated: {out}/best/policy.zip)")
+    return 0
+
+
+def cmd_execute(args: argparse.Namespace) -> int:
+    _require_walk()
+    from . import atomic
+    from .motion import Motion
+    from .sim.track_ppo import execute, load_tracker
+
+    _fresh(args, args.out, args.json)
+    motion = Motion.load(args.file)
+    result = execute(motion, load_tracker(args.policy), randomize=args.randomize, seed=args.seed)
+    fell = f"fell at {result.fall_time_s:.2f} s" if result.fell else "stood to the end"
+    print(
+        f"{args.file}: executed {result.reference_s:.2f} s and 1 s of standing: {fell}; tracking RMSE "
+        f"{result.tracking_rmse_rad:.3f} rad, pelvis error {result.pelvis_error_m:.3f} m"
+    )
+    if args.out:
+        result.motion.save(args.out)
+        print(f"wrote {args.out}: what the robot did")
+    if args.json:
+        atomic.write_json(args.json, result.to_dict())
+    return 1 if args.strict and result.fell else 0
+
+
+def _track_parser(sub) -> None:
+    """The parsers of `track train` and `execute`."""
+    track = sub.add_parser("track", help="the PPO tracking policy that executes any motion").add_subparsers(
+        dest="track_command", required=True, metavar="ACTION"
+    )
+    p = track.add_parser("train", help="train the tracking policy with PPO (resumable)")
+    p.add_argument("--timesteps", type=_count, default=4_000_000, help="environment steps of the whole run")
+    p.add_argument("--n-envs", type=_count, help="environment processes (default: one per core)")
+    p.add_argument("--out", type=_folder_out, default=Path("runs/track"))
+    p.add_argument("--resume", action="store_true", help="go on from the run's last checkpoint")
+    p.add_argument("--no-model-samples", action="store_true", help="train on the synthetic library only")
+    p.add_argument("--validate-every", type=_count, default=250_000, help="environment steps between validations")
+    p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")
+    p.add_argument("--seed", type=_seed, default=0)
+    p.set_defaults(func=cmd_track_train)
+
+    p = sub.add_parser("execute", help="execute a motion in physics with the tracking policy and report")
+    _add_overwrite(p)
+    p.add_argument("file", type=Path)
+    p.add_argument("--out", type=_out_path, help="save what the robot did (joint angles; the pelvis in metadata)")
+    p.add_argument("--json", type=Path, help="write the report as JSON")
+    p.add_argument("--policy", type=Path, help="policy.zip or its folder (default: the shipped policy)")
+    p.add_argument("--randomize", action="store_true", help="randomised dynamics")
+    p.add_argument("--seed", type=_seed, default=0)
+    p.add_argument("--strict", action="store_true", help="exit 1 when the robot fell")
+    p.set_defaults(func=cmd_execute)
+
+
 def _slug(text: str) -> str:
     words = "".join(c if c.isalnum() else " " for c in text.lower()).split()
     return "_".join(words[:6]) or "motion"
@@ -659,6 +730,8 @@ def cmd_sample(args: argparse.Namespace) -> int:
     n = args.num_samples
     paths = [out] if n == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(n)]
     _fresh(args, *paths)
+    if args.execute:
+        _require_walk()
     # one command, one prompt: tracing the UNet would cost more than its few passes save
     model = TextMotionModel(args.model, args.text_encoder, jit=False)
     readings = model.interpret(args.text)
@@ -677,6 +750,7 @@ def cmd_sample(args: argparse.Namespace) -> int:
         balance=not args.no_balance,
         physics=not args.no_physics,
         candidates=args.candidates,
+        execute=args.execute,
     )
     meta = motions[0].metadata
     if meta["ignored"]:
@@ -712,6 +786,9 @@ def cmd_sample(args: argparse.Namespace) -> int:
             print(f"  {BalanceReport(**m.metadata['balance']).summary()}")
         if failed := m.metadata["checks"]["failed"]:
             print(f"  warning: the best of {m.metadata['checks']['candidates']} draws still fails: {'; '.join(failed)}")
+        if run := m.metadata.get("execution"):
+            done = f"fell at {run['fall_time_s']:.2f} s" if run["fell"] else "stood to the end"
+            print(f"  executed by the tracking policy: {done}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad")
     _after_motion(args, motions)
     return 0
 
@@ -758,6 +835,9 @@ def _sample_parser(sub) -> None:
         "--out", type=_out_path, help="motion file (default: the prompt's words .npz); N samples add _0.._N-1"
     )
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
+    p.add_argument(
+        "--execute", action="store_true", help="also execute each motion with the tracking policy in physics and report"
+    )
     _add_viz(p)
     p.set_defaults(func=cmd_sample)
 
@@ -1094,6 +1174,7 @@ def build_parser() -> argparse.ArgumentParser:
     _edit_parser(sub)
     _train_parser(sub)
     _walk_parser(sub)
+    _track_parser(sub)
     _script_parser(sub)
     _view_parser(sub)
     _plot_parser(sub)

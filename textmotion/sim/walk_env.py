@@ -18,75 +18,22 @@ randomisation (friction, link masses, motor strength, action latency, pushes) an
 
 from __future__ import annotations
 
-import tempfile
-import xml.etree.ElementTree as ET
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
-from pathlib import Path
-from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from .. import atomic
 from ..errors import TextMotionError
 from ..motion import Motion
-from ..robot import (
-    EFFORT_LIMIT,
-    JOINT_INDEX,
-    JOINT_NAMES,
-    LOWER,
-    NUM_JOINTS,
-    STANDING_PELVIS_HEIGHT,
-    UPPER,
-    forward_kinematics,
-    urdf_path,
-)
+from ..robot import JOINT_INDEX, LOWER, NUM_JOINTS, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics
 from ..semantics import zigzag
-from . import FALL_DROP, POSITION_GAIN, VELOCITY_GAIN
+from . import FALL_DROP
+from .planar import CONTROL_HZ, PlanarEnv, PlanarRobot, Randomization
 
-CONTROL_HZ = 50
-SUBSTEPS = 4  # physics at 200 Hz
 ACTION_SCALE = 0.3
 FALL_PITCH = 0.8  # rad: an episode ends when the pelvis pitches this far (looser than the validator's fall tilt)
 _ENDS = ("l_hand", "r_hand", "l_foot", "r_foot")
-
-
-@lru_cache(maxsize=1)
-def planar_urdf() -> str:
-    """The robot's URDF with the pelvis hung on x/z sliders and a pitch hinge (written once)."""
-    root = ET.parse(urdf_path()).getroot()
-
-    def link(name: str) -> ET.Element:
-        el = ET.Element("link", name=name)
-        inertial = ET.SubElement(el, "inertial")
-        ET.SubElement(inertial, "mass", value="0.01")
-        ET.SubElement(inertial, "inertia", ixx="1e-5", iyy="1e-5", izz="1e-5", ixy="0", ixz="0", iyz="0")
-        return el
-
-    def joint(name: str, kind: str, parent: str, child: str, axis: str, lo: float, hi: float) -> ET.Element:
-        el = ET.Element("joint", name=name, type=kind)
-        ET.SubElement(el, "parent", link=parent)
-        ET.SubElement(el, "child", link=child)
-        ET.SubElement(el, "origin", xyz="0 0 0", rpy="0 0 0")
-        ET.SubElement(el, "axis", xyz=axis)
-        ET.SubElement(el, "limit", lower=str(lo), upper=str(hi), effort="0", velocity="100")
-        return el
-
-    extra = [
-        link("world"),
-        link("slide_x"),
-        link("slide_z"),
-        joint("root_x", "prismatic", "world", "slide_x", "1 0 0", -1000, 1000),
-        joint("root_z", "prismatic", "slide_x", "slide_z", "0 0 1", -2, 3),
-        joint("root_pitch", "revolute", "slide_z", "pelvis", "0 1 0", -3.14, 3.14),
-    ]
-    for i, el in enumerate(extra):
-        root.insert(i, el)
-    out = Path(tempfile.gettempdir()) / "textmotion-planar-humanoid14.urdf"
-    # parallel environments write the same file: atomically, so none reads a half-written one
-    atomic.write_with(out, lambda tmp: ET.ElementTree(root).write(tmp))
-    return str(out)
 
 
 @dataclass
@@ -158,22 +105,7 @@ def reference_pool(size: int = 32, seed: int = 7) -> tuple[Reference, ...]:
     return tuple(stride(m) for m in synthetic_walks(size, seed))
 
 
-@dataclass
-class Randomization:
-    friction: tuple[float, float] = (0.6, 1.2)
-    mass_scale: tuple[float, float] = (0.9, 1.1)
-    motor_strength: tuple[float, float] = (0.85, 1.0)
-    latency_steps: tuple[int, int] = (0, 1)  # actions applied this many control steps late
-    push_force: tuple[float, float] = (30.0, 80.0)  # N on the pelvis for 0.1 s, about every 3 s
-    enabled: dict = field(
-        default_factory=lambda: {"friction": True, "mass": True, "motor": True, "latency": True, "push": True}
-    )
-
-
-class WalkTrackEnv(gym.Env):
-    # Gymnasium's convention: metadata on the class (gymnasium.Env declares it so)
-    metadata: dict[str, Any] = {"render_modes": ["human"], "render_fps": CONTROL_HZ}  # noqa: RUF012
-
+class WalkTrackEnv(PlanarEnv):
     def __init__(
         self,
         reference: Motion | list[Motion] | None = None,
@@ -184,11 +116,6 @@ class WalkTrackEnv(gym.Env):
         randomization: Randomization | None = None,
         render_mode: str | None = None,
     ):
-        from . import pybullet
-
-        pb = pybullet()
-
-        self.pb = pb
         if reference is None:
             self.refs = reference_pool()
         else:
@@ -202,22 +129,7 @@ class WalkTrackEnv(gym.Env):
         for name, scale in (motor_strength or {}).items():
             self.fault[JOINT_INDEX[name]] = scale
         self.render_mode = render_mode
-        self.client = pb.connect(pb.GUI if render_mode == "human" else pb.DIRECT)
-        c = self.client
-        pb.setGravity(0, 0, -9.81, physicsClientId=c)
-        pb.setTimeStep(1.0 / (CONTROL_HZ * SUBSTEPS), physicsClientId=c)
-        self.plane = pb.createMultiBody(0, pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c), physicsClientId=c)
-        # the sliders' zero is the standing pelvis height: root_z is the height change from standing
-        self.body = pb.loadURDF(planar_urdf(), [0, 0, STANDING_PELVIS_HEIGHT], useFixedBase=True, physicsClientId=c)
-        names = [
-            pb.getJointInfo(self.body, i, physicsClientId=c)[1].decode()
-            for i in range(pb.getNumJoints(self.body, physicsClientId=c))
-        ]
-        self.root = [names.index(n) for n in ("root_x", "root_z", "root_pitch")]
-        self.index = [names.index(n) for n in JOINT_NAMES]
-        self.links = [pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(len(names))]
-        self.base_mass = {i: pb.getDynamicsInfo(self.body, i, physicsClientId=c)[0] for i in range(len(names))}
-        pb.setJointMotorControlArray(self.body, self.root, pb.VELOCITY_CONTROL, forces=[0, 0, 0], physicsClientId=c)
+        self.sim = PlanarRobot(gui=render_mode == "human")
         obs_dim = 2 + 6 + NUM_JOINTS * 3
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (obs_dim,), np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (NUM_JOINTS,), np.float32)
@@ -227,12 +139,12 @@ class WalkTrackEnv(gym.Env):
     # -- state ---------------------------------------------------------------------------------
 
     def _root(self) -> tuple[np.ndarray, np.ndarray]:
-        s = self.pb.getJointStates(self.body, self.root, physicsClientId=self.client)
-        return np.array([x[0] for x in s]), np.array([x[1] for x in s])
+        assert self.sim is not None
+        return self.sim.root()
 
     def _joints(self) -> tuple[np.ndarray, np.ndarray]:
-        s = self.pb.getJointStates(self.body, self.index, physicsClientId=self.client)
-        return np.array([x[0] for x in s]), np.array([x[1] for x in s])
+        assert self.sim is not None
+        return self.sim.joints()
 
     def _frame(self, offset: int = 0) -> int:
         return (self.phase_frame + offset) % len(self.ref.q)
@@ -255,64 +167,37 @@ class WalkTrackEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        pb, c = self.pb, self.client
+        assert self.sim is not None
         rng = self.np_random
         on = self.rand.enabled if self.randomize else {}
-        friction = rng.uniform(*self.rand.friction) if on.get("friction") else 0.9
-        pb.changeDynamics(self.plane, -1, lateralFriction=friction, physicsClientId=c)
-        for i, m in self.base_mass.items():
-            scale = rng.uniform(*self.rand.mass_scale) if on.get("mass") else 1.0
-            pb.changeDynamics(self.body, i, mass=m * scale, lateralFriction=friction, physicsClientId=c)
-        self.strength = (
-            rng.uniform(*self.rand.motor_strength, NUM_JOINTS) if on.get("motor") else np.ones(NUM_JOINTS)
-        ) * self.fault
-        self.latency = (
-            int(rng.integers(self.rand.latency_steps[0], self.rand.latency_steps[1] + 1)) if on.get("latency") else 0
-        )
-        self.push_every = int(3 * CONTROL_HZ) if on.get("push") else 0
+        strength, self.latency, self.push_every = self.sim.randomize(rng, self.rand, on)
+        self.strength = strength * self.fault
         self.ref = self.refs[int(rng.integers(len(self.refs)))]
         # reference state initialisation: start anywhere in the stride, in the reference's state
         self.phase_frame = int(rng.integers(len(self.ref.q))) if (options or {}).get("random_phase", True) else 0
         k = self._frame()
-        pb.resetJointState(self.body, self.root[0], 0.0, self.ref.speed, physicsClientId=c)
-        pb.resetJointState(
-            self.body, self.root[1], self.ref.height[k] - STANDING_PELVIS_HEIGHT + 0.005, 0.0, physicsClientId=c
+        self.sim.place(
+            np.array([0.0, self.ref.height[k] - STANDING_PELVIS_HEIGHT + 0.005, 0.0]),
+            np.array([self.ref.speed, 0.0, 0.0]),
+            self.ref.q[k],
+            self.ref.qd[k],
         )
-        pb.resetJointState(self.body, self.root[2], 0.0, 0.0, physicsClientId=c)
-        for j, i in enumerate(self.index):
-            pb.resetJointState(self.body, i, self.ref.q[k, j], self.ref.qd[k, j], physicsClientId=c)
         self.steps, self.pending = 0, []
         self.push, self.push_left = 0.0, 0
         return self._obs(), {}
 
     def step(self, action: np.ndarray):
-        pb, c = self.pb, self.client
+        assert self.sim is not None
         self.phase_frame += 1
         k = self._frame()
         action = np.clip(np.asarray(action, dtype=np.float64), -1, 1)
         self.pending.append(action)
         applied = self.pending.pop(0) if len(self.pending) > self.latency else np.zeros(NUM_JOINTS)
         target = np.clip(self.ref.q[k] + ACTION_SCALE * applied, LOWER, UPPER)
-        pb.setJointMotorControlArray(
-            self.body,
-            self.index,
-            pb.POSITION_CONTROL,
-            targetPositions=target.tolist(),
-            targetVelocities=self.ref.qd[k].tolist(),
-            forces=(EFFORT_LIMIT * self.strength).tolist(),
-            positionGains=[POSITION_GAIN] * NUM_JOINTS,
-            velocityGains=[VELOCITY_GAIN] * NUM_JOINTS,
-            physicsClientId=c,
-        )
         if self.push_every and self.steps % self.push_every == self.push_every // 2:
             self.push = self.np_random.uniform(*self.rand.push_force) * self.np_random.choice([-1.0, 1.0])
             self.push_left = CONTROL_HZ // 10  # 0.1 s
-        for _ in range(SUBSTEPS):
-            if self.push_left:  # external forces last one physics step: apply it at each
-                pb.applyExternalForce(
-                    self.body, self.root[2], [self.push, 0, 0], [0, 0, 0], pb.WORLD_FRAME, physicsClientId=c
-                )
-            pb.stepSimulation(physicsClientId=c)
+        self.sim.drive(target, self.ref.qd[k], self.strength, self.push if self.push_left else 0.0)
         self.push_left = max(0, self.push_left - 1)
         self.steps += 1
         obs = self._obs()
@@ -342,18 +227,3 @@ class WalkTrackEnv(gym.Env):
             + 0.2 * np.exp(-2 * progress)
         )
         return float(r), {"pose_error": pose, "vx": vx}
-
-    def render(self):
-        return None
-
-    def close(self) -> None:
-        if self.client is not None:
-            self.pb.disconnect(self.client)
-            self.client = None
-
-
-def register() -> None:
-    if "textmotion/WalkTrack-v0" not in gym.registry:
-        gym.register(
-            "textmotion/WalkTrack-v0", entry_point="textmotion.sim.walk_env:WalkTrackEnv", max_episode_steps=None
-        )

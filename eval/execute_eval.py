@@ -1,0 +1,131 @@
+"""How well the tracking policy executes the shipped model's motions, per kind.
+
+    python eval/execute_eval.py [--policy runs/track/best] [--per-kind 2] [--out eval/results/execute.md]
+
+For every kind, ``--per-kind`` captions of its held-out templates (never trained on) are
+generated (seed 0, the default checks), plus 10-second walks and sequences; each motion is
+executed by the policy in the sagittal-plane simulation (``textmotion execute``) to its end and
+one second of standing after. A motion is executed when the robot did not fall and the joints
+tracked within 0.10 rad RMSE. Settings: nominal dynamics, randomised dynamics (friction, masses,
+motor strength, latency, pushes) and observation noise (sigma 0.05); beside them, the same
+simulation with no policy at all (zero residuals: the reference's PD targets alone), which shows
+what the policy adds. Writes a Markdown table and the JSON beside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from textmotion import atomic
+from textmotion.api import TextMotionModel
+from textmotion.kinds import KINDS
+from textmotion.motion import Motion
+from textmotion.sim.track_env import TrackMotionEnv, clip
+from textmotion.sim.track_ppo import execute_clip, load_tracker
+from textmotion.synth import KINDS as PROGRAMS
+from textmotion.synth import captions, draw_tags
+
+RMSE_BAR = 0.10
+EXTRA = [("walk (10 s)", "walk forward", 10.0)] * 3 + [
+    ("sequence", "wave, then nod", None),
+    ("sequence", "squat, then jump", None),
+    ("sequence", "raise your left arm, then step forward", None),
+    ("sequence", "walk while waving", 6.0),
+]
+
+
+class _Zero:
+    """No policy: zero residuals, the reference's PD targets alone."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.zeros(14, dtype=np.float32)
+
+
+def motions(per_kind: int) -> list[tuple[str, str, Motion]]:
+    """(kind, caption, generated motion) for held-out captions of every kind and the extras."""
+    model = TextMotionModel()
+    rng = np.random.default_rng(0)
+    out = []
+    for name in KINDS:
+        for _ in range(per_kind):
+            text = captions(PROGRAMS[name], draw_tags(PROGRAMS[name], rng, "heldout"), rng, 1)[0][0]
+            (m,) = model.generate(text, seed=0, allow_unknown=True)
+            out.append((name, text, m))
+    for name, text, duration in EXTRA:
+        (m,) = model.generate(text, duration=duration, seed=0)
+        out.append((name, text, m))
+    return out
+
+
+def run(policy, items: list[tuple[str, str, Motion]], randomize: bool, obs_noise: float) -> list[dict]:
+    env = TrackMotionEnv(
+        [clip(m, kind) for kind, _, m in items], randomize=randomize, obs_noise=obs_noise, curriculum=False
+    )
+    try:
+        rows = []
+        for i, (kind, text, _) in enumerate(items):
+            r = execute_clip(policy, env, i, seed=i)
+            rows.append(
+                {
+                    "kind": kind,
+                    "text": text,
+                    "fell": r.fell,
+                    "fall_time_s": r.fall_time_s,
+                    "rmse": r.tracking_rmse_rad,
+                    "pelvis_error_m": r.pelvis_error_m,
+                    "executed": (not r.fell) and r.tracking_rmse_rad <= RMSE_BAR,
+                }
+            )
+        return rows
+    finally:
+        env.close()
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--policy", type=Path, help="the tracking policy (default: the shipped one)")
+    p.add_argument("--per-kind", type=int, default=2)
+    p.add_argument("--out", type=Path, default=Path("eval/results/execute.md"))
+    args = p.parse_args()
+    policy = load_tracker(args.policy)
+    items = motions(args.per_kind)
+    settings = {
+        "nominal": run(policy, items, False, 0.0),
+        "randomised": run(policy, items, True, 0.0),
+        "noise 0.05": run(policy, items, False, 0.05),
+        "no policy": run(_Zero(), items, False, 0.0),
+    }
+
+    def share(rows: list[dict]) -> str:
+        return f"{100 * np.mean([r['executed'] for r in rows]):.0f}%"
+
+    lines = [
+        f"{len(items)} motions of the shipped model ({args.per_kind} held-out captions per kind, 10-s walks, "
+        f"sequences), executed to their end and 1 s of standing; executed = no fall and joint RMSE <= {RMSE_BAR} rad.",
+        "",
+        "| setting | executed | fell | mean joint RMSE (rad) | mean pelvis error (m) |",
+        "|---|---|---|---|---|",
+    ]
+    for name, rows in settings.items():
+        lines.append(
+            f"| {name} | {share(rows)} | {sum(r['fell'] for r in rows)} | {np.mean([r['rmse'] for r in rows]):.3f} | "
+            f"{np.mean([r['pelvis_error_m'] for r in rows]):.3f} |"
+        )
+    lines += ["", "| kind | executed (nominal) | randomised | noise 0.05 | no policy |", "|---|---|---|---|---|"]
+    for kind in dict.fromkeys(k for k, _, _ in items):
+        cells = [share([r for r in rows if r["kind"] == kind]) for rows in settings.values()]
+        lines.append(f"| {kind} | {' | '.join(cells)} |")
+    falls = [r for r in settings["nominal"] if not r["executed"]]
+    lines += ["", "Not executed (nominal):", ""] + [
+        f"- {r['kind']}: `{r['text']}`: "
+        + (f"fell at {r['fall_time_s']:.2f} s" if r["fell"] else f"joint RMSE {r['rmse']:.3f} rad")
+        for r in falls
+    ]
+    atomic.write_results(args.out, lines, {"policy": str(args.policy or "shipped"), "settings": settings})
+
+
+if __name__ == "__main__":
+    main()

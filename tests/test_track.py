@@ -1,0 +1,92 @@
+"""The tracking environment, its training and ``execute``: what the robot did when a policy ran a motion."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from textmotion.cli import main
+from textmotion.motion import Motion
+from textmotion.sim.planar import CONTROL_HZ
+from textmotion.sim.track_env import OBS_DIM, STAND_AFTER, Curriculum, TrackMotionEnv, clip
+from textmotion.sim.track_ppo import execute_clip, references, train_tracker
+from textmotion.synth import sample_clip
+
+
+class Still:
+    """A policy of zero residuals: the reference's PD targets alone."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.zeros(14, dtype=np.float32)
+
+
+def test_a_clip_is_the_motion_then_a_second_of_its_last_pose():
+    m = sample_clip(np.random.default_rng(0), kind="squat").motion
+    c = clip(m, "squat")
+    assert c.frames == round(m.duration * CONTROL_HZ) + int(STAND_AFTER * CONTROL_HZ)
+    np.testing.assert_allclose(c.q[-1], c.q[-int(STAND_AFTER * CONTROL_HZ)])
+    assert c.root[:, 1].min() < -0.05  # a squat lowers the grounded pelvis
+
+
+def test_the_environment_passes_the_gymnasium_and_sb3_checkers():
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+
+    env = TrackMotionEnv(references(per_kind=1)[:3], randomize=True, obs_noise=0.05)
+    try:
+        check_env(env, skip_render_check=True)
+        sb3_check(env, warn=False)
+        obs, _ = env.reset(seed=0)
+        assert obs.shape == (OBS_DIM,)
+    finally:
+        env.close()
+
+
+def test_the_curriculum_starts_more_episodes_where_they_fell():
+    clips = [clip(sample_clip(np.random.default_rng(i), kind=k).motion, k) for i, k in enumerate(("wave", "jump"))]
+    curriculum = Curriculum(clips)
+    for _ in range(50):
+        curriculum.record(1, 0, fell=True)
+        curriculum.record(0, 0, fell=False)
+    rng = np.random.default_rng(0)
+    draws = [curriculum.draw(rng) for _ in range(2000)]
+    assert sum(d == (1, 0) for d in draws) > 3 * sum(d == (0, 0) for d in draws)
+
+
+def test_executing_a_still_pose_stands_and_reports_what_the_robot_did():
+    still = Motion(np.zeros((100, 14), dtype=np.float32), 50.0, "stand still")
+    env = TrackMotionEnv([clip(still)], curriculum=False)
+    try:
+        result = execute_clip(Still(), env, 0)
+    finally:
+        env.close()
+    assert not result.fell and result.fall_time_s is None
+    assert result.tracking_rmse_rad < 0.02 and result.pelvis_error_m < 0.05
+    assert (
+        result.motion.num_frames == env.clips[0].frames and len(result.motion.metadata["pelvis"]) == env.clips[0].frames
+    )
+    assert set(result.to_dict()) >= {"fell", "fall_time_s", "tracking_rmse_rad", "pelvis_error_m", "joint_rmse_rad"}
+
+
+@pytest.mark.slow
+def test_train_resume_and_execute_from_the_cli(tmp_path, capsys):
+    run = tmp_path / "track"
+    clips = references(per_kind=1)[:4]
+    train_tracker(run, timesteps=2048, n_envs=1, clips=clips, progress=False, validate_every=10**9)
+    assert (run / "policy.zip").exists() and (run / "best" / "policy.zip").exists()
+    with pytest.raises(Exception, match="holds a run"):
+        train_tracker(run, timesteps=2048, n_envs=1, clips=clips, progress=False)
+    assert main(["track", "train", "--out", str(tmp_path / "none"), "--resume", "--no-model-samples"]) == 2
+
+    motion = tmp_path / "wave.npz"
+    sample_clip(np.random.default_rng(0), kind="wave").motion.save(motion)
+    report = tmp_path / "report.json"
+    executed = tmp_path / "executed.npz"
+    argv = ["execute", str(motion), "--policy", str(run), "--out", str(executed), "--json", str(report)]
+    assert main(argv) == 0
+    data = json.loads(report.read_text())
+    assert data["fell"] is False and data["tracking_rmse_rad"] < 0.2
+    assert Motion.load(executed).num_frames > 0
+    assert main(argv) == 2  # nothing a user has is overwritten without --overwrite

@@ -1,0 +1,287 @@
+"""PPO (Stable-Baselines3) for ``TrackMotion-v0``: one policy that executes any generated motion,
+its training (resumable, with the best validated checkpoint kept) and ``execute``.
+
+Training tracks clips of every kind: the synthetic library's (``SYNTHETIC_PER_KIND`` each) and the
+shipped model's own samples (``MODEL_PER_KIND`` each, and ``MODEL_COMPOSED``: sequences and actions
+at the same time), 1-10 s. The policy and its observation normalisation are stored as the walk
+policy's are (``walk_ppo.save_policy``: an SB3 ``.zip`` and JSON statistics, no pickle of ours).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import cast
+
+import numpy as np
+
+from ..errors import TextMotionError
+from ..motion import Motion
+from ..robot import JOINT_NAMES
+from .planar import CONTROL_HZ
+from .track_env import STAND_AFTER, Clip, TrackMotionEnv, clip
+from .walk_ppo import PPO_DEFAULTS, Policy, _policy_files, annealed, save_policy
+
+SYNTHETIC_PER_KIND = 4  # synthetic clips of each kind trained on
+MODEL_PER_KIND = 2  # the shipped model's samples of each kind trained on
+MODEL_COMPOSED = (  # sequences and simultaneous actions, sampled from the shipped model
+    "wave, then nod",
+    "walk while waving",
+    "squat, then jump",
+    "raise both arms, then bow",
+    "march while clapping",
+    "kick with your left leg, then punch with your right",
+)
+VALIDATION_PER_KIND = 1  # held-out synthetic clips per kind for choosing the best checkpoint
+TRACK_SEED = 2000
+
+
+# sha256 of the shipped policy (``train/README.md``): a changed or damaged file is refused
+DEFAULT_SHA256 = "unset"
+
+
+def default_policy_path() -> Path:
+    return Path(str(resources.files("textmotion") / "assets" / "track_policy.zip"))
+
+
+def references(
+    seed: int = TRACK_SEED, per_kind: int = SYNTHETIC_PER_KIND, generate: Callable[..., list[Motion]] | None = None
+) -> list[Clip]:
+    """The clips a tracking policy trains on, named by kind: the synthetic library's, and where the
+    caller passes the model's ``generate`` (``TextMotionModel.generate``), its samples of every kind
+    and of ``MODEL_COMPOSED`` (sim does not load models: the caller does)."""
+    from ..kinds import KINDS
+    from ..synth import sample_clip
+
+    rng = np.random.default_rng(seed)
+    clips = [clip(sample_clip(rng, kind=k).motion, k) for k in KINDS for _ in range(per_kind)]
+    if generate is not None:
+        for i, k in enumerate(KINDS):
+            for m in generate(k.replace("_", " "), num_samples=MODEL_PER_KIND, seed=seed + i, allow_unknown=True):
+                clips.append(clip(m, k))
+        for i, text in enumerate(MODEL_COMPOSED):
+            clips += [clip(m, "composed") for m in generate(text, seed=seed + 100 + i)]
+    return clips
+
+
+def validation_clips(seed: int = TRACK_SEED + 1) -> list[Clip]:
+    """Synthetic clips of every kind that training never sees: what picks the best checkpoint."""
+    return references(seed, per_kind=VALIDATION_PER_KIND)
+
+
+def train_tracker(
+    out: str | Path,
+    timesteps: int = 4_000_000,
+    n_envs: int | None = None,
+    clips: list[Clip] | None = None,
+    randomize: bool = True,
+    obs_noise: float = 0.01,
+    seed: int = 0,
+    resume: bool = False,
+    progress: bool = True,
+    validate_every: int = 250_000,
+) -> Path:
+    """Train (or with ``resume`` go on training) a tracking policy into ``out``: ``policy.zip`` and
+    ``vecnormalize.json`` (the last iterate), ``best/`` (fewest validation falls), ``checkpoints/``
+    every 100 000 steps, TensorBoard logs. ``timesteps`` counts the whole run, resumed or not."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
+    run = Path(out)
+    latest = _latest_checkpoint(run) if resume else None
+    if resume and latest is None:
+        raise TextMotionError(f"{run}: no run to resume (no checkpoints/ there)")
+    if not resume and ((run / "policy.zip").exists() or (run / "checkpoints").exists()):
+        raise TextMotionError(f"{run} holds a run: --resume it or choose another --out")
+    run.mkdir(parents=True, exist_ok=True)
+    clips = clips if clips is not None else references()
+    held_out = validation_clips()
+    n_envs = n_envs or os.cpu_count() or 1
+
+    def make(i: int):
+        def build():
+            from stable_baselines3.common.monitor import Monitor
+
+            env = Monitor(TrackMotionEnv(clips, randomize=randomize, obs_noise=obs_noise))
+            env.reset(seed=seed + i)
+            return env
+
+        return build
+
+    makers = [make(i) for i in range(n_envs)]
+    venv = VecNormalize(
+        SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers),
+        norm_obs=True,
+        norm_reward=True,
+        clip_obs=10.0,
+        gamma=PPO_DEFAULTS["gamma"],
+    )
+    params = dict(PPO_DEFAULTS)
+    params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
+    before = 0
+    if latest is None:
+        model = PPO("MlpPolicy", venv, learning_rate=annealed, seed=seed, verbose=0, device="cpu", **params)
+    else:
+        policy_path, stats_path = _policy_files(latest)
+        stats = json.loads(stats_path.read_text())
+        before = int(stats["info"]["timesteps"])
+        rms = cast(RunningMeanStd, venv.obs_rms)  # one observation space: one running mean
+        rms.mean, rms.var, rms.count = np.array(stats["mean"]), np.array(stats["var"]), float(max(before, 1))
+        model = PPO.load(str(policy_path), env=venv, device="cpu")
+        print(f"resuming {run} at {before} steps", flush=True)
+    model.tensorboard_log = str(run / "tb")
+    remaining = max(0, timesteps - before)
+    validation = TrackMotionEnv(held_out, curriculum=False)
+    best_path = run / "best" / "vecnormalize.json"
+    best = json.loads(best_path.read_text())["info"].get("validation_falls") if best_path.exists() else None
+
+    class Checkpoints(BaseCallback):
+        """A checkpoint every 100 000 steps; every ``validate_every`` a validation, best kept."""
+
+        def __init__(self):
+            super().__init__()
+            self.next, self.next_validation = 100_000, validate_every
+
+        def validate(self) -> None:
+            nonlocal best
+            steps = before + self.num_timesteps
+            rms = cast(RunningMeanStd, venv.obs_rms)
+            policy = Policy(self.model, rms.mean.copy(), rms.var.copy(), venv.clip_obs, venv.epsilon)
+            runs = [execute_clip(policy, validation, i) for i in range(len(held_out))]
+            falls = sum(r.fell for r in runs)
+            rmse = float(np.mean([r.tracking_rmse_rad for r in runs]))
+            print(f"validation at {steps} steps: {falls}/{len(runs)} falls, RMSE {rmse:.3f} rad", flush=True)
+            if best is None or falls <= best:
+                best = falls
+                info = {"timesteps": steps, "validation_falls": falls, "validation_clips": len(runs), "rmse": rmse}
+                save_policy(self.model, venv, run / "best", info)
+
+        def _on_step(self) -> bool:
+            steps = before + self.num_timesteps
+            if self.num_timesteps >= self.next:
+                self.next += 100_000
+                save_policy(self.model, venv, run / "checkpoints" / f"step_{steps:09d}", {"timesteps": steps})
+            if self.num_timesteps >= self.next_validation:
+                self.next_validation += validate_every
+                self.validate()
+            return True
+
+    started = time.time()
+    callback = Checkpoints()
+    try:
+        model.learn(total_timesteps=remaining, progress_bar=progress, callback=callback, reset_num_timesteps=not resume)
+        info = {
+            "timesteps": before + remaining,
+            "n_envs": n_envs,
+            "train_seconds": time.time() - started,
+            "clips": len(clips),
+            "randomize": randomize,
+            "seed": seed,
+        }
+        save_policy(model, venv, run, info)
+        callback.validate()
+    finally:
+        validation.close()
+        venv.close()
+    return run
+
+
+def _latest_checkpoint(out: Path) -> Path | None:
+    found = sorted((out / "checkpoints").glob("step_*/policy.zip"))
+    return found[-1].parent if found else None
+
+
+def load_tracker(path: str | Path | None = None) -> Policy:
+    """The tracking policy (the shipped one by default) with its observation normalisation."""
+    from stable_baselines3 import PPO
+
+    if path is None:
+        from ..text import check_pinned
+
+        check_pinned(default_policy_path(), DEFAULT_SHA256, "the shipped tracking policy", TextMotionError)
+    path, stats_path = _policy_files(path or default_policy_path())
+    stats = json.loads(stats_path.read_text())
+    return Policy(
+        PPO.load(str(path), device="cpu"),
+        np.array(stats["mean"]),
+        np.array(stats["var"]),
+        stats["clip_obs"],
+        stats["epsilon"],
+    )
+
+
+@dataclass
+class Execution:
+    """What the robot did when the policy executed a motion (``execute``)."""
+
+    motion: Motion  # the executed joint angles; ``metadata["pelvis"]``: x, height change, pitch per frame
+    fell: bool
+    fall_time_s: float | None
+    tracking_rmse_rad: float
+    pelvis_error_m: float  # RMS distance of the pelvis (x and height) from the reference's
+    joint_rmse_rad: dict[str, float] = field(default_factory=dict)
+    reference_s: float = 0.0  # the clip's length, without the standing after it
+
+    def to_dict(self) -> dict:
+        return {
+            "fell": self.fell,
+            "fall_time_s": self.fall_time_s,
+            "tracking_rmse_rad": self.tracking_rmse_rad,
+            "pelvis_error_m": self.pelvis_error_m,
+            "joint_rmse_rad": self.joint_rmse_rad,
+            "reference_s": self.reference_s,
+            "stand_after_s": STAND_AFTER,
+        }
+
+
+def execute_clip(policy: Policy, env: TrackMotionEnv, index: int, seed: int = 0) -> Execution:
+    """Run ``policy`` on ``env``'s clip ``index`` from its first frame to the end of its standing."""
+    obs, _ = env.reset(seed=seed, options={"clip": index})
+    ref = env.clips[index]
+    joints, roots, fell_at = [ref.q[0]], [ref.root[0]], None
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        joints.append(info["q"])
+        roots.append(info["root"])
+        if terminated:
+            fell_at = info["frame"] / CONTROL_HZ
+            break
+        if truncated:
+            break
+    q, root = np.array(joints), np.array(roots)
+    err = q - ref.q[: len(q)]
+    pelvis = root[:, :2] - ref.root[: len(q), :2]
+    executed = Motion(
+        q.astype(np.float32),
+        CONTROL_HZ,
+        f"{ref.name} (executed)",
+        {"pelvis": root.tolist(), "fell": fell_at is not None},
+    )
+    return Execution(
+        executed,
+        fell_at is not None,
+        fell_at,
+        float(np.sqrt((err**2).mean())),
+        float(np.sqrt((pelvis**2).sum(1).mean())),
+        {n: float(np.sqrt((err[:, j] ** 2).mean())) for j, n in enumerate(JOINT_NAMES)},
+        ref.frames / CONTROL_HZ - STAND_AFTER,
+    )
+
+
+def execute(motion: Motion, policy: Policy | None = None, randomize: bool = False, seed: int = 0) -> Execution:
+    """Execute ``motion`` in physics with the tracking policy (the shipped one by default): what the
+    robot actually did, and whether it fell, in the sagittal plane."""
+    env = TrackMotionEnv([clip(motion)], randomize=randomize, curriculum=False)
+    try:
+        return execute_clip(policy or load_tracker(), env, 0, seed=seed)
+    finally:
+        env.close()
