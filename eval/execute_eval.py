@@ -84,6 +84,46 @@ def run(policy, items: list[tuple[str, str, Motion]], randomize: bool, obs_noise
         env.close()
 
 
+def plot_one(policy, kind: str, items: list[tuple[str, str, Motion]], out: Path) -> None:
+    """A picture of one motion of ``kind``: the reference against what the robot did (the legs'
+    joints and the pelvis height), for the README."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from textmotion.robot import JOINT_INDEX
+
+    _, text, motion = next(item for item in items if item[0] == kind)
+    env = TrackMotionEnv([clip(motion, kind)], curriculum=False)
+    try:
+        result = execute_clip(policy, env, 0)
+        ref = env.clips[0]
+    finally:
+        env.close()
+    t_ref = np.arange(ref.frames) / 50.0
+    t_run = np.arange(result.motion.num_frames) / 50.0
+    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    for name, color in (("r_hip_pitch", "C0"), ("r_knee_pitch", "C1"), ("r_ankle_pitch", "C2")):
+        axes[0].plot(t_ref, ref.q[:, JOINT_INDEX[name]], color=color, alpha=0.4, lw=3, label=f"{name} reference")
+        axes[0].plot(t_run, result.motion.positions[:, JOINT_INDEX[name]], color=color, lw=1.2, label="executed")
+    axes[0].set_ylabel("rad")
+    axes[0].legend(fontsize=7, ncol=3)
+    pelvis = np.asarray(result.motion.metadata["pelvis"])
+    axes[1].plot(t_ref, ref.root[:, 1], color="k", alpha=0.4, lw=3, label="pelvis height change, reference")
+    axes[1].plot(t_run, pelvis[:, 1], color="k", lw=1.2, label="executed")
+    axes[1].set_ylabel("m")
+    axes[1].set_xlabel("s")
+    axes[1].legend(fontsize=7)
+    fell = f"fell at {result.fall_time_s:.2f} s" if result.fell else "no fall"
+    fig.suptitle(
+        f'"{text}": reference and execution ({fell}, joint RMSE {result.tracking_rmse_rad:.3f} rad)', fontsize=9
+    )
+    fig.tight_layout()
+    atomic.write_with(out, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+    plt.close(fig)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--policy", type=Path, help="the tracking policy (default: the shipped one)")
@@ -125,6 +165,7 @@ def main() -> None:
         for r in falls
     ]
     atomic.write_results(args.out, lines, {"policy": str(args.policy or "shipped"), "settings": settings})
+    plot_one(policy, "jump", items, args.out.with_name("execute_jump.png"))
 
 
 if __name__ == "__main__":

@@ -84,9 +84,19 @@ def test_train_resume_and_execute_from_the_cli(tmp_path, capsys):
     sample_clip(np.random.default_rng(0), kind="wave").motion.save(motion)
     report = tmp_path / "report.json"
     executed = tmp_path / "executed.npz"
+    recording = tmp_path / "execution.rrd"
     argv = ["execute", str(motion), "--policy", str(run), "--out", str(executed), "--json", str(report)]
-    assert main(argv) == 0
+    assert main([*argv, "--rerun", str(recording)]) == 0
+    assert recording.stat().st_size > 0
     data = json.loads(report.read_text())
     assert data["fell"] is False and data["tracking_rmse_rad"] < 0.2
     assert Motion.load(executed).num_frames > 0
     assert main(argv) == 2  # nothing a user has is overwritten without --overwrite
+    assert main([*argv, "--overwrite", "--strict"]) == 0  # it stood: --strict passes
+
+    still = tmp_path / "lean.npz"  # a pose no body stays up in: bent forward at the hips, knees straight
+    lean = np.zeros((100, 14), dtype=np.float32)
+    lean[:, [1, 4]] = np.linspace(0.0, 1.2, 100)[:, None]
+    lean[:, [3, 6]] = -0.8
+    Motion(lean, 50.0, "fall over").save(still)
+    assert main(["execute", str(still), "--policy", str(run), "--strict"]) == 1

@@ -681,6 +681,14 @@ def cmd_execute(args: argparse.Namespace) -> int:
         print(f"wrote {args.out}: what the robot did")
     if args.json:
         atomic.write_json(args.json, result.to_dict())
+    if args.rerun or args.rerun_spawn:
+        require("viz", "a Rerun recording", "rerun")
+        from .sim.track_env import clip
+        from .viz.rerun import log_motions
+
+        ref = clip(motion)  # the reference as executed: at the control rate, then its standing
+        reference = Motion(ref.q.astype("float32"), result.motion.fps, motion.text)
+        log_motions([reference, result.motion], path=args.rerun, spawn=args.rerun_spawn, fall_time_s=result.fall_time_s)
     return 1 if args.strict and result.fell else 0
 
 
@@ -709,6 +717,7 @@ def _track_parser(sub) -> None:
     p.add_argument("--randomize", action="store_true", help="randomised dynamics")
     p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--strict", action="store_true", help="exit 1 when the robot fell")
+    _add_viz(p, validate=False)
     p.set_defaults(func=cmd_execute)
 
 

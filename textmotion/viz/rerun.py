@@ -269,9 +269,13 @@ def log_motions(
     validation: list | None = None,
     name: str = "textmotion",
     play: bool = True,
+    fall_time_s: float | None = None,
 ) -> None:
     """Record motions (several samples of one prompt side by side) to ``path`` and/or a viewer;
-    ``play``: the viewer starts playing, looped (else paused at the start)."""
+    ``play``: the viewer starts playing, looped (else paused at the start). A motion whose
+    metadata holds the ``pelvis`` that physics gave it (``textmotion execute``) stands where it
+    was, not where grounding would put it. Two motions of an execution (the reference, then what
+    the robot did) also get their joint tracking error as a series, and ``fall_time_s`` a marker."""
     import rerun as rr
 
     if not motions:
@@ -281,7 +285,7 @@ def log_motions(
             "--rerun-spawn needs a display (and is never done on CI); use --rerun out.rrd and open it later"
         )
     rec = rr.RecordingStream(name)
-    grounded = [ground(m) for m in motions]
+    grounded = [_executed(m) or ground(m) for m in motions]
     roots = [g.root_position + [0.0, -SPACING * i, 0.0] for i, g in enumerate(grounded)]
     blueprint = _blueprint(motions, validation is not None, roots, play)
     if path is not None:
@@ -299,8 +303,31 @@ def log_motions(
         )
     for i, m in enumerate(motions):
         _log_sample(rec, i, m, grounded[i], validation[i] if validation else None)
+    if len(motions) == 2 and "pelvis" in motions[1].metadata:
+        reference, executed = motions
+        n = min(reference.num_frames, executed.num_frames)
+        error = np.sqrt(((reference.positions[:n] - executed.positions[:n]) ** 2).mean(1)).astype(np.float64)
+        rec.log("execution/tracking_error", rr.SeriesLines(names="joint RMSE (rad)", widths=2.0), static=True)
+        rec.send_columns(
+            "execution/tracking_error",
+            indexes=[rr.TimeColumn(TIMELINE, duration=executed.times[:n])],
+            columns=rr.Scalars.columns(scalars=error),
+        )
+        if fall_time_s is not None:
+            rr.set_time(TIMELINE, duration=fall_time_s, recording=rec)
+            rec.log("execution/events", rr.TextLog("fell", level=rr.TextLogLevel.WARN))
     rec.flush()
     rec.disconnect()
+
+
+def _executed(motion: Motion) -> Grounded | None:
+    """The pelvis physics gave an executed motion (x, height change, pitch per frame), if any."""
+    pelvis = motion.metadata.get("pelvis")
+    if pelvis is None:
+        return None
+    p = np.asarray(pelvis, dtype=np.float64)
+    position = np.stack([p[:, 0], np.zeros(len(p)), p[:, 1] + STANDING_PELVIS_HEIGHT], axis=1)
+    return Grounded(position, p[:, 2], np.full((len(p), 2), 0.5))
 
 
 def key_time(motion: Motion) -> float:
