@@ -24,7 +24,7 @@ from textmotion.api import TextMotionModel
 from textmotion.kinds import KINDS
 from textmotion.motion import Motion
 from textmotion.sim.track_env import TrackMotionEnv, clip
-from textmotion.sim.track_ppo import execute_clip, load_tracker
+from textmotion.sim.track_ppo import PDTargets, default_tracker, execute_clip, load_tracker
 from textmotion.synth import KINDS as PROGRAMS
 from textmotion.synth import captions, draw_tags
 
@@ -35,13 +35,6 @@ EXTRA = [("walk (10 s)", "walk forward", 10.0)] * 3 + [
     ("sequence", "raise your left arm, then step forward", None),
     ("sequence", "walk while waving", 6.0),
 ]
-
-
-class _Zero:
-    """No policy: zero residuals, the reference's PD targets alone."""
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return np.zeros(14, dtype=np.float32)
 
 
 def motions(per_kind: int) -> list[tuple[str, str, Motion]]:
@@ -130,20 +123,21 @@ def main() -> None:
     p.add_argument("--per-kind", type=int, default=2)
     p.add_argument("--out", type=Path, default=Path("eval/results/execute.md"))
     args = p.parse_args()
-    policy = load_tracker(args.policy)
+    policy = load_tracker(args.policy) if args.policy else default_tracker()
     items = motions(args.per_kind)
     settings = {
         "nominal": run(policy, items, False, 0.0),
         "randomised": run(policy, items, True, 0.0),
         "noise 0.05": run(policy, items, False, 0.05),
-        "no policy": run(_Zero(), items, False, 0.0),
+        "no policy": run(PDTargets(), items, False, 0.0),
     }
 
     def share(rows: list[dict]) -> str:
         return f"{100 * np.mean([r['executed'] for r in rows]):.0f}%"
 
     lines = [
-        f"{len(items)} motions of the shipped model ({args.per_kind} held-out captions per kind, 10-s walks, "
+        f"Policy: {policy.name}. {len(items)} motions of the shipped model ({args.per_kind} held-out "
+        "captions per kind, 10-s walks, "
         f"sequences), executed to their end and 1 s of standing; executed = no fall and joint RMSE <= {RMSE_BAR} rad.",
         "",
         "| setting | executed | fell | mean joint RMSE (rad) | mean pelvis error (m) |",
@@ -164,7 +158,7 @@ def main() -> None:
         + (f"fell at {r['fall_time_s']:.2f} s" if r["fell"] else f"joint RMSE {r['rmse']:.3f} rad")
         for r in falls
     ]
-    atomic.write_results(args.out, lines, {"policy": str(args.policy or "shipped"), "settings": settings})
+    atomic.write_results(args.out, lines, {"policy": policy.name, "settings": settings})
     plot_one(policy, "jump", items, args.out.with_name("execute_jump.png"))
 
 

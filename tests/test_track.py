@@ -11,15 +11,8 @@ from textmotion.cli import main
 from textmotion.motion import Motion
 from textmotion.sim.planar import CONTROL_HZ
 from textmotion.sim.track_env import OBS_DIM, STAND_AFTER, Curriculum, TrackMotionEnv, clip
-from textmotion.sim.track_ppo import execute_clip, references, train_tracker
+from textmotion.sim.track_ppo import PDTargets, execute_clip, references, train_tracker
 from textmotion.synth import sample_clip
-
-
-class Still:
-    """A policy of zero residuals: the reference's PD targets alone."""
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return np.zeros(14, dtype=np.float32)
 
 
 def test_a_clip_is_the_motion_then_a_second_of_its_last_pose():
@@ -59,7 +52,7 @@ def test_executing_a_still_pose_stands_and_reports_what_the_robot_did():
     still = Motion(np.zeros((100, 14), dtype=np.float32), 50.0, "stand still")
     env = TrackMotionEnv([clip(still)], curriculum=False)
     try:
-        result = execute_clip(Still(), env, 0)
+        result = execute_clip(PDTargets(), env, 0)
     finally:
         env.close()
     assert not result.fell and result.fall_time_s is None
@@ -68,6 +61,7 @@ def test_executing_a_still_pose_stands_and_reports_what_the_robot_did():
         result.motion.num_frames == env.clips[0].frames and len(result.motion.metadata["pelvis"]) == env.clips[0].frames
     )
     assert set(result.to_dict()) >= {"fell", "fall_time_s", "tracking_rmse_rad", "pelvis_error_m", "joint_rmse_rad"}
+    assert result.executed_by == PDTargets.name
 
 
 @pytest.mark.slow
@@ -100,3 +94,14 @@ def test_train_resume_and_execute_from_the_cli(tmp_path, capsys):
     lean[:, [3, 6]] = -0.8
     Motion(lean, 50.0, "fall over").save(still)
     assert main(["execute", str(still), "--policy", str(run), "--strict"]) == 1
+
+
+@pytest.mark.slow
+def test_generate_and_sample_execute_what_they_make(tmp_path, capsys):
+    import textmotion
+
+    (m,) = textmotion.generate("nod twice", seed=0, execute=True)
+    run = m.metadata["execution"]
+    assert run["fell"] is False and run["tracking_rmse_rad"] < 0.1 and run["executed_by"]
+    assert main(["sample", "nod twice", "--seed", "0", "--out", str(tmp_path / "nod.npz"), "--execute"]) == 0
+    assert f"executed by {run['executed_by']}: stood to the end" in capsys.readouterr().out

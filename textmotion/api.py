@@ -445,10 +445,10 @@ class TextMotionModel:
             if len(readings) == 1 and readings[0].tracks:
                 m.metadata["tracks"] = readings[0].tracks
         if execute:  # what the robot does with it in physics (``sim.track_ppo.execute``)
+            from .sim.track_ppo import default_tracker
             from .sim.track_ppo import execute as run
-            from .sim.track_ppo import load_tracker
 
-            policy = load_tracker()
+            policy = default_tracker()
             for m in out:
                 m.metadata["execution"] = run(m, policy).to_dict()
         return out

@@ -666,11 +666,13 @@ def cmd_execute(args: argparse.Namespace) -> int:
     _require_walk()
     from . import atomic
     from .motion import Motion
-    from .sim.track_ppo import execute, load_tracker
+    from .sim.track_ppo import default_tracker, execute, load_tracker
 
     _fresh(args, args.out, args.json)
     motion = Motion.load(args.file)
-    result = execute(motion, load_tracker(args.policy), randomize=args.randomize, seed=args.seed)
+    policy = load_tracker(args.policy) if args.policy else default_tracker()
+    result = execute(motion, policy, randomize=args.randomize, seed=args.seed)
+    print(f"executed by {result.executed_by}")
     fell = f"fell at {result.fall_time_s:.2f} s" if result.fell else "stood to the end"
     print(
         f"{args.file}: executed {result.reference_s:.2f} s and 1 s of standing: {fell}; tracking RMSE "
@@ -797,7 +799,7 @@ def cmd_sample(args: argparse.Namespace) -> int:
             print(f"  warning: the best of {m.metadata['checks']['candidates']} draws still fails: {'; '.join(failed)}")
         if run := m.metadata.get("execution"):
             done = f"fell at {run['fall_time_s']:.2f} s" if run["fell"] else "stood to the end"
-            print(f"  executed by the tracking policy: {done}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad")
+            print(f"  executed by {run['executed_by']}: {done}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad")
     _after_motion(args, motions)
     return 0
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import TextMotionError
 from ..motion import Motion
-from ..robot import JOINT_NAMES
+from ..robot import JOINT_NAMES, NUM_JOINTS
 from .planar import CONTROL_HZ
 from .track_env import STAND_AFTER, Clip, TrackMotionEnv, clip
 from .walk_ppo import PPO_DEFAULTS, Policy, _policy_files, annealed, save_policy
@@ -200,6 +200,21 @@ def _latest_checkpoint(out: Path) -> Path | None:
     return found[-1].parent if found else None
 
 
+class PDTargets:
+    """No policy: zero residuals, so the motors follow the reference's PD targets alone. What
+    ``execute`` runs where no tracking policy is shipped or named, and the baseline a policy must beat."""
+
+    name = "the reference's PD targets (no policy)"
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.zeros(NUM_JOINTS, dtype=np.float32)
+
+
+def default_tracker() -> Policy | PDTargets:
+    """The shipped tracking policy, or ``PDTargets`` where none is shipped."""
+    return load_tracker() if default_policy_path().exists() else PDTargets()
+
+
 def load_tracker(path: str | Path | None = None) -> Policy:
     """The tracking policy (the shipped one by default) with its observation normalisation."""
     from stable_baselines3 import PPO
@@ -208,6 +223,7 @@ def load_tracker(path: str | Path | None = None) -> Policy:
         from ..text import check_pinned
 
         check_pinned(default_policy_path(), DEFAULT_SHA256, "the shipped tracking policy", TextMotionError)
+    shipped = path is None
     path, stats_path = _policy_files(path or default_policy_path())
     stats = json.loads(stats_path.read_text())
     return Policy(
@@ -216,6 +232,7 @@ def load_tracker(path: str | Path | None = None) -> Policy:
         np.array(stats["var"]),
         stats["clip_obs"],
         stats["epsilon"],
+        "the shipped tracking policy" if shipped else f"the tracking policy {path}",
     )
 
 
@@ -230,9 +247,11 @@ class Execution:
     pelvis_error_m: float  # RMS distance of the pelvis (x and height) from the reference's
     joint_rmse_rad: dict[str, float] = field(default_factory=dict)
     reference_s: float = 0.0  # the clip's length, without the standing after it
+    executed_by: str = ""  # the policy, in words
 
     def to_dict(self) -> dict:
         return {
+            "executed_by": self.executed_by,
             "fell": self.fell,
             "fall_time_s": self.fall_time_s,
             "tracking_rmse_rad": self.tracking_rmse_rad,
@@ -243,7 +262,7 @@ class Execution:
         }
 
 
-def execute_clip(policy: Policy, env: TrackMotionEnv, index: int, seed: int = 0) -> Execution:
+def execute_clip(policy: Policy | PDTargets, env: TrackMotionEnv, index: int, seed: int = 0) -> Execution:
     """Run ``policy`` on ``env``'s clip ``index`` from its first frame to the end of its standing."""
     obs, _ = env.reset(seed=seed, options={"clip": index})
     ref = env.clips[index]
@@ -274,14 +293,17 @@ def execute_clip(policy: Policy, env: TrackMotionEnv, index: int, seed: int = 0)
         float(np.sqrt((pelvis**2).sum(1).mean())),
         {n: float(np.sqrt((err[:, j] ** 2).mean())) for j, n in enumerate(JOINT_NAMES)},
         ref.frames / CONTROL_HZ - STAND_AFTER,
+        policy.name,
     )
 
 
-def execute(motion: Motion, policy: Policy | None = None, randomize: bool = False, seed: int = 0) -> Execution:
-    """Execute ``motion`` in physics with the tracking policy (the shipped one by default): what the
+def execute(
+    motion: Motion, policy: Policy | PDTargets | None = None, randomize: bool = False, seed: int = 0
+) -> Execution:
+    """Execute ``motion`` in physics with a tracking policy (default: ``default_tracker``): what the
     robot actually did, and whether it fell, in the sagittal plane."""
     env = TrackMotionEnv([clip(motion)], randomize=randomize, curriculum=False)
     try:
-        return execute_clip(policy or load_tracker(), env, 0, seed=seed)
+        return execute_clip(policy or default_tracker(), env, 0, seed=seed)
     finally:
         env.close()

@@ -249,6 +249,7 @@ class Policy:
     var: np.ndarray
     clip: float
     epsilon: float
+    name: str = "a PPO policy"  # what it is, in words
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         norm = np.clip((obs - self.mean) / np.sqrt(self.var + self.epsilon), -self.clip, self.clip)
