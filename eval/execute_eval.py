@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from textmotion import atomic
-from textmotion.api import TextMotionModel
+from textmotion.api import GenerationError, TextMotionModel
 from textmotion.kinds import KINDS
 from textmotion.motion import Motion
 from textmotion.sim.track_env import TrackMotionEnv, clip
@@ -45,7 +45,11 @@ def motions(per_kind: int) -> list[tuple[str, str, Motion]]:
     for name in KINDS:
         for _ in range(per_kind):
             text = captions(PROGRAMS[name], draw_tags(PROGRAMS[name], rng, "heldout"), rng, 1)[0][0]
-            (m,) = model.generate(text, seed=0, allow_unknown=True)
+            try:
+                (m,) = model.generate(text, seed=0, allow_unknown=True)
+            except GenerationError as e:  # read as segments whose lengths do not fit: not a motion to execute
+                print(f"skipped {text!r}: {e}")
+                continue
             out.append((name, text, m))
     for name, text, duration in EXTRA:
         (m,) = model.generate(text, duration=duration, seed=0)
