@@ -167,3 +167,11 @@ def test_explain_shows_each_correction_and_refuses_what_sample_refuses(capsys):
     assert "'wvae' -> 'wave'" in capsys.readouterr().out
     assert main(["explain", "wave " * 2000]) == 2
     assert main(["explain", "do a cartwheel"]) == 3
+
+
+@pytest.mark.slow
+def test_a_second_action_that_lasts_a_whole_segment_is_generated():
+    # the jump's five repetitions take the whole 10 s a segment may last, its seam with the crouch aside
+    (m,) = textmotion.generate("crouch and jump up five times", seed=0)
+    assert [s["text"] for s in m.metadata["segments"]] == ["crouch", "jump up five times"]
+    assert m.metadata["checks"]["failed"] == []

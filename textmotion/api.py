@@ -304,7 +304,9 @@ class TextMotionModel:
         With ``candidates`` > 1, draws until one whose frames from ``judge_from`` on pass the rule
         checks of what ``text`` asks (``_draw``); ``reading`` is its understanding, if the caller
         has read it already."""
-        text, steps, guidance = self._check(text, max(MIN_DURATION, frames / self.model.config.fps), steps, guidance)
+        # the segment's own length: the frames before ``judge_from`` overlap the previous one's
+        seconds = max(MIN_DURATION, (frames - judge_from) / self.model.config.fps)
+        text, steps, guidance = self._check(text, seconds, steps, guidance)
         _check_candidates(candidates)
         if reading is None:
             reading = self.interpreter.read([text])[0]
