@@ -18,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 from .. import atomic
-from ..robot import EFFORT_LIMIT, JOINT_NAMES, NUM_JOINTS, STANDING_PELVIS_HEIGHT, urdf_path
+from ..robot import EFFORT_LIMIT, JOINT_NAMES, LOWER, NUM_JOINTS, STANDING_PELVIS_HEIGHT, UPPER, urdf_path
 from . import POSITION_GAIN, VELOCITY_GAIN
 
 CONTROL_HZ = 50
@@ -161,6 +161,36 @@ class PlanarEnv(gym.Env):
     # Gymnasium's convention: metadata on the class (gymnasium.Env declares it so)
     metadata: dict[str, Any] = {"render_modes": ["human"], "render_fps": CONTROL_HZ}  # noqa: RUF012
     sim: PlanarRobot | None
+    rand: Randomization
+    strength: np.ndarray  # this episode's motor strength per joint
+    latency: int  # control steps an action waits before it is applied
+    push_every: int  # control steps between pushes (0: none)
+    pending: list[np.ndarray]
+    push: float
+    push_left: int
+    steps: int
+
+    obs_noise: float  # std of the Gaussian noise on every observation
+
+    def _noisy(self, obs: np.ndarray) -> np.ndarray:
+        """``obs`` with the observation noise, where there is any."""
+        if self.obs_noise:
+            obs += self.np_random.normal(0, self.obs_noise, obs.shape).astype(np.float32)
+        return obs
+
+    def _act(self, action: np.ndarray, q: np.ndarray, qd: np.ndarray, scale: float) -> None:
+        """One control step: the action (residuals in [-1, 1], times ``scale`` rad, applied
+        ``latency`` steps late) on the reference targets ``q``, ``qd``, with a push due now."""
+        assert self.sim is not None
+        self.pending.append(np.clip(np.asarray(action, dtype=np.float64), -1, 1))
+        applied = self.pending.pop(0) if len(self.pending) > self.latency else np.zeros(NUM_JOINTS)
+        target = np.clip(q + scale * applied, LOWER, UPPER)
+        if self.push_every and self.steps % self.push_every == self.push_every // 2:
+            self.push = self.np_random.uniform(*self.rand.push_force) * self.np_random.choice([-1.0, 1.0])
+            self.push_left = CONTROL_HZ // 10  # 0.1 s
+        self.sim.drive(target, qd, self.strength, self.push if self.push_left else 0.0)
+        self.push_left = max(0, self.push_left - 1)
+        self.steps += 1
 
     def render(self):
         return None

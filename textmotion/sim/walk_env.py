@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import TextMotionError
 from ..motion import Motion
-from ..robot import JOINT_INDEX, LOWER, NUM_JOINTS, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics
+from ..robot import JOINT_INDEX, NUM_JOINTS, STANDING_PELVIS_HEIGHT, forward_kinematics
 from ..semantics import zigzag
 from . import FALL_DROP
 from .planar import CONTROL_HZ, PlanarEnv, PlanarRobot, Randomization
@@ -161,9 +161,7 @@ class WalkTrackEnv(PlanarEnv):
                 self.ref.q[self._frame(1)],
             ]
         ).astype(np.float32)
-        if self.obs_noise:
-            obs += self.np_random.normal(0, self.obs_noise, obs.shape).astype(np.float32)
-        return obs
+        return self._noisy(obs)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -190,16 +188,7 @@ class WalkTrackEnv(PlanarEnv):
         assert self.sim is not None
         self.phase_frame += 1
         k = self._frame()
-        action = np.clip(np.asarray(action, dtype=np.float64), -1, 1)
-        self.pending.append(action)
-        applied = self.pending.pop(0) if len(self.pending) > self.latency else np.zeros(NUM_JOINTS)
-        target = np.clip(self.ref.q[k] + ACTION_SCALE * applied, LOWER, UPPER)
-        if self.push_every and self.steps % self.push_every == self.push_every // 2:
-            self.push = self.np_random.uniform(*self.rand.push_force) * self.np_random.choice([-1.0, 1.0])
-            self.push_left = CONTROL_HZ // 10  # 0.1 s
-        self.sim.drive(target, self.ref.qd[k], self.strength, self.push if self.push_left else 0.0)
-        self.push_left = max(0, self.push_left - 1)
-        self.steps += 1
+        self._act(action, self.ref.q[k], self.ref.qd[k], ACTION_SCALE)
         obs = self._obs()
         reward, info = self._reward(k)
         root, _ = self._root()
