@@ -24,7 +24,7 @@ from .defaults import (
 from .errors import TextMotionError
 from .failure import Failure, rank, texts
 from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
-from .timing import MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
+from .timing import FPS, MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 # A clip this many times the predicted length of a counted action is longer than the action
@@ -372,7 +372,7 @@ class TextMotionModel:
         seed: int | None = None,
         guidance: float | None = None,
         steps: int | None = None,
-        fps: float = 50.0,
+        fps: float = FPS,
         sampler: str = DEFAULT_SAMPLER,
         durations: list[float] | None = None,
         allow_unknown: bool = False,
@@ -637,7 +637,7 @@ class TextMotionModel:
         text: str,
         durations: list[float] | None = None,
         seed: int | None = None,
-        fps: float = 50.0,
+        fps: float = FPS,
         duration: float | None = None,
         **kwargs,
     ) -> Motion:
@@ -672,7 +672,7 @@ class TextMotionModel:
         end=None,
         keys=None,
         seed: int | None = None,
-        fps: float = 50.0,
+        fps: float = FPS,
         **kwargs,
     ) -> Motion:
         """A motion for ``text`` through fixed poses ([14] arrays): start, end, and {time: pose} keys."""

@@ -22,7 +22,7 @@ import numpy as np
 from .errors import TextMotionError
 from .motion import RESAMPLE_SPEED, Motion, project
 from .robot import BODY_PARTS, JOINT_NAMES, VELOCITY_LIMIT
-from .timing import MAX_DURATION, MIN_DURATION, hold_last
+from .timing import FPS, MAX_DURATION, MIN_DURATION, hold_last
 
 if TYPE_CHECKING:
     from .diffusion.model import MotionDiffusion
@@ -95,7 +95,7 @@ def sequence(
     readings: list[Reading],
     durations: list[float],
     seed: int | None = None,
-    fps: float = 50.0,
+    fps: float = FPS,
     candidates: int = 1,
     **kwargs,
 ) -> Motion:
@@ -205,7 +205,7 @@ def inbetween(
     end: np.ndarray | None = None,
     keys: dict[float, np.ndarray] | None = None,
     seed: int | None = None,
-    fps: float = 50.0,
+    fps: float = FPS,
     **kwargs,
 ) -> Motion:
     """A motion for ``text`` through fixed poses: ``start``/``end`` and ``keys`` {time s: pose [14]}."""

@@ -23,6 +23,7 @@ from .errors import TextMotionError
 from .motion import Motion, ProjectionReport, project
 from .robot import JOINT_NAMES, NUM_JOINTS
 from .synth.timeline import Timeline
+from .timing import FPS
 
 ACTIONS = ("MoveJoint", "MoveMultipleJoints")
 
@@ -75,7 +76,7 @@ def parse(actions: Any) -> list[tuple[dict[str, float], float]]:
     return moves
 
 
-def render(actions: Any, fps: float = 50.0, text: str = "") -> tuple[Motion, ProjectionReport]:
+def render(actions: Any, fps: float = FPS, text: str = "") -> tuple[Motion, ProjectionReport]:
     """Render a parsed or raw script at ``fps`` and project it onto the limits."""
     timeline = Timeline(np.zeros(NUM_JOINTS), within_limits=False)
     for targets, duration in parse(actions):

@@ -19,6 +19,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from ..defaults import DEFAULT_GUIDANCE, DEFAULT_STEPS
 from ..errors import TextMotionError
 from ..robot import NUM_JOINTS
 from .schedule import SAMPLERS, Schedule
@@ -354,8 +355,8 @@ class MotionDiffusion(nn.Module):
         tokens,
         pad,
         frames: int,
-        steps: int = 10,
-        guidance: float = 1.5,
+        steps: int = DEFAULT_STEPS,
+        guidance: float = DEFAULT_GUIDANCE,
         sampler: str = "dpmpp",
         generator: torch.Generator | None = None,
         known: torch.Tensor | None = None,

@@ -17,13 +17,11 @@ import numpy as np
 from .. import atomic, words
 from ..dataset import existing_lines, write_part
 from ..motion import Motion
-from ..timing import MAX_DURATION, MIN_DURATION
+from ..timing import FPS, MAX_DURATION, MIN_DURATION
 from . import everyday_kinds  # noqa: F401  (registers the everyday kinds beside the foundation's)
 from .kinds import KINDS, SPEED_FACTOR, Kind, Params
 from .phrasings import HELD_OUT, IMPLIED_SIDE
 from .timeline import Timeline, rest_pose
-
-FPS = 50.0
 
 SPEED_WORDS = {
     "slow": ["slowly", "in slow motion", "very slowly", "gently and slowly", "nice and slow", "at a slow pace"],

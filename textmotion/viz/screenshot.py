@@ -29,6 +29,7 @@ from pathlib import Path
 
 from .. import atomic
 from ..errors import TextMotionError
+from ..timing import FPS
 
 SETTLE, POLL, TIMEOUT = 8.0, 2.0, 90.0  # seconds
 KEY_PAUSE = 0.15  # s between key presses: the software-rendered viewer paints a few frames a second
@@ -92,7 +93,7 @@ def screenshot(
     size: tuple[int, int] = (1600, 900),
     timeout: float = TIMEOUT,
     at: float | None = None,
-    fps: float = 50.0,
+    fps: float = FPS,
 ) -> Path:
     """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``, with the
     time cursor ``at`` seconds in (default: where the viewer opens it), for a recording logged at
