@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from . import semantics
+from . import modifiers, semantics
 from .failure import Failure
 from .kinds import KINDS
 from .motion import Motion
@@ -44,7 +44,7 @@ def found(motion: Motion, reading) -> int | None:
     if reading.kind is None or reading.tracks or reading.count is None or reading.kind not in semantics.COUNTERS:
         return None
     sides = [reading.side] if reading.side is not None else list(KINDS[reading.kind].sides)
-    if sides == ["both"] and "both" not in KINDS[reading.kind].sides:
+    if KINDS[reading.kind].mirrored(reading.side):
         sides = ["right"]  # one arm's action mirrored onto both: the right arm's count is the left's
     return min((semantics.count(motion, reading.kind, s) for s in sides), key=lambda n: abs(n - reading.count))
 
@@ -61,10 +61,7 @@ def verdict(motion: Motion, reading) -> list[Failure]:
             for t in reading.tracks
             for f in failures(motion, t["kind"], t["side"], None, t["joints"])
         ]
-    from .kinds import spec
-    from .modifiers import failures as modifier_failures
-
-    if reading.side == "both" and "both" not in spec(reading.kind).sides:
+    if KINDS[reading.kind].mirrored(reading.side):
         # one arm's action on both: each arm does it, the conditions about the other arm aside
         done = [
             f
@@ -77,4 +74,4 @@ def verdict(motion: Motion, reading) -> list[Failure]:
         done = failures(motion, reading.kind, reading.side, reading.count)
     # a hold overrides what the kind would do with those joints ("walk without swinging your arms")
     done = [f for f in done if not (f.joints and set(f.joints) <= set(reading.holds))]
-    return done + modifier_failures(motion, reading)
+    return done + modifiers.failures(motion, reading)

@@ -48,6 +48,11 @@ class KindSpec:
     # its program (its grounded pelvis drifts as the high knees come down, which is no travel)
     travels: bool = False
 
+    def mirrored(self, side: str | None) -> bool:
+        """Whether ``side`` is "both" for an action of one arm: the right arm's draw mirrored onto
+        the left (``modifiers``), each arm judged by the kind's checks (``choice``)."""
+        return side == "both" and "both" not in self.sides
+
     @property
     def counted(self) -> bool:
         """Whether its words may name how many times (it then has a counter in ``semantics``)."""

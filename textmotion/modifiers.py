@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .failure import Failure
+from .kinds import spec
 from .motion import Motion
 from .robot import BODY_PARTS, JOINT_INDEX
 
@@ -25,12 +26,6 @@ TRAVEL_SPEED = 0.3 / 4.0
 
 def _held(reading) -> list[int]:
     return [JOINT_INDEX[j] for j in reading.holds]
-
-
-def _mirrored(reading) -> bool:
-    from .kinds import spec
-
-    return reading.kind is not None and reading.side == "both" and "both" not in spec(reading.kind).sides
 
 
 def inpaint(
@@ -58,7 +53,7 @@ def realise(reading, raw: np.ndarray) -> np.ndarray:
     """Raw draws [N, frames, 14] as the words ask: played backwards, mirrored, held at rest."""
     if reading.direction == "backward":
         raw = raw[:, ::-1]
-    if _mirrored(reading):
+    if reading.kind is not None and spec(reading.kind).mirrored(reading.side):
         raw = raw.copy()
         for left, right in zip(BODY_PARTS["left_arm"], BODY_PARTS["right_arm"], strict=True):
             # shoulder yaw turns each forearm outward for positive angles on either side: a copy mirrors

@@ -8,6 +8,7 @@ say in endless ways, is the classifier's job (``classifier.py``).
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 
 NUMBERS = {
     "one": 1,
@@ -127,12 +128,10 @@ def size(text: str) -> str | None:
 
 # which way a motion travels; a travel verb must come before "back" ("step back", not "arms back")
 _TRAVEL = r"(?:walk|run|jog|step|stride|jump|hop|leap|move|go|march|stroll|back)\w*"
+_TRAVEL_BACK = rf"\b({_TRAVEL}) back\b(?! and forth| to| down| up| at)"  # the verb kept as group 1
+_BACKWARDS = r"\b(?:backwards|backward|in reverse|reversing)\b"
 DIRECTION = {
-    "backward": re.compile(
-        rf"\b(?:backwards?|backward|in reverse|reversing|(?:{_TRAVEL}) back\b(?! and forth| to| down| up| at))"
-        r"|\bback(?:ing)? up\b|\bretreat\w*",
-        re.I,
-    ),
+    "backward": re.compile(rf"{_BACKWARDS}|{_TRAVEL_BACK}|\bback(?:ing)? up\b|\bretreat\w*", re.I),
     "in_place": re.compile(r"\b(?:in place|on the spot|on the same spot|without (?:going|moving) anywhere)\b", re.I),
     "forward": re.compile(r"\b(?:forwards?|ahead)\b", re.I),
 }
@@ -171,8 +170,8 @@ def one_arm(text: str) -> str:
 def without_direction(text: str) -> str:
     """The words with "backwards" taken out: the forward action the model draws, to be played
     backwards ("walk backwards" -> "walk", "step back with your left foot" -> "step with your left foot")."""
-    text = re.sub(r"\s*\b(?:backwards?|in reverse|reversing)\b", "", text, flags=re.I)
-    text = re.sub(rf"\b({_TRAVEL}) back\b(?! and forth| to| down| up| at)", r"\1", text, flags=re.I)
+    text = re.sub(rf"\s*{_BACKWARDS}", "", text, flags=re.I)
+    text = re.sub(_TRAVEL_BACK, r"\1", text, flags=re.I)
     return re.sub(r"\s+", " ", text).strip(" ,") or text
 
 
@@ -181,10 +180,13 @@ def several(text: str) -> bool:
     return bool(_SEVERAL.search(text))
 
 
-def vocabulary() -> list[str]:
+@lru_cache(maxsize=1)
+def vocabulary() -> frozenset[str]:
     """The words these rules read, for the spelling correction (``understanding.wording``)."""
     sources = [
         p.pattern
         for p in (_SIDE, _BOTH, _PLURAL, _UP, _DOWN, _NUMBER_NOUN, *TEMPO.values(), *SIZE.values(), *DIRECTION.values())
     ]
-    return sorted({w for s in sources for w in re.findall(r"\b[a-z]{3,}\b", s)} - {"ing"} | set(NUMBERS) - {"single"})
+    return frozenset(
+        {w for s in sources for w in re.findall(r"\b[a-z]{3,}\b", s)} - {"ing"} | set(NUMBERS) - {"single"}
+    )

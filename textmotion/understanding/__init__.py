@@ -275,8 +275,8 @@ class Interpreter:
         with the reason naming the phrase; None where it is not refused."""
         from .beyond import WHY
 
-        def refused(key: str, why: str) -> Reading:
-            return replace(r, kind=None, reason=key, why=why, confidence=1.0 if key != reason else r.confidence)
+        def refused(key: str, why: str) -> Reading:  # a rule is sure; the classifier as sure as it is
+            return _refused(r, key, why, r.confidence if key == reason else 1.0)
 
         if w.beyond is not None and reason in (None, "spin", "hip_abduction", "not_an_action"):
             return refused(w.beyond.rule.replace(" ", "_"), f"{w.beyond.phrase!r}: {WHY[w.beyond.rule]}")
@@ -302,18 +302,16 @@ class Interpreter:
         # your right"); the way and the manner of the whole
         text = w.rest or w.text
 
-        def refused(key: str, why: str) -> Reading:
-            return replace(r, kind=None, reason=key, why=why, confidence=1.0)
-
         side = words.side(text, k.sides)
         if words.both(text) and side != "both" and k.sides != (None,):
             if k.part != "arm":  # a kick, a step, a lunge: one leg moves while the other holds the body
-                return refused(BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
+                return _refused(r, BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
             side = "both"  # one arm's draw done by both (``modifiers``: the right arm's mirrored)
         count = words.count(text) if k.counts else None
         if count is not None and count > max(k.counts):
             most = max(k.counts)
-            return refused(
+            return _refused(
+                r,
                 TOO_MANY,
                 f"{count} repetitions of {r.kind}: at most {most} fit one segment; ask for them in parts "
                 f'("{r.kind.replace("_", " ")} {most} times, then ...")',
@@ -327,11 +325,11 @@ class Interpreter:
         clash = [g for g in w.negations if g.part and set(BODY_PARTS[g.part]) & needs]
         if clash:
             part = (clash[0].part or "").replace("_", " ")
-            return refused(HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
+            return _refused(r, HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
         text = r.text
         if direction == "backward":  # the forward action is drawn and played backwards (``api``)
             text = words.without_direction(text)
-        if side == "both" and "both" not in k.sides:
+        if k.mirrored(side):
             text = words.one_arm(text)
         return replace(
             r,
@@ -399,6 +397,11 @@ class Interpreter:
                     r.reason,
                 )
         return readings
+
+
+def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Reading:
+    """``r`` refused for ``reason`` (``why`` in words)."""
+    return replace(r, kind=None, reason=reason, why=why, confidence=confidence)
 
 
 def _sure(r: Reading) -> bool:

@@ -11,11 +11,11 @@ them, the rest the first track.
 from __future__ import annotations
 
 import re
-from functools import lru_cache
 
 from ..errors import TextMotionError
 from ..kinds import needed_joints, spec
 from ..robot import BODY_PARTS
+from .wording import gerund_verb, imperative
 
 # "as you" joins actions ("nod as you walk") but not in "as fast as you can"
 _WHILE = re.compile(
@@ -25,7 +25,6 @@ _WHILE = re.compile(
 )
 _SAME_TIME = re.compile(r"\s*,?\s*\b(?:at the same time|simultaneously|together|all at once)\s*$", re.I)
 _AND = re.compile(r"\s+\band\b\s+", re.I)
-_GERUND = re.compile(r"^(\w+?)(e?)ing\b", re.I)
 
 
 class TrackConflict(TextMotionError):
@@ -37,27 +36,8 @@ def split_tracks(segment: str) -> list[str]:
     parts = [p for p in _WHILE.split(segment) if p.strip()]
     if len(parts) == 1 and _SAME_TIME.search(segment):
         parts = [p for p in _AND.split(_SAME_TIME.sub("", segment)) if p.strip()]
-    return [_imperative(p.strip(" ,.")) for p in parts]
-
-
-def _imperative(text: str) -> str:
-    """'waving your hand' -> 'wave your hand': a gerund after "while" read as the verb the
-    caption templates use (running -> run, dancing -> dance); other words stay as they are."""
-    m = _GERUND.match(text)
-    if not m:
-        return text
-    stem = m.group(1) + m.group(2)
-    for verb in (stem, stem + "e", stem[:-1]):
-        if verb in _verbs():
-            return verb + text[m.end() :]
-    return text
-
-
-@lru_cache(maxsize=1)
-def _verbs() -> frozenset[str]:
-    from ..synth.phrasings import TEMPLATES
-
-    return frozenset(t.split()[0] for templates in TEMPLATES.values() for t in templates)
+    # a gerund after "while" is read as the verb the caption templates use ("waving" -> wave)
+    return [imperative(p.strip(" ,."), gerund_verb) for p in parts]
 
 
 def assign_joints(tracks: list[tuple[str, str, str | None]]) -> list[list[str]]:

@@ -12,6 +12,7 @@ misheard before a count noun ("tree times" -> three times). ``explain`` shows ev
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -159,14 +160,23 @@ def _count_word(word: str) -> str | None:
     return near[0] if len(near) == 1 else None
 
 
-def imperative(clause: str) -> str:
-    """The clause with its first word as the verb the templates open with: "waves his hand" ->
-    "waves" as "wave", "waving" -> "wave", "sits down" -> "sit down"; other words stay."""
+def imperative(clause: str, of: Callable[[str], str | None]) -> str:
+    """The clause with its first word as the verb the templates open with, where ``of`` (``verb_of``,
+    ``gerund_verb``) finds one: "waving your hand" -> "wave your hand"; other words stay."""
     m = re.match(r"\s*([a-z]+)", clause, re.I)
     if not m:
         return clause
-    verb = verb_of(m.group(1))
+    verb = of(m.group(1))
     return clause if verb is None else clause[: m.start(1)] + verb + clause[m.end(1) :]
+
+
+def gerund_verb(word: str) -> str | None:
+    """The template verb ``word`` is the gerund of ("waving" -> wave, "running" -> run), or None."""
+    g = _GERUND.match(word.lower())
+    if not g:
+        return None
+    stem = g.group(1) + g.group(2)
+    return next((s for s in (stem, stem + "e", stem[:-1]) if s in verbs()), None)
 
 
 def verb_of(word: str) -> str | None:
@@ -182,11 +192,7 @@ def verb_of(word: str) -> str | None:
         stems.append(w[:-2])
     if w.endswith("s"):
         stems.append(w[:-1])
-    g = _GERUND.match(w)
-    if g:
-        stem = g.group(1) + g.group(2)
-        stems += [stem, stem + "e", stem[:-1]]
-    return next((s for s in stems if s in known), None)
+    return next((s for s in stems if s in known), None) or gerund_verb(w)
 
 
 def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
