@@ -499,8 +499,8 @@ def _reference(path: Path | None):
     return Motion.load(path) if path else None
 
 
-def _require_walk() -> None:
-    require("walk", "the walking policy", "gymnasium", "stable_baselines3", "pybullet")
+def _require_walk(what: str = "the walking policy") -> None:
+    require("walk", what, "gymnasium", "stable_baselines3", "pybullet")
 
 
 def cmd_walk_train(args: argparse.Namespace) -> int:
@@ -642,7 +642,7 @@ def _walk_parser(sub) -> None:
 
 
 def cmd_track_train(args: argparse.Namespace) -> int:
-    _require_walk()
+    _require_walk("the tracking policy")
     from .api import TextMotionModel
     from .sim.track_ppo import references, train_tracker
 
@@ -663,7 +663,7 @@ def cmd_track_train(args: argparse.Namespace) -> int:
 
 
 def cmd_execute(args: argparse.Namespace) -> int:
-    _require_walk()
+    _require_walk("execute")
     from . import atomic
     from .motion import Motion
     from .sim.track_ppo import default_tracker, execute, load_tracker
@@ -685,12 +685,10 @@ def cmd_execute(args: argparse.Namespace) -> int:
         atomic.write_json(args.json, result.to_dict())
     if args.rerun or args.rerun_spawn:
         require("viz", "a Rerun recording", "rerun")
-        from .sim.track_env import clip
         from .viz.rerun import log_motions
 
-        ref = clip(motion)  # the reference as executed: at the control rate, then its standing
-        reference = Motion(ref.q.astype("float32"), result.motion.fps, motion.text)
-        log_motions([reference, result.motion], path=args.rerun, spawn=args.rerun_spawn, fall_time_s=result.fall_time_s)
+        motions = [result.reference, result.motion]
+        log_motions(motions, path=args.rerun, spawn=args.rerun_spawn, fall_time_s=result.fall_time_s)
     return 1 if args.strict and result.fell else 0
 
 
@@ -742,7 +740,7 @@ def cmd_sample(args: argparse.Namespace) -> int:
     paths = [out] if n == 1 else [out.with_name(f"{out.stem}_{i}{out.suffix}") for i in range(n)]
     _fresh(args, *paths)
     if args.execute:
-        _require_walk()
+        _require_walk("sample --execute")
     # one command, one prompt: tracing the UNet would cost more than its few passes save
     model = TextMotionModel(args.model, args.text_encoder, jit=False)
     readings = model.interpret(args.text)

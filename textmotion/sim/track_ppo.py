@@ -241,6 +241,7 @@ class Execution:
     """What the robot did when the policy executed a motion (``execute``)."""
 
     motion: Motion  # the executed joint angles; ``metadata["pelvis"]``: x, height change, pitch per frame
+    reference: Motion  # what it tracked: the motion at the control rate, then its last pose held
     fell: bool
     fall_time_s: float | None
     tracking_rmse_rad: float
@@ -287,6 +288,7 @@ def execute_clip(policy: Policy | PDTargets, env: TrackMotionEnv, index: int, se
     )
     return Execution(
         executed,
+        Motion(ref.q.astype(np.float32), CONTROL_HZ, ref.name),
         fell_at is not None,
         fell_at,
         float(np.sqrt((err**2).mean())),
