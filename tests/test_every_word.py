@@ -143,9 +143,13 @@ def test_counts_are_exact_including_one(text, count):
     assert one(text).count == count
 
 
-def test_a_count_beyond_a_segment_is_refused_naming_it():
-    r = one("clap 10 times")
-    assert r.refused and "10 repetitions" in r.why
+@pytest.mark.parametrize(
+    ("text", "named"),
+    [("clap 10 times", "10 repetitions"), ("jump 20 times", "20 repetitions"), ("clap a dozen times", "12 repetitions")],
+)
+def test_a_count_beyond_a_segment_is_refused_naming_it(text, named):
+    r = one(text)
+    assert r.refused and named in r.why
 
 
 def test_words_nothing_reads_are_named():

@@ -22,6 +22,9 @@ from textmotion import words
         ("stand on one leg and squat", None),
         ("wave with one hand", None),
         ("raise two arms", None),
+        ("jump 20 times", 20),
+        ("clap a dozen times", 12),
+        ("do one hundred jumps", 100),
     ],
 )
 def test_counts_are_read_in_words_digits_and_noun_forms(text, count):

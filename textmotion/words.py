@@ -33,7 +33,17 @@ NUMBERS = {
     "9": 9,
     "ten": 10,
     "10": 10,
+    # beyond what fits a segment: read, so that the understanding refuses them by number
+    "eleven": 11,
+    "twelve": 12,
+    "fifteen": 15,
+    "twenty": 20,
+    "thirty": 30,
+    "fifty": 50,
+    "hundred": 100,
+    "dozen": 12,
 }
+_PHRASES = {"a couple of": 2, "a single": 1, "a dozen": 12, "a hundred": 100, "one hundred": 100}
 # Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
 COUNT_NOUNS = (
     "squats?|jumps?|hops?|nods?|claps?|waves?|kicks?|punch(?:es)?|jabs?|bows?|stomps?|steps?|strides?|"
@@ -52,7 +62,8 @@ COUNT_MODIFIERS = (
     "nice|good|strong|powerful|proper|jumping|left|right|side|front|forward"
 )
 _NUMBER_NOUN = re.compile(
-    r"\b(a couple of|a single|one|two|three|four|five|six|seven|eight|nine|ten|10|[1-9])\s+(?:more\s+)?(?:(?:"
+    r"\b(a couple of|a single|a dozen|(?:a|one) hundred|one|two|three|four|five|six|seven|eight|nine|ten|"
+    r"eleven|twelve|fifteen|twenty|thirty|fifty|[1-9]\d*)\s+(?:more\s+)?(?:(?:"
     + COUNT_MODIFIERS
     + r")\s+){0,2}(?:"
     + COUNT_NOUNS
@@ -82,8 +93,8 @@ SIZE = {
 
 
 def count(text: str) -> int | None:
-    """How many times the words say (1 to 10), or None: "nod twice" 2, "do three squats" 3,
-    "clap 4 times" 4, "wave a few times" None."""
+    """How many times the words say, or None: "nod twice" 2, "do three squats" 3, "clap 4 times" 4,
+    "jump 20 times" 20, "wave a few times" None."""
     for pattern, n in _COUNT:
         if pattern.search(text):
             return n
@@ -91,7 +102,9 @@ def count(text: str) -> int | None:
     if m is None:  # "a few times", "several", "some" fix no number
         return None
     word = m.group(1).lower()
-    return NUMBERS["couple" if word == "a couple of" else "single" if word == "a single" else word]
+    if word.isdigit():
+        return int(word)
+    return _PHRASES.get(word) or NUMBERS[word]
 
 
 def side(text: str, sides: tuple[str | None, ...]) -> str | None:
