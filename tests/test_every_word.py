@@ -145,7 +145,11 @@ def test_counts_are_exact_including_one(text, count):
 
 @pytest.mark.parametrize(
     ("text", "named"),
-    [("clap 10 times", "10 repetitions"), ("jump 20 times", "20 repetitions"), ("clap a dozen times", "12 repetitions")],
+    [
+        ("clap 10 times", "10 repetitions"),
+        ("jump 20 times", "20 repetitions"),
+        ("clap a dozen times", "12 repetitions"),
+    ],
 )
 def test_a_count_beyond_a_segment_is_refused_naming_it(text, named):
     r = one(text)
