@@ -644,8 +644,9 @@ def _walk_parser(sub) -> None:
 def cmd_track_train(args: argparse.Namespace) -> int:
     _require_walk("the tracking policy")
     from .api import TextMotionModel
-    from .sim.track_ppo import references, train_tracker
+    from .sim.track_ppo import check_run, references, train_tracker
 
+    check_run(args.out, args.resume)  # before the samples are drawn
     # the shipped model's own samples of every kind are trained on (the same ones when resumed)
     clips = references(generate=None if args.no_model_samples else TextMotionModel().generate)
     out = train_tracker(

@@ -97,11 +97,7 @@ def train_tracker(
 
     torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
     run = Path(out)
-    latest = _latest_checkpoint(run) if resume else None
-    if resume and latest is None:
-        raise TextMotionError(f"{run}: no run to resume (no checkpoints/ there)")
-    if not resume and ((run / "policy.zip").exists() or (run / "checkpoints").exists()):
-        raise TextMotionError(f"{run} holds a run: --resume it or choose another --out")
+    latest = check_run(run, resume)
     run.mkdir(parents=True, exist_ok=True)
     clips = clips if clips is not None else references()
     held_out = validation_clips()
@@ -193,6 +189,17 @@ def train_tracker(
         validation.close()
         venv.close()
     return run
+
+
+def check_run(run: Path, resume: bool) -> Path | None:
+    """The checkpoint to resume from (None for a new run), or a ``TextMotionError``: ``--resume``
+    without a run, or a new run over one. Callers check before the work of gathering clips."""
+    latest = _latest_checkpoint(run) if resume else None
+    if resume and latest is None:
+        raise TextMotionError(f"{run}: no run to resume (no checkpoints/ there)")
+    if not resume and ((run / "policy.zip").exists() or (run / "checkpoints").exists()):
+        raise TextMotionError(f"{run} holds a run: --resume it or choose another --out")
+    return latest
 
 
 def _latest_checkpoint(out: Path) -> Path | None:
