@@ -183,3 +183,8 @@ def test_a_second_action_that_lasts_a_whole_segment_is_generated():
     (m,) = textmotion.generate("crouch and jump up five times", seed=0)
     assert [s["text"] for s in m.metadata["segments"]] == ["crouch", "jump up five times"]
     assert m.metadata["checks"]["failed"] == []
+
+
+def test_a_motion_is_labelled_with_the_words_as_written():
+    (m,) = textmotion.generate("wave with both hands", seed=0, candidates=1)
+    assert m.text == "wave with both hands"  # the model read "wave with your right hand"

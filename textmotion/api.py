@@ -552,7 +552,9 @@ class TextMotionModel:
             clip = max(active, round(MIN_DURATION * model_fps)) if predicted else max(active, frames)
 
             def judge(r: np.ndarray):
-                projected, report = project(Motion(hold_last(r, clip), model_fps, text).resample(fps))
+                # labelled with the words as written ("walk backwards"), not as the model read them ("walk")
+                label = reading.said or text
+                projected, report = project(Motion(hold_last(r, clip), model_fps, label).resample(fps))
                 failed = self._failures(projected, [reading], shown(active, clip))
                 if not failed:  # right by its words: balanced, then does it stand up in physics?
                     if balance:
