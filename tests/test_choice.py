@@ -7,7 +7,7 @@ from textmotion import choice, semantics
 from textmotion.failure import Failure, texts
 from textmotion.sim.validate import standing_failures
 from textmotion.synth import sample_clip
-from textmotion.understanding import Reading
+from textmotion.understanding import Reading, Track
 
 
 def _clip(kind, **modifiers):
@@ -40,7 +40,7 @@ def test_a_track_is_judged_on_the_joints_it_drives():
         "walk while waving",
         "walk",
         1.0,
-        tracks=[{"text": "walk", "kind": "walk", "side": None, "joints": arms_elsewhere}],
+        tracks=[Track("walk", "walk", None, arms_elsewhere)],
     )
     assert all(f.text.startswith("walk: ") for f in choice.verdict(still, reading))
 

@@ -249,8 +249,8 @@ def test_tracks_drive_their_own_joints_in_one_sample(model):
     from textmotion.understanding.tracks import TrackConflict, assign_joints
 
     ((walk, wave),) = [r.tracks for r in model.interpret("walk while waving with your right hand")]
-    assert set(BODY_PARTS["legs"]) <= set(walk["joints"]) and wave["joints"] == BODY_PARTS["right_arm"]
-    assert "l_shoulder_pitch" in walk["joints"]  # the walk keeps swinging the arm the wave leaves free
+    assert set(BODY_PARTS["legs"]) <= set(walk.joints) and wave.joints == BODY_PARTS["right_arm"]
+    assert "l_shoulder_pitch" in walk.joints  # the walk keeps swinging the arm the wave leaves free
     m = model.generate("walk while waving with your right hand", duration=4.0, seed=0)[0]
     assert [t["kind"] for t in m.metadata["tracks"]] == ["walk", "wave"]
     with pytest.raises(TrackConflict, match="r_shoulder_pitch"):
@@ -264,10 +264,10 @@ def test_the_lead_track_moves_as_its_words_alone_and_the_others_follow_it(model)
 
     reading = model.interpret("run in place while nodding")[0]
     run, nod = reading.tracks
-    assert len(run["joints"]) > len(nod["joints"])  # the run leads
+    assert len(run.joints) > len(nod.joints)  # the run leads
     both = model.sample_raw(reading.text, 100, seed=0, guidance=3.0, reading=reading)
-    alone = model.sample_raw(run["text"], 100, seed=0, guidance=3.0)
-    lead = [JOINT_INDEX[j] for j in run["joints"]]
+    alone = model.sample_raw(run.text, 100, seed=0, guidance=3.0)
+    lead = [JOINT_INDEX[j] for j in run.joints]
     # the lead reads its own chain: a nodding head does not unsettle the run
     np.testing.assert_allclose(both[:, lead], alone[:, lead], atol=1e-4)
     neck = JOINT_INDEX["neck_pitch"]

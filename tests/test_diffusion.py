@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from conftest import TINY
 
 from textmotion.api import GenerationError, load_model
 from textmotion.cli import main
@@ -14,8 +15,6 @@ from textmotion.motion import Motion, project
 from textmotion.synth import write_dataset
 from textmotion.text import TextEncoder
 from textmotion.training import TrainConfig, embed_captions, fit_duration_head, refit_heads, train
-
-TINY = Path(__file__).parent.parent / "train" / "tiny.toml"
 
 
 def test_the_api_names_every_sampler():
@@ -65,15 +64,6 @@ def test_text_blur_keeps_unit_length_and_the_first_token():
     assert abs(float(dropped[:, 1:10].float().mean()) - 0.15) < 0.03
     same_pooled, same_pad = _blur(pooled, pad, 0.0, 0.0)
     assert same_pooled is pooled and same_pad is pad  # off by default: no random draws
-
-
-@pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory):
-    root = tmp_path_factory.mktemp("tiny")
-    data = write_dataset(root / "data", 48, seed=1, workers=1, progress=False)
-    cfg = TrainConfig.from_toml(TINY)
-    out = train(data, root / "run", cfg, progress=False)
-    return data, out, cfg
 
 
 def test_the_30_minute_recipe_is_the_default_recipe_with_fewer_steps_and_mish():

@@ -130,7 +130,7 @@ def test_a_named_side_is_kept():
 def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
     assert [r.kind for r in textmotion.interpret("crouch and jump")] == ["squat", "jump"]
     (tracks,) = textmotion.interpret("clap and jump")
-    assert sorted(t["kind"] for t in tracks.tracks) == ["clap", "jump"]
+    assert sorted(t.kind for t in tracks.tracks) == ["clap", "jump"]
     assert [r.kind for r in textmotion.interpret("wave while standing still")] == ["wave"]
     assert len(textmotion.interpret("fold your arms and wait")) == 1  # a way of standing is no action
 

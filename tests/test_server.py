@@ -98,6 +98,7 @@ def test_explain(server):
         ({"text": "wave", "duration": 50}, "duration"),
         ({"text": ""}, "text"),
         ({"text": "wave", "bogus": 1}, "bogus"),
+        ({"text": "wave", "sampler": "euler"}, "sampler"),
         (b"not json", "JSON object"),
     ],
 )

@@ -7,6 +7,7 @@ to the requested fps -> joint-limit projection -> ``Motion``.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import asdict
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -23,7 +24,7 @@ from .defaults import (
 )
 from .errors import TextMotionError
 from .failure import Failure, rank, texts
-from .motion import RESAMPLE_SPEED, Motion, limit_steps, project
+from .motion import Motion, project
 from .timing import FPS, MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
@@ -159,17 +160,26 @@ class TextMotionModel:
             raise GenerationError('text is empty: say what the robot should do, e.g. "wave goodbye"')
         return text
 
-    def _check(self, text: str, duration: float, steps: int | None, guidance: float | None) -> tuple[str, int, float]:
+    @property
+    def sampling(self) -> dict[str, Any]:
+        """The sampler and steps this checkpoint draws with unless asked otherwise: its own where
+        its config names them (a distilled student's), else ``DEFAULT_SAMPLER`` at ``DEFAULT_STEPS``."""
+        return {"sampler": DEFAULT_SAMPLER, "steps": DEFAULT_STEPS} | self.config.get("sampling", {})
+
+    def _check(
+        self, text: str, duration: float, steps: int | None, guidance: float | None, sampler: str | None
+    ) -> tuple[str, int, float, str]:
         text = self._nonempty(text)
         if not MIN_DURATION <= duration <= MAX_DURATION:
             raise GenerationError(f"duration must be between {MIN_DURATION:g} and {MAX_DURATION:g} s, got {duration:g}")
-        steps = DEFAULT_STEPS if steps is None else steps
+        steps = self.sampling["steps"] if steps is None else steps
+        sampler = self.sampling["sampler"] if sampler is None else sampler
         if not 1 <= steps <= self.model.config.num_train_steps:
             raise GenerationError(f"steps must be in 1..{self.model.config.num_train_steps}, got {steps}")
         guidance = DEFAULT_GUIDANCE if guidance is None else guidance
         if not 0 <= guidance <= 20:
             raise GenerationError(f"guidance must be in 0..20, got {guidance:g}")
-        return text, steps, guidance
+        return text, steps, guidance, sampler
 
     def _generator(self, seed: int | None):
         import torch
@@ -196,6 +206,7 @@ class TextMotionModel:
         ``lead_known_mask``: see ``MotionDiffusion.sample``)."""
         import torch
 
+        from .diffusion.model import within_limits
         from .modifiers import inpaint, realise
 
         b = num_samples
@@ -210,38 +221,39 @@ class TextMotionModel:
 
         k, km, lkm = batch(known, np.float32), batch(known_mask, bool), batch(lead_known_mask, bool)
         from .robot import JOINT_NAMES
+        from .understanding import Track
 
         # "walk while waving": each track's text drives its joints at every step; one action is
         # one track of every joint (the mask is then all ones: the same sample)
-        tracks = reading.tracks or [{"text": reading.text, "joints": JOINT_NAMES}]
-        tracks = sorted(tracks, key=lambda t: -len(t["joints"]))  # the lead first: it drives the most joints
-        texts = [t["text"] for t in tracks]
+        tracks = reading.tracks or [Track(reading.text, reading.kind, reading.side, list(JOINT_NAMES))]
+        tracks = sorted(tracks, key=lambda t: -len(t.joints))  # the lead first: it drives the most joints
+        texts = [t.text for t in tracks]
         pooled, tokens, pad = self._text_batch(texts)
-        masks = torch.tensor([[j in t["joints"] for j in JOINT_NAMES] for t in tracks], device=self.device)
+        masks = torch.tensor([[j in t.joints for j in JOINT_NAMES] for t in tracks], device=self.device)
         count = self._counts(texts, [reading.count if len(tracks) == 1 else None] * len(texts))
         fps = self.model.config.fps
 
-        def within_limits(x0: torch.Tensor) -> torch.Tensor:
-            """Every step's prediction onto the joint and velocity limits (``motion.project``)."""
-            return torch.from_numpy(limit_steps(x0.detach().cpu().numpy(), fps, RESAMPLE_SPEED)[0]).to(x0)
-
-        raw = self.model.sample(
-            pooled[:, None].expand(-1, b, -1),
-            tokens[:, None].expand(-1, b, -1, -1),
-            pad[:, None].expand(-1, b, -1),
-            frames,
-            steps=steps,
-            guidance=guidance,
-            sampler=sampler,
-            generator=generator,
-            known=k,
-            known_mask=km,
-            lead_known_mask=lkm,
-            part_masks=masks,
-            count=None if count is None else count[:, None].expand(-1, b),
-            constrain=within_limits,
+        raw = (
+            self.model.sample(
+                pooled[:, None].expand(-1, b, -1),
+                tokens[:, None].expand(-1, b, -1, -1),
+                pad[:, None].expand(-1, b, -1),
+                frames,
+                steps=steps,
+                guidance=guidance,
+                sampler=sampler,
+                generator=generator,
+                known=k,
+                known_mask=km,
+                lead_known_mask=lkm,
+                part_masks=masks,
+                count=None if count is None else count[:, None].expand(-1, b),
+                constrain=within_limits(fps),
+            )
+            .cpu()
+            .numpy()
         )
-        return realise(reading, raw.cpu().numpy())
+        return realise(reading, raw)
 
     def _counts(self, texts: list[str], read: list[int | None] | None = None):
         """The texts' count levels for a model conditioned on counts (None for one that is not):
@@ -292,7 +304,7 @@ class TextMotionModel:
         seed: int | None = None,
         guidance: float | None = None,
         steps: int | None = None,
-        sampler: str = DEFAULT_SAMPLER,
+        sampler: str | None = None,
         known: np.ndarray | None = None,
         known_mask: np.ndarray | None = None,
         candidates: int = 1,
@@ -306,7 +318,7 @@ class TextMotionModel:
         has read it already."""
         # the segment's own length: the frames before ``judge_from`` overlap the previous one's
         seconds = max(MIN_DURATION, (frames - judge_from) / self.model.config.fps)
-        text, steps, guidance = self._check(text, seconds, steps, guidance)
+        text, steps, guidance, sampler = self._check(text, seconds, steps, guidance, sampler)
         _check_candidates(candidates)
         if reading is None:
             reading = self.interpreter.read([text])[0]
@@ -338,7 +350,7 @@ class TextMotionModel:
 
     def _reading_seconds(self, reading) -> float:
         """``predict_duration`` of what the understanding read (its tracks' texts, if any)."""
-        texts = [t["text"] for t in reading.tracks] or [reading.text]
+        texts = [t.text for t in reading.tracks] or [reading.text]
         return self._predicted_seconds(texts, self._text_batch(texts)[0])
 
     def _predicted_seconds(self, texts: list[str], pooled) -> float:
@@ -373,7 +385,7 @@ class TextMotionModel:
         guidance: float | None = None,
         steps: int | None = None,
         fps: float = FPS,
-        sampler: str = DEFAULT_SAMPLER,
+        sampler: str | None = None,
         durations: list[float] | None = None,
         allow_unknown: bool = False,
         candidates: int = DEFAULT_CANDIDATES,
@@ -445,7 +457,7 @@ class TextMotionModel:
             m.metadata["understanding"] = understanding
             m.metadata["ignored"] = ignored  # words of the prompt nothing read (``Reading.ignored``)
             if len(readings) == 1 and readings[0].tracks:
-                m.metadata["tracks"] = readings[0].tracks
+                m.metadata["tracks"] = [asdict(t) for t in readings[0].tracks]
         if execute:  # what the robot does with it in physics (``sim.track_ppo.execute``)
             from .sim.track_ppo import default_tracker
             from .sim.track_ppo import execute as run
@@ -517,7 +529,7 @@ class TextMotionModel:
         guidance: float | None,
         steps: int | None,
         fps: float,
-        sampler: str,
+        sampler: str | None,
         candidates: int,
         balance: bool,
         physics: bool,
@@ -526,7 +538,7 @@ class TextMotionModel:
         predicted = duration is None
         seconds = self._reading_seconds(reading) if duration is None else duration
         guidance_default = guidance is None
-        text, steps, guidance = self._check(text, seconds, steps, guidance)
+        text, steps, guidance, sampler = self._check(text, seconds, steps, guidance, sampler)
         model_fps = self.model.config.fps
         frames = max(2, round(seconds * model_fps))
         active = frames if predicted else self.action_frames(text, seconds, frames)
@@ -536,7 +548,7 @@ class TextMotionModel:
             "sampler": sampler,
         }
 
-        kinds = [t["kind"] for t in reading.tracks] or [reading.kind]
+        kinds = [t.kind for t in reading.tracks] or [reading.kind]
         physics_judge = _physics_judge(physics, candidates, kinds)
         judged_by_physics = physics_judge == JUDGED
         if judged_by_physics:

@@ -56,11 +56,7 @@ def verdict(motion: Motion, reading) -> list[Failure]:
     if reading.kind is None:
         return []
     if reading.tracks:
-        return [
-            f.within(t["kind"])
-            for t in reading.tracks
-            for f in failures(motion, t["kind"], t["side"], None, t["joints"])
-        ]
+        return [f.within(t.kind) for t in reading.tracks for f in failures(motion, t.kind, t.side, None, t.joints)]
     if KINDS[reading.kind].mirrored(reading.side):
         # one arm's action on both: each arm does it, the conditions about the other arm aside
         done = [

@@ -505,8 +505,11 @@ def _require_walk(what: str = "the walking policy") -> None:
 
 def cmd_walk_train(args: argparse.Namespace) -> int:
     _require_walk()
+    from .api import TextMotionModel
     from .sim.walk_ppo import train_walk
 
+    # the shipped model's own walks are trained on beside the synthetic ones
+    generate = TextMotionModel().generate if args.model_walks and args.reference is None else None
     out = train_walk(
         args.out,
         timesteps=args.timesteps,
@@ -515,6 +518,7 @@ def cmd_walk_train(args: argparse.Namespace) -> int:
         randomize=not args.no_randomize,
         seed=args.seed,
         init=args.init,
+        generate=generate,
         num_model_walks=args.model_walks,
         validate_every=args.validate_every,
         validation_episodes=args.validation_episodes,
@@ -1069,6 +1073,36 @@ def _train_parser(sub) -> None:
     p.set_defaults(func=cmd_train)
 
 
+def cmd_distill(args: argparse.Namespace) -> int:
+    from .api import default_model_path
+    from .distill import DistillConfig, distill
+
+    config = DistillConfig(student_steps=args.student_steps)
+    if args.steps:
+        config.steps = args.steps
+    if args.seed is not None:
+        config.seed = args.seed
+    teacher = default_model_path() if args.model is None else args.model
+    out = distill(teacher, args.data, args.out, config, resume=args.resume, overwrite=args.overwrite)
+    print(f"student written to {out / 'model.safetensors'}: sample with --model {out}")
+    return 0
+
+
+def _distill_parser(sub) -> None:
+    """The parser of `distill`."""
+    p = sub.add_parser("distill", help="distil a model into a few-step student (1 or 2 sampler steps)")
+    p.add_argument("--data", type=Path, required=True, help="dataset folder whose training captions the teacher draws")
+    p.add_argument("--out", type=_folder_out, required=True, help="run folder, e.g. runs/fast")
+    p.add_argument("--model", type=Path, help="the teacher checkpoint (default: the shipped model)")
+    p.add_argument("--student-steps", type=_count, default=2, help="the student's sampler steps (default 2)")
+    run = p.add_mutually_exclusive_group()
+    run.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
+    run.add_argument("--overwrite", action="store_true", help="replace the run already in --out")
+    p.add_argument("--steps", type=_count, help="optimisation steps (default 3000)")
+    p.add_argument("--seed", type=_seed)
+    p.set_defaults(func=cmd_distill)
+
+
 def _after_motion(args: argparse.Namespace, motions: list, validation: list | None = None) -> None:
     """Shared tail of every command that produces motion: optional validation and Rerun log."""
     if getattr(args, "validate", False) and validation is None:
@@ -1146,14 +1180,20 @@ def _add_sampling(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
     )
-    p.add_argument("--steps", type=_count, help=f"sampler steps (default {DEFAULT_STEPS})")
+    p.add_argument(
+        "--steps",
+        type=_count,
+        help=f"sampler steps (default: the model's own, {DEFAULT_STEPS} unless it was distilled)",
+    )
     p.add_argument(
         "--guidance",
         type=float,
         help=f"classifier-free guidance scale (default {DEFAULT_GUIDANCE:g}: none; "
         f"{TRACK_GUIDANCE:g} for actions at the same time)",
     )
-    p.add_argument("--sampler", choices=SAMPLER_NAMES, default=DEFAULT_SAMPLER)
+    p.add_argument(
+        "--sampler", choices=SAMPLER_NAMES, help=f"default: the model's own ({DEFAULT_SAMPLER} unless it was distilled)"
+    )
     p.add_argument(
         "--candidates",
         type=_count,
@@ -1189,6 +1229,7 @@ def build_parser() -> argparse.ArgumentParser:
     _view_parser(sub)
     _plot_parser(sub)
     _serve_parser(sub)
+    _distill_parser(sub)
     return parser
 
 

@@ -48,7 +48,7 @@ class Sampler(Protocol):
         seed: int | None = None,
         guidance: float | None = None,
         steps: int | None = None,
-        sampler: str = ...,
+        sampler: str | None = None,
         known: np.ndarray | None = None,
         known_mask: np.ndarray | None = None,
         candidates: int = 1,

@@ -34,7 +34,7 @@ def evaluate(
     seed: int = 0,
     steps: int | None = None,
     guidance: float | None = None,
-    sampler: str = "dpmpp",
+    sampler: str | None = None,
     candidates: int | None = None,
     evaluator_path: str | Path | None = None,
     progress: bool = True,

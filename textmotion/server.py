@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.concurrency import run_in_threadpool
 
 from . import __version__
+from .defaults import SAMPLER_NAMES
 from .errors import TextMotionError, UnknownActionError
 from .timing import FPS, MAX_FPS, MAX_TOTAL, MIN_DURATION, MIN_FPS
 
@@ -55,6 +56,7 @@ class GenerateRequest(ExplainRequest):
     candidates: int | None = Field(None, ge=1, le=64)
     guidance: float | None = Field(None, ge=0.0, le=10.0)
     steps: int | None = Field(None, ge=1, le=1000)
+    sampler: str | None = Field(None, pattern=f"^({'|'.join(SAMPLER_NAMES)})$", description="null: the model's own")
     fps: float = Field(FPS, ge=MIN_FPS, le=MAX_FPS)
     balance: bool = True
     physics: bool = True
@@ -154,7 +156,8 @@ def create_app(
         motions = await in_turn(model.generate, text, **options)
         if isinstance(motions, JSONResponse):
             return motions
-        return {"motions": [m.to_dict() for m in motions]}
+        # a JSONResponse of plain lists: FastAPI's own encoder would walk every joint angle again
+        return JSONResponse({"motions": [m.to_dict() for m in motions]})
 
     return _LimitBody(app, max_body_bytes)
 

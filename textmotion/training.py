@@ -460,11 +460,13 @@ def train(
     return out
 
 
-def check_run_folder(out: Path, resume: bool = False, overwrite: bool = False) -> None:
+def check_run_folder(
+    out: Path, resume: bool = False, overwrite: bool = False, state_name: str = "train_state.safetensors"
+) -> None:
     """Raise ``ConfigError`` where training into ``out`` would lose a run (it holds one, and
     neither ``resume`` nor ``overwrite`` says what to do with it) or would not do what was asked
-    (``resume`` with no run to resume)."""
-    state, weights = out / "train_state.safetensors", out / "model.safetensors"
+    (``resume`` with no run to resume: no ``state_name``, the resumable state)."""
+    state, weights = out / state_name, out / "model.safetensors"
     if resume and not state.exists():
         raise ConfigError(f"--resume: {out} holds no run to resume (no {state.name}); leave out --resume to start one")
     if not resume and not overwrite and (state.exists() or weights.exists()):

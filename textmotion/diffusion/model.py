@@ -21,6 +21,7 @@ from torch.nn import functional as F
 
 from ..defaults import DEFAULT_GUIDANCE, DEFAULT_STEPS
 from ..errors import TextMotionError
+from ..motion import RESAMPLE_SPEED, limit_steps
 from ..robot import NUM_JOINTS
 from .schedule import SAMPLERS, Schedule
 from .traced import TracedUNet
@@ -29,6 +30,17 @@ from .unet import Condition, MotionUNet
 
 class CheckpointError(TextMotionError):
     pass
+
+
+def within_limits(fps: float) -> Callable[[torch.Tensor], torch.Tensor]:
+    """The ``constrain`` of ``MotionDiffusion.sample`` that ``generate`` draws with: each step's
+    prediction [B, T, J] (radians, at ``fps``) onto the joint limits and ``RESAMPLE_SPEED`` of
+    the velocity limits (``motion.limit_steps``), so the output rate's spline keeps them."""
+
+    def constrain(x0: torch.Tensor) -> torch.Tensor:
+        return torch.from_numpy(limit_steps(x0.detach().cpu().numpy(), fps, RESAMPLE_SPEED)[0]).to(x0)
+
+    return constrain
 
 
 @dataclass
@@ -348,6 +360,14 @@ class MotionDiffusion(nn.Module):
         cond, uncond = pred.chunk(2)
         return uncond + guidance * (cond - uncond)
 
+    def padded_frames(self, frames: int) -> int:
+        """The frames a sample of ``frames`` is drawn at: padded by at least the UNet's multiple, up
+        to a multiple of it. A batch's training clips are padded to its longest, so the model
+        learned a clip's end with padding after it; sampled flush with the window, the last two
+        frames jumped (a caption of each kind: 0.008 rad a frame against 0.004 with 4 frames past
+        the clip; a seated pose's hips fell from 1.18 to 0.98)."""
+        return -(-(frames + self.frame_multiple) // self.frame_multiple) * self.frame_multiple
+
     @torch.inference_mode()
     def sample(
         self,
@@ -365,9 +385,11 @@ class MotionDiffusion(nn.Module):
         part_masks: torch.Tensor | None = None,
         count: torch.Tensor | None = None,
         constrain: Callable[[torch.Tensor], torch.Tensor] | None = None,
+        start: torch.Tensor | None = None,
     ) -> torch.Tensor:
-        """Motions [B, frames, J] in radians. ``frames`` is padded by at least the UNet's multiple,
-        up to a multiple of it, and the padding cut off. ``known``/``known_mask`` ([B, frames, J],
+        """Motions [B, frames, J] in radians, drawn at ``padded_frames(frames)`` and the padding
+        cut off. ``start``: the noise to start from [B, padded frames, J] (default: drawn from
+        ``generator``), as distillation gives the student the teacher's. ``known``/``known_mask`` ([B, frames, J],
         radians and bool) fix parts of the motion (inpainting): after each step the known entries
         are put back at that noise level.
         ``part_masks`` [K, J] (bool, each joint in one track): pooled [K, B, D], tokens [K, B, L, D]
@@ -381,11 +403,7 @@ class MotionDiffusion(nn.Module):
         projects onto physics, so the sample comes out within it rather than being clamped after."""
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
-        # padded by at least one multiple: a batch's training clips are padded to its longest, so
-        # the model learned a clip's end with padding after it; sampled flush with the window, the
-        # last two frames jumped (2026-12-17, a caption of each kind: 0.008 rad a frame against
-        # 0.004 with 4 frames past the clip; a seated pose's hips fell from 1.18 to 0.98)
-        n = -(-(frames + self.frame_multiple) // self.frame_multiple) * self.frame_multiple
+        n = self.padded_frames(frames)
         device = pooled.device
         if lead_known_mask is not None and (part_masks is None or known_mask is None):
             raise ValueError("lead_known_mask needs part_masks and known_mask: it is what the lead keeps of them")
@@ -396,7 +414,9 @@ class MotionDiffusion(nn.Module):
             shape = (pooled.shape[-2], n, NUM_JOINTS)
             return torch.randn(shape, device=device, generator=generator).repeat(chains, 1, 1)
 
-        x = noise()
+        if start is not None and start.shape != (pooled.shape[-2], n, NUM_JOINTS):
+            raise ValueError(f"start must have shape {[pooled.shape[-2], n, NUM_JOINTS]}, got {list(start.shape)}")
+        x = noise() if start is None else start.to(device).repeat(chains, 1, 1)
         b = x.shape[0]
         if known is not None:
             if known_mask is None:

@@ -396,8 +396,10 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
     dynamics = None
     for k, (sim, _, _, _) in enumerate(_pd_replay(motion, fixed=False, seat=seat)):
         if dynamics is None:  # masses and the base's inertial offset are constant: read them once
-            dynamics = {j: pb.getDynamicsInfo(sim.body, j, physicsClientId=sim.client) for j in sim.links}
-            masses = np.array([dynamics[j][0] for j in sim.links])
+            links = [j for j in sim.links if j != -1]  # the base last, as the masses are
+            feet = {j for j in links if sim.links[j] in ("l_foot", "r_foot")}
+            dynamics = {j: pb.getDynamicsInfo(sim.body, j, physicsClientId=sim.client) for j in [*links, -1]}
+            masses = np.array([dynamics[j][0] for j in [*links, -1]])
         if k % every:
             continue
         pos, orn = pb.getBasePositionAndOrientation(sim.body, physicsClientId=sim.client)
@@ -412,20 +414,19 @@ def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
             or tilt - np.interp(t, motion.times, want_pitch) > THRESHOLDS["fall_tilt_rad"]
         ):
             fell_at = t
+        # one read of every link and of every floor contact per sample, not one per link
+        states = pb.getLinkStates(sim.body, links, physicsClientId=sim.client)
+        contacts = pb.getContactPoints(sim.body, sim.plane, physicsClientId=sim.client)
+        base = pb.multiplyTransforms(pos, orn, dynamics[-1][3], dynamics[-1][4])[0]
+        com = masses @ np.array([state[0] for state in states] + [base]) / masses.sum()
         # support polygon: sole corners of the feet touching the ground
-        support, inertials, forces = [], [], []
-        for j, link in sim.links.items():
-            if j == -1:
-                inertials.append(pb.multiplyTransforms(pos, orn, dynamics[j][3], dynamics[j][4])[0])
-                continue
-            state = pb.getLinkState(sim.body, j, physicsClientId=sim.client)
-            inertials.append(state[0])
-            contacts = pb.getContactPoints(sim.body, sim.plane, j, -1, physicsClientId=sim.client)
-            if link in ("l_foot", "r_foot") and contacts:
-                for corner in SOLE_CORNERS:
-                    support.append(pb.multiplyTransforms(state[4], state[5], corner.tolist(), [0, 0, 0, 1])[0][:2])
-                forces += [(cp[9], cp[6][:2]) for cp in contacts]
-        com = masses @ np.array(inertials) / masses.sum()
+        support, forces = [], []
+        for j, state in zip(links, states, strict=True):
+            touching = [cp for cp in contacts if cp[3] == j]
+            if j in feet and touching:
+                turn = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+                support += list((np.asarray(state[4]) + SOLE_CORNERS @ turn.T)[:, :2])
+                forces += [(cp[9], cp[6][:2]) for cp in touching]
         samples += 1
         on_seat = seat is not None and bool(pb.getContactPoints(sim.body, sim.seat, physicsClientId=sim.client))
         hull = _hull(np.array(support)) if len(support) >= 3 else None

@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -66,18 +67,16 @@ def _make_env(references: list[Motion], randomize: bool, seed: int, obs_noise: f
     return make
 
 
-def model_walks(count: int, seed: int = MODEL_WALK_SEED, model_path: str | Path | None = None) -> list[Motion]:
-    """Up to ``count`` 6-second walks from the diffusion model (the default one unless given), for
+def model_walks(generate: Callable[..., list[Motion]], count: int, seed: int = MODEL_WALK_SEED) -> list[Motion]:
+    """Up to ``count`` 6-second walks drawn by ``generate`` (a text-to-motion model's, such as
+    ``TextMotionModel.generate``: the caller passes it in, so this layer never loads a model), for
     the captions of ``MODEL_WALK_TEXTS`` in turn; samples without two strides to cut are dropped."""
-    from ..api import TextMotionModel
-
     if count == 0:
         return []
-    model = TextMotionModel(model_path)
     per_text = -(-count // len(MODEL_WALK_TEXTS))
     walks = []
     for i, text in enumerate(MODEL_WALK_TEXTS):
-        for motion in model.generate(text, duration=6.0, num_samples=per_text, seed=seed + i):
+        for motion in generate(text, duration=6.0, num_samples=per_text, seed=seed + i):
             try:
                 stride(motion)
             except ValueError:
@@ -96,6 +95,7 @@ def train_walk(
     seed: int = 0,
     progress: bool = True,
     init: str | Path | None = None,
+    generate: Callable[..., list[Motion]] | None = None,
     num_model_walks: int = 32,
     validate_every: int = 200_000,
     validation_episodes: int = 10,
@@ -103,11 +103,12 @@ def train_walk(
     """Train a tracking policy; writes ``policy.zip`` and ``vecnormalize.json`` (the last iterate),
     ``best/`` (the checkpoint with the fewest validation falls), checkpoints and TensorBoard logs.
 
-    Without ``reference``, episodes track the synthetic walks and ``num_model_walks`` walks of the
-    diffusion model. ``n_envs`` environment processes collect experience (default: one per core).
-    ``init``: go on training a saved policy (its weights and observation normalisation) for
-    ``timesteps`` more. Every ``validate_every`` steps, ``validation_episodes`` randomised
-    20-second episodes on the training references (seeds from ``VALIDATION_SEED``) score the policy."""
+    Without ``reference``, episodes track the synthetic walks and ``num_model_walks`` walks drawn
+    by ``generate`` (the diffusion model's; none without it). ``n_envs`` environment processes
+    collect experience (default: one per core). ``init``: go on training a saved policy (its
+    weights and observation normalisation) for ``timesteps`` more. Every ``validate_every`` steps,
+    ``validation_episodes`` randomised 20-second episodes on the training references (seeds from
+    ``VALIDATION_SEED``) score the policy."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.running_mean_std import RunningMeanStd
@@ -118,7 +119,8 @@ def train_walk(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     n_envs = n_envs or os.cpu_count() or 1
-    references = [reference] if reference is not None else synthetic_walks() + model_walks(num_model_walks)
+    drawn = model_walks(generate, num_model_walks) if generate is not None else []
+    references = [reference] if reference is not None else synthetic_walks() + drawn
     makers = [_make_env(references, randomize, seed + i, obs_noise) for i in range(n_envs)]
     envs = SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers)
     venv = VecNormalize(envs, norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=PPO_DEFAULTS["gamma"])

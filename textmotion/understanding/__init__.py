@@ -43,6 +43,17 @@ _AND = re.compile(
 )
 
 
+@dataclass(frozen=True)
+class Track:
+    """One of a segment's actions at the same time ("walk while waving"): its words, what they
+    read as, and the joints it drives (``tracks.assign_joints``)."""
+
+    text: str
+    kind: str | None  # None only where a refusal was overridden (``allow_unknown``)
+    side: str | None
+    joints: list[str]
+
+
 @dataclass
 class Reading:
     """The understanding of one segment of a prompt."""
@@ -56,8 +67,7 @@ class Reading:
     size: str | None = None  # "small", "big" or None
     reason: str | None = None  # a key of negatives.REASONS (or CONFLICT) when refused
     nearest: list[str] = field(default_factory=list)
-    # actions at the same time ("walk while waving"): each track's text, kind, side and joints
-    tracks: list[dict] = field(default_factory=list)
+    tracks: list[Track] = field(default_factory=list)  # actions at the same time ("walk while waving")
     why: str = ""  # the refusal in words, when refused
     direction: str | None = None  # "backward", "in_place", "forward" (kinds that travel), or None
     holds: list[str] = field(default_factory=list)  # joints held at rest ("without moving your arms")
@@ -74,7 +84,7 @@ class Reading:
         """The joints this segment moves: its kind's (``kinds.moved_joints``), its tracks', or,
         refused, those its words name (``segments.moved_joints``)."""
         if self.tracks:
-            moved = {j for t in self.tracks for j in t["joints"]}
+            moved = {j for t in self.tracks for j in t.joints}
         elif self.kind is not None:
             moved = set(moved_joints(self.kind, self.side))
         else:
@@ -93,8 +103,7 @@ class Reading:
             return (
                 f"{self.text!r}: at the same time "
                 + "; ".join(
-                    f"{t['kind']}{' (' + t['side'] + ')' if t['side'] else ''} on {_parts(t['joints'])}"
-                    for t in self.tracks
+                    f"{t.kind}{' (' + t.side + ')' if t.side else ''} on {_parts(t.joints)}" for t in self.tracks
                 )
                 + also
                 + self.notes()
@@ -206,10 +215,7 @@ class Interpreter:
                     corrections=[c for r in sub for c in r.corrections],
                     negated=[g for r in sub for g in r.negated],
                     ignored=[w for r in sub for w in r.ignored],
-                    tracks=[
-                        {"text": r.text, "kind": r.kind, "side": r.side, "joints": j}
-                        for r, j in zip(sub, joints, strict=True)
-                    ],
+                    tracks=[Track(r.text, r.kind, r.side, j) for r, j in zip(sub, joints, strict=True)],
                 )
             )
         plain = [t for t, r in zip(texts, out, strict=False) if r is None]

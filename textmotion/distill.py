@@ -1,0 +1,214 @@
+"""Distil a diffusion checkpoint into a few-step student: ``textmotion distill``.
+
+The teacher draws a motion for a training caption as ``generate`` draws it (DPM-Solver++ at its
+default steps, each step's prediction kept within the velocity limits). The student starts as a
+copy of the teacher and learns to land on the same motion from the same noise in
+``student_steps`` DDIM steps: its first step from the noise itself, each later one from the
+sample its own previous step led to (detached), which is what it meets when it samples. This is
+knowledge distillation along the teacher's deterministic trajectory (Luhman & Luhman 2021, as
+MotionLCM's student jumps to the end of the teacher's ODE); no training data is used beyond the
+captions and their lengths, so the student copies the teacher's choices rather than the data's.
+
+The student is saved as a checkpoint like any other, with ``sampling`` in its config (the
+sampler and steps it was distilled for), which the API then uses by default.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch.nn import functional as F
+
+from . import atomic
+from .dataset import load_dataset
+from .defaults import DEFAULT_STEPS
+from .diffusion.model import MotionDiffusion, within_limits
+from .diffusion.schedule import DDIMSampler
+from .robot import NUM_JOINTS
+from .text import TextEncoder
+from .training import ClipBank, ConfigError, check_run_folder
+
+STUDENT_SAMPLER = "ddim"  # first order: a step uses the prediction alone, with no history to match
+
+
+@dataclass
+class DistillConfig:
+    student_steps: int = 2  # DDIM steps the student samples with
+    teacher_steps: int = DEFAULT_STEPS  # DPM-Solver++ steps of the teacher's draws it learns to reach
+    steps: int = 3000  # optimisation steps
+    batch_size: int = 32  # captions per step, each with its own noise
+    lr: float = 1e-4  # a tenth of training's: the student starts from the teacher's weights
+    ema_decay: float = 0.995  # the saved student is the average of its recent weights
+    checkpoint_every: int = 250  # steps between saves of the student and the resumable state
+    seed: int = 0
+
+    def check(self) -> None:
+        for name, ok in (
+            ("student_steps", 1 <= self.student_steps < self.teacher_steps),
+            ("teacher_steps", self.teacher_steps >= 2),
+            ("steps", self.steps >= 1),
+            ("batch_size", self.batch_size >= 1),
+            ("lr", self.lr > 0),
+            ("ema_decay", 0 <= self.ema_decay < 1),
+            ("checkpoint_every", self.checkpoint_every >= 1),
+        ):
+            if not ok:
+                raise ConfigError(f"distill: {name} = {getattr(self, name)!r} is out of range")
+
+
+def _masked_mse(pred: torch.Tensor, target: torch.Tensor, frames: int) -> torch.Tensor:
+    """Over the clip's frames only: the padding after them is cut off from every sample."""
+    return F.mse_loss(pred[:, :frames], target[:, :frames])
+
+
+STATE = "distill_state.safetensors"  # the resumable state in the run folder
+
+
+def _state_path(out: Path) -> Path:
+    return out / STATE
+
+
+def _save_state(out: Path, student, ema, opt, step: int, rng: np.random.Generator, cfg: DistillConfig) -> None:
+    from safetensors.torch import save_file
+
+    tensors = {f"student.{k}": v.detach().contiguous() for k, v in student.state_dict().items()}
+    tensors.update({f"ema.{k}": v.detach().contiguous() for k, v in ema.state_dict().items()})
+    names = {id(p): n for n, p in student.named_parameters()}
+    for group in opt.param_groups:
+        for p in group["params"]:
+            for key, value in opt.state.get(p, {}).items():
+                if torch.is_tensor(value):
+                    tensors[f"opt.{names[id(p)]}.{key}"] = value.detach().contiguous().reshape(value.shape)
+    tensors["torch_rng"] = torch.get_rng_state()
+    meta = {"step": str(step), "rng": json.dumps(rng.bit_generator.state), "config": json.dumps(asdict(cfg))}
+    atomic.write_with(_state_path(out), lambda tmp: save_file(tensors, str(tmp), metadata=meta))
+
+
+def _load_state(out: Path, student, ema, opt) -> tuple[int, dict]:
+    from safetensors import safe_open
+
+    with safe_open(str(_state_path(out)), "pt") as f:
+        meta = f.metadata()
+        tensors = {k: f.get_tensor(k) for k in f.keys()}  # noqa: SIM118 (safe_open is not iterable)
+    torch.set_rng_state(tensors.pop("torch_rng"))
+    student.load_state_dict({k[8:]: v for k, v in tensors.items() if k.startswith("student.")})
+    ema.load_state_dict({k[4:]: v for k, v in tensors.items() if k.startswith("ema.")})
+    params = dict(student.named_parameters())
+    for key, value in tensors.items():
+        if key.startswith("opt."):
+            name, _, slot = key[4:].rpartition(".")
+            opt.state[params[name]][slot] = value
+    return int(meta["step"]), json.loads(meta["rng"])
+
+
+def student_loss(
+    student: MotionDiffusion, target: torch.Tensor, noise: torch.Tensor, frames: int, condition, steps: int
+) -> torch.Tensor:
+    """The mean over the student's ``steps`` DDIM steps of its prediction's distance to the
+    teacher's normalised draw ``target`` [B, T, J], starting from the teacher's ``noise``."""
+    sampler = DDIMSampler(student.schedule)
+    sampler.set_timesteps(steps)
+    constrain = within_limits(student.config.fps)
+    x, loss = noise, noise.new_zeros(())
+    for i, t in enumerate(sampler.timesteps):
+        x0 = student.denoise(x, torch.full((len(x),), int(t), dtype=torch.long), condition)
+        loss = loss + _masked_mse(x0, target, frames)
+        with torch.no_grad():  # the next step starts where this one leads, as when sampling
+            kept = torch.cat([student.normalize(constrain(student.denormalize(x0[:, :frames]))), x0[:, frames:]], 1)
+            x = sampler.step(kept, i, x)
+    return loss / steps
+
+
+def distill(
+    teacher_path: str | Path,
+    data: str | Path,
+    out: str | Path,
+    config: DistillConfig | None = None,
+    resume: bool = False,
+    overwrite: bool = False,
+    progress: bool = True,
+) -> Path:
+    """Distil the checkpoint at ``teacher_path`` on the captions of ``data``'s training split into
+    ``out`` (a checkpoint folder, resumable with ``resume``); returns the folder."""
+    from tqdm import tqdm
+
+    cfg = config or DistillConfig()
+    cfg.check()
+    out = Path(out)
+    check_run_folder(out, resume, overwrite, state_name=STATE)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    teacher, teacher_config = MotionDiffusion.load(teacher_path)
+    teacher.requires_grad_(False)
+    student = copy.deepcopy(teacher).train()
+    # only the UNet learns: the text, kind and count embeddings stay the teacher's
+    student.requires_grad_(False)
+    student.unet.requires_grad_(True)
+    ema = copy.deepcopy(student).eval()
+    opt = torch.optim.AdamW(student.unet.parameters(), lr=cfg.lr)
+    encoder = TextEncoder()
+    bank = ClipBank(
+        load_dataset(data, split="train"),
+        teacher.config.fps,
+        encoder,
+        teacher.config.max_tokens,
+        teacher.frame_multiple,
+        progress,
+        count_levels=teacher.config.count_levels,
+    )
+    out.mkdir(parents=True, exist_ok=True)
+    step = 0
+    if resume:
+        step, rng_state = _load_state(out, student, ema, opt)
+        rng.bit_generator.state = rng_state
+    sampling = {"sampler": STUDENT_SAMPLER, "steps": cfg.student_steps}
+    extra = {
+        key: value
+        for key, value in teacher_config.items()
+        if key not in asdict(teacher.config)  # the teacher's heads, data and training record
+    } | {"sampling": sampling, "distilled": {"teacher": str(teacher_path), "config": asdict(cfg)}}
+    constrain = within_limits(teacher.config.fps)
+    bar = tqdm(total=cfg.steps, initial=step, desc="distill", unit="step", disable=not progress, dynamic_ncols=True)
+    started, smoothed = time.time(), float("nan")
+    try:
+        while step < cfg.steps:
+            _, mask, pooled, tokens, pad, count = bank.batch(rng, cfg.batch_size)
+            frames = int(mask.sum(1).min())
+            n = teacher.padded_frames(frames)
+            noise = torch.randn(len(pooled), n, NUM_JOINTS)
+            target = teacher.normalize(
+                teacher.sample(
+                    pooled, tokens, pad, frames, steps=cfg.teacher_steps, count=count, constrain=constrain, start=noise
+                )
+            )
+            condition = student._condition(frames, n, pooled, tokens, pad, 1.0, count)
+            loss = student_loss(student, target, noise, frames, condition, cfg.student_steps)
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(student.unet.parameters(), 1.0)
+            opt.step()
+            with torch.no_grad():
+                for e, p in zip(ema.unet.parameters(), student.unet.parameters(), strict=True):
+                    e.lerp_(p, 1 - min(cfg.ema_decay, (1 + step) / (10 + step)))
+            step += 1
+            value = loss.item()
+            smoothed = value if math.isnan(smoothed) else 0.98 * smoothed + 0.02 * value
+            bar.set_postfix(loss=f"{smoothed:.4f}")
+            bar.update(1)
+            if step % 50 == 0:
+                record = {"step": step, "loss": smoothed, "time_s": round(time.time() - started, 1)}
+                with open(out / "log.jsonl", "a") as f:
+                    f.write(json.dumps(record) + "\n")
+            if step % cfg.checkpoint_every == 0 or step == cfg.steps:
+                ema.save(out, extra | {"step": step})
+                _save_state(out, student, ema, opt, step, rng, cfg)
+    finally:
+        bar.close()
+    return out
