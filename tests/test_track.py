@@ -105,3 +105,17 @@ def test_generate_and_sample_execute_what_they_make(tmp_path, capsys):
     assert run["fell"] is False and run["tracking_rmse_rad"] < 0.1 and run["executed_by"]
     assert main(["sample", "nod twice", "--seed", "0", "--out", str(tmp_path / "nod.npz"), "--execute"]) == 0
     assert f"executed by {run['executed_by']}: stood to the end" in capsys.readouterr().out
+
+
+def test_validate_execute_reports_what_the_tracker_did_and_fails_strict_on_a_fall(tmp_path, capsys):
+    still = tmp_path / "still.npz"
+    Motion(np.zeros((100, 14), dtype=np.float32), 50.0, "stand still").save(still)
+    assert main(["validate", str(still), "--execute", "--strict", "--json", str(tmp_path / "r.json")]) == 0
+    out = capsys.readouterr().out
+    assert f"executed by {PDTargets.name} in the sagittal plane: stood to the end" in out
+    (executed,) = [c for c in json.loads((tmp_path / "r.json").read_text())["checks"] if c["name"] == "executed"]
+    assert executed["passed"] and executed["details"]["fell"] is False
+    stork = tmp_path / "stork.npz"
+    sample_clip(np.random.default_rng(0), kind="balance", speed=None).motion.save(stork)
+    assert main(["validate", str(stork), "--execute", "--strict"]) == 1
+    assert "fell at" in capsys.readouterr().out

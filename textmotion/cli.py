@@ -381,6 +381,8 @@ def _eval_parser(sub) -> None:
 
 def cmd_validate(args: argparse.Namespace) -> int:
     require("sim", "validate", "pybullet")
+    if args.execute:
+        _require_walk("validate --execute")
     from .motion import Motion
     from .sim.validate import format_report, validate, write_json
 
@@ -388,7 +390,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     standing = {"auto": None, "on": True, "off": False}[args.standing]
     reports = []
     for path, motion in zip(args.files, motions, strict=False):
-        report = validate(motion, standing=standing)
+        report = validate(motion, standing=standing, executed=args.execute)
         reports.append(report)
         print(format_report(report, title=str(path)))
     if args.json:
@@ -414,6 +416,11 @@ def _validate_parser(sub) -> None:
         choices=["auto", "on", "off"],
         default="auto",
         help="floating-base balance check (auto: skipped for locomotion)",
+    )
+    p.add_argument(
+        "--execute",
+        action="store_true",
+        help="also execute it with the tracker in the sagittal plane (a fall fails the check; needs [walk])",
     )
     p.add_argument("--gui", action="store_true", help="replay in the PyBullet GUI (needs a display)")
     _add_viz(p, validate=False)

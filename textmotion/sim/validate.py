@@ -544,13 +544,30 @@ def replay_failures(motion: Motion, st: Stance) -> list[Failure]:
     return [Failure("physics", REPLAY_FAILED + why)]
 
 
-def validate(motion: Motion, standing: bool | None = None) -> ValidationReport:
+def check_executed(motion: Motion) -> CheckResult:
+    """Whether the tracker (``track_ppo.default_tracker``: the shipped tracking policy, or the
+    reference's PD targets where none is shipped) executes the motion and a second of standing
+    after it without a fall, in the sagittal plane (``track_env``). Needs the ``walk`` extra."""
+    from .track_ppo import execute
+
+    run = execute(motion)
+    fell = f"fell at {run.fall_time_s:.2f} s" if run.fell else "stood to the end and 1 s after"
+    summary = (
+        f"executed by {run.executed_by} in the sagittal plane: {fell}; tracking RMSE "
+        f"{run.tracking_rmse_rad:.3f} rad, pelvis error {run.pelvis_error_m:.3f} m"
+    )
+    return CheckResult("executed", not run.fell, summary, run.to_dict())
+
+
+def validate(motion: Motion, standing: bool | None = None, executed: bool = False) -> ValidationReport:
     """All checks; ``standing`` forces the floating-base check on or off (default: what ``stance``
-    decides from the motion, off for locomotion)."""
+    decides from the motion, off for locomotion); ``executed`` adds ``check_executed``."""
     st = stance(motion)
     checks = [check_limits(motion), check_kinematic(motion), check_dynamic(motion)]
     if standing if standing is not None else st.kind != "locomotion":
         checks.append(check_standing(motion, st))
+    if executed:
+        checks.append(check_executed(motion))
     return ValidationReport(motion.text, motion.duration, checks, st.kind, st.why)
 
 
