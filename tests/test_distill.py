@@ -28,7 +28,7 @@ def _distance(student: MotionDiffusion, teacher: MotionDiffusion, bank: ClipBank
             teacher.sample(pooled, tokens, pad, frames, count=count, constrain=within_limits(25.0), start=noise)
         )
         with torch.no_grad():
-            condition = student._condition(frames, n, pooled, tokens, pad, 1.0, count)
+            condition = student.sampling_condition(frames, n, pooled, tokens, pad, 1.0, count)
             total += float(student_loss(student, target, noise, frames, condition, steps))
     return total / 4
 

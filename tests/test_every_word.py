@@ -188,3 +188,21 @@ def test_a_second_action_that_lasts_a_whole_segment_is_generated():
 def test_a_motion_is_labelled_with_the_words_as_written():
     (m,) = textmotion.generate("wave with both hands", seed=0, candidates=1)
     assert m.text == "wave with both hands"  # the model read "wave with your right hand"
+
+
+def test_a_plan_is_read_once_and_generated_from_without_reading_the_words_again(monkeypatch):
+    from textmotion.understanding import Interpreter
+
+    model = textmotion.default_model()
+    plan = model.plan("wave goodbye, then nod twice")
+    assert [r.kind for r in plan.readings] == ["wave", "nod"]
+    reads = []
+    original = Interpreter.read
+    monkeypatch.setattr(Interpreter, "read", lambda self, texts: reads.append(texts) or original(self, texts))
+    from_plan = model.generate(plan, seed=3, physics=False)[0]
+    assert reads == []  # nothing read again
+    from_text = model.generate("wave goodbye, then nod twice", seed=3, physics=False)[0]
+    assert reads  # the text is read
+    np.testing.assert_array_equal(from_plan.positions, from_text.positions)
+    with pytest.raises(textmotion.UnknownActionError, match="cannot do"):
+        model.generate(model.plan("do a backflip"))

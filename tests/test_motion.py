@@ -177,3 +177,20 @@ def test_projection_is_a_no_op_on_a_valid_motion(seed, frames, speed):
     out, report = project(m)
     assert report.summary().startswith("projection: no change")
     np.testing.assert_array_equal(out.positions, m.positions)
+
+
+def test_the_low_pass_keeps_an_action_and_its_ends_and_removes_frame_jitter():
+    from textmotion.motion import low_pass
+
+    t = np.arange(100) / 25.0
+    action = 0.4 * np.sin(2 * np.pi * 3.0 * t) + 0.3 * t  # a 3-Hz move on a drift
+    jitter = 0.02 * np.cos(np.pi * 25.0 * t)  # frame-to-frame alternation, at 12.5 Hz
+    x = np.stack([action + jitter, np.full_like(t, 0.7)], axis=1)[None].repeat(2, 0)  # [2, 100, 2]
+    y = low_pass(x, 25.0, 6.0)
+    assert y.shape == x.shape
+    np.testing.assert_allclose(y[:, [0, -1]], x[:, [0, -1]], atol=1e-12)  # the ends stay
+    np.testing.assert_allclose(y[..., 1], 0.7)  # a still joint stays still
+    inner = slice(10, 90)
+    assert np.abs(y[0, inner, 0] - action[inner]).max() < 0.01  # the move kept, the jitter gone
+    assert np.array_equal(low_pass(x, 25.0, 0.0), x)
+    assert low_pass(x[:, :3], 25.0, 6.0).shape == (2, 3, 2)  # a clip shorter than the filter

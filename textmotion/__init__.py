@@ -24,12 +24,13 @@ __all__ = [
     "generate",
     "interpret",
     "load_model",
+    "plan",
     "project",
 ]
 
 
 def __getattr__(name: str):
-    if name in ("generate", "interpret", "load_model", "default_model"):
+    if name in ("generate", "interpret", "plan", "load_model", "default_model"):
         from . import api
 
         return getattr(api, name)

@@ -10,7 +10,7 @@ from collections.abc import Callable
 from dataclasses import asdict
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,12 +20,16 @@ from .defaults import (
     DEFAULT_GUIDANCE,
     DEFAULT_SAMPLER,
     DEFAULT_STEPS,
+    LOW_PASS_HZ,
     TRACK_GUIDANCE,
 )
 from .errors import TextMotionError
 from .failure import Failure, rank, texts
-from .motion import Motion, project
+from .motion import RESAMPLE_SPEED, Motion, limit_steps, low_pass, project
 from .timing import FPS, MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
+
+if TYPE_CHECKING:
+    from .understanding import Plan
 
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 # A clip this many times the predicted length of a counted action is longer than the action
@@ -141,6 +145,13 @@ class TextMotionModel:
         tempo, size, or the refusal and why)."""
         return self.interpreter.read(self.segments(text))
 
+    def plan(self, text: str) -> Plan:
+        """The prompt read once (``understanding.Plan``): what ``explain`` prints, and what
+        ``generate`` takes instead of the text so that it does not read the words again."""
+        from .understanding import Plan
+
+        return Plan(text, self.interpret(text))
+
     def _text_batch(self, texts: list[str]):
         import torch
 
@@ -253,7 +264,11 @@ class TextMotionModel:
             .cpu()
             .numpy()
         )
-        return realise(reading, raw)
+        smoothed = low_pass(raw, fps, LOW_PASS_HZ)
+        if known is not None and known_mask is not None:  # a sequence's seam, a held joint: kept exactly
+            smoothed = np.where(known_mask, known, smoothed)
+        # the filter's side lobes may overshoot a limit the sampler kept by a few percent: kept again
+        return realise(reading, limit_steps(smoothed, fps, RESAMPLE_SPEED)[0].astype(np.float32))
 
     def _counts(self, texts: list[str], read: list[int | None] | None = None):
         """The texts' count levels for a model conditioned on counts (None for one that is not):
@@ -378,7 +393,7 @@ class TextMotionModel:
 
     def generate(
         self,
-        text: str,
+        text: str | Plan,
         duration: float | None = None,
         num_samples: int = 1,
         seed: int | None = None,
@@ -393,7 +408,7 @@ class TextMotionModel:
         physics: bool = True,
         execute: bool = False,
     ) -> list[Motion]:
-        """``num_samples`` motions for ``text``, projected onto the limits and (``balance``) kept
+        """``num_samples`` motions for ``text`` (or its ``plan``), projected onto the limits and (``balance``) kept
         balanced over the feet (``balance.balance``, where that changes no check of the words).
 
         One action: ``duration`` seconds (None: as long as such motions last in the data,
@@ -411,15 +426,17 @@ class TextMotionModel:
         ``INFEASIBLE``);
         ``metadata["checks"]`` lists what the kept one fails, if any. ``execute``: each motion is
         also executed by the tracking policy in physics, its report in ``metadata["execution"]``."""
-        segments = self.segments(text)
-        readings = self.interpreter.read(segments) if allow_unknown else self.interpreter.check(segments)
+        from .understanding import Plan
+
+        plan = text if isinstance(text, Plan) else self.plan(text)
+        text, readings = plan.text, (plan if allow_unknown else plan.check()).readings
         if num_samples < 1:
             raise GenerationError(f"num_samples must be at least 1, got {num_samples}")
         if not MIN_FPS <= fps <= MAX_FPS:
             raise GenerationError(f"fps must be in {MIN_FPS:g}..{MAX_FPS:g}, got {fps:g}")
         _check_candidates(candidates)
         understanding = [r.to_dict() for r in readings]
-        if len(segments) > 1 or durations is not None:
+        if len(readings) > 1 or durations is not None:
             from .compose import sequence
 
             lengths = self._segment_durations(readings, duration, durations)
@@ -715,7 +732,7 @@ def default_model() -> TextMotionModel:
 
 
 def generate(
-    text: str, duration: float | None = None, num_samples: int = 1, seed: int | None = None, **kwargs
+    text: str | Plan, duration: float | None = None, num_samples: int = 1, seed: int | None = None, **kwargs
 ) -> list[Motion]:
     """Motions for ``text`` from the shipped default model (see ``TextMotionModel.generate``)."""
     return default_model().generate(text, duration, num_samples, seed, **kwargs)
@@ -724,3 +741,8 @@ def generate(
 def interpret(text: str):
     """What the shipped model understands of ``text``, per segment (``TextMotionModel.interpret``)."""
     return default_model().interpret(text)
+
+
+def plan(text: str) -> Plan:
+    """The shipped model's reading of ``text``, for ``generate`` to draw from (``TextMotionModel.plan``)."""
+    return default_model().plan(text)

@@ -755,10 +755,10 @@ def cmd_sample(args: argparse.Namespace) -> int:
         _require_walk("sample --execute")
     # one command, one prompt: tracing the UNet would cost more than its few passes save
     model = TextMotionModel(args.model, args.text_encoder, jit=False)
-    readings = model.interpret(args.text)
-    _print_understanding(readings)
+    plan = model.plan(args.text)  # read once: printed, then drawn from
+    _print_understanding(plan.readings)
     motions = model.generate(
-        args.text,
+        plan,
         duration=args.duration,
         durations=args.durations,
         num_samples=args.num_samples,

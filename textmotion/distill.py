@@ -188,7 +188,7 @@ def distill(
                     pooled, tokens, pad, frames, steps=cfg.teacher_steps, count=count, constrain=constrain, start=noise
                 )
             )
-            condition = student._condition(frames, n, pooled, tokens, pad, 1.0, count)
+            condition = student.sampling_condition(frames, n, pooled, tokens, pad, 1.0, count)
             loss = student_loss(student, target, noise, frames, condition, cfg.student_steps)
             opt.zero_grad(set_to_none=True)
             loss.backward()

@@ -46,6 +46,7 @@ def evaluate(
     candidates = DEFAULT_CANDIDATES if candidates is None else candidates
     out = Path(out)
     model = TextMotionModel(model_path)
+    sampler = sampler or model.sampling["sampler"]  # recorded as it ran
     heldout = load_dataset(data, split="heldout")
     by_kind: dict[str, list] = defaultdict(list)
     for clip in heldout:

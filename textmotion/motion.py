@@ -367,6 +367,26 @@ def limit_steps(q: np.ndarray, fps: float, velocity_scale: float = 1.0) -> tuple
     return out, pos_clip, vel_clip
 
 
+def low_pass(positions: np.ndarray, fps: float, cutoff_hz: float, half_span_s: float = 0.32) -> np.ndarray:
+    """``positions`` [..., T, J] through a zero-phase low-pass filter along time: a Hamming-windowed
+    sinc of ``half_span_s`` either side (17 taps at 25 fps; there, at 6 Hz, its gain is within
+    0.5% of 1 up to 3 Hz, 0.97 at 4 Hz and under 3% from 8 Hz). Each end is extended by its point
+    reflection, so the first and last frames, and the slope into them, stay as they were. The
+    filter's sum is one, so a still joint stays still; ``cutoff_hz`` 0 changes nothing.
+    (numpy rather than scipy.signal, whose import alone costs a cold ``sample`` a second.)"""
+    half = min(round(half_span_s * fps), positions.shape[-2] - 1)
+    if cutoff_hz <= 0 or half < 1:
+        return positions
+    n = np.arange(-half, half + 1)
+    taps = 2 * cutoff_hz / fps * np.sinc(2 * cutoff_hz / fps * n) * np.hamming(2 * half + 1)
+    taps /= taps.sum()
+    x = positions.astype(np.float64)
+    head = 2 * x[..., :1, :] - x[..., half:0:-1, :]
+    tail = 2 * x[..., -1:, :] - x[..., -2 : -half - 2 : -1, :]
+    padded = np.concatenate([head, x, tail], axis=-2)
+    return (np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1, axis=-2) @ taps).astype(positions.dtype)
+
+
 def project(motion: Motion, velocity_scale: float = 1.0) -> tuple[Motion, ProjectionReport]:
     """Clamp positions to the joint limits and per-frame steps to the velocity limits.
 

@@ -314,7 +314,9 @@ class MotionDiffusion(nn.Module):
             loss = loss + self.config.velocity_weight * (dv * mv).sum() / (mv.sum() * x0.shape[-1])
         return loss
 
-    def _condition(self, frames: int, padded: int, pooled, tokens, pad, guidance: float, count=None) -> Condition:
+    def sampling_condition(
+        self, frames: int, padded: int, pooled, tokens, pad, guidance: float, count=None
+    ) -> Condition:
         """The condition of every row of a sampler step's pass (``_x0``) on clips of ``frames``
         frames padded to ``padded``, computed once per sample: each row's text (the tracks'
         texts one after another, with ``part_masks``), then, for classifier-free ``guidance``,
@@ -333,7 +335,7 @@ class MotionDiffusion(nn.Module):
 
     def _x0(self, x, t: int, condition: Condition, guidance: float, part_masks=None, chains: int = 1):
         """The denoised prediction at one sampler step (at diffusion time ``t``), on the rows of
-        ``condition`` (``_condition``). With ``part_masks`` [K, J] the condition holds K tracks'
+        ``condition`` (``sampling_condition``). With ``part_masks`` [K, J] the condition holds K tracks'
         texts and each track predicts its own joints, composed at every step (STMC's
         composition of body parts). With ``chains`` 2, ``x`` [2B, T, J] holds two chains: the
         composed motion, then the lead's own (the first track, which drives the most joints).
@@ -427,7 +429,7 @@ class MotionDiffusion(nn.Module):
             kmask = F.pad(known_mask.float(), (0, 0, 0, n - frames)).bool() if n > frames else known_mask
         s = SAMPLERS[sampler](self.schedule)
         s.set_timesteps(steps)
-        condition = self._condition(frames, n, pooled, tokens, pad, guidance, count)
+        condition = self.sampling_condition(frames, n, pooled, tokens, pad, guidance, count)
         for i, t in enumerate(s.timesteps):
             x0 = self._x0(x, int(t), condition, guidance, part_masks, chains)
             if known is not None:

@@ -393,8 +393,20 @@ class Interpreter:
 
     def check(self, texts: list[str]) -> list[Reading]:
         """``read``, raising ``UnknownActionError`` for the first refused text."""
-        readings = self.read(texts)
-        for r in readings:
+        return Plan(" ".join(texts), self.read(texts)).check().readings
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A prompt read once (``TextMotionModel.plan``): one reading per segment, what ``explain``
+    prints and what ``generate`` draws from, so the words are not read again on the way."""
+
+    text: str
+    readings: list[Reading]
+
+    def check(self) -> Plan:
+        """The plan, or ``UnknownActionError`` for its first refused segment."""
+        for r in self.readings:
             if r.refused:
                 nearest = f"; nearest actions it knows: {', '.join(r.nearest)}" if r.nearest else ""
                 raise UnknownActionError(
@@ -402,7 +414,7 @@ class Interpreter:
                     r.nearest,
                     r.reason,
                 )
-        return readings
+        return self
 
 
 def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Reading:
