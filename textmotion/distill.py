@@ -32,7 +32,7 @@ from .defaults import DEFAULT_STEPS
 from .diffusion.model import MotionDiffusion, within_limits
 from .diffusion.schedule import DDIMSampler
 from .robot import NUM_JOINTS
-from .text import TextEncoder
+from .text import TextEncoder, file_sha256
 from .training import ClipBank, ConfigError, check_run_folder
 
 STUDENT_SAMPLER = "ddim"  # first order: a step uses the prediction alone, with no history to match
@@ -126,6 +126,32 @@ def student_loss(
     return loss / steps
 
 
+def _weights_sha256(path: str | Path) -> str:
+    """The sha256 of a checkpoint's weights file (a run folder's or the file itself)."""
+    path = Path(path)
+    return file_sha256(path / "model.safetensors" if path.is_dir() else path)
+
+
+def distill_step(teacher: MotionDiffusion, student: MotionDiffusion, opt, batch: tuple, cfg: DistillConfig) -> float:
+    """One optimisation step on a ``ClipBank`` batch: the teacher draws each caption's motion
+    from fresh noise, and the student learns to reach it from the same noise (``student_loss``)."""
+    _, mask, pooled, tokens, pad, count = batch
+    frames = int(mask.sum(1).min())  # the batch's shortest clip: a draw has one length
+    n = teacher.padded_frames(frames)
+    noise = torch.randn(len(pooled), n, NUM_JOINTS)
+    constrain = within_limits(teacher.config.fps)
+    target = teacher.sample(
+        pooled, tokens, pad, frames, steps=cfg.teacher_steps, count=count, constrain=constrain, start=noise
+    )
+    condition = student.sampling_condition(frames, n, pooled, tokens, pad, 1.0, count)
+    loss = student_loss(student, teacher.normalize(target), noise, frames, condition, cfg.student_steps)
+    opt.zero_grad(set_to_none=True)
+    loss.backward()
+    torch.nn.utils.clip_grad_norm_(student.unet.parameters(), 1.0)
+    opt.step()
+    return loss.item()
+
+
 def distill(
     teacher_path: str | Path,
     data: str | Path,
@@ -173,33 +199,17 @@ def distill(
         key: value
         for key, value in teacher_config.items()
         if key not in asdict(teacher.config)  # the teacher's heads, data and training record
-    } | {"sampling": sampling, "distilled": {"teacher": str(teacher_path), "config": asdict(cfg)}}
-    constrain = within_limits(teacher.config.fps)
+    } | {"sampling": sampling, "distilled": {"teacher_sha256": _weights_sha256(teacher_path), "config": asdict(cfg)}}
     bar = tqdm(total=cfg.steps, initial=step, desc="distill", unit="step", disable=not progress, dynamic_ncols=True)
     started, smoothed = time.time(), float("nan")
     try:
         while step < cfg.steps:
-            _, mask, pooled, tokens, pad, count = bank.batch(rng, cfg.batch_size)
-            frames = int(mask.sum(1).min())
-            n = teacher.padded_frames(frames)
-            noise = torch.randn(len(pooled), n, NUM_JOINTS)
-            target = teacher.normalize(
-                teacher.sample(
-                    pooled, tokens, pad, frames, steps=cfg.teacher_steps, count=count, constrain=constrain, start=noise
-                )
-            )
-            condition = student.sampling_condition(frames, n, pooled, tokens, pad, 1.0, count)
-            loss = student_loss(student, target, noise, frames, condition, cfg.student_steps)
-            opt.zero_grad(set_to_none=True)
-            loss.backward()
-            torch.nn.utils.clip_grad_norm_(student.unet.parameters(), 1.0)
-            opt.step()
+            loss = distill_step(teacher, student, opt, bank.batch(rng, cfg.batch_size), cfg)
             with torch.no_grad():
                 for e, p in zip(ema.unet.parameters(), student.unet.parameters(), strict=True):
                     e.lerp_(p, 1 - min(cfg.ema_decay, (1 + step) / (10 + step)))
             step += 1
-            value = loss.item()
-            smoothed = value if math.isnan(smoothed) else 0.98 * smoothed + 0.02 * value
+            smoothed = loss if math.isnan(smoothed) else 0.98 * smoothed + 0.02 * loss
             bar.set_postfix(loss=f"{smoothed:.4f}")
             bar.update(1)
             if step % 50 == 0:
