@@ -7,7 +7,7 @@ import pytest
 import torch
 from conftest import TINY
 
-from textmotion.api import GenerationError, load_model
+from textmotion.api import SHIPPED, GenerationError, load_model
 from textmotion.cli import main
 from textmotion.diffusion.model import ModelConfig, MotionDiffusion, _blur, caption_counts
 from textmotion.diffusion.schedule import SAMPLERS, Schedule
@@ -378,13 +378,15 @@ def test_fine_tune_from_a_checkpoint_on_imported_mocap(tiny_run, tmp_path):
     assert load_model(tuned).generate("walk like a person", duration=2.0, seed=0)[0].positions.shape == (100, 14)
 
 
-def test_the_shipped_model_is_pinned_by_its_hash(monkeypatch):
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_every_shipped_model_is_pinned_by_its_hash(monkeypatch, name):
     from textmotion import api
 
-    api._check_default_model(api.default_model_path())  # the file as shipped
-    monkeypatch.setattr(api, "DEFAULT_MODEL_SHA256", "0" * 64)
+    api.TextMotionModel(name, jit=False)  # the file as shipped
+    folder, _ = api.SHIPPED[name]
+    monkeypatch.setitem(api.SHIPPED, name, (folder, "0" * 64))
     with pytest.raises(GenerationError, match="pinned sha256"):
-        api.TextMotionModel()
+        api.TextMotionModel(None if name == "default" else name)
 
 
 def test_the_shipped_understanding_classifier_is_pinned_by_its_hash(monkeypatch):

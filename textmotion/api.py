@@ -67,18 +67,32 @@ def _check_candidates(candidates: int) -> None:
         raise GenerationError(f"candidates must be in 1..64, got {candidates}")
 
 
-# sha256 of the shipped model's weights (train/default.toml's run): a changed or damaged file is refused
-DEFAULT_MODEL_SHA256 = "9a38ea9a215c01b1a5ce5581ed6026c774480a875c75267ac4ceae1031aa7ffa"
+# The models shipped in textmotion/assets, by the name ``--model`` and ``load_model`` take: their
+# folder and the sha256 of their weights (a changed or damaged file is refused)
+SHIPPED = {
+    "default": (
+        "default_model",
+        "9a38ea9a215c01b1a5ce5581ed6026c774480a875c75267ac4ceae1031aa7ffa",
+    ),  # train/default.toml
+}
+
+
+def shipped_model_path(name: str = "default") -> Path:
+    """The weights of the shipped model ``name`` (a key of ``SHIPPED``)."""
+    return Path(str(resources.files("textmotion") / "assets" / SHIPPED[name][0] / "model.safetensors"))
 
 
 def default_model_path() -> Path:
-    return Path(str(resources.files("textmotion") / "assets" / "default_model" / "model.safetensors"))
+    return shipped_model_path("default")
 
 
-def _check_default_model(path: Path) -> None:
-    from .text import check_pinned
-
-    check_pinned(path, DEFAULT_MODEL_SHA256, "the shipped model's weights file", GenerationError)
+def resolve_model(path: str | Path | None) -> tuple[Path, str | None]:
+    """A checkpoint's weights path and, for a shipped model, its name: ``path`` None is the
+    default, a name of ``SHIPPED`` that is not a path on disk is that model."""
+    if path is None or (str(path) in SHIPPED and not Path(path).exists()):
+        name = "default" if path is None else str(path)
+        return shipped_model_path(name), name
+    return Path(path), None
 
 
 class TextMotionModel:
@@ -97,9 +111,11 @@ class TextMotionModel:
         from .diffusion.model import MotionDiffusion
         from .text import TextEncoder, check_compatible
 
-        self.path = Path(path) if path else default_model_path()
-        if path is None:
-            _check_default_model(self.path)
+        self.path, shipped = resolve_model(path)
+        if shipped is not None:
+            from .text import check_pinned
+
+            check_pinned(self.path, SHIPPED[shipped][1], f"the shipped {shipped} model's weights file", GenerationError)
         self.model, self.config = MotionDiffusion.load(self.path, device=device)
         if jit:
             self.model.trace()
@@ -718,8 +734,8 @@ _DEFAULT: TextMotionModel | None = None
 def load_model(
     path: str | Path | None = None, text_encoder: str | Path | None = None, device: str = "cpu", jit: bool = True
 ) -> TextMotionModel:
-    """Load a checkpoint (a run folder or its model.safetensors); the default model when ``path`` is
-    None. ``jit``: see ``TextMotionModel``."""
+    """Load a checkpoint (a run folder or its model.safetensors) or a shipped model by name
+    (``SHIPPED``); the default model when ``path`` is None. ``jit``: see ``TextMotionModel``."""
     return TextMotionModel(path, text_encoder, device, jit)
 
 

@@ -494,7 +494,7 @@ def _serve_parser(sub) -> None:
     p = sub.add_parser("serve", help="a local HTTP server: POST /generate, POST /explain, GET /health")
     p.add_argument("--host", default="127.0.0.1", help="address to bind (default: this machine only)")
     p.add_argument("--port", type=_port, default=8000)
-    p.add_argument("--model", help="run folder or checkpoint (default: the shipped model)")
+    _add_model(p)
     p.add_argument("--max-body", type=_count, help="largest request body, bytes (default 65536)")
     p.add_argument("--queue-timeout", type=_positive, help="seconds a request may wait, then 503 (default 30)")
     p.set_defaults(func=cmd_serve)
@@ -917,9 +917,7 @@ def _explain_parser(sub) -> None:
     )
     p.add_argument("text")
     p.add_argument("--json", action="store_true", help="print the understanding as JSON")
-    p.add_argument(
-        "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
-    )
+    _add_model(p)
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     p.set_defaults(func=cmd_explain)
 
@@ -1081,7 +1079,7 @@ def _train_parser(sub) -> None:
 
 
 def cmd_distill(args: argparse.Namespace) -> int:
-    from .api import default_model_path
+    from .api import resolve_model
     from .distill import DistillConfig, distill
 
     config = DistillConfig(student_steps=args.student_steps)
@@ -1089,8 +1087,9 @@ def cmd_distill(args: argparse.Namespace) -> int:
         config.steps = args.steps
     if args.seed is not None:
         config.seed = args.seed
-    teacher = default_model_path() if args.model is None else args.model
-    out = distill(teacher, args.data, args.out, config, resume=args.resume, overwrite=args.overwrite)
+    out = distill(
+        resolve_model(args.model)[0], args.data, args.out, config, resume=args.resume, overwrite=args.overwrite
+    )
     print(f"student written to {out / 'model.safetensors'}: sample with --model {out}")
     return 0
 
@@ -1100,7 +1099,7 @@ def _distill_parser(sub) -> None:
     p = sub.add_parser("distill", help="distil a model into a few-step student (1 or 2 sampler steps)")
     p.add_argument("--data", type=Path, required=True, help="dataset folder whose training captions the teacher draws")
     p.add_argument("--out", type=_folder_out, required=True, help="run folder, e.g. runs/fast")
-    p.add_argument("--model", type=Path, help="the teacher checkpoint (default: the shipped model)")
+    _add_model(p, "the teacher: ")
     p.add_argument("--student-steps", type=_count, default=2, help="the student's sampler steps (default 2)")
     run = p.add_mutually_exclusive_group()
     run.add_argument("--resume", action="store_true", help="continue from the run folder's last checkpoint")
@@ -1173,6 +1172,13 @@ def _add_shard_size(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_model(p: argparse.ArgumentParser, what: str = "") -> None:
+    p.add_argument(
+        "--model",
+        help=f"{what}a checkpoint (run folder or model.safetensors) or a shipped model's name (default: 'default')",
+    )
+
+
 def _add_sampling(p: argparse.ArgumentParser) -> None:
     """The options of every command that samples the diffusion model."""
     from .defaults import (
@@ -1184,9 +1190,7 @@ def _add_sampling(p: argparse.ArgumentParser) -> None:
         TRACK_GUIDANCE,
     )
 
-    p.add_argument(
-        "--model", type=Path, help="a checkpoint (run folder or model.safetensors); default: the shipped model"
-    )
+    _add_model(p)
     p.add_argument(
         "--steps",
         type=_count,
