@@ -1,9 +1,9 @@
 """What a user waits for, on this machine (a benchmark, not a test).
 
-    python eval/benchmark.py [--student runs/fast] [--repeats 7] [--out eval/results/benchmark.md]
+    python eval/benchmark.py [--student fast] [--repeats 7] [--out eval/results/benchmark.md]
 
-Three figures for "wave goodbye" at 4 s, each for the shipped model at its default sampler, for a
-distilled student at its own (``--student``), and for the shipped model at 1000 sampler steps,
+Three figures for "wave goodbye" at 4 s, each for the default model at its sampler, for a distilled
+student at its own (``--student``: the shipped ``fast`` or a run), and for the default at 1000 steps,
 measured in the same run so that each comes with this machine's own ratio against 1000 steps:
 
 - one draw: the sampler alone (``MotionDiffusion.sample``, batch 1, the prompt encoded), traced
@@ -76,7 +76,7 @@ def post(url: str, body: dict) -> dict:
         return json.loads(r.read())
 
 
-def server_figures(model: Path | None, repeats: int, steps: int | None = None) -> tuple[float, float, int]:
+def server_figures(model: str | None, repeats: int, steps: int | None = None) -> tuple[float, float, int]:
     """Round trip, 4 concurrent clients' wall time and how many of them were answered."""
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -117,14 +117,16 @@ def cold_sample() -> float:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--student", type=Path, help="a distilled checkpoint to time beside the shipped model")
+    p.add_argument(
+        "--student", default="fast", help="a distilled model to time beside the default (default: the shipped 'fast')"
+    )
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--out", type=Path, default=Path("eval/results/benchmark.md"))
     args = p.parse_args()
 
     teacher = TextMotionModel()
-    models = {"shipped": teacher} | ({"student": TextMotionModel(args.student)} if args.student else {})
-    paths = {"shipped": None, "student": args.student}
+    models = {"default": teacher, "student": TextMotionModel(args.student)}
+    paths = {"default": None, "student": args.student}
     names = {k: f"{m.sampling['sampler']}, {m.sampling['steps']} steps" for k, m in models.items()}
     draws = {k: one_draw(m) for k, m in models.items()}
     figures: dict[str, dict[str, float]] = {k: {} for k in [*models, "thousand"]}
@@ -141,7 +143,9 @@ def main() -> None:
     ends: dict[str, list[float]] = {k: [] for k in models}
     for r in range(args.repeats):  # alternating, the same seeds
         for k, m in models.items():
-            ends[k].append(median_time(lambda i, m=m, r=r: run(m, r), 1))
+            started = time.perf_counter()
+            run(m, r)
+            ends[k].append(time.perf_counter() - started)
     for k in models:
         figures[k]["generate_s"] = statistics.median(ends[k])
     figures["thousand"]["generate_s"] = median_time(lambda i: run(teacher, i, steps=THOUSAND), 2)
@@ -152,7 +156,7 @@ def main() -> None:
     cold = cold_sample()
 
     device = "GPU" if torch.cuda.is_available() else f"CPU ({torch.get_num_threads()} threads)"
-    head = [f"{k} ({names[k]})" for k in models] + [f"shipped at {THOUSAND} steps"]
+    head = [f"{k} ({names[k]})" for k in models] + [f"default at {THOUSAND} steps"]
     ratio = lambda k, f: figures["thousand"][f] / figures[k][f]  # noqa: E731
     rows = [
         ("one draw of the sampler, batch 1", "one_draw_s"),

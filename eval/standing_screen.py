@@ -21,10 +21,10 @@ from pathlib import Path
 from textmotion import atomic
 from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
+from textmotion.evaluation import generate_like
 from textmotion.kinds import INFEASIBLE
 from textmotion.sim.validate import SCREEN_MARGIN_M, replay_failures, support_margin
 from textmotion.stance import stance
-from textmotion.timing import clip_duration
 
 
 def main() -> None:
@@ -53,10 +53,9 @@ def main() -> None:
             by_kind[kind].append(clip)
     rows = []
     for i, (real, texts, _) in enumerate(c for k in sorted(by_kind) for c in by_kind[k]):
-        seconds = clip_duration(real.duration)
-        motion = model.generate(
-            texts[0], duration=seconds, seed=args.seed + i, candidates=1, physics=False, allow_unknown=True
-        )[0]
+        motion, _ = generate_like(
+            model, texts[0], real, seed=args.seed + i, candidates=1, physics=False, allow_unknown=True
+        )
         started = time.perf_counter()
         st = stance(motion)
         margin = support_margin(motion, st)

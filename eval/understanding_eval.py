@@ -94,7 +94,7 @@ def read_right(expected: str, readings: list[Reading]) -> bool:
             if r.tracks or not _track_right(tracks[0], r.kind, r.side, r):
                 return False
         elif len(r.tracks) != len(tracks) or not all(
-            any(_track_right(e, t["kind"], t["side"], r) for t in r.tracks) for e in tracks
+            any(_track_right(e, t.kind, t.side, r) for t in r.tracks) for e in tracks
         ):
             return False
     return True

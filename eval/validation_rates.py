@@ -19,12 +19,12 @@ import numpy as np
 from textmotion import atomic
 from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
+from textmotion.evaluation import generate_like
 from textmotion.grounding import foot_skating
 from textmotion.kinds import INFEASIBLE
 from textmotion.motion import project
 from textmotion.sim.validate import validate
 from textmotion.synth import KINDS, sample_clip
-from textmotion.timing import clip_duration
 
 
 def main() -> None:
@@ -56,9 +56,8 @@ def main() -> None:
         ]
         per_check, passed, unbalanced, stances, edge, skating = defaultdict(list), [], [], Counter(), [], []
         for i, (real, texts, _tags) in enumerate(cases[kind]):
-            duration = clip_duration(real.duration)
-            m = model.generate(texts[0], duration=duration, seed=i, allow_unknown=True)[0]
-            raw = model.generate(texts[0], duration=duration, seed=i, allow_unknown=True, balance=False)[0]
+            m, _ = generate_like(model, texts[0], real, seed=i, allow_unknown=True)
+            raw, _ = generate_like(model, texts[0], real, seed=i, allow_unknown=True, balance=False)
             r = validate(m)
             # the same draws without the balance projection: where it changed nothing, the same verdict
             unbalanced.append(r.passed if np.array_equal(raw.positions, m.positions) else validate(raw).passed)

@@ -133,6 +133,12 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
     assert sorted(t.kind for t in tracks.tracks) == ["clap", "jump"]
     assert [r.kind for r in textmotion.interpret("wave while standing still")] == ["wave"]
     assert len(textmotion.interpret("fold your arms and wait")) == 1  # a way of standing is no action
+    for text, kinds in (("stand up and wave", {"stand_up", "wave"}), ("turn left and wave", {"turn", "wave"})):
+        # "up" and "left" end the first clause: only a pair of such words ("up and down") is one
+        (reading,) = textmotion.interpret(text)
+        assert {t.kind for t in reading.tracks} == kinds, text
+    for text in ("nod up and down", "move your chin down and up", "wave nice and slow", "breathe in and out"):
+        assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 
 
 @pytest.mark.parametrize(

@@ -26,6 +26,18 @@ def _jerk(m: Motion) -> float:
     return float(np.abs(np.diff(m.positions, n=3, axis=0)).mean() * m.fps**3)
 
 
+def generate_like(model, text: str, real: Motion, **options) -> tuple[Motion, str | None]:
+    """The model's motion for a held-out caption at its clip's length (``clip_duration``), or at
+    the predicted lengths where the caption reads as segments too short to share that length,
+    with a note saying so."""
+    from .api import GenerationError
+
+    try:
+        return model.generate(text, duration=clip_duration(real.duration), **options)[0], None
+    except GenerationError as e:
+        return model.generate(text, duration=None, **options)[0], f"{e}; generated at the predicted lengths"
+
+
 def evaluate(
     model_path: str | Path | None,
     data: str | Path,
@@ -41,7 +53,7 @@ def evaluate(
 ) -> dict:
     from tqdm import tqdm
 
-    from .api import DEFAULT_CANDIDATES, GenerationError, TextMotionModel
+    from .api import DEFAULT_CANDIDATES, TextMotionModel
 
     candidates = DEFAULT_CANDIDATES if candidates is None else candidates
     out = Path(out)
@@ -67,12 +79,7 @@ def evaluate(
             "allow_unknown": True,
             "candidates": candidates,
         }
-        note = None
-        try:
-            gen = model.generate(texts[0], duration=clip_duration(real.duration), **sampling)[0]
-        except GenerationError as e:  # read as several segments too short for the clip's length
-            note = f"{e}; generated at the predicted lengths"
-            gen = model.generate(texts[0], duration=None, **sampling)[0]
+        gen, note = generate_like(model, texts[0], real, **sampling)
         kind, side = tags["kind"], tags.get("side")
         count = tags["count"] if tags.get("count_named") else None
         failed = semantics.check(gen, kind, side, count)

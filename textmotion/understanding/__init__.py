@@ -34,13 +34,27 @@ BOTH = "both"  # "both" for a kind done with one limb while the other holds the 
 TOO_MANY = "count"  # more repetitions than fit one segment
 HELD = "held"  # a hold of the joints the action needs ("jump without moving your legs")
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
-# "and" between two clauses, not in "up and down", "back and forth", "nice and slow"
-_AND = re.compile(
-    r"(?<!\bup)(?<!\bback)(?<!\bin)(?<!\bover)(?<!\bagain)(?<!\bnice)(?<!\bleft)(?<!\bright)(?<!\bon)"
-    r"(?<!\bforward)(?<!\bforwards)"
-    r"\s+\band\b\s+(?!then\b)",
-    re.I,
+# "and" between two clauses, not after a word that carries the motion on ("lean forward and pull the
+# oars back", "back and forth", "nice and slow") nor between the two words of a pair ("up and down",
+# "down and up", "left and right"): "stand up and wave" and "turn left and wave" are two actions
+_AND = re.compile(r"\s+\band\b\s+(?!then\b)", re.I)
+_CARRIES_ON = frozenset(("back", "in", "over", "again", "nice", "on", "forward", "forwards"))
+_PAIRED = _CARRIES_ON | frozenset(
+    ("up", "down", "left", "right", "out", "off", "forth", "front", "side", "backward", "backwards", "slow", "easy")
 )
+
+
+def _and_halves(segment: str) -> list[str]:
+    """``segment`` cut at each "and" that joins two clauses (``_AND``, ``_CARRIES_ON``, ``_PAIRED``)."""
+    halves, start = [], 0
+    for m in _AND.finditer(segment):
+        before, after = re.findall(r"\w+", segment[: m.start()])[-1:], re.findall(r"\w+", segment[m.end() :])[:1]
+        word = before[0].lower() if before else ""
+        if word in _CARRIES_ON or (word in _PAIRED and after and after[0].lower() in _PAIRED):
+            continue
+        halves.append(segment[start : m.start()])
+        start = m.end()
+    return [*halves, segment[start:]]
 
 
 @dataclass(frozen=True)
@@ -360,7 +374,9 @@ class Interpreter:
         from .tracks import split_tracks
 
         pairs = {
-            i: halves for i, s in enumerate(segments) if len(split_tracks(s)) == 1 and len(halves := _AND.split(s)) == 2
+            i: halves
+            for i, s in enumerate(segments)
+            if len(split_tracks(s)) == 1 and len(halves := _and_halves(s)) == 2
         }
         readings = iter(self._read([h for halves in pairs.values() for h in halves]))
         out: list[str] = []
