@@ -70,10 +70,10 @@ def _check_candidates(candidates: int) -> None:
 # The models shipped in textmotion/assets, by the name ``--model`` and ``load_model`` take: their
 # folder and the sha256 of their weights (a changed or damaged file is refused)
 SHIPPED = {
-    "default": (
-        "default_model",
-        "9a38ea9a215c01b1a5ce5581ed6026c774480a875c75267ac4ceae1031aa7ffa",
-    ),  # train/default.toml
+    # train/default.toml's run: DPM-Solver++, 8 steps
+    "default": ("default_model", "9a38ea9a215c01b1a5ce5581ed6026c774480a875c75267ac4ceae1031aa7ffa"),
+    # textmotion distill of the default (--student-steps 2 --steps 2000 on 6000 clips): DDIM, 2 steps
+    "fast": ("fast_model", "8c8a4ae42572917b5ef0d372139aacf806f17a2cfd461a307ce3ae9a3300ba99"),
 }
 
 
