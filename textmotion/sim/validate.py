@@ -69,8 +69,10 @@ PHYSICS_HZ = 240
 REPLAY_FAILED = "standing replay: "  # how a failure of the replay reads, among a draw's failures
 GRAVITY = 9.81
 # m: a motion on both feet whose centre of mass and zero-moment point stay this far inside the
-# support passes the standing check without the replay (``standing_failures``)
-SCREEN_MARGIN_M = 0.03
+# support passes the standing check without the replay (``standing_failures``). At 3 cm one of 81
+# such first draws of held-out captions failed the replay (a bicep curl at 4.3 cm whose feet rocked:
+# the centre of mass outside the contact 16% of the frames); none from 4.5 cm (eval/standing_screen.py)
+SCREEN_MARGIN_M = 0.05
 SCREEN_SMOOTHING_S = 0.05  # s: the Gaussian over the centre of mass before its acceleration is taken
 # rad: legs that move more than this (a squat, touching the toes) swing the trunk's momentum past
 # what the screen's cart-table model sees: such draws go to the replay whatever their margin
