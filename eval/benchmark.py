@@ -76,8 +76,11 @@ def post(url: str, body: dict) -> dict:
         return json.loads(r.read())
 
 
-def server_figures(model: str | None, repeats: int, steps: int | None = None) -> tuple[float, float, int]:
-    """Round trip, 4 concurrent clients' wall time and how many of them were answered."""
+def server_figures(
+    model: str | None, repeats: int, steps: int | None = None, concurrent: bool = True
+) -> tuple[float, float, int]:
+    """Round trip, and (``concurrent``) 4 concurrent clients' wall time and how many of them were
+    answered (at 1000 steps the queue would outwait the server's timeout: not measured there)."""
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -94,6 +97,8 @@ def server_figures(model: str | None, repeats: int, steps: int | None = None) ->
         body = {"text": PROMPT, "duration": SECONDS} | ({} if steps is None else {"steps": steps})
         post(f"{url}/generate", {**body, "seed": 0})  # the server's first request
         one = median_time(lambda i: post(f"{url}/generate", {**body, "seed": i}), repeats)
+        if not concurrent:
+            return one, float("nan"), 0
         started = time.perf_counter()
         with ThreadPoolExecutor(4) as pool:
             answers = list(pool.map(lambda i: post(f"{url}/generate", {**body, "seed": i}), range(4)))
@@ -152,7 +157,7 @@ def main() -> None:
     for k in models:
         one, four, served = server_figures(paths[k], args.repeats)
         figures[k] |= {"server_s": one, "server_four_s": four, "server_four_served": served}
-    figures["thousand"]["server_s"] = server_figures(None, 2, THOUSAND)[0]
+    figures["thousand"]["server_s"] = server_figures(None, 2, THOUSAND, concurrent=False)[0]
     cold = cold_sample()
 
     device = "GPU" if torch.cuda.is_available() else f"CPU ({torch.get_num_threads()} threads)"
