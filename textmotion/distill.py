@@ -26,14 +26,13 @@ import numpy as np
 import torch
 from torch.nn import functional as F
 
-from . import atomic
 from .dataset import load_dataset
 from .defaults import DEFAULT_STEPS
 from .diffusion.model import MotionDiffusion, within_limits
 from .diffusion.schedule import DDIMSampler
 from .robot import NUM_JOINTS
 from .text import TextEncoder, file_sha256
-from .training import ClipBank, ConfigError, check_run_folder
+from .training import ClipBank, ConfigError, check_run_folder, load_state, save_state
 
 STUDENT_SAMPLER = "ddim"  # first order: a step uses the prediction alone, with no history to match
 
@@ -73,39 +72,6 @@ STATE = "distill_state.safetensors"  # the resumable state in the run folder
 
 def _state_path(out: Path) -> Path:
     return out / STATE
-
-
-def _save_state(out: Path, student, ema, opt, step: int, rng: np.random.Generator, cfg: DistillConfig) -> None:
-    from safetensors.torch import save_file
-
-    tensors = {f"student.{k}": v.detach().contiguous() for k, v in student.state_dict().items()}
-    tensors.update({f"ema.{k}": v.detach().contiguous() for k, v in ema.state_dict().items()})
-    names = {id(p): n for n, p in student.named_parameters()}
-    for group in opt.param_groups:
-        for p in group["params"]:
-            for key, value in opt.state.get(p, {}).items():
-                if torch.is_tensor(value):
-                    tensors[f"opt.{names[id(p)]}.{key}"] = value.detach().contiguous().reshape(value.shape)
-    tensors["torch_rng"] = torch.get_rng_state()
-    meta = {"step": str(step), "rng": json.dumps(rng.bit_generator.state), "config": json.dumps(asdict(cfg))}
-    atomic.write_with(_state_path(out), lambda tmp: save_file(tensors, str(tmp), metadata=meta))
-
-
-def _load_state(out: Path, student, ema, opt) -> tuple[int, dict]:
-    from safetensors import safe_open
-
-    with safe_open(str(_state_path(out)), "pt") as f:
-        meta = f.metadata()
-        tensors = {k: f.get_tensor(k) for k in f.keys()}  # noqa: SIM118 (safe_open is not iterable)
-    torch.set_rng_state(tensors.pop("torch_rng"))
-    student.load_state_dict({k[8:]: v for k, v in tensors.items() if k.startswith("student.")})
-    ema.load_state_dict({k[4:]: v for k, v in tensors.items() if k.startswith("ema.")})
-    params = dict(student.named_parameters())
-    for key, value in tensors.items():
-        if key.startswith("opt."):
-            name, _, slot = key[4:].rpartition(".")
-            opt.state[params[name]][slot] = value
-    return int(meta["step"]), json.loads(meta["rng"])
 
 
 def student_loss(
@@ -192,7 +158,7 @@ def distill(
     out.mkdir(parents=True, exist_ok=True)
     step = 0
     if resume:
-        step, rng_state = _load_state(out, student, ema, opt)
+        step, rng_state = load_state(_state_path(out), student, ema, opt, "cpu")
         rng.bit_generator.state = rng_state
     sampling = {"sampler": STUDENT_SAMPLER, "steps": cfg.student_steps}
     extra = {
@@ -218,7 +184,7 @@ def distill(
                     f.write(json.dumps(record) + "\n")
             if step % cfg.checkpoint_every == 0 or step == cfg.steps:
                 ema.save(out, extra | {"step": step})
-                _save_state(out, student, ema, opt, step, rng, cfg)
+                save_state(_state_path(out), student, ema, opt, step, rng, {"config": json.dumps(asdict(cfg))})
     finally:
         bar.close()
     return out

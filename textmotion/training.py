@@ -338,9 +338,9 @@ def get_lr(cfg: TrainConfig, step: int) -> float:
     return cfg.lr * (0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * min(1.0, progress))))
 
 
-def _save_state(
-    path: Path, model, ema, opt, step: int, rng: np.random.Generator, cfg: TrainConfig, extra: dict
-) -> None:
+def save_state(path: Path, model, ema, opt, step: int, rng: np.random.Generator, meta: dict[str, str]) -> None:
+    """A resumable run's state, atomically: the weights, their average, the optimiser moments, the
+    step, the numpy and torch RNG, and the caller's ``meta`` (its recipe); ``load_state`` reads it."""
     from safetensors.torch import save_file
 
     tensors = {f"model.{k}": v.detach().cpu().contiguous() for k, v in model.state_dict().items()}
@@ -354,16 +354,13 @@ def _save_state(
     tensors["torch_rng"] = torch.get_rng_state()
     if torch.cuda.is_available() and torch.cuda.is_initialized():  # the diffusion noise on the GPU
         tensors["cuda_rng"] = torch.cuda.get_rng_state()
-    meta = {
-        "step": str(step),
-        "rng": json.dumps(rng.bit_generator.state),
-        "train_config": atomic.to_json(asdict(cfg)),
-        "extra": atomic.to_json(extra),
-    }
+    meta = {"step": str(step), "rng": json.dumps(rng.bit_generator.state)} | meta
     atomic.write_with(path, lambda tmp: save_file(tensors, str(tmp), metadata=meta))
 
 
-def _load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
+def load_state(path: Path, model, ema, opt, device) -> tuple[int, dict]:
+    """Restore what ``save_state`` wrote into ``model``, ``ema`` and ``opt`` and torch's RNG; returns
+    the step and the numpy RNG's state."""
     from safetensors import safe_open
 
     with safe_open(str(path), "pt", device=str(device)) as f:
@@ -437,7 +434,7 @@ def train(
         _repair_log(out / "log.jsonl")
     state_path = out / "train_state.safetensors"
     if resume and state_path.exists():
-        step, rng_state = _load_state(state_path, model, ema, opt, dev)
+        step, rng_state = load_state(state_path, model, ema, opt, dev)
         if world == 1:
             rng.bit_generator.state = rng_state
         else:  # any world size can resume: each rank starts a fresh stream from (seed, rank, step)
@@ -670,7 +667,8 @@ def _loop(
             if step % cfg.checkpoint_every == 0 or step == cfg.steps:
                 if rank == 0:  # one writer; the others wait for it
                     ema.save(out, extra | {"step": step})
-                    _save_state(out / "train_state.safetensors", model, ema, opt, step, rng, cfg, extra)
+                    recipe = {"train_config": atomic.to_json(asdict(cfg)), "extra": atomic.to_json(extra)}
+                    save_state(out / "train_state.safetensors", model, ema, opt, step, rng, recipe)
                 if world > 1:
                     dist.barrier()
     finally:
