@@ -212,3 +212,10 @@ def test_a_plan_is_read_once_and_generated_from_without_reading_the_words_again(
     np.testing.assert_array_equal(from_plan.positions, from_text.positions)
     with pytest.raises(textmotion.UnknownActionError, match="cannot do"):
         model.generate(model.plan("do a backflip"))
+
+
+def test_a_negation_typed_without_its_apostrophe_is_still_a_negation():
+    (reading,) = textmotion.interpret("dont jump, just wave")
+    assert reading.kind == "wave"
+    assert textmotion.interpret("dont wave")[0].refused
+    assert textmotion.interpret("wave but dont move your head")[0].holds == ["neck_pitch"]

@@ -21,6 +21,8 @@ from rapidfuzz.distance import OSA
 
 # shorthand people type to a robot, spelt out before anything else reads the words
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
+# negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
+SHORTHAND |= {"dont": "don't", "doesnt": "doesn't", "didnt": "didn't", "wont": "won't", "cant": "can't"}
 NUMBER_WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
 # the words people use for the one doing it in a caption ("a person", "the man", "someone", "she")
 SUBJECT = re.compile(
