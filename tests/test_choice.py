@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from textmotion import choice, semantics
+from textmotion import choice, judge, semantics
 from textmotion.failure import Failure, texts
+from textmotion.robot import JOINT_NAMES
 from textmotion.sim.validate import standing_failures
 from textmotion.synth import sample_clip
 from textmotion.understanding import Reading, Track
@@ -43,6 +44,15 @@ def test_a_track_is_judged_on_the_joints_it_drives():
         tracks=[Track("walk", "walk", None, arms_elsewhere)],
     )
     assert all(f.text.startswith("walk: ") for f in choice.verdict(still, reading))
+
+
+def test_a_track_is_judged_by_the_count_its_words_name():
+    four = _clip("clap", count=4).motion
+    arms = [j for j in JOINT_NAMES if "shoulder" in j or "elbow" in j]
+    reading = Reading("march while clapping twice", "march", 1.0, tracks=[Track("clap twice", "clap", None, arms, 2)])
+    assert Failure("words", "4 repetitions, not 2").within("clap") in choice.verdict(four, reading)
+    assert choice.found(four, reading) == 4
+    assert choice.counted(reading) == ("clap", None, 2)
 
 
 def test_a_refusal_forced_through_has_nothing_to_judge_by():
@@ -96,12 +106,11 @@ def test_a_count_that_needs_more_time_than_asked_lengthens_the_clip_and_says_so(
 
 
 def test_the_pose_held_after_a_counted_action_is_not_judged_by_its_words():
-    from textmotion.api import TextMotionModel
     from textmotion.motion import Motion
     from textmotion.timing import hold_last
 
     clap = _clip("clap", count=3).motion
     held = Motion(hold_last(clap.positions, round(10 * clap.fps)), clap.fps)
     reading = Reading("clap three times", "clap", 1.0, count=3)
-    assert TextMotionModel._failures(held, [reading])  # the claps' raised hands are not held for 10 s
-    assert TextMotionModel._failures(held, [reading], clap.num_frames) == []
+    assert judge.failures(held, [reading])  # the claps' raised hands are not held for 10 s
+    assert judge.failures(held, [reading], clap.num_frames) == []

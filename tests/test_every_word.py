@@ -162,6 +162,21 @@ def test_a_count_beyond_a_segment_is_refused_naming_it(text, named):
     assert r.refused and named in r.why
 
 
+@pytest.mark.parametrize(
+    ("text", "kind", "count"),
+    [("walk while waving twice", "wave", 2), ("nod three times while raising your left arm", "nod", 3)],
+)
+def test_a_count_inside_actions_at_the_same_time_is_read_for_its_track(text, kind, count):
+    (track,) = [t for t in one(text).tracks if t.kind == kind]
+    assert track.count == count
+    assert f"{count} times" in track.describe()
+
+
+def test_a_count_inside_a_track_beyond_a_segment_is_refused_naming_it():
+    r = one("walk while clapping 20 times")
+    assert r.refused and "20 repetitions" in r.why
+
+
 def test_words_nothing_reads_are_named():
     r = one("blorp the flurb")
     assert r.refused and "did not understand 'blorp'" in r.why

@@ -1,8 +1,9 @@
 """The Python API: ``generate(text)`` on the shipped default model, ``load_model(path)`` for others.
 
-text -> encoder (or its cache) -> diffusion sampler at the model's frame rate -> spline resampling
-to the requested fps -> joint-limit projection -> ``Motion``.
-"""
+text -> plan (``understanding``: segments, tracks, kinds, sides, counts, holds) -> encoder ->
+diffusion sampler at the model's frame rate -> low-pass, resampling to the requested fps and
+joint-limit projection -> judge (``judge``: the words, balance, the standing check; failing
+draws replaced by candidates) -> ``Motion`` with its metadata."""
 
 from __future__ import annotations
 
@@ -14,7 +15,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .choice import found, verdict
+from . import judge
+from .choice import counted, found, verdict
 from .defaults import (
     DEFAULT_CANDIDATES,
     DEFAULT_GUIDANCE,
@@ -41,25 +43,6 @@ COUNT_SLACK = 1.2
 
 class GenerationError(TextMotionError):
     """Bad arguments to generate(); the message says which and why."""
-
-
-JUDGED = "standing check"  # ``metadata["checks"]["physics"]`` of a motion chosen by physics too
-
-
-def _physics_judge(physics: bool, candidates: int, kinds: list[str]) -> str:
-    """Whether the draws of an action of ``kinds`` (its tracks') are judged by the standing check
-    (``JUDGED``), or why not, as ``metadata["checks"]["physics"]`` says."""
-    from .extras import installed
-    from .kinds import INFEASIBLE
-
-    if not physics or candidates == 1:
-        return "off"
-    for kind in kinds:
-        if kind in INFEASIBLE:
-            return f"not judged: {INFEASIBLE[kind]}"
-    if not installed("pybullet"):
-        return "not judged: PyBullet is not installed (pip install 'textmotion[sim]')"
-    return JUDGED
 
 
 def _check_candidates(candidates: int) -> None:
@@ -252,12 +235,12 @@ class TextMotionModel:
 
         # "walk while waving": each track's text drives its joints at every step; one action is
         # one track of every joint (the mask is then all ones: the same sample)
-        tracks = reading.tracks or [Track(reading.text, reading.kind, reading.side, list(JOINT_NAMES))]
+        tracks = reading.tracks or [Track(reading.text, reading.kind, reading.side, list(JOINT_NAMES), reading.count)]
         tracks = sorted(tracks, key=lambda t: -len(t.joints))  # the lead first: it drives the most joints
         texts = [t.text for t in tracks]
         pooled, tokens, pad = self._text_batch(texts)
         masks = torch.tensor([[j in t.joints for j in JOINT_NAMES] for t in tracks], device=self.device)
-        count = self._counts(texts, [reading.count if len(tracks) == 1 else None] * len(texts))
+        count = self._counts(texts, [t.count for t in tracks])
         fps = self.model.config.fps
 
         raw = (
@@ -307,21 +290,21 @@ class TextMotionModel:
         num_samples: int,
         candidates: int,
         seed: int | None,
-        judge: Callable[[np.ndarray], tuple[Any, list[Failure]]],
+        judged: Callable[[np.ndarray], tuple[Any, list[Failure]]],
         **sampling,
     ) -> list[tuple[Any, list[Failure]]]:
-        """``num_samples`` judged draws: ``judge`` turns a raw sample [frames, 14] into what is
+        """``num_samples`` judged draws: ``judged`` turns a raw sample [frames, 14] into what is
         kept and the conditions it fails. A draw that fails is replaced by the first of
         ``candidates - 1`` more (drawn for all such at once) that passes, or else by the one
         failing the fewest conditions (``failure.rank``); so a prompt the model gets right costs one draw."""
         generator = self._generator(seed)
-        results = [judge(r) for r in self._sample(reading, frames, num_samples, generator, **sampling)]
+        results = [judged(r) for r in self._sample(reading, frames, num_samples, generator, **sampling)]
         again = [i for i, (_, failed) in enumerate(results) if failed]
         if again and candidates > 1:
             more = self._sample(reading, frames, len(again) * (candidates - 1), generator, **sampling)
             for i, group in zip(again, more.reshape(len(again), candidates - 1, *more.shape[1:]), strict=False):
                 for r in group:
-                    kept, failed = judge(r)
+                    kept, failed = judged(r)
                     if rank(failed) < rank(results[i][1]):
                         results[i] = (kept, failed)
                     if not failed:
@@ -355,7 +338,7 @@ class TextMotionModel:
             reading = self.interpreter.read([text])[0]
         fps = self.model.config.fps
 
-        def judge(r: np.ndarray) -> tuple[np.ndarray, list[Failure]]:
+        def by_words(r: np.ndarray) -> tuple[np.ndarray, list[Failure]]:
             return r, verdict(Motion(r[judge_from:], fps, text), reading)
 
         return self._draw(
@@ -364,7 +347,7 @@ class TextMotionModel:
             1,
             candidates,
             seed,
-            judge,
+            by_words,
             guidance=guidance,
             steps=steps,
             sampler=sampler,
@@ -473,9 +456,9 @@ class TextMotionModel:
                 for s in seeds
             ]
             for i, m in enumerate(out):  # (one action's draws are balanced as they are judged)
-                failed = self._failures(m, readings)
+                failed = judge.failures(m, readings)
                 if balance:
-                    out[i], failed = self._balance(m, readings, failed)
+                    out[i], failed = judge.balanced(m, readings, failed)
                 out[i].metadata["checks"] = {
                     "candidates": candidates,
                     "failed": texts(failed),
@@ -499,36 +482,6 @@ class TextMotionModel:
             for m in out:
                 m.metadata["execution"] = run(m, policy).to_dict()
         return out
-
-    @staticmethod
-    def _failures(motion: Motion, readings: list, action: int | None = None) -> list[Failure]:
-        """What ``motion`` fails of what the readings ask: of its one action (on its first
-        ``action`` frames where the rest holds the last pose: "hold your arms up" is not asked of
-        the stillness after three claps), or of each segment on that segment's frames."""
-        if "segments" not in motion.metadata:
-            return verdict(motion if action is None else Motion(motion.positions[:action], motion.fps), readings[0])
-        return [
-            f.within(f"segment {i + 1}")
-            for i, (seg, r) in enumerate(zip(motion.metadata["segments"], readings, strict=True))
-            for f in verdict(Motion(motion.positions[seg["start_frame"] : seg["end_frame"]], motion.fps, r.text), r)
-        ]
-
-    def _balance(
-        self, motion: Motion, readings: list, failed: list[Failure], action: int | None = None
-    ) -> tuple[Motion, list[Failure]]:
-        """``balance.balance`` applied where it does not make the motion fail more of what the
-        words ask (``_failures``); its report goes into ``metadata["balance"]`` either way."""
-        from .balance import balance
-
-        balanced, report = balance(motion)
-        if report.frames_changed:
-            after = self._failures(balanced, readings, action)
-            if len(after) <= len(failed):
-                balanced.metadata = {**motion.metadata, "balance": report.to_dict()}
-                return balanced, after
-            report.skipped = f"not applied: it would change what the motion means ({'; '.join(texts(after[:2]))})"
-        motion.metadata["balance"] = report.to_dict()
-        return motion, failed
 
     def _segment_durations(self, readings: list, total: float | None, durations: list[float] | None) -> list[float]:
         """Seconds per segment (``readings``, one each): as given, or ``total`` shared in proportion
@@ -582,10 +535,8 @@ class TextMotionModel:
         }
 
         kinds = [t.kind for t in reading.tracks] or [reading.kind]
-        physics_judge = _physics_judge(physics, candidates, kinds)
-        judged_by_physics = physics_judge == JUDGED
-        if judged_by_physics:
-            from .sim.validate import standing_failures
+        physics_judge = judge.physics_judge(physics, candidates, kinds)
+        standing = physics_judge == judge.JUDGED
 
         def shown(active: int, clip: int) -> int | None:
             """The action's frames in the output, where a held pose follows them (else None)."""
@@ -596,19 +547,14 @@ class TextMotionModel:
             # grows to the action's where the count needs more time than was asked
             clip = max(active, round(MIN_DURATION * model_fps)) if predicted else max(active, frames)
 
-            def judge(r: np.ndarray):
+            def judged(r: np.ndarray):
                 # labelled with the words as written ("walk backwards"), not as the model read them ("walk")
                 label = reading.said or text
                 projected, report = project(Motion(hold_last(r, clip), model_fps, label).resample(fps))
-                failed = self._failures(projected, [reading], shown(active, clip))
-                if not failed:  # right by its words: balanced, then does it stand up in physics?
-                    if balance:
-                        projected, failed = self._balance(projected, [reading], failed, shown(active, clip))
-                    if judged_by_physics and not failed:
-                        failed = standing_failures(projected)
+                projected, failed = judge.judge(projected, [reading], shown(active, clip), balance, standing)
                 return (projected, report, active), failed
 
-            return judge
+            return judged
 
         drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
         for i in range(num_samples if candidates > 1 else 0):
@@ -625,7 +571,7 @@ class TextMotionModel:
         for i, ((projected, report, action), failed) in enumerate(drawn):
             clip = projected.num_frames * model_fps / fps
             if balance and "balance" not in projected.metadata:  # a best effort, failing its words
-                projected, failed = self._balance(projected, [reading], failed, shown(action, round(clip)))
+                projected, failed = judge.balanced(projected, [reading], failed, shown(action, round(clip)))
             projected.metadata = {
                 **projected.metadata,  # the balance projection's report
                 "model": str(self.path),
@@ -662,12 +608,13 @@ class TextMotionModel:
         ``RETIMES`` times, at the length the repetitions it shows ask for: within the ``asked``
         frames first where a length was asked, else anywhere in 0.5 to 10 s."""
         fps = self.model.config.fps
+        what = counted(reading)
         for attempt in range(RETIMES):
             (motion, _, action), failed = drawn
             n = found(motion, reading) if failed else None
-            if n is None or n == reading.count:
+            if n is None or what is None or n == what[2]:
                 break
-            retimed = min(round(MAX_DURATION * fps), round(action * reading.count / max(1, n)))
+            retimed = min(round(MAX_DURATION * fps), round(action * what[2] / max(1, n)))
             if asked is not None and action < asked < retimed:
                 retimed = asked
             if retimed == action or retimed < MIN_DURATION * fps / 2:

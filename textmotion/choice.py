@@ -38,15 +38,29 @@ def failures(
     return best or []
 
 
-def found(motion: Motion, reading) -> int | None:
-    """The repetitions ``motion`` shows of what ``reading`` asks, on the side nearest its count
-    (None where the words name no count or the kind has no counter)."""
-    if reading.kind is None or reading.tracks or reading.count is None or reading.kind not in semantics.COUNTERS:
+def counted(reading) -> tuple[str, str | None, int] | None:
+    """(kind, side, count) of what ``reading`` fixes the repetitions of: its action, or at the
+    same time its first counted track ("walk while waving twice": the wave, 2); None where the
+    words name no count or the kind has no counter."""
+    if reading.kind is None:
         return None
-    sides = [reading.side] if reading.side is not None else list(KINDS[reading.kind].sides)
-    if KINDS[reading.kind].mirrored(reading.side):
+    asked = [(t.kind, t.side, t.count) for t in reading.tracks if t.count is not None and t.kind is not None]
+    kind, side, count = asked[0] if asked else (reading.kind, reading.side, reading.count)
+    if (reading.tracks and not asked) or count is None or kind not in semantics.COUNTERS:
+        return None
+    return kind, side, count
+
+
+def found(motion: Motion, reading) -> int | None:
+    """The repetitions ``motion`` shows of what ``reading`` counts (``counted``), on the side
+    nearest its count (None where it counts nothing)."""
+    if (what := counted(reading)) is None:
+        return None
+    kind, side, count = what
+    sides = [side] if side is not None else list(KINDS[kind].sides)
+    if KINDS[kind].mirrored(side):
         sides = ["right"]  # one arm's action mirrored onto both: the right arm's count is the left's
-    return min((semantics.count(motion, reading.kind, s) for s in sides), key=lambda n: abs(n - reading.count))
+    return min((semantics.count(motion, kind, s) for s in sides), key=lambda n: abs(n - count))
 
 
 def verdict(motion: Motion, reading) -> list[Failure]:
@@ -56,7 +70,7 @@ def verdict(motion: Motion, reading) -> list[Failure]:
     if reading.kind is None:
         return []
     if reading.tracks:
-        return [f.within(t.kind) for t in reading.tracks for f in failures(motion, t.kind, t.side, None, t.joints)]
+        return [f.within(t.kind) for t in reading.tracks for f in failures(motion, t.kind, t.side, t.count, t.joints)]
     if KINDS[reading.kind].mirrored(reading.side):
         # one arm's action on both: each arm does it, the conditions about the other arm aside
         done = [

@@ -655,11 +655,12 @@ def _walk_parser(sub) -> None:
 def cmd_track_train(args: argparse.Namespace) -> int:
     _require_walk("the tracking policy")
     from .api import TextMotionModel
-    from .sim.track_ppo import check_run, references, train_tracker
+    from .sim.track_ppo import check_run, references, train_tracker, validation_clips
 
     check_run(args.out, args.resume)  # before the samples are drawn
     # the shipped model's own samples of every kind are trained on (the same ones when resumed)
-    clips = references(generate=None if args.no_model_samples else TextMotionModel().generate)
+    generate = None if args.no_model_samples else TextMotionModel().generate
+    clips = references(generate=generate)
     out = train_tracker(
         args.out,
         timesteps=args.timesteps,
@@ -669,6 +670,7 @@ def cmd_track_train(args: argparse.Namespace) -> int:
         seed=args.seed,
         resume=args.resume,
         validate_every=args.validate_every,
+        held_out=validation_clips(generate),
     )
     print(f"wrote {out}/policy.zip (best validated: {out}/best/policy.zip)")
     return 0

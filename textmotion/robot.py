@@ -215,12 +215,20 @@ def load_robot(path: str | None = None) -> RobotModel:
     return RobotModel(links=(links[base], *tuple(links[j.child] for j in joints)), joints=tuple(joints))
 
 
-def _axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """Rotation matrices [..., 3, 3] about a fixed unit axis (Rodrigues), vectorised over angles."""
+@lru_cache(maxsize=64)
+def _rodrigues_terms(axis: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(I, K, K @ K) of Rodrigues' formula for a unit axis: built once per axis, because the
+    tracking environments take the forward kinematics of one frame at every control step."""
     x, y, z = axis
     k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]], dtype=np.float64)
+    return np.eye(3), k, k @ k
+
+
+def _axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Rotation matrices [..., 3, 3] about a fixed unit axis (Rodrigues), vectorised over angles."""
+    eye, k, kk = _rodrigues_terms((float(axis[0]), float(axis[1]), float(axis[2])))
     s, c = np.sin(angle)[..., None, None], np.cos(angle)[..., None, None]
-    return np.eye(3) + s * k + (1 - c) * (k @ k)
+    return eye + s * k + (1 - c) * kk
 
 
 def link_transforms(

@@ -28,7 +28,7 @@ from .track_env import STAND_AFTER, Clip, TrackMotionEnv, clip
 from .walk_ppo import PPO_DEFAULTS, Policy, _policy_files, annealed, save_policy
 
 SYNTHETIC_PER_KIND = 4  # synthetic clips of each kind trained on
-MODEL_PER_KIND = 2  # the shipped model's samples of each kind trained on
+MODEL_PER_KIND = 4  # the shipped model's samples of each kind trained on, each for its own caption
 MODEL_COMPOSED = (  # sequences and simultaneous actions, sampled from the shipped model
     "wave, then nod",
     "walk while waving",
@@ -36,9 +36,17 @@ MODEL_COMPOSED = (  # sequences and simultaneous actions, sampled from the shipp
     "raise both arms, then bow",
     "march while clapping",
     "kick with your left leg, then punch with your right",
+    "walk forward, then look up",
+    "jump twice, then wave",
+    "step forward, then squat",
+    "run, then bow",
 )
-VALIDATION_PER_KIND = 1  # held-out synthetic clips per kind for choosing the best checkpoint
+VALIDATION_PER_KIND = 1  # held-out clips per kind (synthetic, and the model's) that choose the best checkpoint
 TRACK_SEED = 2000
+# Where tracking's PPO differs from the walk's (``PPO_DEFAULTS``): 43 kinds of clips give far more
+# varied advantages than one stride, and ten full epochs moved the policy by a KL of 0.06 per
+# update (45% of ratios clipped); the epochs stop once the KL passes 1.5 x this
+TRACK_PPO = {"target_kl": 0.02}
 
 
 # sha256 of the shipped policy (``train/README.md``): a changed or damaged file is refused
@@ -50,28 +58,43 @@ def default_policy_path() -> Path:
 
 
 def references(
-    seed: int = TRACK_SEED, per_kind: int = SYNTHETIC_PER_KIND, generate: Callable[..., list[Motion]] | None = None
+    seed: int = TRACK_SEED,
+    per_kind: int = SYNTHETIC_PER_KIND,
+    generate: Callable[..., list[Motion]] | None = None,
+    model_per_kind: int = MODEL_PER_KIND,
+    composed: tuple[str, ...] = MODEL_COMPOSED,
 ) -> list[Clip]:
     """The clips a tracking policy trains on, named by kind: the synthetic library's, and where the
-    caller passes the model's ``generate`` (``TextMotionModel.generate``), its samples of every kind
-    and of ``MODEL_COMPOSED`` (sim does not load models: the caller does)."""
+    caller passes the model's ``generate`` (``TextMotionModel.generate``), its samples of every kind,
+    each for a caption of the kind's training templates (so that the words vary as users' do), and
+    of ``composed`` (sim does not load models: the caller does)."""
     from ..kinds import KINDS
-    from ..synth import sample_clip
+    from ..synth import KINDS as PROGRAMS
+    from ..synth import captions, draw_tags, sample_clip
 
     rng = np.random.default_rng(seed)
     clips = [clip(sample_clip(rng, kind=k).motion, k) for k in KINDS for _ in range(per_kind)]
-    if generate is not None:
-        for i, k in enumerate(KINDS):
-            for m in generate(k.replace("_", " "), num_samples=MODEL_PER_KIND, seed=seed + i, allow_unknown=True):
-                clips.append(clip(m, k))
-        for i, text in enumerate(MODEL_COMPOSED):
-            clips += [clip(m, "composed") for m in generate(text, seed=seed + 100 + i)]
+    if generate is None:
+        return clips
+    for i, k in enumerate(KINDS):
+        for j in range(model_per_kind):
+            text = captions(PROGRAMS[k], draw_tags(PROGRAMS[k], rng), rng, 1)[0][0]
+            try:
+                (m,) = generate(text, seed=seed + 10 * i + j, allow_unknown=True)
+            except TextMotionError:  # a caption the model refuses or cannot fit: draw by the kind's name
+                (m,) = generate(k.replace("_", " "), seed=seed + 10 * i + j, allow_unknown=True)
+            clips.append(clip(m, k))
+    for i, text in enumerate(composed):
+        clips += [clip(m, "composed") for m in generate(text, seed=seed + 1000 + i)]
     return clips
 
 
-def validation_clips(seed: int = TRACK_SEED + 1) -> list[Clip]:
-    """Synthetic clips of every kind that training never sees: what picks the best checkpoint."""
-    return references(seed, per_kind=VALIDATION_PER_KIND)
+def validation_clips(generate: Callable[..., list[Motion]] | None = None, seed: int = TRACK_SEED + 1) -> list[Clip]:
+    """Clips of every kind that training never sees (other seeds and captions), synthetic and, with
+    ``generate``, the model's: what picks the best checkpoint."""
+    return references(
+        seed, per_kind=VALIDATION_PER_KIND, generate=generate, model_per_kind=VALIDATION_PER_KIND, composed=()
+    )
 
 
 def train_tracker(
@@ -85,10 +108,12 @@ def train_tracker(
     resume: bool = False,
     progress: bool = True,
     validate_every: int = 250_000,
+    held_out: list[Clip] | None = None,
 ) -> Path:
     """Train (or with ``resume`` go on training) a tracking policy into ``out``: ``policy.zip`` and
     ``vecnormalize.json`` (the last iterate), ``best/`` (fewest validation falls), ``checkpoints/``
-    every 100 000 steps, TensorBoard logs. ``timesteps`` counts the whole run, resumed or not."""
+    every 100 000 steps, TensorBoard logs. ``timesteps`` counts the whole run, resumed or not;
+    ``held_out``: the clips whose falls choose ``best/`` (default ``validation_clips()``)."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
@@ -100,7 +125,7 @@ def train_tracker(
     latest = check_run(run, resume)
     run.mkdir(parents=True, exist_ok=True)
     clips = clips if clips is not None else references()
-    held_out = validation_clips()
+    validation_set = held_out if held_out is not None else validation_clips()
     n_envs = n_envs or os.cpu_count() or 1
 
     def make(i: int):
@@ -121,7 +146,7 @@ def train_tracker(
         clip_obs=10.0,
         gamma=PPO_DEFAULTS["gamma"],
     )
-    params = dict(PPO_DEFAULTS)
+    params = dict(PPO_DEFAULTS) | TRACK_PPO
     params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
     before = 0
     if latest is None:
@@ -136,7 +161,7 @@ def train_tracker(
         print(f"resuming {run} at {before} steps", flush=True)
     model.tensorboard_log = str(run / "tb")
     remaining = max(0, timesteps - before)
-    validation = TrackMotionEnv(held_out, curriculum=False)
+    validation = TrackMotionEnv(validation_set, curriculum=False)
     best_path = run / "best" / "vecnormalize.json"
     best = json.loads(best_path.read_text())["info"].get("validation_falls") if best_path.exists() else None
 
@@ -152,7 +177,7 @@ def train_tracker(
             steps = before + self.num_timesteps
             rms = cast(RunningMeanStd, venv.obs_rms)
             policy = Policy(self.model, rms.mean.copy(), rms.var.copy(), venv.clip_obs, venv.epsilon)
-            runs = [execute_clip(policy, validation, i) for i in range(len(held_out))]
+            runs = [execute_clip(policy, validation, i) for i in range(len(validation_set))]
             falls = sum(r.fell for r in runs)
             rmse = float(np.mean([r.tracking_rmse_rad for r in runs]))
             print(f"validation at {steps} steps: {falls}/{len(runs)} falls, RMSE {rmse:.3f} rad", flush=True)

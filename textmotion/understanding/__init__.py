@@ -66,6 +66,12 @@ class Track:
     kind: str | None  # None only where a refusal was overridden (``allow_unknown``)
     side: str | None
     joints: list[str]
+    count: int | None = None  # repetitions its words name ("walk while waving twice": the wave's 2)
+
+    def describe(self) -> str:
+        """'wave (right, 2 times) on right_arm'."""
+        mods = [m for m in (self.side, self.count and f"{self.count} time{'s' if self.count != 1 else ''}") if m]
+        return f"{self.kind}{' (' + ', '.join(mods) + ')' if mods else ''} on {_parts(self.joints)}"
 
 
 @dataclass
@@ -115,12 +121,7 @@ class Reading:
         if self.tracks:
             also = "".join(f", {m}" for m in (travel, held) if m)
             return (
-                f"{self.text!r}: at the same time "
-                + "; ".join(
-                    f"{t.kind}{' (' + t.side + ')' if t.side else ''} on {_parts(t.joints)}" for t in self.tracks
-                )
-                + also
-                + self.notes()
+                f"{self.text!r}: at the same time " + "; ".join(t.describe() for t in self.tracks) + also + self.notes()
             )
         mods = [
             m
@@ -229,7 +230,7 @@ class Interpreter:
                     corrections=[c for r in sub for c in r.corrections],
                     negated=[g for r in sub for g in r.negated],
                     ignored=[w for r in sub for w in r.ignored],
-                    tracks=[Track(r.text, r.kind, r.side, j) for r, j in zip(sub, joints, strict=True)],
+                    tracks=[Track(r.text, r.kind, r.side, j, r.count) for r, j in zip(sub, joints, strict=True)],
                 )
             )
         plain = [t for t, r in zip(texts, out, strict=False) if r is None]
