@@ -102,6 +102,19 @@ def test_travel_and_leaning_this_body_cannot_do_is_refused_naming_the_phrase(tex
     assert any(r.refused and f"'{phrase}'" in r.why for r in readings)
 
 
+@pytest.mark.parametrize("text", ["march backwards", "stomp in reverse"])
+def test_backward_travel_asked_of_an_action_done_on_the_spot_is_refused_naming_it(text):
+    r = one(text)
+    assert r.refused and f"'{text}'" in r.why and "on the spot" in r.why
+
+
+def test_travel_there_and_back_goes_both_ways():
+    readings = textmotion.interpret("walk forward and backward")
+    assert [(r.kind, r.direction) for r in readings] == [("walk", "forward"), ("walk", "backward")]
+    assert [r.direction for r in textmotion.interpret("run back and forth")] == ["forward", "backward"]
+    assert one("swing your arms forward and backward").kind == "swing_arms"  # a swing goes nowhere
+
+
 def test_a_forward_lean_is_a_bow():
     assert one("lean forward").kind == "bow"
 

@@ -166,6 +166,18 @@ def direction(text: str) -> str | None:
     return None
 
 
+# "march backwards": a verb of going on foot then, within three words, a word of backward travel
+# (not "move your arms backwards", nor the "forward and backward" of a swing, which go nowhere)
+_ON_FOOT = r"(?:walk|run|jog|step|stride|jump|hop|leap|march|stroll|stomp|skip|trot)\w*"
+_TRAVELLING_BACK = re.compile(rf"\b{_ON_FOOT}(?: \w+){{0,3}}? (?<!forward and ){_BACKWARDS}", re.I)
+
+
+def travel_back(text: str) -> str | None:
+    """The phrase that asks to travel backwards ("march backwards", "march in reverse"), or None."""
+    m = _TRAVELLING_BACK.search(text)
+    return m.group(0) if m else None
+
+
 def both(text: str) -> bool:
     """Whether the words ask for both arms or legs: "wave with both hands", "both arms"."""
     return bool(_BOTH.search(text))

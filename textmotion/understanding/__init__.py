@@ -33,6 +33,7 @@ ONLY_FORBIDS = "only_forbids"  # the words only say what not to do
 BOTH = "both"  # "both" for a kind done with one limb while the other holds the body
 TOO_MANY = "count"  # more repetitions than fit one segment
 HELD = "held"  # a hold of the joints the action needs ("jump without moving your legs")
+ON_THE_SPOT = "on_the_spot"  # backward travel asked of a kind done on the spot ("march backwards")
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
 # "and" between two clauses, not after a word that carries the motion on ("lean forward and pull the
 # oars back", "back and forth", "nice and slow") nor between the two words of a pair ("up and down",
@@ -340,6 +341,13 @@ class Interpreter:
         if count is None and k.counts and k.default_count[0] == 1 and not words.several(text):
             count = 1  # "squat", "do a squat": one; "do some squats" is the library's default
         direction = words.direction(w.text) if k.travels else None
+        if not k.travels and (back := words.travel_back(text)):
+            return _refused(
+                r,
+                ON_THE_SPOT,
+                f"cannot do {back!r}: {r.kind.replace('_', ' ')} is done on the spot; walking, running, stepping "
+                "and jumping travel backwards",
+            )
         held = sorted({j for g in w.negations if g.part for j in BODY_PARTS[g.part]})
         # standing still holds every joint at rest already: a hold asks nothing more of it
         needs = set(needed_joints(r.kind, side)) if r.kind != "idle" else set()

@@ -110,7 +110,25 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
             out[-1] = f"{out[-1]}, {pending}"
         else:
             out.append(pending)
-    return resolve_pronouns(resolve_ellipsis(out))
+    return resolve_pronouns(resolve_ellipsis(there_and_back(out)))
+
+
+# "walk forward and backward", "run back and forth": travel one way, then the other
+_THERE_AND_BACK = re.compile(
+    r"^(?P<verb>.*?\b(?:walk|run|jog|step|stride|jump|hop|stroll)\w*)\s+"
+    r"(?:forwards? and (?:then )?back(?:wards?)?|back and forth|forth and back)\b(?P<rest>.*)$",
+    re.I,
+)
+
+
+def there_and_back(segments: list[str]) -> list[str]:
+    """A segment that travels there and back ("walk forward and backward") as two segments, one
+    each way ("walk forward", "walk backward"), so that neither direction is dropped."""
+    out: list[str] = []
+    for seg in segments:
+        m = _THERE_AND_BACK.match(seg)
+        out += [f"{m['verb']} {way}{m['rest']}" for way in ("forward", "backward")] if m else [seg]
+    return out
 
 
 def forbids_only(piece: str) -> bool:
