@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -38,6 +39,80 @@ def generate_like(model, text: str, real: Motion, **options) -> tuple[Motion, st
         return model.generate(text, duration=None, **options)[0], f"{e}; generated at the predicted lengths"
 
 
+def heldout_cases(data: str | Path, per_kind: int) -> dict[str, list]:
+    """Up to ``per_kind`` held-out clips (motion, captions, tags) of every kind with a rule check."""
+    by_kind: dict[str, list] = defaultdict(list)
+    for clip in load_dataset(data, split="heldout"):
+        kind = clip[2].get("kind")
+        if kind in semantics.CHECKS and len(by_kind[kind]) < per_kind:
+            by_kind[kind].append(clip)
+    return {k: by_kind[k] for k in sorted(by_kind)}
+
+
+def score(gen: Motion, real: Motion, text: str, tags: dict, note: str | None = None) -> dict:
+    """One held-out caption's row: the rule checks of its kind on the generated motion (side and
+    named count included) and on the real one, the side error, what the understanding read, the
+    projection's figures and the jerk of both."""
+    kind, side = tags["kind"], tags.get("side")
+    count = tags["count"] if tags.get("count_named") else None
+    failed = semantics.check(gen, kind, side, count)
+    other = semantics.opposite_side(kind, side)
+    understood = gen.metadata["understanding"]
+    row = {
+        "kind": kind,
+        "side": side,
+        "text": text,
+        "passed": not failed,
+        "failed": failure_texts(failed),
+        "refused": any(u["kind"] is None for u in understood),
+        "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
+        "side_error": bool(failed) and other is not None and not semantics.check(gen, kind, other, count),
+        "real_passed": not semantics.check(real, kind, side, count),
+        "projection_share": gen.metadata["projection"]["share_changed"],
+        "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
+        "jerk": _jerk(gen),
+        "real_jerk": _jerk(real),
+        "note": note,
+    }
+    if tags.get("count_named") and kind in semantics.COUNTERS:
+        row["count"], row["count_found"] = tags["count"], semantics.count(gen, kind, side)
+    return row
+
+
+def contrastive_evaluator(
+    model, data: str | Path, evaluator_path: str | Path | None, out: Path, progress: bool
+) -> evaluator.MotionEncoder:
+    """The contrastive evaluator at ``evaluator_path``, or one trained on the training split
+    (and saved there, or in ``out``)."""
+    if evaluator_path and Path(evaluator_path).exists():
+        return evaluator.load_evaluator(evaluator_path)
+    train = load_dataset(data, split="train")
+    train_pooled = np.stack([e.pooled for e in model.encoder.encode([t[0] for _, t, _ in train])])
+    enc = evaluator.train_evaluator(
+        [m.resample(evaluator.FPS).positions for m, _, _ in train],
+        train_pooled,
+        [t.get("kind", "") for _, _, t in train],
+        progress=progress,
+    )
+    evaluator.save_evaluator(enc, evaluator_path or out / "evaluator.safetensors")
+    return enc
+
+
+def kind_table(rows: list[dict]) -> dict[str, dict]:
+    """Accuracy, side errors, understanding and the real data's accuracy of every kind."""
+    kinds = {}
+    for k in dict.fromkeys(r["kind"] for r in rows):
+        rs = [r for r in rows if r["kind"] == k]
+        kinds[k] = {
+            "n": len(rs),
+            "accuracy": float(np.mean([r["passed"] for r in rs])),
+            "side_errors": int(sum(r["side_error"] for r in rs)),
+            "understood": float(np.mean([r["understood_kind"] == k for r in rs])),
+            "real_accuracy": float(np.mean([r["real_passed"] for r in rs])),
+        }
+    return kinds
+
+
 def evaluate(
     model_path: str | Path | None,
     data: str | Path,
@@ -51,6 +126,9 @@ def evaluate(
     evaluator_path: str | Path | None = None,
     progress: bool = True,
 ) -> dict:
+    """Score the model at ``model_path`` on ``per_kind`` held-out captions of every kind of
+    ``data`` (each at its clip's length, seed ``seed`` + its index): ``results.json`` and
+    ``results.md`` in ``out``, and the result returned."""
     from tqdm import tqdm
 
     from .api import DEFAULT_CANDIDATES, TextMotionModel
@@ -59,88 +137,31 @@ def evaluate(
     out = Path(out)
     model = TextMotionModel(model_path)
     sampler = sampler or model.sampling["sampler"]  # recorded as it ran
-    heldout = load_dataset(data, split="heldout")
-    by_kind: dict[str, list] = defaultdict(list)
-    for clip in heldout:
-        kind = clip[2].get("kind")
-        if kind in semantics.CHECKS and len(by_kind[kind]) < per_kind:
-            by_kind[kind].append(clip)
-    cases = [c for k in sorted(by_kind) for c in by_kind[k]]
+    by_kind = heldout_cases(data, per_kind)
+    cases = [c for clips in by_kind.values() for c in clips]
+    options: dict[str, Any] = {"steps": steps, "guidance": guidance, "sampler": sampler, "candidates": candidates}
 
-    rows, generated, reals, captions = [], [], [], []
+    rows, generated = [], []
     for i, (real, texts, tags) in enumerate(tqdm(cases, desc="eval", disable=not progress)):
         # allow_unknown: a held-out caption the understanding would refuse is still scored (and counted as refused)
-        sampling = {
-            "seed": seed + i,
-            "steps": steps,
-            "guidance": guidance,
-            "fps": real.fps,
-            "sampler": sampler,
-            "allow_unknown": True,
-            "candidates": candidates,
-        }
-        gen, note = generate_like(model, texts[0], real, **sampling)
-        kind, side = tags["kind"], tags.get("side")
-        count = tags["count"] if tags.get("count_named") else None
-        failed = semantics.check(gen, kind, side, count)
-        other = semantics.opposite_side(kind, side)
-        side_error = bool(failed) and other is not None and not semantics.check(gen, kind, other, count)
-        understood = gen.metadata["understanding"]
-        row = {
-            "kind": kind,
-            "side": side,
-            "text": texts[0],
-            "passed": not failed,
-            "failed": failure_texts(failed),
-            "refused": any(u["kind"] is None for u in understood),
-            "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
-            "side_error": side_error,
-            "real_passed": not semantics.check(real, kind, side, count),
-            "projection_share": gen.metadata["projection"]["share_changed"],
-            "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
-            "jerk": _jerk(gen),
-            "real_jerk": _jerk(real),
-            "note": note,
-        }
-        if tags.get("count_named") and kind in semantics.COUNTERS:
-            row["count"], row["count_found"] = tags["count"], semantics.count(gen, kind, side)
-        rows.append(row)
+        gen, note = generate_like(model, texts[0], real, seed=seed + i, fps=real.fps, allow_unknown=True, **options)
+        rows.append(score(gen, real, texts[0], tags, note))
         generated.append(gen)
-        reals.append(real)
-        captions.append(texts[0])
 
     # the contrastive evaluator: trained on the training split, scored on held-out captions
-    emb = [e.pooled for e in model.encoder.encode(captions)]
-    if evaluator_path and Path(evaluator_path).exists():
-        enc = evaluator.load_evaluator(evaluator_path)
-    else:
-        train = load_dataset(data, split="train")
-        train_texts = [t[0] for _, t, _ in train]
-        train_pooled = np.stack([e.pooled for e in model.encoder.encode(train_texts)])
-        enc = evaluator.train_evaluator(
-            [m.resample(evaluator.FPS).positions for m, _, _ in train],
-            train_pooled,
-            [t.get("kind", "") for _, _, t in train],
-            progress=progress,
-        )
-        evaluator_path = evaluator_path or out / "evaluator.safetensors"
-        evaluator.save_evaluator(enc, evaluator_path)
-    real_f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in reals])
+    enc = contrastive_evaluator(model, data, evaluator_path, out, progress)
+    pooled = np.stack([e.pooled for e in model.encoder.encode([texts[0] for _, texts, _ in cases])])
+    real_f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m, _, _ in cases])
     gen_f = evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in generated])
-    pooled = np.stack(emb)
-    multi_cases = [by_kind[k][0] for k in sorted(by_kind)][:10]
-    groups = []
-    for j, (real, texts, _) in enumerate(multi_cases):
+    groups = []  # five samples of one caption of each of the first ten kinds
+    for j, (real, texts, _) in enumerate([clips[0] for clips in by_kind.values()][:10]):
         ms = model.generate(
             texts[0],
             duration=clip_duration(real.duration),
             num_samples=5,
             seed=10_000 + j,
-            steps=steps,
-            guidance=guidance,
-            sampler=sampler,
             allow_unknown=True,
-            candidates=candidates,
+            **options,
         )
         groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
     # the real data against itself, on a random halving (the cases are sorted by kind)
@@ -172,17 +193,7 @@ def evaluate(
         "jerk": float(np.mean([r["jerk"] for r in rows])),
         "real_jerk": float(np.mean([r["real_jerk"] for r in rows])),
     }
-    kinds = {}
-    for k in sorted(by_kind):
-        rs = [r for r in rows if r["kind"] == k]
-        kinds[k] = {
-            "n": len(rs),
-            "accuracy": float(np.mean([r["passed"] for r in rs])),
-            "side_errors": int(sum(r["side_error"] for r in rs)),
-            "understood": float(np.mean([r["understood_kind"] == k for r in rs])),
-            "real_accuracy": float(np.mean([r["real_passed"] for r in rs])),
-        }
-    result = {"summary": summary, "kinds": kinds, "rows": rows}
+    result = {"summary": summary, "kinds": kind_table(rows), "rows": rows}
     out.mkdir(parents=True, exist_ok=True)
     atomic.write_json(out / "results.json", result)
     atomic.write_text(out / "results.md", to_markdown(result))
