@@ -160,3 +160,13 @@ def test_episodes_draw_their_reference_from_a_pool_of_closed_strides():
         wrap = np.abs(ref.q[0] - ref.q[-1]).max()
         assert wrap <= 2 * np.abs(np.diff(ref.q, axis=0)).max() + 1e-9
     env.close()
+
+
+def test_the_shipped_walking_policy_is_refused_when_it_is_not_the_file_pinned(monkeypatch):
+    from textmotion.errors import TextMotionError
+    from textmotion.sim import walk_ppo
+
+    assert walk_ppo.load_policy().name == "the shipped walking policy"
+    monkeypatch.setattr(walk_ppo, "DEFAULT_SHA256", "0" * 64)
+    with pytest.raises(TextMotionError, match="pinned sha256"):
+        walk_ppo.load_policy()

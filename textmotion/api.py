@@ -436,34 +436,20 @@ class TextMotionModel:
         _check_candidates(candidates)
         understanding = [r.to_dict() for r in readings]
         if len(readings) > 1 or durations is not None:
-            from .compose import sequence
-
-            lengths = self._segment_durations(readings, duration, durations)
-            seeds = [None] * num_samples if seed is None else [seed + i for i in range(num_samples)]
-            out = [
-                sequence(
-                    self,
-                    text,
-                    readings,
-                    lengths,
-                    seed=s,
-                    fps=fps,
-                    guidance=guidance,
-                    steps=steps,
-                    sampler=sampler,
-                    candidates=candidates,
-                )
-                for s in seeds
-            ]
-            for i, m in enumerate(out):  # (one action's draws are balanced as they are judged)
-                failed = judge.failures(m, readings)
-                if balance:
-                    out[i], failed = judge.balanced(m, readings, failed)
-                out[i].metadata["checks"] = {
-                    "candidates": candidates,
-                    "failed": texts(failed),
-                    "physics": "not judged: a sequence's segments are judged by their words",
-                }
+            out = self._generate_sequence(
+                text,
+                readings,
+                duration,
+                durations,
+                num_samples,
+                seed,
+                guidance,
+                steps,
+                fps,
+                sampler,
+                candidates,
+                balance,
+            )
         else:
             out = self._generate_one(
                 readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics
@@ -481,6 +467,52 @@ class TextMotionModel:
             policy = default_tracker()
             for m in out:
                 m.metadata["execution"] = run(m, policy).to_dict()
+        return out
+
+    def _generate_sequence(
+        self,
+        text: str,
+        readings: list,
+        duration: float | None,
+        durations: list[float] | None,
+        num_samples: int,
+        seed: int | None,
+        guidance: float | None,
+        steps: int | None,
+        fps: float,
+        sampler: str | None,
+        candidates: int,
+        balance: bool,
+    ) -> list[Motion]:
+        """``generate`` for several segments: ``compose.sequence`` per sample, each judged by its
+        segments' words (``judge.failures``) and balanced where that changes none of them."""
+        from .compose import sequence
+
+        lengths = self._segment_durations(readings, duration, durations)
+        seeds = [None] * num_samples if seed is None else [seed + i for i in range(num_samples)]
+        out = []
+        for s in seeds:
+            m = sequence(
+                self,
+                text,
+                readings,
+                lengths,
+                seed=s,
+                fps=fps,
+                guidance=guidance,
+                steps=steps,
+                sampler=sampler,
+                candidates=candidates,
+            )
+            failed = judge.failures(m, readings)
+            if balance:
+                m, failed = judge.balanced(m, readings, failed)
+            m.metadata["checks"] = {
+                "candidates": candidates,
+                "failed": texts(failed),
+                "physics": "not judged: a sequence's segments are judged by their words",
+            }
+            out.append(m)
         return out
 
     def _segment_durations(self, readings: list, total: float | None, durations: list[float] | None) -> list[float]:

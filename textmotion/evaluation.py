@@ -113,6 +113,43 @@ def kind_table(rows: list[dict]) -> dict[str, dict]:
     return kinds
 
 
+def summarize(
+    rows: list[dict],
+    enc: evaluator.MotionEncoder,
+    gen_f: np.ndarray,
+    real_f: np.ndarray,
+    pooled: np.ndarray,
+    groups: list[np.ndarray],
+    seed: int,
+) -> dict[str, Any]:
+    """The headline figures of the rows and of the contrastive features of the generated and
+    the real held-out motions (``real_f``, ``gen_f``; ``pooled``: their captions' embeddings;
+    ``groups``: several samples of one caption each, for multimodality)."""
+    # the real data against itself, on a random halving (the cases are sorted by kind)
+    perm = np.random.default_rng(seed).permutation(len(real_f))
+    half_a, half_b = real_f[perm[: len(perm) // 2]], real_f[perm[len(perm) // 2 :]]
+    return {
+        "cases": len(rows),
+        "semantic_accuracy": float(np.mean([r["passed"] for r in rows])),
+        "real_semantic_accuracy": float(np.mean([r["real_passed"] for r in rows])),
+        "side_error_rate": float(np.mean([r["side_error"] for r in rows if r["side"] is not None] or [0.0])),
+        "count_accuracy": _mean([r["count"] == r["count_found"] for r in rows if "count" in r]),
+        "refused": float(np.mean([r["refused"] for r in rows])),
+        "understood_kind": float(np.mean([r["understood_kind"] == r["kind"] for r in rows])),
+        "r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, gen_f, pooled), strict=False)),
+        "real_r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, real_f, pooled), strict=False)),
+        "fid": evaluator.fid(real_f, gen_f),
+        "real_fid_half_vs_half": evaluator.fid(half_a, half_b),
+        "diversity": evaluator.diversity(gen_f),
+        "real_diversity": evaluator.diversity(real_f),
+        "multimodality": evaluator.multimodality(groups),
+        "projection_share_changed": float(np.mean([r["projection_share"] for r in rows])),
+        "velocity_violations_per_clip": float(np.mean([r["velocity_clips"] for r in rows])),
+        "jerk": float(np.mean([r["jerk"] for r in rows])),
+        "real_jerk": float(np.mean([r["real_jerk"] for r in rows])),
+    }
+
+
 def evaluate(
     model_path: str | Path | None,
     data: str | Path,
@@ -164,35 +201,14 @@ def evaluate(
             **options,
         )
         groups.append(evaluator.features(enc, [m.resample(evaluator.FPS).positions for m in ms]))
-    # the real data against itself, on a random halving (the cases are sorted by kind)
-    perm = np.random.default_rng(seed).permutation(len(real_f))
-    half_a, half_b = real_f[perm[: len(perm) // 2]], real_f[perm[len(perm) // 2 :]]
     summary = {
         "model": str(model.path),
         "data": str(data),
-        "cases": len(rows),
         "steps": steps,
         "guidance": guidance,
         "sampler": sampler,
         "candidates": candidates,
-        "semantic_accuracy": float(np.mean([r["passed"] for r in rows])),
-        "real_semantic_accuracy": float(np.mean([r["real_passed"] for r in rows])),
-        "side_error_rate": float(np.mean([r["side_error"] for r in rows if r["side"] is not None] or [0.0])),
-        "count_accuracy": _mean([r["count"] == r["count_found"] for r in rows if "count" in r]),
-        "refused": float(np.mean([r["refused"] for r in rows])),
-        "understood_kind": float(np.mean([r["understood_kind"] == r["kind"] for r in rows])),
-        "r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, gen_f, pooled), strict=False)),
-        "real_r_precision": dict(zip(("top1", "top3"), evaluator.r_precision(enc, real_f, pooled), strict=False)),
-        "fid": evaluator.fid(real_f, gen_f),
-        "real_fid_half_vs_half": evaluator.fid(half_a, half_b),
-        "diversity": evaluator.diversity(gen_f),
-        "real_diversity": evaluator.diversity(real_f),
-        "multimodality": evaluator.multimodality(groups),
-        "projection_share_changed": float(np.mean([r["projection_share"] for r in rows])),
-        "velocity_violations_per_clip": float(np.mean([r["velocity_clips"] for r in rows])),
-        "jerk": float(np.mean([r["jerk"] for r in rows])),
-        "real_jerk": float(np.mean([r["real_jerk"] for r in rows])),
-    }
+    } | summarize(rows, enc, gen_f, real_f, pooled, groups, seed)
     result = {"summary": summary, "kinds": kind_table(rows), "rows": rows}
     out.mkdir(parents=True, exist_ok=True)
     atomic.write_json(out / "results.json", result)

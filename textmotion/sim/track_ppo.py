@@ -4,19 +4,17 @@ its training (resumable, with the best validated checkpoint kept) and ``execute`
 Training tracks clips of every kind: the synthetic library's (``SYNTHETIC_PER_KIND`` each) and the
 shipped model's own samples (``MODEL_PER_KIND`` each, and ``MODEL_COMPOSED``: sequences and actions
 at the same time), 1-10 s. The policy and its observation normalisation are stored as the walk
-policy's are (``walk_ppo.save_policy``: an SB3 ``.zip`` and JSON statistics, no pickle of ours).
+policy's are (``sim.ppo``: an SB3 ``.zip`` and JSON statistics, no pickle of ours).
 """
 
 from __future__ import annotations
 
 import json
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import cast
 
 import numpy as np
 
@@ -24,8 +22,8 @@ from ..errors import TextMotionError
 from ..motion import Motion
 from ..robot import JOINT_NAMES, NUM_JOINTS
 from .planar import CONTROL_HZ
+from .ppo import Policy, checkpoints, default_processes, load_policy, new_or_resumed, save_policy, vectorized
 from .track_env import STAND_AFTER, Clip, TrackMotionEnv, clip
-from .walk_ppo import PPO_DEFAULTS, Policy, _policy_files, annealed, save_policy
 
 SYNTHETIC_PER_KIND = 4  # synthetic clips of each kind trained on
 MODEL_PER_KIND = 4  # the shipped model's samples of each kind trained on, each for its own caption
@@ -114,19 +112,12 @@ def train_tracker(
     ``vecnormalize.json`` (the last iterate), ``best/`` (fewest validation falls), ``checkpoints/``
     every 100 000 steps, TensorBoard logs. ``timesteps`` counts the whole run, resumed or not;
     ``held_out``: the clips whose falls choose ``best/`` (default ``validation_clips()``)."""
-    import torch
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.running_mean_std import RunningMeanStd
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
-
-    torch.set_num_threads(1)  # a 256x256 MLP: more threads only contend with the simulators
     run = Path(out)
     latest = check_run(run, resume)
     run.mkdir(parents=True, exist_ok=True)
     clips = clips if clips is not None else references()
     validation_set = held_out if held_out is not None else validation_clips()
-    n_envs = n_envs or os.cpu_count() or 1
+    n_envs = n_envs or default_processes()
 
     def make(i: int):
         def build():
@@ -138,70 +129,35 @@ def train_tracker(
 
         return build
 
-    makers = [make(i) for i in range(n_envs)]
-    venv = VecNormalize(
-        SubprocVecEnv(makers) if n_envs > 1 else DummyVecEnv(makers),
-        norm_obs=True,
-        norm_reward=True,
-        clip_obs=10.0,
-        gamma=PPO_DEFAULTS["gamma"],
-    )
-    params = dict(PPO_DEFAULTS) | TRACK_PPO
-    params["n_steps"] = max(64, params["n_steps"] // max(1, n_envs // 2))
-    before = 0
-    if latest is None:
-        model = PPO("MlpPolicy", venv, learning_rate=annealed, seed=seed, verbose=0, device="cpu", **params)
-    else:
-        policy_path, stats_path = _policy_files(latest)
-        stats = json.loads(stats_path.read_text())
-        before = int(stats["info"]["timesteps"])
-        rms = cast(RunningMeanStd, venv.obs_rms)  # one observation space: one running mean
-        rms.mean, rms.var, rms.count = np.array(stats["mean"]), np.array(stats["var"]), float(max(before, 1))
-        model = PPO.load(str(policy_path), env=venv, device="cpu")
+    venv = vectorized([make(i) for i in range(n_envs)])
+    model, before = new_or_resumed(venv, seed, run / "tb", TRACK_PPO, latest)
+    if latest is not None:
         print(f"resuming {run} at {before} steps", flush=True)
-    model.tensorboard_log = str(run / "tb")
-    remaining = max(0, timesteps - before)
     validation = TrackMotionEnv(validation_set, curriculum=False)
+
+    def score(policy: Policy) -> tuple[tuple, dict, str]:
+        """Fewest falls on the held-out clips, then the lowest tracking RMSE."""
+        runs = [execute_clip(policy, validation, i) for i in range(len(validation_set))]
+        falls, rmse = sum(r.fell for r in runs), float(np.mean([r.tracking_rmse_rad for r in runs]))
+        figures = {"validation_falls": falls, "validation_clips": len(runs), "rmse": rmse}
+        return (falls, rmse), figures, f"{falls}/{len(runs)} falls, RMSE {rmse:.3f} rad"
+
     best_path = run / "best" / "vecnormalize.json"
-    best = json.loads(best_path.read_text())["info"].get("validation_falls") if best_path.exists() else None
-
-    class Checkpoints(BaseCallback):
-        """A checkpoint every 100 000 steps; every ``validate_every`` a validation, best kept."""
-
-        def __init__(self):
-            super().__init__()
-            self.next, self.next_validation = 100_000, validate_every
-
-        def validate(self) -> None:
-            nonlocal best
-            steps = before + self.num_timesteps
-            rms = cast(RunningMeanStd, venv.obs_rms)
-            policy = Policy(self.model, rms.mean.copy(), rms.var.copy(), venv.clip_obs, venv.epsilon)
-            runs = [execute_clip(policy, validation, i) for i in range(len(validation_set))]
-            falls = sum(r.fell for r in runs)
-            rmse = float(np.mean([r.tracking_rmse_rad for r in runs]))
-            print(f"validation at {steps} steps: {falls}/{len(runs)} falls, RMSE {rmse:.3f} rad", flush=True)
-            if best is None or falls <= best:
-                best = falls
-                info = {"timesteps": steps, "validation_falls": falls, "validation_clips": len(runs), "rmse": rmse}
-                save_policy(self.model, venv, run / "best", info)
-
-        def _on_step(self) -> bool:
-            steps = before + self.num_timesteps
-            if self.num_timesteps >= self.next:
-                self.next += 100_000
-                save_policy(self.model, venv, run / "checkpoints" / f"step_{steps:09d}", {"timesteps": steps})
-            if self.num_timesteps >= self.next_validation:
-                self.next_validation += validate_every
-                self.validate()
-            return True
-
+    best = None
+    if best_path.exists():  # resumed: the best so far is the one to beat
+        kept = json.loads(best_path.read_text())["info"]
+        best = (kept["validation_falls"], kept.get("rmse", float("inf")))
+    callback = checkpoints(run, venv, before, validate_every, score, best)
     started = time.time()
-    callback = Checkpoints()
     try:
-        model.learn(total_timesteps=remaining, progress_bar=progress, callback=callback, reset_num_timesteps=not resume)
+        model.learn(
+            total_timesteps=max(0, timesteps - before),
+            progress_bar=progress,
+            callback=callback,
+            reset_num_timesteps=not resume,
+        )
         info = {
-            "timesteps": before + remaining,
+            "timesteps": timesteps,
             "n_envs": n_envs,
             "train_seconds": time.time() - started,
             "clips": len(clips),
@@ -209,7 +165,7 @@ def train_tracker(
             "seed": seed,
         }
         save_policy(model, venv, run, info)
-        callback.validate()
+        callback.validate(info)  # the last iterate competes for best/ too
     finally:
         validation.close()
         venv.close()
@@ -248,24 +204,11 @@ def default_tracker() -> Policy | PDTargets:
 
 
 def load_tracker(path: str | Path | None = None) -> Policy:
-    """The tracking policy (the shipped one by default) with its observation normalisation."""
-    from stable_baselines3 import PPO
-
+    """The tracking policy at ``path`` (a run folder or its ``policy.zip``; the shipped one, its
+    sha256 checked, by default) with its observation normalisation."""
     if path is None:
-        from ..text import check_pinned
-
-        check_pinned(default_policy_path(), DEFAULT_SHA256, "the shipped tracking policy", TextMotionError)
-    shipped = path is None
-    path, stats_path = _policy_files(path or default_policy_path())
-    stats = json.loads(stats_path.read_text())
-    return Policy(
-        PPO.load(str(path), device="cpu"),
-        np.array(stats["mean"]),
-        np.array(stats["var"]),
-        stats["clip_obs"],
-        stats["epsilon"],
-        "the shipped tracking policy" if shipped else f"the tracking policy {path}",
-    )
+        return load_policy(default_policy_path(), "the shipped tracking policy", DEFAULT_SHA256)
+    return load_policy(path, f"the tracking policy {path}")
 
 
 @dataclass
