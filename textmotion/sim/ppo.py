@@ -42,6 +42,11 @@ def annealed(progress_remaining: float) -> float:
     return LEARNING_RATE * progress_remaining
 
 
+# the schedule a saved PPO goes on with, given rather than unpickled from its file: the function
+# is named there by the module that held it when it was saved
+SCHEDULE = {"learning_rate": annealed, "lr_schedule": annealed}
+
+
 @dataclass
 class Policy:
     """A trained policy with its observation normalisation, as a plain callable obs -> action."""
@@ -89,7 +94,10 @@ def new_or_resumed(venv, seed: int, tensorboard: Path, overrides: dict | None = 
     rms = cast(RunningMeanStd, venv.obs_rms)  # one observation space: one running mean
     rms.mean, rms.var = np.array(stats["mean"]), np.array(stats["var"])
     rms.count = float(max(before, 1))  # the statistics carry their own weight on
-    return PPO.load(str(policy_path), env=venv, device="cpu", tensorboard_log=str(tensorboard)), before
+    model = PPO.load(
+        str(policy_path), env=venv, device="cpu", tensorboard_log=str(tensorboard), custom_objects=SCHEDULE
+    )
+    return model, before
 
 
 def current_policy(model, venv) -> Policy:
@@ -178,7 +186,7 @@ def load_policy(path: str | Path, name: str, sha256: str | None = None) -> Polic
         check_pinned(policy_path, sha256, name, TextMotionError)
     stats = json.loads(stats_path.read_text())
     return Policy(
-        PPO.load(str(policy_path), device="cpu"),
+        PPO.load(str(policy_path), device="cpu", custom_objects=SCHEDULE),
         np.array(stats["mean"]),
         np.array(stats["var"]),
         stats["clip_obs"],
