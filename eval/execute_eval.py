@@ -15,6 +15,7 @@ what the policy adds. Writes a Markdown table and the JSON beside it.
 from __future__ import annotations
 
 import argparse
+import time
 from pathlib import Path
 
 import numpy as np
@@ -64,7 +65,9 @@ def run(policy, items: list[tuple[str, str, Motion]], randomize: bool, obs_noise
     try:
         rows = []
         for i, (kind, text, _) in enumerate(items):
+            started = time.perf_counter()
             r = execute_clip(policy, env, i, seed=i)
+            seconds = time.perf_counter() - started
             rows.append(
                 {
                     "kind": kind,
@@ -74,6 +77,9 @@ def run(policy, items: list[tuple[str, str, Motion]], randomize: bool, obs_noise
                     "rmse": r.tracking_rmse_rad,
                     "pelvis_error_m": r.pelvis_error_m,
                     "executed": (not r.fell) and r.tracking_rmse_rad <= RMSE_BAR,
+                    "cause": r.cause,
+                    "seconds": seconds,  # wall time of the execution
+                    "executed_s": r.motion.num_frames / r.motion.fps,  # simulated time it covered
                 }
             )
         return rows
@@ -152,6 +158,12 @@ def main() -> None:
             f"| {name} | {share(rows)} | {sum(r['fell'] for r in rows)} | {np.mean([r['rmse'] for r in rows]):.3f} | "
             f"{np.mean([r['pelvis_error_m'] for r in rows]):.3f} |"
         )
+    nominal = settings["nominal"]
+    per_4s = 4.0 * np.median([r["seconds"] / r["executed_s"] for r in nominal])
+    lines += [
+        "",
+        f"Execution time (CPU, one core): {per_4s:.2f} s per 4 s of motion executed (median of {len(nominal)}).",
+    ]
     lines += ["", "| kind | executed (nominal) | randomised | noise 0.05 | no policy |", "|---|---|---|---|---|"]
     for kind in dict.fromkeys(k for k, _, _ in items):
         cells = [share([r for r in rows if r["kind"] == kind]) for rows in settings.values()]
@@ -159,7 +171,7 @@ def main() -> None:
     falls = [r for r in settings["nominal"] if not r["executed"]]
     lines += ["", "Not executed (nominal):", ""] + [
         f"- {r['kind']}: `{r['text']}`: "
-        + (f"fell at {r['fall_time_s']:.2f} s" if r["fell"] else f"joint RMSE {r['rmse']:.3f} rad")
+        + (f"fell at {r['fall_time_s']:.2f} s ({r['cause']})" if r["fell"] else f"joint RMSE {r['rmse']:.3f} rad")
         for r in falls
     ]
     atomic.write_results(args.out, lines, {"policy": policy.name, "settings": settings})

@@ -48,6 +48,19 @@ def test_the_curriculum_starts_more_episodes_where_they_fell():
     assert sum(d == (1, 0) for d in draws) > 3 * sum(d == (0, 0) for d in draws)
 
 
+def test_a_fall_is_explained_by_the_feet_on_the_floor_and_the_motors_at_their_limit():
+    run = sample_clip(np.random.default_rng(0), kind="run").motion  # the PD targets alone cannot run
+    env = TrackMotionEnv([clip(run, "run")], curriculum=False)
+    try:
+        result = execute_clip(PDTargets(), env, 0)
+    finally:
+        env.close()
+    assert result.fell and result.cause is not None
+    assert "off the reference" in result.cause and "left foot down" in result.cause
+    assert "N m limit" in result.cause or "no motor at its limit" in result.cause
+    assert result.to_dict()["cause"] == result.cause
+
+
 def test_executing_a_still_pose_stands_and_reports_what_the_robot_did():
     still = Motion(np.zeros((100, 14), dtype=np.float32), 50.0, "stand still")
     env = TrackMotionEnv([clip(still)], curriculum=False)

@@ -692,6 +692,8 @@ def cmd_execute(args: argparse.Namespace) -> int:
         f"{args.file}: executed {result.reference_s:.2f} s and 1 s of standing: {fell}; tracking RMSE "
         f"{result.tracking_rmse_rad:.3f} rad, pelvis error {result.pelvis_error_m:.3f} m"
     )
+    if result.cause:
+        print(f"  {result.cause}")
     if args.out:
         result.motion.save(args.out)
         print(f"wrote {args.out}: what the robot did")

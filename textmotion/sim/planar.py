@@ -94,6 +94,8 @@ class PlanarRobot:
         ]
         self.root_index = [names.index(n) for n in ("root_x", "root_z", "root_pitch")]
         self.index = [names.index(n) for n in JOINT_NAMES]
+        links = [pb.getJointInfo(self.body, i, physicsClientId=c)[12].decode() for i in range(len(names))]
+        self.feet = [links.index(f) for f in ("l_foot", "r_foot")]
         self.base_mass = {i: pb.getDynamicsInfo(self.body, i, physicsClientId=c)[0] for i in range(len(names))}
         pb.setJointMotorControlArray(
             self.body, self.root_index, pb.VELOCITY_CONTROL, forces=[0, 0, 0], physicsClientId=c
@@ -106,6 +108,16 @@ class PlanarRobot:
     def joints(self) -> tuple[np.ndarray, np.ndarray]:
         s = self.pb.getJointStates(self.body, self.index, physicsClientId=self.client)
         return np.array([x[0] for x in s]), np.array([x[1] for x in s])
+
+    def torques(self) -> np.ndarray:
+        """The torque each joint's motor applied in the last physics step (N m)."""
+        s = self.pb.getJointStates(self.body, self.index, physicsClientId=self.client)
+        return np.array([x[3] for x in s])
+
+    def feet_down(self) -> tuple[bool, bool]:
+        """Whether the (left, right) foot touches the floor."""
+        touching = {cp[3] for cp in self.pb.getContactPoints(self.body, self.plane, physicsClientId=self.client)}
+        return self.feet[0] in touching, self.feet[1] in touching
 
     def randomize(self, rng: np.random.Generator, rand: Randomization, on: dict) -> tuple[np.ndarray, int, int]:
         """New dynamics for an episode: (motor strength per joint, action latency in control steps,

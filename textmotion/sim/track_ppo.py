@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import TextMotionError
 from ..motion import Motion
-from ..robot import JOINT_NAMES, NUM_JOINTS
+from ..robot import EFFORT_LIMIT, JOINT_NAMES, NUM_JOINTS
 from .planar import CONTROL_HZ
 from .ppo import Policy, checkpoints, default_processes, load_policy, new_or_resumed, save_policy, vectorized
 from .track_env import STAND_AFTER, Clip, TrackMotionEnv, clip
@@ -224,6 +224,7 @@ class Execution:
     joint_rmse_rad: dict[str, float] = field(default_factory=dict)
     reference_s: float = 0.0  # the clip's length, without the standing after it
     executed_by: str = ""  # the policy, in words
+    cause: str | None = None  # what the fall shows in figures: feet on the floor, motors at their limit
 
     def to_dict(self) -> dict:
         return {
@@ -235,18 +236,22 @@ class Execution:
             "joint_rmse_rad": self.joint_rmse_rad,
             "reference_s": self.reference_s,
             "stand_after_s": STAND_AFTER,
+            "cause": self.cause,
         }
 
 
 def execute_clip(policy: Policy | PDTargets, env: TrackMotionEnv, index: int, seed: int = 0) -> Execution:
     """Run ``policy`` on ``env``'s clip ``index`` from its first frame to the end of its standing."""
+    assert env.sim is not None
     obs, _ = env.reset(seed=seed, options={"clip": index})
     ref = env.clips[index]
-    joints, roots, fell_at = [ref.q[0]], [ref.root[0]], None
+    joints, roots, torques, feet, fell_at = [ref.q[0]], [ref.root[0]], [], [], None
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs))
         joints.append(info["q"])
         roots.append(info["root"])
+        torques.append(env.sim.torques())
+        feet.append(env.sim.feet_down())
         if terminated:
             fell_at = info["frame"] / CONTROL_HZ
             break
@@ -261,6 +266,11 @@ def execute_clip(policy: Policy | PDTargets, env: TrackMotionEnv, index: int, se
         f"{ref.name} (executed)",
         {"pelvis": root.tolist(), "fell": fell_at is not None},
     )
+    cause = None
+    if fell_at is not None:
+        cause = fall_cause(
+            np.array(torques), EFFORT_LIMIT * env.strength, np.array(feet), root[-1] - ref.root[len(q) - 1]
+        )
     return Execution(
         executed,
         Motion(ref.q.astype(np.float32), CONTROL_HZ, ref.name),
@@ -271,6 +281,35 @@ def execute_clip(policy: Policy | PDTargets, env: TrackMotionEnv, index: int, se
         {n: float(np.sqrt((err[:, j] ** 2).mean())) for j, n in enumerate(JOINT_NAMES)},
         ref.frames / CONTROL_HZ - STAND_AFTER,
         policy.name,
+        cause,
+    )
+
+
+CAUSE_WINDOW = 0.5  # s before a fall whose contacts and torques explain it
+AT_LIMIT = 0.95  # of a motor's effort limit: the motor gives all it has
+
+
+def fall_cause(torques: np.ndarray, limits: np.ndarray, feet: np.ndarray, error: np.ndarray) -> str:
+    """A fall in figures, from the last ``CAUSE_WINDOW`` s of the control steps: how far the pelvis
+    was off the reference's, which feet were on the floor, and the motors at their effort limit.
+
+    ``torques`` [T, 14] applied N m, ``limits`` [14] N m, ``feet`` [T, 2] (left, right down),
+    ``error`` the pelvis (x, height, pitch) minus the reference's at the fall."""
+    n = max(1, int(CAUSE_WINDOW * CONTROL_HZ))
+    t, f = torques[-n:], feet[-n:]
+    saturated = (np.abs(t) >= AT_LIMIT * limits).mean(0)
+    worst = [j for j in np.argsort(-saturated) if saturated[j] >= 0.2][:2]
+    motors = (
+        ", ".join(
+            f"{JOINT_NAMES[j]} at its {limits[j]:.0f} N m limit {100 * saturated[j]:.0f}% of the time" for j in worst
+        )
+        or "no motor at its limit"
+    )
+    left, right = f.mean(0)
+    contact = f"left foot down {100 * left:.0f}%, right {100 * right:.0f}%, both off {100 * (~f.any(1)).mean():.0f}%"
+    return (
+        f"pelvis {error[0]:+.2f} m forward, {error[1]:+.2f} m up and {error[2]:+.2f} rad pitch off the reference; "
+        f"in the {CAUSE_WINDOW:g} s before: {contact}; {motors}"
     )
 
 
