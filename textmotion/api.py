@@ -78,6 +78,23 @@ def resolve_model(path: str | Path | None) -> tuple[Path, str | None]:
     return Path(path), None
 
 
+def _batched(a: np.ndarray | None, dtype, b: int, device):
+    """``a`` [frames, 14] as a tensor repeated for a batch of ``b`` (None stays None)."""
+    import torch
+
+    return None if a is None else torch.as_tensor(np.asarray(a, dtype=dtype), device=device)[None].expand(b, -1, -1)
+
+
+def _smoothed(raw: np.ndarray, fps: float, known: np.ndarray | None, known_mask: np.ndarray | None) -> np.ndarray:
+    """Raw draws [N, frames, 14] low-passed at ``LOW_PASS_HZ``, the ``known`` entries (a
+    sequence's seam, a held joint) kept exactly, and the per-step limits imposed again."""
+    smoothed = low_pass(raw, fps, LOW_PASS_HZ)
+    if known is not None and known_mask is not None:
+        smoothed = np.where(known_mask, known, smoothed)
+    # the filter's side lobes may overshoot a limit the sampler kept by a few percent: kept again
+    return limit_steps(smoothed, fps, RESAMPLE_SPEED)[0].astype(np.float32)
+
+
 class TextMotionModel:
     """A loaded diffusion checkpoint together with the text encoder it was trained with."""
 
@@ -221,15 +238,10 @@ class TextMotionModel:
 
         b = num_samples
         known, known_mask, lead_known_mask = inpaint(reading, frames, known, known_mask, lead_known_mask)
-
-        def batch(a: np.ndarray | None, dtype) -> torch.Tensor | None:
-            return (
-                None
-                if a is None
-                else torch.as_tensor(np.asarray(a, dtype=dtype), device=self.device)[None].expand(b, -1, -1)
-            )
-
-        k, km, lkm = batch(known, np.float32), batch(known_mask, bool), batch(lead_known_mask, bool)
+        k, km, lkm = (
+            _batched(a, dtype, b, self.device)
+            for a, dtype in ((known, np.float32), (known_mask, bool), (lead_known_mask, bool))
+        )
         from .robot import JOINT_NAMES
         from .understanding import Track
 
@@ -242,32 +254,23 @@ class TextMotionModel:
         masks = torch.tensor([[j in t.joints for j in JOINT_NAMES] for t in tracks], device=self.device)
         count = self._counts(texts, [t.count for t in tracks])
         fps = self.model.config.fps
-
-        raw = (
-            self.model.sample(
-                pooled[:, None].expand(-1, b, -1),
-                tokens[:, None].expand(-1, b, -1, -1),
-                pad[:, None].expand(-1, b, -1),
-                frames,
-                steps=steps,
-                guidance=guidance,
-                sampler=sampler,
-                generator=generator,
-                known=k,
-                known_mask=km,
-                lead_known_mask=lkm,
-                part_masks=masks,
-                count=None if count is None else count[:, None].expand(-1, b),
-                constrain=within_limits(fps),
-            )
-            .cpu()
-            .numpy()
+        raw = self.model.sample(
+            pooled[:, None].expand(-1, b, -1),
+            tokens[:, None].expand(-1, b, -1, -1),
+            pad[:, None].expand(-1, b, -1),
+            frames,
+            steps=steps,
+            guidance=guidance,
+            sampler=sampler,
+            generator=generator,
+            known=k,
+            known_mask=km,
+            lead_known_mask=lkm,
+            part_masks=masks,
+            count=None if count is None else count[:, None].expand(-1, b),
+            constrain=within_limits(fps),
         )
-        smoothed = low_pass(raw, fps, LOW_PASS_HZ)
-        if known is not None and known_mask is not None:  # a sequence's seam, a held joint: kept exactly
-            smoothed = np.where(known_mask, known, smoothed)
-        # the filter's side lobes may overshoot a limit the sampler kept by a few percent: kept again
-        return realise(reading, limit_steps(smoothed, fps, RESAMPLE_SPEED)[0].astype(np.float32))
+        return realise(reading, _smoothed(raw.cpu().numpy(), fps, known, known_mask))
 
     def _counts(self, texts: list[str], read: list[int | None] | None = None):
         """The texts' count levels for a model conditioned on counts (None for one that is not):
@@ -599,31 +602,48 @@ class TextMotionModel:
                 judge_at,
                 sampling,
             )
-        out = []
-        for i, ((projected, report, action), failed) in enumerate(drawn):
-            clip = projected.num_frames * model_fps / fps
-            if balance and "balance" not in projected.metadata:  # a best effort, failing its words
-                projected, failed = judge.balanced(projected, [reading], failed, shown(action, round(clip)))
-            projected.metadata = {
-                **projected.metadata,  # the balance projection's report
-                "model": str(self.path),
-                "seed": seed,
-                "sample": i,
-                "steps": steps,
-                "guidance": sampling["guidance"],
-                "sampler": sampler,
-                "duration_s": projected.duration,
-                "duration_predicted": predicted,
-                "held_s": (clip - action) / model_fps,
-                "projection": report.to_dict(),
-                "checks": {"candidates": candidates, "failed": texts(failed), "physics": physics_judge},
-            }
-            if clip > frames and not predicted:
-                projected.metadata["lengthened"] = (
-                    f"{reading.count} repetitions take {clip / model_fps:.1f} s; {duration:g} s were asked"
-                )
-            out.append(projected)
-        return out
+        info = {"model": str(self.path), "seed": seed, "steps": steps, "guidance": sampling["guidance"]}
+        info |= {"sampler": sampler, "duration_predicted": predicted}
+        checks = {"candidates": candidates, "physics": physics_judge}
+        asked = None if duration is None else (frames, duration)
+        return [self._finished(d, i, reading, fps, balance, asked, info, checks) for i, d in enumerate(drawn)]
+
+    def _finished(
+        self,
+        drawn: tuple,
+        i: int,
+        reading,
+        fps: float,
+        balance: bool,
+        asked: tuple[int, float] | None,
+        info: dict,
+        checks: dict,
+    ) -> Motion:
+        """Sample ``i``'s kept draw as the motion returned: balanced where it failed its words too
+        (a best effort), and its metadata: ``info``, its lengths, the projection's report and
+        ``checks`` with what it fails; ``asked``: the frames and seconds of a requested length."""
+        model_fps = self.model.config.fps
+        (projected, report, action), failed = drawn
+        clip = projected.num_frames * model_fps / fps
+        if balance and "balance" not in projected.metadata:  # a best effort, failing its words
+            shown = round(action * fps / model_fps) if round(clip) > action else None
+            projected, failed = judge.balanced(projected, [reading], failed, shown)
+        projected.metadata = {
+            **projected.metadata,  # the balance projection's report
+            **info,
+            "sample": i,
+            "duration_s": projected.duration,
+            "held_s": (clip - action) / model_fps,
+            "projection": report.to_dict(),
+            "checks": checks | {"failed": texts(failed)},
+        }
+        if asked is not None and clip > asked[0]:
+            what = counted(reading)
+            n = what[2] if what else reading.count
+            projected.metadata["lengthened"] = (
+                f"{n} repetitions take {clip / model_fps:.1f} s; {asked[1]:g} s were asked"
+            )
+        return projected
 
     def _recount(
         self,

@@ -141,6 +141,8 @@ def _search(
 
 def balance(motion: Motion) -> tuple[Motion, BalanceReport]:
     """``motion`` with its centre of mass kept over the feet (see the module docstring)."""
+    # one function: the search, its smoothing and the report share the same per-frame masks
+    # (which frames stand on two flat feet, which were outside before), read once here
     st = stance(motion)
     n = motion.num_frames
     if st.kind in ("locomotion", "one_leg"):

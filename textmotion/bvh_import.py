@@ -161,6 +161,8 @@ def _side_and_base(name: str) -> tuple[str | None, str]:
 
 def place_bones(names: list[str], parents: list[int], bone_map: dict[str, str] | None = None) -> dict[str, int]:
     """Role (``ROLES``) -> joint index. Raises ``BvhError`` naming the roles it could not place."""
+    # one function: a list of naming rules tried in order (the bone map, then names, then the
+    # tree's shape), each filling only the roles the ones before it left open
     index = {n: i for i, n in enumerate(names)}
     roles: dict[str, int] = {}
     for role, bone in (bone_map or {}).items():

@@ -747,9 +747,54 @@ def _print_understanding(readings: list) -> None:
         print(f"understood {r.describe()}")
 
 
+def _print_timing(meta: dict) -> None:
+    """What ``sample`` says of the prompt's timing: ignored words, segments, predicted or held lengths."""
+    if meta["ignored"]:
+        words = ", ".join(repr(w) for w in meta["ignored"])
+        print(f"warning: not understood, so not in the motion: {words}", file=sys.stderr)
+    if "lengthened" in meta:
+        print(f"note: {meta['lengthened']}")
+    if "segments" in meta:  # "raise your arm, then step forward"
+        for seg in meta["segments"]:
+            held = f", the last {seg['held_s']:.2f} s holding its final pose" if seg["held_s"] > 0 else ""
+            print(
+                f"segment {seg['text']!r}: {seg['duration_s']:.1f} s "
+                f"(frames {seg['start_frame']}-{seg['end_frame']}){held}"
+            )
+        return
+    if meta["duration_predicted"]:
+        print(f"duration: {meta['duration_s']:.2f} s (predicted from the text)")
+    if meta["held_s"] > 0:
+        print(
+            f"the words name a count: {meta['duration_s'] - meta['held_s']:.2f} s of motion, "
+            f"then the last pose held for {meta['held_s']:.2f} s"
+        )
+
+
+def _print_sample(m, path: Path) -> None:
+    """One saved sample: where it went, the projection, balance, what it fails and its execution."""
+    from .balance import BalanceReport
+
+    proj = m.metadata["projection"]
+    change = (
+        "no change"
+        if proj["frames_changed"] == 0
+        else f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad"
+    )
+    print(f'{path}: "{m.text}" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}')
+    if "balance" in m.metadata:
+        print(f"  {BalanceReport(**m.metadata['balance']).summary()}")
+    if failed := m.metadata["checks"]["failed"]:
+        print(f"  warning: the best of {m.metadata['checks']['candidates']} draws still fails: {'; '.join(failed)}")
+    if run := m.metadata.get("execution"):
+        done = f"fell at {run['fall_time_s']:.2f} s" if run["fell"] else "stood to the end"
+        print(f"  executed by {run['executed_by']}: {done}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad")
+        if run.get("cause"):
+            print(f"  {run['cause']}")
+
+
 def cmd_sample(args: argparse.Namespace) -> int:
     from .api import TextMotionModel
-    from .balance import BalanceReport
 
     out = args.out or Path(f"{_slug(args.text)}.npz")
     n = args.num_samples
@@ -777,43 +822,10 @@ def cmd_sample(args: argparse.Namespace) -> int:
         candidates=args.candidates,
         execute=args.execute,
     )
-    meta = motions[0].metadata
-    if meta["ignored"]:
-        words = ", ".join(repr(w) for w in meta["ignored"])
-        print(f"warning: not understood, so not in the motion: {words}", file=sys.stderr)
-    if "lengthened" in meta:
-        print(f"note: {meta['lengthened']}")
-    if "segments" in meta:  # "raise your arm, then step forward"
-        for seg in meta["segments"]:
-            held = f", the last {seg['held_s']:.2f} s holding its final pose" if seg["held_s"] > 0 else ""
-            print(
-                f"segment {seg['text']!r}: {seg['duration_s']:.1f} s "
-                f"(frames {seg['start_frame']}-{seg['end_frame']}){held}"
-            )
-    else:
-        if meta["duration_predicted"]:
-            print(f"duration: {meta['duration_s']:.2f} s (predicted from the text)")
-        if meta["held_s"] > 0:
-            print(
-                f"the words name a count: {meta['duration_s'] - meta['held_s']:.2f} s of motion, "
-                f"then the last pose held for {meta['held_s']:.2f} s"
-            )
+    _print_timing(motions[0].metadata)
     for m, path in zip(motions, paths, strict=True):
         m.save(path)
-        proj = m.metadata["projection"]
-        change = (
-            "no change"
-            if proj["frames_changed"] == 0
-            else f"changed {100 * proj['share_changed']:.1f}% of frames, max {proj['max_change_rad']:.3f} rad"
-        )
-        print(f'{path}: "{m.text}" {m.num_frames} frames at {m.fps:g} fps ({m.duration:.2f} s); projection {change}')
-        if "balance" in m.metadata:
-            print(f"  {BalanceReport(**m.metadata['balance']).summary()}")
-        if failed := m.metadata["checks"]["failed"]:
-            print(f"  warning: the best of {m.metadata['checks']['candidates']} draws still fails: {'; '.join(failed)}")
-        if run := m.metadata.get("execution"):
-            done = f"fell at {run['fall_time_s']:.2f} s" if run["fell"] else "stood to the end"
-            print(f"  executed by {run['executed_by']}: {done}, tracking RMSE {run['tracking_rmse_rad']:.3f} rad")
+        _print_sample(m, path)
     _after_motion(args, motions)
     return 0
 

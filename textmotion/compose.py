@@ -103,6 +103,8 @@ def sequence(
     (``durations`` seconds each, checked by the caller), projected onto the limits. Each segment
     moves the joints its action moves (``Reading.joints``), the others keep their pose, and it is
     the first of ``candidates`` draws that passes the rule checks of its reading (on its own frames)."""
+    # one function: one loop over the segments, each inpainted from the seam the one before it
+    # left; the seam, the held joints and the timeline are the loop's running state
     rng = np.random.default_rng(seed)
     mfps = model.model.config.fps
     seam = round(SEAM * mfps)

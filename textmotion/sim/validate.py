@@ -383,6 +383,10 @@ def sideways(st: Stance) -> float:
 
 
 def check_standing(motion: Motion, st: Stance | None = None) -> CheckResult:
+    """The free-floating replay: does the robot stay up, and where are its centre of mass and
+    centre of pressure against the feet touching the floor, sample by sample."""
+    # one function: one pass over the replay, whose every sample reads the same PyBullet state
+    # (base, links, contacts) into the same running figures; split, each part would re-read it
     from . import pybullet
 
     pb = pybullet()
