@@ -115,6 +115,11 @@ def test_travel_there_and_back_goes_both_ways():
     assert one("swing your arms forward and backward").kind == "swing_arms"  # a swing goes nowhere
 
 
+@pytest.mark.parametrize("text", ["move your chin down and up", "bob your head up and down"])
+def test_the_head_moved_down_and_up_is_a_nod(text):
+    assert one(text).kind == "nod"
+
+
 def test_a_forward_lean_is_a_bow():
     assert one("lean forward").kind == "bow"
 

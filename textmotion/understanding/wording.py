@@ -38,8 +38,17 @@ _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
 
 
 # actions said in words the captions do not use for them, read as the words they do use: a
-# forward lean is a bow; going, moving or backing away is a walk backwards
+# forward lean is a bow; going, moving or backing away is a walk backwards; the head or chin moved
+# down and up (either order) is a nod
 RENAMES = (
+    (
+        re.compile(
+            r"\b(?:move|bob|bring|tilt|tip|dip)\w* (?:your |the )?(?:head|chin) "
+            r"(?:down and (?:back )?up|up and down)\b",
+            re.I,
+        ),
+        "nod",
+    ),
     (re.compile(r"\blean\w* (?:your (?:body|torso|upper body) )?(?:forwards?|over|in)\b", re.I), "bow"),
     (
         re.compile(
