@@ -211,12 +211,3 @@ def understanding_classifier(understanding: str | Path, encoder: TextEncoder):
     from ..understanding.classifier import KindClassifier
 
     return KindClassifier.load(None if understanding == "default" else understanding, encoder)[0]
-
-
-@torch.no_grad()
-def update_ema(ema: torch.nn.Module, model: torch.nn.Module, decay: float) -> None:
-    """Move the averaged weights towards the model's; buffers (the normalisation) are copied."""
-    for e, p in zip(ema.parameters(), model.parameters(), strict=True):
-        e.lerp_(p, 1 - decay)
-    for b_ema, b in zip(ema.buffers(), model.buffers(), strict=True):
-        b_ema.copy_(b)
