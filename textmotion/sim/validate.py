@@ -557,7 +557,7 @@ def check_executed(motion: Motion) -> CheckResult:
     from .track_ppo import execute
 
     run = execute(motion)
-    fell = f"fell at {run.fall_time_s:.2f} s" if run.fell else "stood to the end and 1 s after"
+    fell = f"fell at {run.fall_time_s:.2f} s ({run.cause})" if run.fell else "stood to the end and 1 s after"
     summary = (
         f"executed by {run.executed_by} in the sagittal plane: {fell}; tracking RMSE "
         f"{run.tracking_rmse_rad:.3f} rad, pelvis error {run.pelvis_error_m:.3f} m"
