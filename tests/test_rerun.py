@@ -64,6 +64,21 @@ def test_robot_transforms_change_over_time(recording):
     assert len({tuple(np.round(np.ravel(q), 4)) for q in quats}) > 10
 
 
+def test_each_sample_stands_in_its_own_place_with_its_frames_on_every_pose(recording):
+    # the frames written once beside temporal poses placed only the first body in the viewer
+    from textmotion.viz.rerun import SPACING
+
+    _, motions, chunks = recording
+    for i, m in enumerate(motions):
+        (batch,) = [b for b in chunks[f"/sample_{i}/root"] if "time" in b.schema.names]
+        names = batch.schema.names
+        child = next(n for n in names if "child_frame" in n)
+        translation = next(n for n in names if "translation" in n.lower())
+        assert {str(np.ravel(f)[0]) for f in batch.column(child).to_pylist()} == {f"sample_{i}/pelvis"}
+        ys = np.array([np.ravel(t)[1] for t in batch.column(translation).to_pylist()])
+        assert len(ys) == m.num_frames and np.allclose(ys, -SPACING * i)
+
+
 def test_the_robot_goes_down_in_a_squat(tmp_path):
     squat = sample_clip(np.random.default_rng(0), kind="squat").motion
     log_motions([squat], path=tmp_path / "squat.rrd")

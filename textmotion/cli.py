@@ -437,7 +437,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     import tempfile
 
     require("viz", "a screenshot of the viewer", "websockets")
-    from .viz.screenshot import screenshot
+    from .viz.screenshot import SCREENSHOT_FPS, screenshot
 
     _fresh(args, args.screenshot)
     at = args.time
@@ -447,7 +447,11 @@ def cmd_view(args: argparse.Namespace) -> int:
 
         at = key_time(Motion.load(args.file))
     with tempfile.TemporaryDirectory() as folder:
-        out = screenshot(recording_of(args.file, Path(folder), play=False), args.screenshot, at=at)
+        if args.file.suffix == ".rrd":  # opens as it was saved; its cursor stepped at the output rate
+            out = screenshot(args.file, args.screenshot, at=at)
+        else:  # recorded at the screenshot's rate, so that few steps of the cursor reach ``at``
+            recording = recording_of(args.file, Path(folder), play=False, fps=SCREENSHOT_FPS)
+            out = screenshot(recording, args.screenshot, at=at, fps=SCREENSHOT_FPS)
     print(f"wrote {out}")
     return 0
 

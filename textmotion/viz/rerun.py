@@ -63,10 +63,14 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], 
     path = np.concatenate(roots)
     lo, hi = path.min(0) - [0.4, 0.5, STANDING_PELVIS_HEIGHT], path.max(0) + [0.4, 0.5, 0.8]
     centre = (lo + hi) / 2
-    size = float(np.max(hi - lo))
+    extent = hi - lo
+    # far enough that the bodies' extent fills about 80% of the 3D panel's height (the viewer's
+    # field of view is about 55 degrees; the panel is about 1.7 times as wide as it is high)
+    distance = max(extent[2] / (0.8 * 1.04), max(extent[0], extent[1]) / (0.8 * 1.04 * 1.7))
+    direction = np.array([1.5, 1.1, 0.35]) / np.linalg.norm([1.5, 1.1, 0.35])
     eye = rrb.EyeControls3D(
         kind=rrb.Eye3DKind.Orbital,
-        position=centre + np.array([1.5, 1.1, 0.35]) * max(size, 1.8),
+        position=centre + direction * distance,
         look_target=centre,
         eye_up=[0.0, 0.0, 1.0],
     )
@@ -104,11 +108,18 @@ def _log_sample(rec, i: int, motion: Motion, grounded: Grounded, validation=None
     half = grounded.root_pitch / 2
     quaternions = np.stack([np.zeros_like(half), np.sin(half), np.zeros_like(half), np.cos(half)], axis=1)
     times = rr.TimeColumn(TIMELINE, duration=motion.times)
-    rec.log(f"{prefix}/root", rr.Transform3D(parent_frame="tf#/", child_frame=f"{prefix}/pelvis"), static=True)
+    # the frames on every row, as the joints' are: a static pair beside temporal poses placed
+    # only the first sample's body
+    n = motion.num_frames
     rec.send_columns(
         f"{prefix}/root",
         indexes=[times],
-        columns=rr.Transform3D.columns(translation=root.position, quaternion=quaternions),
+        columns=rr.Transform3D.columns(
+            translation=root.position,
+            quaternion=quaternions,
+            parent_frame=["tf#/"] * n,
+            child_frame=[f"{prefix}/pelvis"] * n,
+        ),
     )
     for joint in tree.joints():
         if joint.joint_type == "fixed":
@@ -337,15 +348,17 @@ def key_time(motion: Motion) -> float:
     return float(motion.times[int(np.argmax(np.abs(q - q[0]).sum(1)))])
 
 
-def recording_of(file: str | Path, folder: Path, play: bool = True) -> Path:
-    """``file`` itself if it is a recording (.rrd), else a recording of the motion file in ``folder``."""
+def recording_of(file: str | Path, folder: Path, play: bool = True, fps: float | None = None) -> Path:
+    """``file`` itself if it is a recording (.rrd), else a recording of the motion file in
+    ``folder`` (resampled to ``fps`` where given)."""
     file = Path(file)
     if not file.exists():
         raise MotionError(f"{file}: no such file")
     if file.suffix == ".rrd":
         return file
     out = folder / f"{file.stem}.rrd"
-    log_motions([Motion.load(file)], path=out, play=play)
+    motion = Motion.load(file)
+    log_motions([motion if fps is None else motion.resample(fps)], path=out, play=play)
     return out
 
 

@@ -7,7 +7,8 @@ to load, until two captures agree (the frame has settled) or ``TIMEOUT`` runs ou
 ``chromium --screenshot`` fires before the app has loaded, which is why the protocol is used.
 The viewer opens with its time cursor at the start (a ``#when=`` fragment on the server's URL
 does not move it, and the server's gRPC proxy does not implement Rerun's viewer control); ``at``
-seconds moves it with the viewer's own shortcut, the right arrow, which steps it one logged frame.
+seconds moves it with the viewer's own shortcut, the right arrow, which steps it one logged frame,
+each step pressed until the page shows it.
 """
 
 from __future__ import annotations
@@ -31,8 +32,9 @@ from .. import atomic
 from ..errors import TextMotionError
 from ..timing import FPS
 
-SETTLE, POLL, TIMEOUT = 8.0, 2.0, 90.0  # seconds
-KEY_PAUSE = 0.15  # s between key presses: the software-rendered viewer paints a few frames a second
+SETTLE, POLL, TIMEOUT = 8.0, 2.0, 180.0  # seconds
+KEY_WAIT = 4.0  # s a step of the time cursor may take to show before its key is pressed again
+SCREENSHOT_FPS = 10.0  # frames per second of a recording made for a screenshot: one step each
 BROWSERS = ("chromium", "chromium-browser", "google-chrome")
 # software rendering: WebGL through ANGLE on SwiftShader
 GPU_FLAGS = ("--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--use-gl=angle")
@@ -58,33 +60,57 @@ def _wait_for(url: str, until: float):
             time.sleep(0.3)
 
 
-async def _capture(ws_url: str, settle: float, poll: float, until: float, steps: int = 0) -> bytes:
+async def _capture(ws_url: str, settle: float, poll: float, until: float, steps: int = 0) -> tuple[bytes, int]:
+    """The settled page and how many of ``steps`` steps of the time cursor it shows."""
     import websockets
 
     async with websockets.connect(ws_url, max_size=64_000_000) as ws:
-        await asyncio.sleep(settle)
-        n = 0
-        for _ in range(steps):  # the viewer's own shortcut: the right arrow steps the time cursor one frame
-            for kind in ("rawKeyDown", "keyUp"):
-                n += 1
-                key = {"type": kind, "key": "ArrowRight", "code": "ArrowRight", "windowsVirtualKeyCode": 39}
-                await ws.send(json.dumps({"id": n, "method": "Input.dispatchKeyEvent", "params": key}))
-                while json.loads(await ws.recv()).get("id") != n:
-                    pass
-            await asyncio.sleep(KEY_PAUSE)  # the viewer reads keys once per painted frame
-        last, n = None, 0
-        while True:
-            n += 1
-            await ws.send(json.dumps({"id": n, "method": "Page.captureScreenshot", "params": {"format": "png"}}))
+        calls = 0
+
+        async def call(method: str, params: dict) -> dict:
+            nonlocal calls
+            calls += 1
+            await ws.send(json.dumps({"id": calls, "method": method, "params": params}))
             while True:
                 message = json.loads(await ws.recv())
-                if message.get("id") == n:
-                    break
-            png = base64.b64decode(message["result"]["data"])
-            if png == last or time.time() > until:
-                return png
-            last = png
-            await asyncio.sleep(poll)
+                if message.get("id") == calls:
+                    return message
+
+        async def settled(pause: float) -> bytes:
+            """A capture once two in a row, ``pause`` s apart, agree: the viewer has loaded and painted."""
+            last = None
+            while True:
+                message = await call("Page.captureScreenshot", {"format": "png"})
+                png = base64.b64decode(message["result"]["data"])
+                if png == last or time.time() > until:
+                    return png
+                last = png
+                await asyncio.sleep(pause)
+
+        async def changed(since: bytes) -> bool:
+            """Whether the page shows something other than ``since`` within ``KEY_WAIT`` s."""
+            deadline = min(until, time.time() + KEY_WAIT)
+            while time.time() < deadline:
+                message = await call("Page.captureScreenshot", {"format": "png"})
+                if base64.b64decode(message["result"]["data"]) != since:
+                    return True
+                await asyncio.sleep(poll / 4)
+            return False
+
+        await asyncio.sleep(settle)
+        png = await settled(poll)
+        # the viewer's own shortcut, once it has loaded: the right arrow steps the time cursor one
+        # logged frame. The software-rendered viewer drops keys it gets between paints, so each
+        # step is pressed until the page shows it moved, then left to settle
+        done = 0
+        while done < steps and time.time() < until:
+            for kind in ("rawKeyDown", "keyUp"):
+                key = {"type": kind, "key": "ArrowRight", "code": "ArrowRight", "windowsVirtualKeyCode": 39}
+                await call("Input.dispatchKeyEvent", key)
+            if await changed(png):
+                png = await settled(poll / 4)
+                done += 1
+        return png, done
 
 
 def screenshot(
@@ -145,7 +171,12 @@ def screenshot(
             pages = _wait_for(f"http://127.0.0.1:{devtools}/json/list", until)
             page = next(p for p in pages if p["type"] == "page")
             steps = 0 if at is None else round(at * fps)
-            png = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until, steps))
+            png, done = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until, steps))
+            if done < steps:
+                raise ScreenshotError(
+                    f"the viewer reached {done / fps:.2f} s of the {at:.2f} s asked in {timeout:.0f} s "
+                    "(software rendering on a busy machine); try again, or ask for an earlier --time"
+                )
         finally:
             for proc in (chrome, server):
                 if proc is not None:
