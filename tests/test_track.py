@@ -11,7 +11,7 @@ from textmotion.cli import main
 from textmotion.motion import Motion
 from textmotion.sim.planar import CONTROL_HZ
 from textmotion.sim.track_env import OBS_DIM, STAND_AFTER, Curriculum, TrackMotionEnv, clip
-from textmotion.sim.track_ppo import PDTargets, execute_clip, references, train_tracker
+from textmotion.sim.track_ppo import PDTargets, default_tracker, execute_clip, references, train_tracker
 from textmotion.synth import sample_clip
 
 
@@ -125,10 +125,13 @@ def test_validate_execute_reports_what_the_tracker_did_and_fails_strict_on_a_fal
     Motion(np.zeros((100, 14), dtype=np.float32), 50.0, "stand still").save(still)
     assert main(["validate", str(still), "--execute", "--strict", "--json", str(tmp_path / "r.json")]) == 0
     out = capsys.readouterr().out
-    assert f"executed by {PDTargets.name} in the sagittal plane: stood to the end" in out
+    assert f"executed by {default_tracker().name} in the sagittal plane: stood to the end" in out
     (executed,) = [c for c in json.loads((tmp_path / "r.json").read_text())["checks"] if c["name"] == "executed"]
     assert executed["passed"] and executed["details"]["fell"] is False
-    stork = tmp_path / "stork.npz"
-    sample_clip(np.random.default_rng(0), kind="balance", speed=None).motion.save(stork)
-    assert main(["validate", str(stork), "--execute", "--strict"]) == 1
+    fall = tmp_path / "lean.npz"  # a pose no body stays up in: bent forward at the hips, knees straight
+    lean = np.zeros((100, 14), dtype=np.float32)
+    lean[:, [1, 4]] = np.linspace(0.0, 1.2, 100)[:, None]
+    lean[:, [3, 6]] = -0.8
+    Motion(lean, 50.0, "fall over").save(fall)
+    assert main(["validate", str(fall), "--execute", "--strict"]) == 1
     assert "fell at" in capsys.readouterr().out
