@@ -58,7 +58,7 @@ def test_signs_of_the_retargeting():
     walk = clip("walk")
     # hips swing forward positive (walk: range -0.15..0.59), arms swing opposite to the legs
     assert walk.joint("l_hip_pitch").max() > 0.5 and walk.joint("l_hip_pitch").min() > -0.3
-    assert semantics._corr(walk.joint("l_hip_pitch"), walk.joint("l_shoulder_pitch")) > 0.3
+    assert np.corrcoef(walk.joint("l_hip_pitch"), walk.joint("l_shoulder_pitch"))[0, 1] > 0.3
 
 
 def test_cli_import_writes_a_valid_dataset_and_reports_clipping(tmp_path, capsys):

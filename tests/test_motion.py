@@ -33,7 +33,7 @@ def test_npz_keys(tmp_path):
 
 def test_csv_header_and_plain_csv_with_other_order(tmp_path):
     m = _random_motion(frames=20)
-    text = m._to_csv()
+    text = m.save(tmp_path / "m.csv").read_text()
     header = next(line for line in text.splitlines() if not line.startswith("#"))
     assert header.split(",") == ["time", *JOINT_NAMES]
     # a plain CSV from elsewhere: joints in another order, no comments, fps from the time column
