@@ -135,3 +135,13 @@ def test_validate_execute_reports_what_the_tracker_did_and_fails_strict_on_a_fal
     Motion(lean, 50.0, "fall over").save(fall)
     assert main(["validate", str(fall), "--execute", "--strict"]) == 1
     assert "fell at" in capsys.readouterr().out
+
+
+def test_the_shipped_tracking_policy_is_refused_when_it_is_not_the_file_pinned(monkeypatch):
+    from textmotion.errors import TextMotionError
+    from textmotion.sim import track_ppo
+
+    assert track_ppo.default_tracker().name == "the shipped tracking policy"
+    monkeypatch.setattr(track_ppo, "DEFAULT_SHA256", "0" * 64)
+    with pytest.raises(TextMotionError, match="pinned sha256"):
+        track_ppo.load_tracker()

@@ -48,7 +48,7 @@ TRACK_PPO = {"target_kl": 0.02}
 
 
 # sha256 of the shipped policy (``train/README.md``): a changed or damaged file is refused
-DEFAULT_SHA256 = "unset"
+DEFAULT_SHA256 = "589db05ea167ef67398622e675b966e75301b0e21c7f8f8b9cfa1616b90dc8c9"
 
 
 def default_policy_path() -> Path:
