@@ -133,21 +133,9 @@ def screenshot(
     until = time.time() + timeout
     with tempfile.TemporaryDirectory() as profile:
         # own process groups: `python -m rerun` runs the viewer binary as a child, and Chromium has many
+        serve = ["-m", "rerun", "--serve-web", "--web-viewer-port", str(web), "--port", str(grpc), str(recording)]
         server = subprocess.Popen(
-            [
-                sys.executable,
-                "-m",
-                "rerun",
-                "--serve-web",
-                "--web-viewer-port",
-                str(web),
-                "--port",
-                str(grpc),
-                str(recording),
-            ],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-            start_new_session=True,
+            [sys.executable, *serve], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
         )
         chrome = None
         try:
