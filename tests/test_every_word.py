@@ -108,6 +108,12 @@ def test_backward_travel_asked_of_an_action_done_on_the_spot_is_refused_naming_i
     assert r.refused and f"'{text}'" in r.why and "on the spot" in r.why
 
 
+def test_forward_travel_asked_of_an_action_done_on_the_spot_is_named_as_not_in_the_motion():
+    r = one("march forward")
+    assert r.kind == "march" and r.ignored == ["forward"]
+    assert one("walk forward").ignored == [] and one("walk forward").direction == "forward"
+
+
 def test_travel_there_and_back_goes_both_ways():
     readings = textmotion.interpret("walk forward and backward")
     assert [(r.kind, r.direction) for r in readings] == [("walk", "forward"), ("walk", "backward")]

@@ -172,6 +172,15 @@ _ON_FOOT = r"(?:walk|run|jog|step|stride|jump|hop|leap|march|stroll|stomp|skip|t
 _TRAVELLING_BACK = re.compile(rf"\b{_ON_FOOT}(?: \w+){{0,3}}? (?<!forward and ){_BACKWARDS}", re.I)
 
 
+_TRAVELLING_AHEAD = re.compile(rf"\b{_ON_FOOT}(?: \w+){{0,3}}? (forwards?|ahead)\b(?! and)", re.I)
+
+
+def travel_ahead(text: str) -> str | None:
+    """The word that asks to travel forwards on foot ("march forward": "forward"), or None."""
+    m = _TRAVELLING_AHEAD.search(text)
+    return m.group(1) if m else None
+
+
 def travel_back(text: str) -> str | None:
     """The phrase that asks to travel backwards ("march backwards", "march in reverse"), or None."""
     m = _TRAVELLING_BACK.search(text)

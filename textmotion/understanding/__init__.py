@@ -355,6 +355,8 @@ class Interpreter:
         if clash:
             part = (clash[0].part or "").replace("_", " ")
             return _refused(r, HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
+        # "march forward": done on the spot, so the word is not in the motion, and said so
+        ahead = words.travel_ahead(text) if not k.travels else None
         text = r.text
         if direction == "backward":  # the forward action is drawn and played backwards (``api``)
             text = words.without_direction(text)
@@ -369,6 +371,7 @@ class Interpreter:
             size=words.size(w.text),
             direction=direction,
             holds=[j for j in JOINT_NAMES if j in held],
+            ignored=[*r.ignored, ahead] if ahead else r.ignored,
         )
 
     def second_actions(self, segments: list[str]) -> list[str]:
