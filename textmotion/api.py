@@ -95,6 +95,12 @@ def _smoothed(raw: np.ndarray, fps: float, known: np.ndarray | None, known_mask:
     return limit_steps(smoothed, fps, RESAMPLE_SPEED)[0].astype(np.float32)
 
 
+def _shown(active: int, clip: int, fps: float, model_fps: float) -> int | None:
+    """The action's frames (``active`` of ``clip`` at ``model_fps``) in the output at ``fps``, where
+    a held pose follows them (else None): what the words are judged on."""
+    return round(active * fps / model_fps) if clip > active else None
+
+
 class TextMotionModel:
     """A loaded diffusion checkpoint together with the text encoder it was trained with."""
 
@@ -573,10 +579,6 @@ class TextMotionModel:
         physics_judge = judge.physics_judge(physics, candidates, kinds)
         standing = physics_judge == judge.JUDGED
 
-        def shown(active: int, clip: int) -> int | None:
-            """The action's frames in the output, where a held pose follows them (else None)."""
-            return round(active * fps / model_fps) if clip > active else None
-
         def judge_at(active: int) -> Callable:
             # a predicted length is the action's; a requested one holds the last pose after it, or
             # grows to the action's where the count needs more time than was asked
@@ -586,7 +588,8 @@ class TextMotionModel:
                 # labelled with the words as written ("walk backwards"), not as the model read them ("walk")
                 label = reading.said or text
                 projected, report = project(Motion(hold_last(r, clip), model_fps, label).resample(fps))
-                projected, failed = judge.judge(projected, [reading], shown(active, clip), balance, standing)
+                shown = _shown(active, clip, fps, model_fps)
+                projected, failed = judge.judge(projected, [reading], shown, balance, standing)
                 return (projected, report, active), failed
 
             return judged
@@ -626,7 +629,7 @@ class TextMotionModel:
         (projected, report, action), failed = drawn
         clip = projected.num_frames * model_fps / fps
         if balance and "balance" not in projected.metadata:  # a best effort, failing its words
-            shown = round(action * fps / model_fps) if round(clip) > action else None
+            shown = _shown(action, round(clip), fps, model_fps)
             projected, failed = judge.balanced(projected, [reading], failed, shown)
         projected.metadata = {
             **projected.metadata,  # the balance projection's report
