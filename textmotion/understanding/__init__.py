@@ -345,7 +345,7 @@ class Interpreter:
             return _refused(
                 r,
                 ON_THE_SPOT,
-                f"cannot do {back!r}: {r.kind.replace('_', ' ')} is done on the spot; walking, running, stepping "
+                f"{back!r}: {r.kind.replace('_', ' ')} is done on the spot; walking, running, stepping "
                 "and jumping travel backwards",
             )
         held = sorted({j for g in w.negations if g.part for j in BODY_PARTS[g.part]})
