@@ -9,6 +9,7 @@ import pytest
 
 from textmotion.cli import main
 from textmotion.motion import Motion
+from textmotion.sim import ppo
 from textmotion.sim.planar import CONTROL_HZ
 from textmotion.sim.track_env import OBS_DIM, STAND_AFTER, Curriculum, TrackMotionEnv, clip
 from textmotion.sim.track_ppo import PDTargets, default_tracker, execute_clip, references, train_tracker
@@ -78,13 +79,17 @@ def test_executing_a_still_pose_stands_and_reports_what_the_robot_did():
 
 
 @pytest.mark.slow
-def test_train_resume_and_execute_from_the_cli(tmp_path, capsys):
+def test_train_resume_and_execute_from_the_cli(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(ppo, "CHECKPOINT_EVERY", 1024)  # checkpoints within a test's few steps
     run = tmp_path / "track"
     clips = references(per_kind=1)[:4]
     train_tracker(run, timesteps=2048, n_envs=1, clips=clips, progress=False, validate_every=10**9)
     assert (run / "policy.zip").exists() and (run / "best" / "policy.zip").exists()
     with pytest.raises(Exception, match="holds a run"):
         train_tracker(run, timesteps=2048, n_envs=1, clips=clips, progress=False)
+    # resumed, the run counts on from its last checkpoint: each step once, a checkpoint every 1024
+    train_tracker(run, timesteps=4096, n_envs=1, clips=clips, progress=False, resume=True, held_out=clips[:1])
+    assert sorted(int(p.name[5:]) for p in (run / "checkpoints").iterdir()) == [1024, 2048, 3072, 4096]
     assert main(["track", "train", "--out", str(tmp_path / "none"), "--resume", "--no-model-samples"]) == 2
 
     motion = tmp_path / "wave.npz"

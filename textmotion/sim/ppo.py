@@ -124,10 +124,21 @@ def checkpoints(
         def __init__(self):
             super().__init__()
             self.next, self.next_validation, self.best = CHECKPOINT_EVERY, validate_every, best
+            self.started = 0
+
+        def _on_training_start(self) -> None:
+            # a resumed PPO counts its steps on from its file's, a fine-tuned one from zero: the
+            # steps of this call are what is counted past ``started``
+            self.started = self.num_timesteps
+
+        @property
+        def steps(self) -> int:
+            """Environment steps of this call."""
+            return self.num_timesteps - self.started
 
         def validate(self, info: dict | None = None) -> None:
             """Score the policy now; kept in ``best/`` where it beats the best so far."""
-            steps = before + self.num_timesteps
+            steps = before + self.steps
             key, figures, line = score(current_policy(self.model, venv))
             print(f"validation at {steps} steps: {line}", flush=True)
             if self.best is None or key < self.best:
@@ -135,11 +146,11 @@ def checkpoints(
                 save_policy(self.model, venv, out / "best", (info or {"timesteps": steps}) | figures)
 
         def _on_step(self) -> bool:
-            steps = before + self.num_timesteps
-            if self.num_timesteps >= self.next:
+            steps = before + self.steps
+            if self.steps >= self.next:
                 self.next += CHECKPOINT_EVERY
                 save_policy(self.model, venv, out / "checkpoints" / f"step_{steps:09d}", {"timesteps": steps})
-            if self.num_timesteps >= self.next_validation:
+            if self.steps >= self.next_validation:
                 self.next_validation += validate_every
                 self.validate()
             return True
