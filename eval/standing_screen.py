@@ -4,7 +4,7 @@
 
 For held-out captions of every kind the standing check judges (not the ``INFEASIBLE`` ones, not
 walks), the shipped model's first draw (one candidate, balanced, no physics) is judged twice: by
-the screen (``sim.validate.support_margin``: centre of mass and zero-moment point inside the
+the screen (``sim.standing.support_margin``: centre of mass and zero-moment point inside the
 feet's support by ``SCREEN_MARGIN_M``, on both feet throughout, the legs within
 ``SCREEN_LEG_RANGE_RAD``) and by the PyBullet replay
 (``replay_failures``). The screen decides only passes; what it does not decide goes to the replay,
@@ -23,7 +23,7 @@ from textmotion.api import TextMotionModel
 from textmotion.dataset import load_dataset
 from textmotion.evaluation import generate_like
 from textmotion.kinds import INFEASIBLE
-from textmotion.sim.validate import SCREEN_MARGIN_M, replay_failures, support_margin
+from textmotion.sim.standing import SCREEN_MARGIN_M, replay_failures, support_margin
 from textmotion.stance import stance
 
 

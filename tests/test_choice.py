@@ -6,7 +6,7 @@ import pytest
 from textmotion import choice, judge, semantics
 from textmotion.failure import Failure, texts
 from textmotion.robot import JOINT_NAMES
-from textmotion.sim.validate import standing_failures
+from textmotion.sim.standing import standing_failures
 from textmotion.synth import sample_clip
 from textmotion.understanding import Reading, Track
 

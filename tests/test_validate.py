@@ -6,7 +6,8 @@ import pytest
 from textmotion.cli import main
 from textmotion.motion import Motion
 from textmotion.robot import JOINT_INDEX
-from textmotion.sim.validate import _hull, _inside, standing_failures, validate
+from textmotion.sim.standing import convex_hull, margin, standing_failures
+from textmotion.sim.validate import validate
 from textmotion.synth import sample_clip
 
 
@@ -92,14 +93,17 @@ def test_the_judge_of_draws_reports_a_fall_in_a_line():
     assert standing_failures(sample_clip(np.random.default_rng(0), kind="wave").motion) == []
 
 
-def test_the_support_hull_is_convex_and_counter_clockwise():
+def test_the_support_hull_is_convex_and_counter_clockwise_and_margins_are_signed():
     points = np.random.default_rng(0).normal(size=(8, 2))
-    hull = _hull(points)
+    hull = convex_hull(points)
     edges = np.roll(hull, -1, axis=0) - hull
     turns = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1] - edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
     assert (turns > 0).all()  # every corner turns left
-    assert all(_inside(p, hull) for p in points)  # every point inside or on it
-    assert not _inside(points.mean(0) + 10.0, hull)
+    assert all(margin(p, hull) >= -1e-9 for p in points)  # every point inside or on it
+    square = convex_hull(np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5]]))
+    assert len(square) == 4  # the inner point is no corner
+    assert margin(np.array([0.5, 0.25]), square) == pytest.approx(0.25)  # to the nearest edge
+    assert margin(np.array([0.5, -0.5]), square) == pytest.approx(-0.5)  # outside: negative
 
 
 def test_a_walk_is_not_replayed_standing_whatever_its_text_says():
@@ -122,11 +126,11 @@ def test_sitting_down_and_standing_up_pass_with_a_seat(kind):
 def test_the_screen_passes_a_still_upper_body_motion_without_the_replay(monkeypatch):
     """A wave on still legs stands well inside its support: no PyBullet replay is run for it. A
     squat moves the legs, a bow's trunk takes the weight forward: both go to the replay."""
-    from textmotion.sim import validate as v
+    from textmotion.sim import standing as v
     from textmotion.stance import stance
 
     replayed = []
-    monkeypatch.setattr(v, "check_standing", lambda m, st=None: replayed.append(m.text) or pytest.fail("replayed"))
+    monkeypatch.setattr(v, "check_standing", lambda m, *_: replayed.append(m.text) or pytest.fail("replayed"))
     wave = sample_clip(np.random.default_rng(0), "wave").motion
     assert v.support_margin(wave, stance(wave)) >= v.SCREEN_MARGIN_M
     assert standing_failures(wave) == [] and not replayed

@@ -384,7 +384,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
     if args.execute:
         _require_walk("validate --execute")
     from .motion import Motion
-    from .sim.validate import format_report, validate, write_json
+    from .sim.report import format_report, write_json
+    from .sim.validate import validate
 
     motions = [Motion.load(f) for f in args.files]
     standing = {"auto": None, "on": True, "off": False}[args.standing]
@@ -1132,7 +1133,8 @@ def _distill_parser(sub) -> None:
 def _after_motion(args: argparse.Namespace, motions: list, validation: list | None = None) -> None:
     """Shared tail of every command that produces motion: optional validation and Rerun log."""
     if getattr(args, "validate", False) and validation is None:
-        from .sim.validate import format_report, validate
+        from .sim.report import format_report
+        from .sim.validate import validate
 
         validation = [validate(m) for m in motions]
         for i, report in enumerate(validation):

@@ -73,7 +73,7 @@ def judge(
         if balance:
             motion, failed = balanced(motion, readings, failed, action)
         if standing and not failed:
-            from .sim.validate import standing_failures
+            from .sim.standing import standing_failures
 
             failed = standing_failures(motion)
     return motion, failed
