@@ -8,7 +8,7 @@ draws replaced by candidates) -> ``Motion`` with its metadata."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -99,6 +99,21 @@ def _shown(active: int, clip: int, fps: float, model_fps: float) -> int | None:
     """The action's frames (``active`` of ``clip`` at ``model_fps``) in the output at ``fps``, where
     a held pose follows them (else None): what the words are judged on."""
     return round(active * fps / model_fps) if clip > active else None
+
+
+@dataclass(frozen=True)
+class _Options:
+    """How ``generate`` draws and judges: its arguments, as it was given them."""
+
+    num_samples: int
+    seed: int | None  # the first sample's; None: fresh randomness
+    guidance: float | None  # None: the model's sampling default
+    steps: int | None
+    fps: float  # of the motions returned
+    sampler: str | None
+    candidates: int  # draws per motion to choose from
+    balance: bool
+    physics: bool  # judge one action's draws by the standing check
 
 
 class TextMotionModel:
@@ -428,7 +443,7 @@ class TextMotionModel:
         ``UnknownActionError`` unless ``allow_unknown``. Each motion (each segment of a sequence)
         is the first of ``candidates`` draws that passes the rule checks of what its words ask
         (``choice``) and, for one action with ``physics``, stays up in the validator's standing
-        check where it stands or sits (``sim.validate.standing_failures``: a draw on still legs
+        check where it stands or sits (``sim.standing.standing_failures``: a draw on still legs
         well inside its support passes by the centre of mass and zero-moment point, any other is
         replayed in PyBullet, about 0.5 s on 2 CPU cores; not for the kinds this body cannot do,
         ``INFEASIBLE``);
@@ -444,25 +459,11 @@ class TextMotionModel:
             raise GenerationError(f"fps must be in {MIN_FPS:g}..{MAX_FPS:g}, got {fps:g}")
         _check_candidates(candidates)
         understanding = [r.to_dict() for r in readings]
+        options = _Options(num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics)
         if len(readings) > 1 or durations is not None:
-            out = self._generate_sequence(
-                text,
-                readings,
-                duration,
-                durations,
-                num_samples,
-                seed,
-                guidance,
-                steps,
-                fps,
-                sampler,
-                candidates,
-                balance,
-            )
+            out = self._generate_sequence(text, readings, duration, durations, options)
         else:
-            out = self._generate_one(
-                readings[0], duration, num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics
-            )
+            out = self._generate_one(readings[0], duration, options)
         ignored = sorted({w for r in readings for w in r.ignored})
         for m in out:
             m.metadata["understanding"] = understanding
@@ -484,21 +485,14 @@ class TextMotionModel:
         readings: list,
         duration: float | None,
         durations: list[float] | None,
-        num_samples: int,
-        seed: int | None,
-        guidance: float | None,
-        steps: int | None,
-        fps: float,
-        sampler: str | None,
-        candidates: int,
-        balance: bool,
+        o: _Options,
     ) -> list[Motion]:
         """``generate`` for several segments: ``compose.sequence`` per sample, each judged by its
         segments' words (``judge.failures``) and balanced where that changes none of them."""
         from .compose import sequence
 
         lengths = self._segment_durations(readings, duration, durations)
-        seeds = [None] * num_samples if seed is None else [seed + i for i in range(num_samples)]
+        seeds = [None] * o.num_samples if o.seed is None else [o.seed + i for i in range(o.num_samples)]
         out = []
         for s in seeds:
             m = sequence(
@@ -507,17 +501,17 @@ class TextMotionModel:
                 readings,
                 lengths,
                 seed=s,
-                fps=fps,
-                guidance=guidance,
-                steps=steps,
-                sampler=sampler,
-                candidates=candidates,
+                fps=o.fps,
+                guidance=o.guidance,
+                steps=o.steps,
+                sampler=o.sampler,
+                candidates=o.candidates,
             )
             failed = judge.failures(m, readings)
-            if balance:
+            if o.balance:
                 m, failed = judge.balanced(m, readings, failed)
             m.metadata["checks"] = {
-                "candidates": candidates,
+                "candidates": o.candidates,
                 "failed": texts(failed),
                 "physics": "not judged: a sequence's segments are judged by their words",
             }
@@ -547,25 +541,13 @@ class TextMotionModel:
             raise GenerationError(f"the segments last {sum(lengths):.1f} s in all; at most {MAX_TOTAL:g} s")
         return lengths
 
-    def _generate_one(
-        self,
-        reading,
-        duration: float | None,
-        num_samples: int,
-        seed: int | None,
-        guidance: float | None,
-        steps: int | None,
-        fps: float,
-        sampler: str | None,
-        candidates: int,
-        balance: bool,
-        physics: bool,
-    ) -> list[Motion]:
+    def _generate_one(self, reading, duration: float | None, o: _Options) -> list[Motion]:
+        num_samples, seed, fps, candidates, balance = o.num_samples, o.seed, o.fps, o.candidates, o.balance
         text = reading.text
         predicted = duration is None
         seconds = self._reading_seconds(reading) if duration is None else duration
-        guidance_default = guidance is None
-        text, steps, guidance, sampler = self._check(text, seconds, steps, guidance, sampler)
+        guidance_default = o.guidance is None
+        text, steps, guidance, sampler = self._check(text, seconds, o.steps, o.guidance, o.sampler)
         model_fps = self.model.config.fps
         frames = max(2, round(seconds * model_fps))
         active = frames if predicted else self.action_frames(text, seconds, frames)
@@ -576,7 +558,7 @@ class TextMotionModel:
         }
 
         kinds = [t.kind for t in reading.tracks] or [reading.kind]
-        physics_judge = judge.physics_judge(physics, candidates, kinds)
+        physics_judge = judge.physics_judge(o.physics, candidates, kinds)
         standing = physics_judge == judge.JUDGED
 
         def judge_at(active: int) -> Callable:
@@ -586,7 +568,7 @@ class TextMotionModel:
 
             def judged(r: np.ndarray):
                 # labelled with the words as written ("walk backwards"), not as the model read them ("walk")
-                label = reading.said or text
+                label = reading.written
                 projected, report = project(Motion(hold_last(r, clip), model_fps, label).resample(fps))
                 shown = _shown(active, clip, fps, model_fps)
                 projected, failed = judge.judge(projected, [reading], shown, balance, standing)

@@ -101,6 +101,11 @@ class Reading:
     def refused(self) -> bool:
         return self.kind is None
 
+    @property
+    def written(self) -> str:
+        """The segment as the user wrote it."""
+        return self.said or self.text
+
     def joints(self) -> list[str]:
         """The joints this segment moves: its kind's (``kinds.moved_joints``), its tracks', or,
         refused, those its words name (``segments.moved_joints``)."""
@@ -116,14 +121,13 @@ class Reading:
         """One line: 'wave (right, 3 times, slow) 97%' or 'refused: ... (nearest: ...)'."""
         if self.refused:
             nearest = f" (nearest known: {', '.join(self.nearest)})" if self.nearest else ""
-            return f"{self.text!r}: refused, {self.why}{nearest}" + self.notes()
+            return f"{self.written!r}: refused, {self.why}{nearest}" + self.notes()
         travel = self.direction and self.direction.replace("_", " ")
         held = self.holds and f"{_parts(self.holds)} held at rest"
         if self.tracks:
             also = "".join(f", {m}" for m in (travel, held) if m)
-            return (
-                f"{self.text!r}: at the same time " + "; ".join(t.describe() for t in self.tracks) + also + self.notes()
-            )
+            at_once = "; ".join(t.describe() for t in self.tracks)
+            return f"{self.written!r}: at the same time {at_once}{also}" + self.notes()
         mods = [
             m
             for m in (
@@ -136,14 +140,14 @@ class Reading:
             )
             if m
         ]
-        line = f"{self.text!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
+        line = f"{self.written!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
         return line + self.notes()
 
     def notes(self) -> str:
         """What else became of the words: corrections, what they forbid, what nothing read."""
         notes = [f"read {c}" for c in self.corrections] + [f"forbids {g}" for g in self.negated]
-        if self.said and self.said != self.text:
-            notes.insert(0, f"said {self.said!r}")
+        if self.text != self.written:
+            notes.insert(0, f"the model reads {self.text!r}")
         if self.ignored:
             notes.append(f"not understood: {', '.join(repr(w) for w in self.ignored)}")
         return "".join(f"\n    {n}" for n in notes)
