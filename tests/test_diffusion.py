@@ -9,7 +9,7 @@ from conftest import TINY
 
 from textmotion.api import SHIPPED, GenerationError, load_model
 from textmotion.cli import main
-from textmotion.diffusion.model import ModelConfig, MotionDiffusion, _blur, caption_counts
+from textmotion.diffusion.model import ModelConfig, MotionDiffusion, blur_text, caption_counts
 from textmotion.diffusion.schedule import SAMPLERS, Schedule
 from textmotion.motion import Motion, project
 from textmotion.synth import write_dataset
@@ -56,13 +56,13 @@ def test_text_blur_keeps_unit_length_and_the_first_token():
     pooled = torch.nn.functional.normalize(torch.randn(256, 384, generator=g), dim=-1)
     pad = torch.zeros(256, 12, dtype=torch.bool)
     pad[:, 10:] = True  # two padding tokens per caption
-    blurred, dropped = _blur(pooled, pad, 0.02, 0.15, g)
+    blurred, dropped = blur_text(pooled, pad, 0.02, 0.15, g)
     assert torch.allclose(blurred.norm(dim=-1), torch.ones(256))
     cos = (blurred * pooled).sum(-1)
     assert 0.85 < float(cos.mean()) < 0.97  # noise of norm ~0.4 on a unit vector
     assert not dropped[:, 0].any() and dropped[:, 10:].all()  # the first token stays, padding stays padding
     assert abs(float(dropped[:, 1:10].float().mean()) - 0.15) < 0.03
-    same_pooled, same_pad = _blur(pooled, pad, 0.0, 0.0)
+    same_pooled, same_pad = blur_text(pooled, pad, 0.0, 0.0)
     assert same_pooled is pooled and same_pad is pad  # off by default: no random draws
 
 
@@ -220,10 +220,8 @@ def test_the_counted_head_tells_named_counts_and_the_action_keeps_its_length(tin
     assert fitted["train_captions"] > 100 and fitted["train_accuracy"] >= 0.9
     model = load_model(out)
 
-    def p(text: str) -> float:
-        return model.model.counted(model._text_batch([text])[0]).item()
-
-    assert p("nod three times") > 0.5 > p("nod")
+    # the counted head: named counts keep the action's own length in a long clip, no count fills it
+    assert model.action_seconds("nod", 10.0) == 10.0 > model.action_seconds("nod three times", 10.0)
     uncounted = model.generate("nod", duration=10.0, seed=0)[0]
     assert uncounted.metadata["held_s"] == 0.0
     natural = model.predict_duration("nod three times")

@@ -4,7 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from textmotion.motion import _VELOCITY_SLACK, Motion, MotionError, limit_steps, project
+from textmotion.motion import VELOCITY_SLACK, Motion, MotionError, limit_steps, project
 from textmotion.robot import JOINT_NAMES, LOWER, UPPER, VELOCITY_LIMIT
 
 
@@ -139,7 +139,7 @@ def test_limit_steps_is_the_frame_by_frame_projection(seed, shape, scale):
     expected[..., 0, :] = np.clip(q[..., 0, :], lo, hi)
     for t in range(1, shape[-2]):
         delta = q[..., t, :] - expected[..., t - 1, :]
-        fast = np.abs(delta) > step * (1 + _VELOCITY_SLACK)  # a step within rounding of the limit is kept
+        fast = np.abs(delta) > step * (1 + VELOCITY_SLACK)  # a step within rounding of the limit is kept
         moved = np.where(fast, expected[..., t - 1, :] + np.sign(delta) * step, q[..., t, :])
         expected[..., t, :] = np.clip(moved, lo, hi)
     out, position_hit, velocity_hit = limit_steps(q, 25.0)

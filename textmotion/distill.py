@@ -129,6 +129,7 @@ def distill(
 ) -> Path:
     """Distil the checkpoint at ``teacher_path`` on the captions of ``data``'s training split into
     ``out`` (a checkpoint folder, resumable with ``resume``); returns the folder."""
+    # one function: a trainer read top to bottom as ``training.train`` is (setup, loop, files)
     from tqdm import tqdm
 
     cfg = config or DistillConfig()

@@ -166,6 +166,8 @@ def evaluate(
     """Score the model at ``model_path`` on ``per_kind`` held-out captions of every kind of
     ``data`` (each at its clip's length, seed ``seed`` + its index): ``results.json`` and
     ``results.md`` in ``out``, and the result returned."""
+    # one function: the evaluation in the order it is run (cases, draws, scores, tables), its
+    # figures gathered as it goes into the one results file
     from tqdm import tqdm
 
     from .api import DEFAULT_CANDIDATES, TextMotionModel

@@ -290,7 +290,7 @@ class ProjectionReport:
 RESAMPLE_SPEED = 0.85
 # Relative slack on the velocity bound: a step that was clipped to the bound in float64 and then
 # stored as float32 must not count as a violation the next time (idempotence).
-_VELOCITY_SLACK = 1e-4
+VELOCITY_SLACK = 1e-4
 
 
 def _solve_141(rhs: np.ndarray) -> np.ndarray:
@@ -351,12 +351,12 @@ def limit_steps(q: np.ndarray, fps: float, velocity_scale: float = 1.0) -> tuple
     # position clip: while every trajectory is on its clipped self, the next frame is too unless
     # it is too far from it. The sampler projects every step's prediction, most of them valid, so
     # this skips nearly all of a clip the frame-by-frame loop would walk.
-    far = np.abs(q[..., 1:, :] - clipped[..., :-1, :]) > step * (1 + _VELOCITY_SLACK)
+    far = np.abs(q[..., 1:, :] - clipped[..., :-1, :]) > step * (1 + VELOCITY_SLACK)
     starts = 1 + np.flatnonzero(far.reshape(-1, *far.shape[-2:]).any(axis=(0, 2)))
     t, frames = (int(starts[0]) if len(starts) else q.shape[-2]), q.shape[-2]
     while t < frames:
         delta = q[..., t, :] - out[..., t - 1, :]
-        fast = np.abs(delta) > step * (1 + _VELOCITY_SLACK)
+        fast = np.abs(delta) > step * (1 + VELOCITY_SLACK)
         vel_clip[..., t, :] = fast
         out[..., t, :] = np.clip(np.where(fast, out[..., t - 1, :] + np.sign(delta) * step, q[..., t, :]), lo, hi)
         if np.array_equal(out[..., t, :], clipped[..., t, :]):  # back on the clip: skip to the next jump

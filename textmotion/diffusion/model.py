@@ -89,7 +89,9 @@ class ModelConfig:
         return cls.from_dict({"duration_understanding": False, "activation": "mish"} | d)
 
 
-def _blur(pooled, pad, noise: float, drop: float, generator=None):
+def blur_text(
+    pooled: torch.Tensor, pad: torch.Tensor, noise: float, drop: float, generator: torch.Generator | None = None
+) -> tuple[torch.Tensor, torch.Tensor]:
     """Training captions come from a few templates per kind, seen thousands of times each; a
     held-out phrasing lands between them. Gaussian noise on the unit-length pooled embedding and
     dropped tokens (the first one is always kept) make the UNet answer a neighbourhood of each
@@ -292,10 +294,10 @@ class MotionDiffusion(nn.Module):
         count=None,
     ) -> torch.Tensor:
         """Masked x0 loss (plus a velocity term) on a batch of radians [B, T, J], ``mask`` [B, T].
-        ``text_noise`` and ``token_drop`` blur the text the UNet sees (see ``_blur``). ``count``
+        ``text_noise`` and ``token_drop`` blur the text the UNet sees (see ``blur_text``). ``count``
         [B]: the captions' count levels (``caption_counts``), for a model conditioned on them."""
         x0 = self.normalize(motion)
-        pooled, pad = _blur(pooled, pad, text_noise, token_drop, generator)
+        pooled, pad = blur_text(pooled, pad, text_noise, token_drop, generator)
         length = mask.sum(1)
         b = x0.shape[0]
         t = torch.randint(0, self.config.num_train_steps, (b,), device=x0.device, generator=generator)

@@ -112,6 +112,8 @@ def train_tracker(
     ``vecnormalize.json`` (the last iterate), ``best/`` (fewest validation falls), ``checkpoints/``
     every 100 000 steps, TensorBoard logs. ``timesteps`` counts the whole run, resumed or not;
     ``held_out``: the clips whose falls choose ``best/`` (default ``validation_clips()``)."""
+    # one function: a CleanRL-style trainer, setup, learn and save in the order they happen, every
+    # setting in sight; the environment factory and the scorer are closures over its settings
     run = Path(out)
     latest = check_run(run, resume)
     run.mkdir(parents=True, exist_ok=True)

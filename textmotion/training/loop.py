@@ -75,6 +75,8 @@ def train(
     a handful of motion-capture clips beside 18 000 synthetic ones would otherwise hardly be seen.
     A folder that holds a run is continued with ``resume`` or replaced with ``overwrite``, never
     replaced by default (``check_run_folder``)."""
+    # one function: setup in the order it happens (recipe, data, devices, model, resume), then the
+    # loop and the run's files; each step is a call, and split, the run's state would be passed on
     import torch.distributed as dist
 
     cfg = replace(config) if config else TrainConfig()  # the caller's config stays as it was
@@ -181,6 +183,8 @@ def _loop(
 ) -> tuple[int, float]:
     """The optimisation loop from ``step`` to ``cfg.steps``, with the EMA, the log and the
     checkpoints; returns the last step and the smoothed loss."""
+    # one function: the loop a reader follows in one sitting (nanoGPT's train.py): each step's
+    # batch, update, EMA, log and checkpoint share its state; split, that state would be passed around
     import torch.distributed as dist
     from torch.nn.parallel import DistributedDataParallel
     from tqdm import tqdm
