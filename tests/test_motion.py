@@ -89,6 +89,15 @@ def test_resample_keeps_the_curve():
     assert abs(back.duration - m.duration) < 1e-9
 
 
+def test_resampling_an_executed_motion_resamples_its_pelvis_with_it():
+    t = np.arange(100) / 50
+    pelvis = np.stack([0.3 * t, np.zeros(100), 0.1 * t], axis=1)  # x, height change, pitch per frame
+    executed = Motion(np.zeros((100, 14)), 50, "walk", {"pelvis": pelvis.tolist()})
+    r = executed.resample(10)
+    assert len(r.metadata["pelvis"]) == r.num_frames == 20
+    np.testing.assert_allclose(np.array(r.metadata["pelvis"])[:, 0], 0.3 * r.times, atol=1e-9)
+
+
 def test_the_natural_spline_is_scipys():
     from scipy.interpolate import CubicSpline
 

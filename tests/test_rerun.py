@@ -137,3 +137,12 @@ def test_a_screenshot_of_the_viewer_shows_the_recording(tmp_path):
     image = np.asarray(Image.open(png).convert("RGB"), dtype=np.float64)
     assert image.shape[1] == 1200 and image.shape[0] > 500  # headless Chromium's viewport: the window less its frame
     assert image.std() > 20  # the viewer drew panels and plots, not one blank colour
+
+
+def test_a_recording_that_plays_as_it_opens_has_no_time_to_step_to(tmp_path):
+    from textmotion.cli import main
+
+    wave = sample_clip(np.random.default_rng(0), kind="wave").motion
+    log_motions([wave], path=tmp_path / "wave.rrd")  # as --rerun saves it: playing
+    assert main(["view", str(tmp_path / "wave.rrd"), "--screenshot", str(tmp_path / "w.png"), "--time", "1"]) == 2
+    assert not (tmp_path / "w.png").exists()

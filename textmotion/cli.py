@@ -448,8 +448,8 @@ def cmd_view(args: argparse.Namespace) -> int:
 
         at = key_time(Motion.load(args.file))
     with tempfile.TemporaryDirectory() as folder:
-        if args.file.suffix == ".rrd":  # opens as it was saved; its cursor stepped at the output rate
-            out = screenshot(args.file, args.screenshot, at=at)
+        if args.file.suffix == ".rrd":  # opens as it was saved: playing
+            out = screenshot(args.file, args.screenshot, at=at, playing=True)
         else:  # recorded at the screenshot's rate, so that few steps of the cursor reach ``at``
             recording = recording_of(args.file, Path(folder), play=False, fps=SCREENSHOT_FPS)
             out = screenshot(recording, args.screenshot, at=at, fps=SCREENSHOT_FPS)
@@ -471,7 +471,7 @@ def _view_parser(sub) -> None:
         "--time",
         type=_scale,
         help="seconds into the motion the screenshot shows (default for a motion file: its furthest pose from the "
-        "first, where the action is; for a recording: where the viewer opens it)",
+        "first, where the action is; a recording plays as it opens and is taken paused where it happens to be)",
     )
     p.set_defaults(func=cmd_view)
 

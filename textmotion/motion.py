@@ -19,6 +19,9 @@ from .errors import TextMotionError
 from .robot import JOINT_NAMES, LOWER, NUM_JOINTS, UPPER, VELOCITY_LIMIT
 
 FORMATS = (".npz", ".csv", ".json")
+# metadata with one row per frame, resampled with the joints: the pelvis physics gave an executed
+# motion (``sim.track_ppo.execute``: x, height change, pitch)
+PER_FRAME = ("pelvis",)
 
 
 class MotionError(TextMotionError):
@@ -73,7 +76,8 @@ class Motion:
         between the two frames where the spline would move a joint faster than its velocity
         limit: a smooth curve through a ramp at the limit that stops overshoots it (by up to a
         third), while a straight line is never faster than its frames. A motion whose frames keep
-        the velocity limits keeps them at any rate."""
+        the velocity limits keeps them at any rate. Metadata per frame (``PER_FRAME``) is
+        resampled linearly."""
         if fps == self.fps:
             return Motion(self.positions.copy(), self.fps, self.text, dict(self.metadata))
         n = max(2, round(self.num_frames * fps / self.fps))
@@ -88,7 +92,13 @@ class Motion:
         if too_fast.any():
             linear = q[interval] + (q[interval + 1] - q[interval]) * dt / h
             out = np.where(too_fast[interval], linear, out)
-        return Motion(out, fps, self.text, dict(self.metadata))
+        metadata = dict(self.metadata)
+        for key in PER_FRAME:
+            if key in metadata:
+                rows = np.asarray(metadata[key], dtype=np.float64)
+                frames = np.arange(len(rows)) / self.fps
+                metadata[key] = np.stack([np.interp(t_new, frames, c) for c in rows.T], axis=1).tolist()
+        return Motion(out, fps, self.text, metadata)
 
     # -- files -------------------------------------------------------------------------------
 

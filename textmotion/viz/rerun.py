@@ -183,8 +183,18 @@ def _prompt_document(motions: list[Motion]) -> str:
         )
     for seg in m.metadata.get("segments", []):
         lines.append(f"- segment *{seg['text']}*: {seg['start_frame'] / m.fps:.2f}-{seg['end_frame'] / m.fps:.2f} s")
-    lines.append(f"\n{m.duration:.2f} s at {m.fps:g} fps; {len(motions)} sample{'s' if len(motions) > 1 else ''}")
+    if _is_execution(motions):
+        shown = "the reference (sample 0) and beside it what the robot did in physics (sample 1)"
+    else:
+        shown = f"{len(motions)} sample{'s' if len(motions) > 1 else ''}"
+    lines.append(f"\n{m.duration:.2f} s at {m.fps:g} fps; {shown}")
     return "\n".join(lines)
+
+
+def _is_execution(motions: list[Motion]) -> bool:
+    """Whether the motions are an execution: the reference, then what the robot did (with the
+    pelvis physics gave it)."""
+    return len(motions) == 2 and "pelvis" in motions[1].metadata
 
 
 def _log_validation(rec, prefix: str, i: int, motion: Motion, report, root: _Root) -> None:
@@ -314,7 +324,7 @@ def log_motions(
         )
     for i, m in enumerate(motions):
         _log_sample(rec, i, m, grounded[i], validation[i] if validation else None)
-    if len(motions) == 2 and "pelvis" in motions[1].metadata:
+    if _is_execution(motions):
         reference, executed = motions
         n = min(reference.num_frames, executed.num_frames)
         error = np.sqrt(((reference.positions[:n] - executed.positions[:n]) ** 2).mean(1)).astype(np.float64)

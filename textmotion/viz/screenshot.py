@@ -60,8 +60,11 @@ def _wait_for(url: str, until: float):
             time.sleep(0.3)
 
 
-async def _capture(ws_url: str, settle: float, poll: float, until: float, steps: int = 0) -> tuple[bytes, int]:
-    """The settled page and how many of ``steps`` steps of the time cursor it shows."""
+async def _capture(
+    ws_url: str, settle: float, poll: float, until: float, steps: int = 0, pause: bool = False
+) -> tuple[bytes, int]:
+    """The settled page and how many of ``steps`` steps of the time cursor it shows; ``pause``: the
+    recording plays as it opens, and is paused first (where it happens to be)."""
     import websockets
 
     async with websockets.connect(ws_url, max_size=64_000_000) as ws:
@@ -87,6 +90,20 @@ async def _capture(ws_url: str, settle: float, poll: float, until: float, steps:
                 last = png
                 await asyncio.sleep(pause)
 
+        async def press(key: str, code: int) -> None:
+            for kind in ("rawKeyDown", "keyUp"):
+                await call(
+                    "Input.dispatchKeyEvent", {"type": kind, "key": key, "code": key, "windowsVirtualKeyCode": code}
+                )
+
+        async def still(pause: float) -> bool:
+            """Whether two captures ``pause`` s apart agree."""
+            first = await call("Page.captureScreenshot", {"format": "png"})
+            await asyncio.sleep(pause)
+            return (await call("Page.captureScreenshot", {"format": "png"}))["result"]["data"] == first["result"][
+                "data"
+            ]
+
         async def changed(since: bytes) -> bool:
             """Whether the page shows something other than ``since`` within ``KEY_WAIT`` s."""
             deadline = min(until, time.time() + KEY_WAIT)
@@ -98,15 +115,19 @@ async def _capture(ws_url: str, settle: float, poll: float, until: float, steps:
             return False
 
         await asyncio.sleep(settle)
+        # a playing page never settles: the viewer's own shortcut, space, pauses it, pressed until
+        # it holds still (a key that comes between the software renderer's paints is dropped)
+        while pause and time.time() < until:
+            await press(" ", 32)
+            if await still(poll):
+                break
         png = await settled(poll)
         # the viewer's own shortcut, once it has loaded: the right arrow steps the time cursor one
         # logged frame. The software-rendered viewer drops keys it gets between paints, so each
         # step is pressed until the page shows it moved, then left to settle
         done = 0
         while done < steps and time.time() < until:
-            for kind in ("rawKeyDown", "keyUp"):
-                key = {"type": kind, "key": "ArrowRight", "code": "ArrowRight", "windowsVirtualKeyCode": 39}
-                await call("Input.dispatchKeyEvent", key)
+            await press("ArrowRight", 39)
             if await changed(png):
                 png = await settled(poll / 4)
                 done += 1
@@ -120,10 +141,17 @@ def screenshot(
     timeout: float = TIMEOUT,
     at: float | None = None,
     fps: float = FPS,
+    playing: bool = False,
 ) -> Path:
     """Render ``recording`` (.rrd) in Rerun's web viewer and save a PNG of it to ``out``, with the
     time cursor ``at`` seconds in (default: where the viewer opens it), for a recording logged at
-    ``fps`` frames per second."""
+    ``fps`` frames per second. ``playing``: the recording was saved to play as it opens (as
+    ``--rerun`` saves them); it is paused where it happens to be, and ``at`` cannot be given."""
+    if playing and at is not None:
+        raise ScreenshotError(
+            f"{recording}: --time is for a motion file; a recording plays as it opens (as --rerun saves "
+            "it), so it is taken paused where it happens to be"
+        )
     browser = next((b for b in map(shutil.which, BROWSERS) if b), None)
     if browser is None:
         raise ScreenshotError("--screenshot needs Chromium (Debian: apt-get install chromium)")
@@ -159,7 +187,7 @@ def screenshot(
             pages = _wait_for(f"http://127.0.0.1:{devtools}/json/list", until)
             page = next(p for p in pages if p["type"] == "page")
             steps = 0 if at is None else round(at * fps)
-            png, done = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until, steps))
+            png, done = asyncio.run(_capture(page["webSocketDebuggerUrl"], SETTLE, POLL, until, steps, playing))
             if done < steps:
                 raise ScreenshotError(
                     f"the viewer reached {done / fps:.2f} s of the {at:.2f} s asked in {timeout:.0f} s "
