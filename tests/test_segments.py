@@ -124,3 +124,16 @@ def test_the_table_has_sixty_prompts():
 @pytest.mark.parametrize("prompt, segments", TABLE, ids=[p for p, _ in TABLE])
 def test_prompts_split_where_clauses_do(model, prompt, segments):
     assert model.segments(prompt) == segments
+
+
+@pytest.mark.parametrize("prompt", ["wave goodbye", "nod twice please", "wave hello, then nod", "wave, then wave"])
+def test_each_segment_is_classified_once(model, monkeypatch, prompt):
+    from textmotion.understanding.classifier import KindClassifier
+
+    rows = []
+    probabilities = KindClassifier.probabilities
+    monkeypatch.setattr(KindClassifier, "probabilities", lambda self, p: rows.append(len(p)) or probabilities(self, p))
+    plan = model.plan(prompt)
+    assert sum(rows) <= len(plan.readings)  # the segmentation's reading of a piece is the segment's
+    if len(plan.readings) == 2:
+        assert plan.readings[0] is not plan.readings[1]  # a segment said twice is two readings

@@ -7,6 +7,7 @@ draws replaced by candidates) -> ``Motion`` with its metadata."""
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from importlib import resources
@@ -31,7 +32,7 @@ from .motion import RESAMPLE_SPEED, Motion, limit_steps, low_pass, project
 from .timing import FPS, MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
 
 if TYPE_CHECKING:
-    from .understanding import Plan
+    from .understanding import Plan, Reading
 
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
 # A clip this many times the predicted length of a counted action is longer than the action
@@ -156,16 +157,25 @@ class TextMotionModel:
 
     def segments(self, text: str) -> list[str]:
         """The prompt's segments, one action each ("robot, wave hello" is one; "wave, then nod" two)."""
+        return self._segmented(text)[0]
+
+    def _segmented(self, text: str) -> tuple[list[str], dict[str, Reading]]:
+        """``segments``, and the readings of the pieces the segmentation had to classify on the
+        way (most prompts' only segment), so that they are not classified again."""
         from .understanding.segments import segments as split
 
+        read: dict[str, Reading] = {}
+
         def is_action(parts: list[str]) -> list[bool]:
-            return [r.reason != "not_an_action" for r in self.interpreter.read(parts)]
+            readings = self.interpreter.read(parts)
+            read.update(zip(parts, readings, strict=True))
+            return [r.reason != "not_an_action" for r in readings]
 
         segments = self.interpreter.second_actions(split(self._nonempty(text), is_action))
         if len(segments) > MAX_SEGMENTS:
             raise GenerationError(f"{len(segments)} segments; a prompt takes at most {MAX_SEGMENTS}")
         self._check_tokens(segments)
-        return segments
+        return segments, read
 
     def _check_tokens(self, texts: list[str]) -> None:
         """A ``GenerationError`` for a text longer than the model reads (``max_tokens``)."""
@@ -180,7 +190,10 @@ class TextMotionModel:
     def interpret(self, text: str):
         """What the prompt asks for, per segment (``understanding.Reading``: kind, side, count,
         tempo, size, or the refusal and why)."""
-        return self.interpreter.read(self.segments(text))
+        segments, read = self._segmented(text)
+        fresh = iter(self.interpreter.read([s for s in segments if s not in read]))
+        # a copy each: a segment said twice ("wave, then wave") is two readings
+        return [copy.deepcopy(read[s]) if s in read else next(fresh) for s in segments]
 
     def plan(self, text: str) -> Plan:
         """The prompt read once (``understanding.Plan``): what ``explain`` prints, and what
