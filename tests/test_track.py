@@ -150,3 +150,17 @@ def test_the_shipped_tracking_policy_is_refused_when_it_is_not_the_file_pinned(m
     monkeypatch.setattr(track_ppo, "DEFAULT_SHA256", "0" * 64)
     with pytest.raises(TextMotionError, match="pinned sha256"):
         track_ppo.load_tracker()
+
+
+def test_validate_reports_the_standing_replay_but_does_not_fail_what_the_tracker_executes():
+    from textmotion.sim.validate import validate
+
+    # balancing on one leg: the PD replay, with no balance strategy, falls; the tracker stands
+    # (a property of the shipped policy over three draws, as eval/results/execute.md measures)
+    for seed in range(3):
+        balance = sample_clip(np.random.default_rng(seed), kind="balance").motion
+        assert not validate(balance).check("standing").passed
+        report = validate(balance, executed=True)
+        standing = report.check("standing")
+        assert report.passed and standing.details["superseded_by"] == "executed"
+        assert "the PD replay alone" in standing.summary

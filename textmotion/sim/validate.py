@@ -188,13 +188,20 @@ def check_executed(motion: Motion) -> CheckResult:
 
 def validate(motion: Motion, standing: bool | None = None, executed: bool = False) -> ValidationReport:
     """All checks; ``standing`` forces the floating-base check on or off (default: what ``stance``
-    decides from the motion, off for locomotion); ``executed`` adds ``check_executed``."""
+    decides from the motion, off for locomotion); ``executed`` adds ``check_executed``. The
+    standing replay has motors and no balance strategy: where the tracker executes a motion
+    that the replay fails (a kick, a jump), the replay's failure is reported, not a verdict."""
     st = stance(motion)
     checks = [check_limits(motion), check_kinematic(motion), check_dynamic(motion)]
     if standing if standing is not None else st.kind != "locomotion":
         checks.append(check_standing(motion, st))
     if executed:
-        checks.append(check_executed(motion))
+        run = check_executed(motion)
+        if run.passed and not checks[-1].passed and checks[-1].name == "standing":
+            replay = checks.pop()
+            summary = f"the PD replay alone (no balance strategy): {replay.summary}; executed by the tracker instead"
+            checks.append(CheckResult("standing", True, summary, replay.details | {"superseded_by": "executed"}))
+        checks.append(run)
     return ValidationReport(motion.text, motion.duration, checks, st.kind, st.why)
 
 
