@@ -9,7 +9,9 @@ one second of standing after. A motion is executed when the robot did not fall a
 tracked within 0.10 rad RMSE. Settings: nominal dynamics, randomised dynamics (friction, masses,
 motor strength, latency, pushes) and observation noise (sigma 0.05); beside them, the same
 simulation with no policy at all (zero residuals: the reference's PD targets alone), which shows
-what the policy adds. Writes a Markdown table and the JSON beside it.
+what the policy adds; and, for the shipped policy, the motions ``sample --execute`` gives: each
+the first of its draws the tracker executes (``generate(..., execute=True)``). Writes a Markdown
+table and the JSON beside it.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from textmotion.synth import KINDS as PROGRAMS
 from textmotion.synth import captions, draw_tags
 
 RMSE_BAR = 0.10
+CHOSEN = "nominal, the draw chosen by execution (`sample --execute`)"
 EXTRA = [("walk (10 s)", "walk forward", 10.0)] * 3 + [
     ("sequence", "wave, then nod", None),
     ("sequence", "squat, then jump", None),
@@ -38,8 +41,10 @@ EXTRA = [("walk (10 s)", "walk forward", 10.0)] * 3 + [
 ]
 
 
-def motions(per_kind: int) -> list[tuple[str, str, Motion]]:
-    """(kind, caption, generated motion) for held-out captions of every kind and the extras."""
+def motions(per_kind: int, execute: bool = False) -> list[tuple[str, str, Motion]]:
+    """(kind, caption, generated motion) for held-out captions of every kind and the extras;
+    ``execute``: each chosen among its draws by the shipped tracker's execution, as
+    ``sample --execute`` chooses (sequences are judged by their words only)."""
     model = TextMotionModel()
     rng = np.random.default_rng(0)
     out = []
@@ -47,13 +52,13 @@ def motions(per_kind: int) -> list[tuple[str, str, Motion]]:
         for _ in range(per_kind):
             text = captions(PROGRAMS[name], draw_tags(PROGRAMS[name], rng, "heldout"), rng, 1)[0][0]
             try:
-                (m,) = model.generate(text, seed=0, allow_unknown=True)
+                (m,) = model.generate(text, seed=0, allow_unknown=True, execute=execute)
             except GenerationError as e:  # read as segments whose lengths do not fit: not a motion to execute
                 print(f"skipped {text!r}: {e}")
                 continue
             out.append((name, text, m))
     for name, text, duration in EXTRA:
-        (m,) = model.generate(text, duration=duration, seed=0)
+        (m,) = model.generate(text, duration=duration, seed=0, execute=execute)
         out.append((name, text, m))
     return out
 
@@ -141,6 +146,8 @@ def main() -> None:
         "noise 0.05": run(policy, items, False, 0.05),
         "no policy": run(PDTargets(), items, False, 0.0),
     }
+    if args.policy is None:  # what ``sample --execute`` gives: the draw the shipped tracker executes
+        settings[CHOSEN] = run(policy, motions(args.per_kind, execute=True), False, 0.0)
 
     def share(rows: list[dict]) -> str:
         return f"{100 * np.mean([r['executed'] for r in rows]):.0f}%"
@@ -164,7 +171,8 @@ def main() -> None:
         "",
         f"Execution time (CPU, one core): {per_4s:.2f} s per 4 s of motion executed (median of {len(nominal)}).",
     ]
-    lines += ["", "| kind | executed (nominal) | randomised | noise 0.05 | no policy |", "|---|---|---|---|---|"]
+    columns = ["executed (nominal)", "randomised", "noise 0.05", "no policy", "chosen by execution"][: len(settings)]
+    lines += ["", f"| kind | {' | '.join(columns)} |", "|---" * (len(columns) + 1) + "|"]
     for kind in dict.fromkeys(k for k, _, _ in items):
         cells = [share([r for r in rows if r["kind"] == kind]) for rows in settings.values()]
         lines.append(f"| {kind} | {' | '.join(cells)} |")

@@ -164,3 +164,14 @@ def test_validate_reports_the_standing_replay_but_does_not_fail_what_the_tracker
         standing = report.check("standing")
         assert report.passed and standing.details["superseded_by"] == "executed"
         assert "the PD replay alone" in standing.summary
+
+
+def test_sample_execute_chooses_a_draw_the_tracker_executes():
+    import textmotion
+
+    (kick,) = textmotion.generate("kick with your left leg", seed=0, execute=True)
+    assert kick.metadata["checks"]["physics"] == "executed by the tracker"
+    failed = kick.metadata["checks"]["failed"]  # a fall of the kept draw is listed with what it fails
+    assert not kick.metadata["execution"]["fell"] or any(f.startswith("execution: fell") for f in failed)
+    (plain,) = textmotion.generate("kick with your left leg", seed=0)
+    assert plain.metadata["checks"]["physics"].startswith("not judged")  # the standing replay cannot pass a kick

@@ -114,7 +114,8 @@ class _Options:
     sampler: str | None
     candidates: int  # draws per motion to choose from
     balance: bool
-    physics: bool  # judge one action's draws by the standing check
+    physics: bool  # judge one action's draws in physics
+    execute: bool  # ... by the tracker's execution, not the standing check
 
 
 class TextMotionModel:
@@ -458,10 +459,12 @@ class TextMotionModel:
         (``choice``) and, for one action with ``physics``, stays up in the validator's standing
         check where it stands or sits (``sim.standing.standing_failures``: a draw on still legs
         well inside its support passes by the centre of mass and zero-moment point, any other is
-        replayed in PyBullet, about 0.5 s on 2 CPU cores; not for the kinds this body cannot do,
-        ``INFEASIBLE``);
+        replayed in PyBullet, about 0.2 s a 4-s draw on 2 CPU cores; not for the kinds the replay
+        cannot pass, ``INFEASIBLE``);
         ``metadata["checks"]`` lists what the kept one fails, if any. ``execute``: each motion is
-        also executed by the tracking policy in physics, its report in ``metadata["execution"]``."""
+        also executed by the tracking policy in physics, its report in ``metadata["execution"]``,
+        and a single action's draws are judged by that execution instead of the standing check
+        (a draw the tracker falls with fails), the ``INFEASIBLE`` kinds too."""
         from .understanding import Plan
 
         plan = text if isinstance(text, Plan) else self.plan(text)
@@ -472,7 +475,7 @@ class TextMotionModel:
             raise GenerationError(f"fps must be in {MIN_FPS:g}..{MAX_FPS:g}, got {fps:g}")
         _check_candidates(candidates)
         understanding = [r.to_dict() for r in readings]
-        options = _Options(num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics)
+        options = _Options(num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics, execute)
         if len(readings) > 1 or durations is not None:
             out = self._generate_sequence(text, readings, duration, durations, options)
         else:
@@ -571,8 +574,7 @@ class TextMotionModel:
         }
 
         kinds = [t.kind for t in reading.tracks] or [reading.kind]
-        physics_judge = judge.physics_judge(o.physics, candidates, kinds)
-        standing = physics_judge == judge.JUDGED
+        physics_judge = judge.physics_judge(o.physics, candidates, kinds, o.execute)
 
         def judge_at(active: int) -> Callable:
             # a predicted length is the action's; a requested one holds the last pose after it, or
@@ -584,7 +586,7 @@ class TextMotionModel:
                 label = reading.written
                 projected, report = project(Motion(hold_last(r, clip), model_fps, label).resample(fps))
                 shown = _shown(active, clip, fps, model_fps)
-                projected, failed = judge.judge(projected, [reading], shown, balance, standing)
+                projected, failed = judge.judge(projected, [reading], shown, balance, physics_judge)
                 return (projected, report, active), failed
 
             return judged

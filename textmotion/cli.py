@@ -878,7 +878,10 @@ def _sample_parser(sub) -> None:
     )
     p.add_argument("--text-encoder", type=Path, help="a local sentence-transformers model folder")
     p.add_argument(
-        "--execute", action="store_true", help="also execute each motion with the tracking policy in physics and report"
+        "--execute",
+        action="store_true",
+        help="execute each motion with the tracking policy in physics and report; an action's draws are "
+        "chosen by that execution (a draw the tracker falls with is passed over)",
     )
     _add_viz(p)
     p.set_defaults(func=cmd_sample)

@@ -1,6 +1,7 @@
 """Judging a drawn motion, the one judge for single actions, sequence segments and tracks: first
 by the words (``choice.verdict`` on each segment's frames), then balanced where that does not make
-it fail more of them, then, where the body stands, by the standing check in physics.
+it fail more of them, then in physics: where the body stands, by the standing check, or, where
+the motion is to be executed (``generate(..., execute=True)``), by the tracking policy's execution.
 
 ``generate`` keeps the first draw that this judge passes, or the one failing the fewest
 conditions (``failure.rank``), and writes its verdict into ``metadata["checks"]``.
@@ -13,16 +14,22 @@ from .failure import Failure, texts
 from .motion import Motion
 
 JUDGED = "standing check"  # ``metadata["checks"]["physics"]`` of a motion chosen by physics too
+EXECUTED = "executed by the tracker"  # ... of one chosen by the tracker's execution
+EXECUTION_FAILED = "execution: "  # how a fall of the tracker reads, among a draw's failures
 
 
-def physics_judge(physics: bool, candidates: int, kinds: list[str | None]) -> str:
+def physics_judge(physics: bool, candidates: int, kinds: list[str | None], execute: bool = False) -> str:
     """Whether the draws of an action of ``kinds`` (its tracks') are judged by the standing check
-    (``JUDGED``), or why not, as ``metadata["checks"]["physics"]`` says."""
+    (``JUDGED``) or, to be ``execute``d, by the tracker (``EXECUTED``: it has a balance strategy
+    where the standing replay has none, so it judges the kinds that replay cannot pass too), or
+    why not, as ``metadata["checks"]["physics"]`` says."""
     from .extras import installed
     from .kinds import INFEASIBLE
 
     if not physics or candidates == 1:
         return "off"
+    if execute:
+        return EXECUTED
     for kind in kinds:
         if kind in INFEASIBLE:
             return f"not judged: {INFEASIBLE[kind]}"
@@ -64,16 +71,22 @@ def balanced(
 
 
 def judge(
-    motion: Motion, readings: list, action: int | None, balance: bool, standing: bool
+    motion: Motion, readings: list, action: int | None, balance: bool, physics: str
 ) -> tuple[Motion, list[Failure]]:
-    """``motion`` judged by its words, then (passing them) balanced where ``balance`` and replayed
-    standing where ``standing``: the motion kept and what it fails."""
+    """``motion`` judged by its words, then (passing them) balanced where ``balance`` and judged
+    in physics as ``physics`` (``physics_judge``) says: the motion kept and what it fails."""
     failed = failures(motion, readings, action)
     if not failed:
         if balance:
             motion, failed = balanced(motion, readings, failed, action)
-        if standing and not failed:
+        if physics == JUDGED and not failed:
             from .sim.standing import standing_failures
 
             failed = standing_failures(motion)
+        elif physics == EXECUTED and not failed:
+            from .sim.track_ppo import execute
+
+            run = execute(motion)
+            if run.fell:
+                failed = [Failure("physics", f"{EXECUTION_FAILED}fell at {run.fall_time_s:.2f} s")]
     return motion, failed
