@@ -79,6 +79,14 @@ def test_generate_answers_the_motion_the_api_gives(server):
     assert motion["metadata"]["checks"]["failed"] == []
 
 
+def test_generate_executes_on_request(server):
+    status, body = _post(f"{server}/generate", {"text": "nod twice", "seed": 0, "execute": True})
+    assert status == 200
+    (motion,) = body["motions"]
+    assert motion["metadata"]["checks"]["physics"] == "executed by the tracker"
+    assert {"fell", "tracking_rmse_rad"} <= set(motion["metadata"]["execution"])
+
+
 def test_a_refusal_is_422_with_the_reason_and_nearest_actions(server):
     status, body = _post(f"{server}/generate", {"text": "do a backflip"})
     assert status == 422 and body["refused"] is True

@@ -474,6 +474,10 @@ class TextMotionModel:
         if not MIN_FPS <= fps <= MAX_FPS:
             raise GenerationError(f"fps must be in {MIN_FPS:g}..{MAX_FPS:g}, got {fps:g}")
         _check_candidates(candidates)
+        if execute:
+            from .extras import require
+
+            require("walk", "executing motions in physics", "gymnasium", "stable_baselines3", "pybullet")
         understanding = [r.to_dict() for r in readings]
         options = _Options(num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics, execute)
         if len(readings) > 1 or durations is not None:

@@ -60,6 +60,7 @@ class GenerateRequest(ExplainRequest):
     fps: float = Field(FPS, ge=MIN_FPS, le=MAX_FPS)
     balance: bool = True
     physics: bool = True
+    execute: bool = Field(False, description="execute each motion with the tracking policy (its report in metadata)")
     allow_unknown: bool = False
 
 
