@@ -5,7 +5,7 @@ can do it in physics (and why not).
 Every layer reads kinds from here: the synthetic library (``synth``: a program and caption
 templates per kind), the understanding (``understanding``: which joints a track drives), the rule
 checks (``semantics``: a check per kind, a counter per countable kind) and the physics checks
-(``sim.validate``). ``tests/test_kinds.py`` proves the registry complete: every kind here has its
+(``sim.standing``). ``tests/test_kinds.py`` proves the registry complete: every kind here has its
 program, templates and check, a counter exactly where it has counts, and nothing else has a kind
 the registry lacks. Adding a kind is an entry here, a program in ``synth``, its templates in
 ``synth/phrasings.py`` and its check in ``semantics``.
@@ -25,7 +25,7 @@ Part = Literal["arm", "arms", "legs", "head", "waist", "body"]
 REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
 ARM_SIDES = ("left", "right")
 
-# why a kind's draws cannot pass the free-floating standing replay (``sim.validate``)
+# why a kind's draws cannot pass the free-floating standing replay (``sim.standing``)
 ONE_FOOT = "a one-foot phase: the weight must move sideways over the foot, and there is no hip roll"
 ON_TOES = "on the toes the rigid sole's support is a line"
 
