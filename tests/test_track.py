@@ -173,5 +173,9 @@ def test_sample_execute_chooses_a_draw_the_tracker_executes():
     assert kick.metadata["checks"]["physics"] == "executed by the tracker"
     failed = kick.metadata["checks"]["failed"]  # a fall of the kept draw is listed with what it fails
     assert not kick.metadata["execution"]["fell"] or any(f.startswith("execution: fell") for f in failed)
+    (seq,) = textmotion.generate("wave, then nod", seed=0, execute=True)  # a sequence: drawn whole again
+    assert seq.metadata["checks"]["physics"] == "executed by the tracker" and "segments" in seq.metadata
+    failed = seq.metadata["checks"]["failed"]
+    assert not seq.metadata["execution"]["fell"] or any(f.startswith("execution: fell") for f in failed)
     (plain,) = textmotion.generate("kick with your left leg", seed=0)
     assert plain.metadata["checks"]["physics"].startswith("not judged")  # the standing replay cannot pass a kick

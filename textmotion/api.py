@@ -35,6 +35,8 @@ if TYPE_CHECKING:
     from .understanding import Plan, Reading
 
 RETIMES = 2  # redraws at another length where a counted action shows the wrong number of repetitions
+SEQUENCE_DRAWS = 4  # whole sequences drawn to be executed, until the tracker executes one
+SEQUENCE_PHYSICS = "not judged: a sequence's segments are judged by their words"  # unless executed
 # A clip this many times the predicted length of a counted action is longer than the action
 # itself: 95% of the training clips whose words name a count last at most 1.17x the shipped
 # model's prediction (1.22x of the held-out ones). Within it the requested length is kept (it
@@ -463,8 +465,9 @@ class TextMotionModel:
         cannot pass, ``INFEASIBLE``);
         ``metadata["checks"]`` lists what the kept one fails, if any. ``execute``: each motion is
         also executed by the tracking policy in physics, its report in ``metadata["execution"]``,
-        and a single action's draws are judged by that execution instead of the standing check
-        (a draw the tracker falls with fails), the ``INFEASIBLE`` kinds too."""
+        and the draws are judged by that execution instead of the standing check (a draw the
+        tracker falls with fails), the ``INFEASIBLE`` kinds too; a sequence is drawn whole again
+        where the tracker falls with it."""
         from .understanding import Plan
 
         plan = text if isinstance(text, Plan) else self.plan(text)
@@ -508,32 +511,46 @@ class TextMotionModel:
         o: _Options,
     ) -> list[Motion]:
         """``generate`` for several segments: ``compose.sequence`` per sample, each judged by its
-        segments' words (``judge.failures``) and balanced where that changes none of them."""
+        segments' words (``judge.failures``) and balanced where that changes none of them; to be
+        executed, whole sequences are drawn (up to ``SEQUENCE_DRAWS``) until the tracker executes
+        one that passes its words."""
         from .compose import sequence
 
         lengths = self._segment_durations(readings, duration, durations)
         seeds = [None] * o.num_samples if o.seed is None else [o.seed + i for i in range(o.num_samples)]
+        executed = o.execute and o.physics and o.candidates > 1
         out = []
         for s in seeds:
-            m = sequence(
-                self,
-                text,
-                readings,
-                lengths,
-                seed=s,
-                fps=o.fps,
-                guidance=o.guidance,
-                steps=o.steps,
-                sampler=o.sampler,
-                candidates=o.candidates,
-            )
-            failed = judge.failures(m, readings)
-            if o.balance:
-                m, failed = judge.balanced(m, readings, failed)
+            best: tuple[Motion, list[Failure]] | None = None
+            for draw in range(SEQUENCE_DRAWS if executed else 1):
+                m = sequence(
+                    self,
+                    text,
+                    readings,
+                    lengths,
+                    # the other samples' seeds are s + 1 ... s + num_samples - 1
+                    seed=None if s is None else s + o.num_samples * draw,
+                    fps=o.fps,
+                    guidance=o.guidance,
+                    steps=o.steps,
+                    sampler=o.sampler,
+                    candidates=o.candidates,
+                )
+                failed = judge.failures(m, readings)
+                if o.balance:
+                    m, failed = judge.balanced(m, readings, failed)
+                if executed and not failed:
+                    failed = judge.execution_failures(m)
+                if best is None or rank(failed) < rank(best[1]):
+                    best = (m, failed)
+                if not failed:
+                    break
+            assert best is not None
+            m, failed = best
             m.metadata["checks"] = {
                 "candidates": o.candidates,
                 "failed": texts(failed),
-                "physics": "not judged: a sequence's segments are judged by their words",
+                "physics": judge.EXECUTED if executed else SEQUENCE_PHYSICS,
             }
             out.append(m)
         return out

@@ -84,9 +84,13 @@ def judge(
 
             failed = standing_failures(motion)
         elif physics == EXECUTED and not failed:
-            from .sim.track_ppo import execute
-
-            run = execute(motion)
-            if run.fell:
-                failed = [Failure("physics", f"{EXECUTION_FAILED}fell at {run.fall_time_s:.2f} s")]
+            failed = execution_failures(motion)
     return motion, failed
+
+
+def execution_failures(motion: Motion) -> list[Failure]:
+    """The tracker's fall executing ``motion`` (``sim.track_ppo.execute``), if it falls."""
+    from .sim.track_ppo import execute
+
+    run = execute(motion)
+    return [Failure("physics", f"{EXECUTION_FAILED}fell at {run.fall_time_s:.2f} s")] if run.fell else []
