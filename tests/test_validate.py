@@ -140,3 +140,21 @@ def test_the_screen_passes_a_still_upper_body_motion_without_the_replay(monkeypa
     q[:, JOINT_INDEX["l_ankle_pitch"]] = q[:, JOINT_INDEX["r_ankle_pitch"]] = np.linspace(0, -0.2, 100)
     leaning = Motion(q, 50.0, "lean back on still legs")  # the body tips back over the heels
     assert v.support_margin(leaning, stance(leaning)) < v.SCREEN_MARGIN_M
+
+
+def test_replays_in_threads_at_once_give_the_verdicts_they_give_alone():
+    import threading
+
+    motions = [sample_clip(np.random.default_rng(s), kind=k).motion for s, k in enumerate(["wave", "squat", "bow"])]
+    alone = [validate(m).to_dict() for m in motions]
+    together: list = [None] * len(motions)
+
+    def run(i: int) -> None:
+        together[i] = validate(motions[i]).to_dict()
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(len(motions))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert together == alone  # each thread replays in its own world

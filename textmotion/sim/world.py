@@ -1,6 +1,6 @@
 """The PyBullet world the checks replay motions in, and the PD replay itself.
 
-One world per process and kind (pelvis fixed in the air, or free on a floor), built once and set
+One world per thread and kind (pelvis fixed in the air, or free on a floor), built once and set
 back to its saved start before each replay: building one (connect, plane, URDF) costs about as
 much as replaying a second of motion. A seated motion's seat is added for its replay and removed
 after it. ``Physics`` says how the world steps; ``REPLAY`` is what the checks use.
@@ -9,6 +9,7 @@ after it. ``Physics`` says how the world steps; ``REPLAY`` is what the checks us
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -104,14 +105,14 @@ class World:
             )
 
 
-# (process, fixed, floor, physics) -> its world; keyed by process as a forked child must not step
-# its parent's client
-_WORLDS: dict[tuple[int, bool, bool, Physics], World] = {}
+# (process, thread, fixed, floor, physics) -> its world: a forked child must not step its parent's
+# client, nor two threads one world
+_WORLDS: dict[tuple[int, int, bool, bool, Physics], World] = {}
 
 
 def world(fixed: bool, floor: bool = True, physics: Physics = REPLAY, seat: tuple[float, float] | None = None) -> World:
-    """This process's world of that kind, set back to its start (with ``seat``)."""
-    key = (os.getpid(), fixed, floor, physics)
+    """This thread's world of that kind, set back to its start (with ``seat``)."""
+    key = (os.getpid(), threading.get_ident(), fixed, floor, physics)
     if key not in _WORLDS:
         _WORLDS[key] = World(fixed, floor, physics)
     w = _WORLDS[key]
