@@ -498,8 +498,9 @@ class TextMotionModel:
             from .sim.track_ppo import execute as run
 
             policy = default_tracker()
-            for m in out:
-                m.metadata["execution"] = run(m, policy).to_dict()
+            for m in out:  # a draw the judge executed has its report already (``judge.execution_failures``)
+                if "execution" not in m.metadata:
+                    m.metadata["execution"] = run(m, policy).to_dict()
         return out
 
     def _generate_sequence(

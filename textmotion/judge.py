@@ -89,8 +89,10 @@ def judge(
 
 
 def execution_failures(motion: Motion) -> list[Failure]:
-    """The tracker's fall executing ``motion`` (``sim.track_ppo.execute``), if it falls."""
+    """The tracker's fall executing ``motion`` (``sim.track_ppo.execute``), if it falls; its
+    report goes into ``metadata["execution"]``, which ``generate`` returns for the draw it keeps."""
     from .sim.track_ppo import execute
 
     run = execute(motion)
+    motion.metadata["execution"] = run.to_dict()
     return [Failure("physics", f"{EXECUTION_FAILED}fell at {run.fall_time_s:.2f} s")] if run.fell else []
