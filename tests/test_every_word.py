@@ -114,6 +114,13 @@ def test_forward_travel_asked_of_an_action_done_on_the_spot_is_named_as_not_in_t
     assert one("walk forward").ignored == [] and one("walk forward").direction == "forward"
 
 
+@pytest.mark.parametrize("text, phrase", [("walk three steps", "three steps"), ("stand still twice", "twice")])
+def test_a_count_asked_of_a_kind_that_is_not_counted_is_named_as_not_in_the_motion(text, phrase):
+    r = one(text)
+    assert r.count is None and r.ignored == [phrase]
+    assert one("nod twice").ignored == [] and one("nod twice").count == 2
+
+
 def test_travel_there_and_back_goes_both_ways():
     readings = textmotion.interpret("walk forward and backward")
     assert [(r.kind, r.direction) for r in readings] == [("walk", "forward"), ("walk", "backward")]

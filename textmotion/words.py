@@ -95,16 +95,26 @@ SIZE = {
 def count(text: str) -> int | None:
     """How many times the words say, or None: "nod twice" 2, "do three squats" 3, "clap 4 times" 4,
     "jump 20 times" 20, "wave a few times" None."""
+    found = _counted(text)
+    return found[1] if found else None
+
+
+def count_phrase(text: str) -> str | None:
+    """The words that name the count ``count`` reads ("three steps", "twice"), or None."""
+    found = _counted(text)
+    return found[0] if found else None
+
+
+def _counted(text: str) -> tuple[str, int] | None:
+    """(the words naming a count, the count), or None."""
     for pattern, n in _COUNT:
-        if pattern.search(text):
-            return n
+        if m := pattern.search(text):
+            return m.group(0), n
     m = _NUMBER_NOUN.search(text)
     if m is None:  # "a few times", "several", "some" fix no number
         return None
     word = m.group(1).lower()
-    if word.isdigit():
-        return int(word)
-    return _PHRASES.get(word) or NUMBERS[word]
+    return m.group(0), int(word) if word.isdigit() else _PHRASES.get(word) or NUMBERS[word]
 
 
 def side(text: str, sides: tuple[str | None, ...]) -> str | None:

@@ -359,8 +359,10 @@ class Interpreter:
         if clash:
             part = (clash[0].part or "").replace("_", " ")
             return _refused(r, HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
-        # "march forward": done on the spot, so the word is not in the motion, and said so
-        ahead = words.travel_ahead(text) if not k.travels else None
+        # "march forward": done on the spot, so the word is not in the motion, and said so; so is a
+        # count for a kind that is not counted ("walk three steps", "stand still twice")
+        unsaid = [] if k.travels else [words.travel_ahead(text)]
+        unsaid += [] if k.counts else [words.count_phrase(text)]
         text = r.text
         if direction == "backward":  # the forward action is drawn and played backwards (``api``)
             text = words.without_direction(text)
@@ -375,7 +377,7 @@ class Interpreter:
             size=words.size(w.text),
             direction=direction,
             holds=[j for j in JOINT_NAMES if j in held],
-            ignored=[*r.ignored, ahead] if ahead else r.ignored,
+            ignored=[*r.ignored, *(u for u in unsaid if u)],
         )
 
     def second_actions(self, segments: list[str]) -> list[str]:
