@@ -146,3 +146,10 @@ def test_a_recording_that_plays_as_it_opens_has_no_time_to_step_to(tmp_path):
     log_motions([wave], path=tmp_path / "wave.rrd")  # as --rerun saves it: playing
     assert main(["view", str(tmp_path / "wave.rrd"), "--screenshot", str(tmp_path / "w.png"), "--time", "1"]) == 2
     assert not (tmp_path / "w.png").exists()
+
+
+def test_a_screenshot_of_a_recording_that_is_not_there_says_so(tmp_path, capsys):
+    from textmotion.cli import main
+
+    assert main(["view", str(tmp_path / "none.rrd"), "--screenshot", str(tmp_path / "n.png")]) == 2
+    assert "none.rrd: no such file" in capsys.readouterr().err  # at once, no viewer started

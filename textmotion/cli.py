@@ -448,11 +448,11 @@ def cmd_view(args: argparse.Namespace) -> int:
 
         at = key_time(Motion.load(args.file))
     with tempfile.TemporaryDirectory() as folder:
-        if args.file.suffix == ".rrd":  # opens as it was saved: playing
-            out = screenshot(args.file, args.screenshot, at=at, playing=True)
-        else:  # recorded at the screenshot's rate, so that few steps of the cursor reach ``at``
-            recording = recording_of(args.file, Path(folder), play=False, fps=SCREENSHOT_FPS)
-            out = screenshot(recording, args.screenshot, at=at, fps=SCREENSHOT_FPS)
+        # a motion file is recorded at the screenshot's rate, so that few steps of the cursor reach
+        # ``at``; a recording opens as it was saved: playing
+        recording = recording_of(args.file, Path(folder), play=False, fps=SCREENSHOT_FPS)
+        saved = recording == args.file
+        out = screenshot(recording, args.screenshot, at=at, fps=SCREENSHOT_FPS, playing=saved)
     print(f"wrote {out}")
     return 0
 
