@@ -158,3 +158,21 @@ def test_replays_in_threads_at_once_give_the_verdicts_they_give_alone():
     for t in threads:
         t.join()
     assert together == alone  # each thread replays in its own world
+
+
+def test_a_threads_worlds_are_disconnected_when_it_ends():
+    import gc
+    import threading
+
+    from textmotion.sim import pybullet
+    from textmotion.sim.world import world
+
+    clients: list[int] = []
+    thread = threading.Thread(target=lambda: clients.append(world(fixed=False).client))
+    thread.start()
+    thread.join()
+    del thread
+    gc.collect()
+    pb = pybullet()
+    assert not pb.getConnectionInfo(physicsClientId=clients[0])["isConnected"]
+    assert pb.getConnectionInfo(physicsClientId=world(fixed=False).client)["isConnected"]  # this thread's stays

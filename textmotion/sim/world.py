@@ -2,14 +2,17 @@
 
 One world per thread and kind (pelvis fixed in the air, or free on a floor), built once and set
 back to its saved start before each replay: building one (connect, plane, URDF) costs about as
-much as replaying a second of motion. A seated motion's seat is added for its replay and removed
-after it. ``Physics`` says how the world steps; ``REPLAY`` is what the checks use.
+much as replaying a second of motion. A thread's worlds are disconnected when the thread ends, so
+that a long-running server's worker threads do not leave PyBullet clients behind. A seated
+motion's seat is added for its replay and removed after it. ``Physics`` says how the world
+steps; ``REPLAY`` is what the checks use.
 """
 
 from __future__ import annotations
 
 import os
 import threading
+import weakref
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -82,6 +85,7 @@ class World:
             for link in range(-1, n):
                 pb.setCollisionFilterPair(self.body, self.plane, link, -1, 0, physicsClientId=c)
         self._start = pb.saveState(physicsClientId=c)
+        weakref.finalize(self, _disconnect, pb, c, os.getpid())
 
     def reset(self, seat: tuple[float, float] | None = None) -> None:
         """Back to the state it was built in, with a seat (front edge x, top height: a box behind
@@ -105,17 +109,24 @@ class World:
             )
 
 
-# (process, thread, fixed, floor, physics) -> its world: a forked child must not step its parent's
-# client, nor two threads one world
-_WORLDS: dict[tuple[int, int, bool, bool, Physics], World] = {}
+def _disconnect(pb, client: int, pid: int) -> None:
+    # a forked child holds a copy of its parent's worlds: the parent disconnects its own
+    if os.getpid() == pid:
+        pb.disconnect(physicsClientId=client)
+
+
+# this thread's worlds, (process, fixed, floor, physics) -> world: a forked child must not step its
+# parent's client, nor two threads one world; a thread's worlds go (and disconnect) with it
+_LOCAL = threading.local()
 
 
 def world(fixed: bool, floor: bool = True, physics: Physics = REPLAY, seat: tuple[float, float] | None = None) -> World:
     """This thread's world of that kind, set back to its start (with ``seat``)."""
-    key = (os.getpid(), threading.get_ident(), fixed, floor, physics)
-    if key not in _WORLDS:
-        _WORLDS[key] = World(fixed, floor, physics)
-    w = _WORLDS[key]
+    worlds: dict[tuple[int, bool, bool, Physics], World] = _LOCAL.__dict__.setdefault("worlds", {})
+    key = (os.getpid(), fixed, floor, physics)
+    if key not in worlds:
+        worlds[key] = World(fixed, floor, physics)
+    w = worlds[key]
     w.reset(seat)
     return w
 
