@@ -150,6 +150,8 @@ def test_the_shipped_tracking_policy_is_refused_when_it_is_not_the_file_pinned(m
     monkeypatch.setattr(track_ppo, "DEFAULT_SHA256", "0" * 64)
     with pytest.raises(TextMotionError, match="pinned sha256"):
         track_ppo.load_tracker()
+    with pytest.raises(TextMotionError, match="pinned sha256"):  # loaded before, and still checked
+        track_ppo.default_tracker()
 
 
 def test_validate_reports_the_standing_replay_but_does_not_fail_what_the_tracker_executes():

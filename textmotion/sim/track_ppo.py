@@ -13,6 +13,7 @@ import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -209,8 +210,17 @@ def load_tracker(path: str | Path | None = None) -> Policy:
     """The tracking policy at ``path`` (a run folder or its ``policy.zip``; the shipped one, its
     sha256 checked, by default) with its observation normalisation."""
     if path is None:
-        return load_policy(default_policy_path(), "the shipped tracking policy", DEFAULT_SHA256)
+        shipped = default_policy_path()
+        stat = shipped.stat()
+        return _shipped(str(shipped), stat.st_mtime_ns, stat.st_size, DEFAULT_SHA256)
     return load_policy(path, f"the tracking policy {path}")
+
+
+@lru_cache(maxsize=1)
+def _shipped(path: str, mtime_ns: int, size: int, sha256: str) -> Policy:
+    # loaded and its hash checked once per file as it is (about 30 ms): the judge of
+    # ``generate(..., execute=True)`` executes several draws; a changed file or pin loads again
+    return load_policy(path, "the shipped tracking policy", sha256)
 
 
 @dataclass
