@@ -468,6 +468,8 @@ class TextMotionModel:
         and the draws are judged by that execution instead of the standing check (a draw the
         tracker falls with fails), the ``INFEASIBLE`` kinds too; a sequence is drawn whole again
         where the tracker falls with it."""
+        # one method: the public entry, its arguments checked and turned into one plan and one set
+        # of options in the order the docstring tells them, before the one-action or sequence path
         from .understanding import Plan
 
         plan = text if isinstance(text, Plan) else self.plan(text)

@@ -405,6 +405,8 @@ class MotionDiffusion(nn.Module):
         ``constrain`` maps each step's denoised prediction [B, frames, J] (radians) onto what the
         caller allows, such as the velocity limits: the later steps then work from it, as PhysDiff
         projects onto physics, so the sample comes out within it rather than being clamped after."""
+        # one method: the sampler's loop, with inpainting, tracks and constraints applied inside
+        # each step, reads as the diffusers schedulers' ``set_timesteps`` / ``step`` loop does
         if sampler not in SAMPLERS:
             raise ValueError(f"unknown sampler {sampler!r}; use one of {', '.join(SAMPLERS)}")
         n = self.padded_frames(frames)

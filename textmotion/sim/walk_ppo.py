@@ -91,6 +91,8 @@ def train_walk(
     weights and observation normalisation) for ``timesteps`` more. Every ``validate_every`` steps,
     ``validation_episodes`` randomised 20-second episodes on the training references (seeds from
     ``VALIDATION_SEED``) score the policy."""
+    # one function: a CleanRL-style trainer, setup, learn and save in the order they happen, every
+    # setting in sight, as ``track_ppo.train_tracker``
     if init is not None:
         policy_files(init)  # a bad path fails before any simulator starts
     out = Path(out)

@@ -65,6 +65,8 @@ async def _capture(
 ) -> tuple[bytes, int]:
     """The settled page and how many of ``steps`` steps of the time cursor it shows; ``pause``: the
     recording plays as it opens, and is paused first (where it happens to be)."""
+    # one function: the helpers share one DevTools connection and its call counter, and the steps
+    # (settle, pause, step the cursor) only make sense in this order on that one page
     import websockets
 
     async with websockets.connect(ws_url, max_size=64_000_000) as ws:
@@ -147,6 +149,8 @@ def screenshot(
     time cursor ``at`` seconds in (default: where the viewer opens it), for a recording logged at
     ``fps`` frames per second. ``playing``: the recording was saved to play as it opens (as
     ``--rerun`` saves them); it is paused where it happens to be, and ``at`` cannot be given."""
+    # one function: the viewer server and the browser are started and always stopped together
+    # (their process groups killed in one ``finally``), so they live in one scope
     if playing and at is not None:
         raise ScreenshotError(
             f"{recording}: --time is for a motion file; a recording plays as it opens (as --rerun saves "
