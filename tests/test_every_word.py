@@ -137,6 +137,20 @@ def test_a_forward_lean_is_a_bow():
     assert one("lean forward").kind == "bow"
 
 
+@pytest.mark.parametrize(
+    "text", ["reach forward", "stretch your arms forward", "hold your arms straight out in front", "reach ahead"]
+)
+def test_arms_reached_forward_are_held_out_in_front_not_walked(text):
+    r = one(text)
+    assert (r.kind, r.holds, r.refused) == ("point", [], False)
+
+
+def test_a_reach_that_is_part_of_another_action_keeps_its_words():
+    # the templates of other kinds say "reach forward and pull back" (row), "stretch forward to your toes"
+    assert one("reach forward and pull back").kind == "row"
+    assert one("extend both arms forward in a push").kind == "push"
+
+
 @pytest.mark.slow
 def test_both_hands_wave_together():
     r = one("wave with both hands")
@@ -212,6 +226,13 @@ def test_words_nothing_reads_are_named():
     r = one("blorp the flurb")
     assert r.refused and "did not understand 'blorp'" in r.why
     assert one("walk like a zombie").ignored == ["zombie"]
+
+
+def test_the_words_of_a_forbidden_phrase_are_accounted_for():
+    # "but" and "without" belong to what is forbidden, and are not named as not understood
+    assert one("wave your left hand but keep your head still").ignored == []
+    assert one("nod without moving your arms").ignored == []
+    assert one("don't jump, just nod like a zombie").ignored == ["zombie"]
 
 
 @pytest.mark.slow

@@ -285,8 +285,9 @@ class Interpreter:
             rest = ", ".join(p for p in re.split(r"\s*,\s*", rest) if p and not FILLER.match(p))
         classified = wording.renamed(rest if negs and rest else w.text)
         vocab = wording.vocabulary()
-        # whole words of three letters or more ("i'd" is no word to name)
-        ignored = [t for t in re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", w.text.lower()) if t not in vocab]
+        # whole words of three letters or more ("i'd" is no word to name) of what is left to do: a
+        # forbidden phrase is accounted for whole, its "but" and "without" included
+        ignored = [t for t in re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", rest.lower()) if t not in vocab]
         said_as = wording.renamed(rest or w.text)
         return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored)
 
@@ -319,6 +320,8 @@ class Interpreter:
     def _modify(self, r: Reading, w: _Said) -> Reading:
         """``r`` with the side, count, tempo, size, direction and holds its words name, or
         refused where one of them is more than this body or this kind can do."""
+        # one method: what is read first decides what comes after (the side decides the joints a
+        # hold may not clash with, and the text the model reads), so they are read in one order
         from ..kinds import needed_joints, spec
         from ..robot import BODY_PARTS
 

@@ -46,8 +46,9 @@ PATTERNS = (
     # "but keep your head still", "keeping your legs straight"
     re.compile(
         r"(?:\b(?:but|and|while)\s+)?\b(?:keep|keeping|hold|holding)\s+" + _PART + r"\s+"
-        r"(?:perfectly |completely |totally )?(?:still|steady|at rest|in place|fixed|motionless|straight|"
-        r"down|at your sides?|relaxed)\b",
+        r"(?:perfectly |completely |totally )?(?:still|steady|at rest|in place|fixed|motionless|"
+        # "hold your arms straight out in front" is no hold but an action: a point
+        r"straight(?! (?:out|up|ahead|forward|in front|above))|down|at your sides?|relaxed)\b",
         re.I,
     ),
     # "without moving your arms", "without jumping"

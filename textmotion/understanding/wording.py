@@ -39,8 +39,22 @@ _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
 
 # actions said in words the captions do not use for them, read as the words they do use: a
 # forward lean is a bow; going, moving or backing away is a walk backwards; the head or chin moved
-# down and up (either order) is a nod
+# down and up (either order) is a nod; the arms reached or stretched forward (no side named) are
+# held out in front, as a point is ("forward" alone reads as a walk)
 RENAMES = (
+    (
+        re.compile(
+            r"\b(?:(?:reach|stretch|extend)\w* (?:(?:out )?(?:your |both |the )?(?:arms|hands) )?(?:out )?"
+            r"(?:forwards?|ahead|straight ahead|straight out)|"
+            r"(?:hold|put|stick)\w* (?:out )?(?:your |both |the )?(?:arms|hands) (?:straight )?"
+            r"(?:out (?:in front|forwards?)|forwards?))\b"
+            # not where the reach is part of another action: "reach forward and pull back" (row),
+            # "stretch forward to your toes", "extend both arms forward in a push"
+            r"(?! (?:and|to|in a|into|for)\b)",
+            re.I,
+        ),
+        "reach out in front",
+    ),
     (
         re.compile(
             r"\b(?:move|bob|bring|tilt|tip|dip)\w* (?:your |the )?(?:head|chin) "
