@@ -153,3 +153,32 @@ def test_a_screenshot_of_a_recording_that_is_not_there_says_so(tmp_path, capsys)
 
     assert main(["view", str(tmp_path / "none.rrd"), "--screenshot", str(tmp_path / "n.png")]) == 2
     assert "none.rrd: no such file" in capsys.readouterr().err  # at once, no viewer started
+
+
+def test_an_execution_shows_the_reference_as_a_translucent_ghost_over_the_executed_body(tmp_path):
+    from textmotion.sim.track_ppo import PDTargets, execute
+    from textmotion.viz.rerun import GHOST
+
+    reference = sample_clip(np.random.default_rng(0), kind="wave").motion
+    run = execute(reference, PDTargets())
+    log_motions([run.reference, run.motion], path=tmp_path / "execution.rrd", fall_time_s=run.fall_time_s)
+    chunks = _chunks(tmp_path / "execution.rrd")
+    for i in range(2):  # one place for both
+        (batch,) = [b for b in chunks[f"/sample_{i}/root"] if "time" in b.schema.names]
+        translation = next(n for n in batch.schema.names if "translation" in n.lower())
+        assert np.allclose([np.ravel(t)[1] for t in batch.column(translation).to_pylist()], 0.0)
+
+    def ghosted(i: int) -> list[bool]:
+        """Per visual of sample ``i``: whether a write gives it the ghost's colour and a fill mode."""
+        ghost = int.from_bytes(bytes(GHOST), "big")  # Rerun's packed RGBA
+        out = []
+        for path in (p for p in chunks if p.startswith(f"/sample_{i}/humanoid14/visual_geometries")):
+            writes = [b for b in chunks[path] if any(n.endswith(":fill_mode") for n in b.schema.names)]
+            colors = [
+                np.ravel(b.column(next(n for n in b.schema.names if n.endswith(":colors"))).to_pylist()) for b in writes
+            ]
+            out.append(any(list(c) == [ghost] for c in colors))
+        return out
+
+    assert ghosted(0) and all(ghosted(0))
+    assert not any(ghosted(1))  # the executed body keeps the URDF's solid colours

@@ -17,6 +17,7 @@ from ..motion import Motion, MotionError
 from ..robot import JOINT_NAMES, LOWER, STANDING_PELVIS_HEIGHT, UPPER, forward_kinematics, sole_corners, urdf_path
 
 SPACING = 0.9  # metres between samples shown side by side (along y)
+GHOST = [200, 205, 215, 110]  # RGBA of the reference drawn over an execution, translucent
 TIMELINE = "time"
 # the joint plots, one view per limb: each joint with only its own limits
 LIMBS = {
@@ -89,7 +90,11 @@ def _blueprint(motions: list[Motion], validated: bool, roots: list[np.ndarray], 
     )
 
 
-def _log_sample(rec, i: int, motion: Motion, grounded: Grounded, validation=None) -> None:
+def _log_sample(
+    rec, i: int, motion: Motion, grounded: Grounded, y: float, validation=None, ghost: bool = False
+) -> None:
+    """Sample ``i``'s body at ``y`` along the side axis, its joint plots and its checks; ``ghost``:
+    drawn as a translucent ghost, the reference over the body that executed it."""
     import rerun as rr
     from rerun.urdf import UrdfTree
 
@@ -101,8 +106,10 @@ def _log_sample(rec, i: int, motion: Motion, grounded: Grounded, validation=None
         static_transform_entity_path=f"{prefix}/tf_static",
     )
     tree.log_urdf_to_recording(rec)
-    offset = np.array([0.0, -SPACING * i, 0.0])
-    # this sample's pelvis in the world, beside the others, where the grounded motion puts it and
+    if ghost:
+        _log_ghost(rec, tree)
+    offset = np.array([0.0, y, 0.0])
+    # this sample's pelvis in the world, at its place, where the grounded motion puts it and
     # pitched as it pitches it (a squat goes down, a walk moves forward, a bow tips over the feet)
     root = _Root(grounded.root_position + offset, grounded.root_rotation)
     half = grounded.root_pitch / 2
@@ -151,6 +158,25 @@ def _log_sample(rec, i: int, motion: Motion, grounded: Grounded, validation=None
         _log_validation(rec, prefix, i, motion, validation, root)
 
 
+def _log_ghost(rec, tree) -> None:
+    """The URDF's visuals in ``tree`` as a translucent ghost (their colours and fill mode written over)."""
+    import rerun as rr
+
+    from ..robot import load_robot
+
+    def ghost(kind: str):
+        wire = rr.components.FillMode.TransparentFillMajorWireframe  # a translucent body, its edges drawn
+        if kind == "box":
+            return rr.Boxes3D.from_fields(colors=[GHOST], fill_mode=wire)
+        if kind == "cylinder":
+            return rr.Cylinders3D.from_fields(colors=[GHOST], fill_mode=wire)
+        return rr.Ellipsoids3D.from_fields(colors=[GHOST], fill_mode=wire)  # the URDF's spheres
+
+    for link in load_robot().links:
+        for path in tree.get_visual_geometry_paths(link.name):
+            rec.log(path, ghost(link.geometry[0]), static=True)
+
+
 def _validation_table(reports: list) -> str:
     """Markdown: every check of every sample with its figures, failures in bold."""
     lines = ["| sample | check | result | figures |", "|---|---|---|---|"]
@@ -184,7 +210,7 @@ def _prompt_document(motions: list[Motion]) -> str:
     for seg in m.metadata.get("segments", []):
         lines.append(f"- segment *{seg['text']}*: {seg['start_frame'] / m.fps:.2f}-{seg['end_frame'] / m.fps:.2f} s")
     if _is_execution(motions):
-        shown = "the reference (sample 0) and beside it what the robot did in physics (sample 1)"
+        shown = "the reference (sample 0, a translucent ghost) over what the robot did in physics (sample 1)"
     else:
         shown = f"{len(motions)} sample{'s' if len(motions) > 1 else ''}"
     lines.append(f"\n{m.duration:.2f} s at {m.fps:g} fps; {shown}")
@@ -296,7 +322,8 @@ def log_motions(
     ``play``: the viewer starts playing, looped (else paused at the start). A motion whose
     metadata holds the ``pelvis`` that physics gave it (``textmotion execute``) stands where it
     was, not where grounding would put it. Two motions of an execution (the reference, then what
-    the robot did) also get their joint tracking error as a series, and ``fall_time_s`` a marker."""
+    the robot did) stand in one place, the reference a translucent ghost over the executed body, with
+    their joint tracking error as a series and ``fall_time_s`` a marker."""
     import rerun as rr
 
     if not motions:
@@ -307,7 +334,10 @@ def log_motions(
         )
     rec = rr.RecordingStream(name)
     grounded = [_executed(m) or ground(m) for m in motions]
-    roots = [g.root_position + [0.0, -SPACING * i, 0.0] for i, g in enumerate(grounded)]
+    execution = _is_execution(motions)
+    # samples side by side; an execution's reference over the body that executed it
+    ys = [0.0 if execution else -SPACING * i for i in range(len(motions))]
+    roots = [g.root_position + [0.0, y, 0.0] for g, y in zip(grounded, ys, strict=True)]
     blueprint = _blueprint(motions, validation is not None, roots, play)
     if path is not None:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -323,8 +353,8 @@ def log_motions(
             static=True,
         )
     for i, m in enumerate(motions):
-        _log_sample(rec, i, m, grounded[i], validation[i] if validation else None)
-    if _is_execution(motions):
+        _log_sample(rec, i, m, grounded[i], ys[i], validation[i] if validation else None, ghost=execution and i == 0)
+    if execution:
         reference, executed = motions
         n = min(reference.num_frames, executed.num_frames)
         error = np.sqrt(((reference.positions[:n] - executed.positions[:n]) ** 2).mean(1)).astype(np.float64)
