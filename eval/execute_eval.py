@@ -3,7 +3,7 @@
     python eval/execute_eval.py [--policy runs/track/best] [--per-kind 2] [--out eval/results/execute.md]
 
 For every kind, ``--per-kind`` captions of its held-out templates (never trained on) are
-generated (seed 0, the default checks), plus 10-second walks and sequences; each motion is
+generated (seed 0, the default checks), plus three 10-second walks (seeds 0-2) and sequences; each motion is
 executed by the policy in the sagittal-plane simulation (``textmotion execute``) to its end and
 one second of standing after. A motion is executed when the robot did not fall and the joints
 tracked within 0.10 rad RMSE. Settings: nominal dynamics, randomised dynamics (friction, masses,
@@ -33,11 +33,12 @@ from textmotion.synth import captions, draw_tags
 
 RMSE_BAR = 0.10
 CHOSEN = "nominal, the draw chosen by execution (`sample --execute`)"
-EXTRA = [("walk (10 s)", "walk forward", 10.0)] * 3 + [
-    ("sequence", "wave, then nod", None),
-    ("sequence", "squat, then jump", None),
-    ("sequence", "raise your left arm, then step forward", None),
-    ("sequence", "walk while waving", 6.0),
+# (name, prompt, seconds or None for the predicted length, seed): three different 10-s walks
+EXTRA = [("walk (10 s)", "walk forward", 10.0, seed) for seed in range(3)] + [
+    ("sequence", "wave, then nod", None, 0),
+    ("sequence", "squat, then jump", None, 0),
+    ("sequence", "raise your left arm, then step forward", None, 0),
+    ("sequence", "walk while waving", 6.0, 0),
 ]
 
 
@@ -57,8 +58,8 @@ def motions(per_kind: int, execute: bool = False) -> list[tuple[str, str, Motion
                 print(f"skipped {text!r}: {e}")
                 continue
             out.append((name, text, m))
-    for name, text, duration in EXTRA:
-        (m,) = model.generate(text, duration=duration, seed=0, execute=execute)
+    for name, text, duration, seed in EXTRA:
+        (m,) = model.generate(text, duration=duration, seed=seed, execute=execute)
         out.append((name, text, m))
     return out
 
