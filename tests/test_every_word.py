@@ -1,5 +1,5 @@
 """Every word of a prompt is done as asked or refused by name: spelling, third person, negation
-and holds, direction, "both", a second action, exact counts, and words nothing reads."""
+and holds, direction, "both", a second action, exact counts, lengths, and words nothing reads."""
 
 from __future__ import annotations
 
@@ -286,3 +286,33 @@ def test_a_negation_typed_without_its_apostrophe_is_still_a_negation():
     assert reading.kind == "wave"
     assert textmotion.interpret("dont wave")[0].refused
     assert textmotion.interpret("wave but dont move your head")[0].holds == ["neck_pitch"]
+
+
+def test_a_length_the_words_say_is_read_and_taken_out_of_what_the_model_reads():
+    r = one("march in place for 5 seconds")
+    assert (r.kind, r.seconds, r.text, r.ignored) == ("march", 5.0, "march in place", [])
+    assert one("walk while waving for 6 seconds").seconds == 6.0  # of the whole segment, tracks and all
+
+
+@pytest.mark.parametrize(
+    ("text", "phrase"), [("wave for a minute", "'for a minute'"), ("nod for half a second", "'for half a second'")]
+)
+def test_a_length_beyond_one_action_is_refused_naming_it(text, phrase):
+    r = one(text)
+    assert r.refused and r.why.startswith(phrase) and "1 to 10 s" in r.why
+
+
+def test_generate_lasts_as_long_as_the_words_say_unless_the_call_asks_a_length():
+    (m,) = textmotion.generate("wave for 3 seconds", seed=0, physics=False)
+    assert m.duration == pytest.approx(3.0, abs=0.02) and not m.metadata["duration_predicted"]
+    (s,) = textmotion.generate("nod for 2 seconds, then wave for 3 seconds", seed=0, physics=False)
+    assert [seg["duration_s"] for seg in s.metadata["segments"]] == pytest.approx([2.0, 3.0], abs=0.02)
+    (o,) = textmotion.generate("wave for 3 seconds", duration=2.0, seed=0, physics=False)
+    assert o.duration == pytest.approx(2.0, abs=0.02) and o.metadata["length_overridden"] == "3 s"
+
+
+def test_sample_says_the_length_came_from_the_words_and_refuses_one_too_long(capsys, tmp_path):
+    assert main(["sample", "wave for 3 seconds", "--out", str(tmp_path / "w.npz"), "--no-physics"]) == 0
+    assert "3.00 s (as the words ask)" in capsys.readouterr().out
+    assert main(["sample", "wave for a minute", "--out", str(tmp_path / "m.npz")]) == 3
+    assert "'for a minute'" in capsys.readouterr().err

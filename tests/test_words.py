@@ -29,3 +29,24 @@ from textmotion import words
 )
 def test_counts_are_read_in_words_digits_and_noun_forms(text, count):
     assert words.count(text) == count
+
+
+@pytest.mark.parametrize(
+    ("text", "phrase", "seconds"),
+    [
+        ("march in place for 5 seconds", "for 5 seconds", 5.0),
+        ("wave for a second", "for a second", 1.0),
+        ("nod for ten secs", "for ten secs", 10.0),
+        ("clap for 2.5 s", "for 2.5 s", 2.5),
+        ("hold it for half a minute", "for half a minute", 30.0),
+        ("balance on one leg for a few seconds", "for a few seconds", 3.0),
+    ],
+)
+def test_a_length_said_in_words_is_read_in_seconds(text, phrase, seconds):
+    assert words.length(text) == (phrase, seconds)
+    assert phrase not in words.without_length(text)
+
+
+@pytest.mark.parametrize("text", ["jump for joy", "walk forward", "wave 5 times", "step forward for me"])
+def test_words_that_say_no_length_read_none(text):
+    assert words.length(text) is None and words.without_length(text) == text

@@ -455,6 +455,9 @@ class TextMotionModel:
         (``action_seconds``) and the last pose is held for the rest. Several ("wave, then nod"):
         a sequence (``compose.sequence``) whose segments last ``durations`` (one each), or share
         ``duration`` in proportion to their predicted lengths, or (None) each its predicted length.
+        A length the words say ("march in place for 5 seconds", ``Reading.seconds``) is the one
+        used where the call asks none (``duration``, ``durations``); one asked of the call wins, and
+        ``metadata["length_overridden"]`` names the words' it set aside.
         A prompt naming no known action, or one this body cannot do, raises
         ``UnknownActionError`` unless ``allow_unknown``. Each motion (each segment of a sequence)
         is the first of ``candidates`` draws that passes the rule checks of what its words ask
@@ -484,6 +487,13 @@ class TextMotionModel:
 
             require("walk", "executing motions in physics", "gymnasium", "stable_baselines3", "pybullet")
         understanding = [r.to_dict() for r in readings]
+        said = [r.seconds for r in readings]  # "march in place for 5 seconds"
+        overridden = any(said) and (duration is not None or durations is not None)
+        if any(said) and not overridden:
+            if len(readings) == 1:
+                duration = said[0]
+            else:
+                durations = [s or self._reading_seconds(r) for s, r in zip(said, readings, strict=True)]
         options = _Options(num_samples, seed, guidance, steps, fps, sampler, candidates, balance, physics, execute)
         if len(readings) > 1 or durations is not None:
             out = self._generate_sequence(text, readings, duration, durations, options)
@@ -493,6 +503,8 @@ class TextMotionModel:
         for m in out:
             m.metadata["understanding"] = understanding
             m.metadata["ignored"] = ignored  # words of the prompt nothing read (``Reading.ignored``)
+            if overridden:  # the length asked of the call over the one the words say
+                m.metadata["length_overridden"] = ", ".join(f"{s:g} s" for s in said if s)
             if len(readings) == 1 and readings[0].tracks:
                 m.metadata["tracks"] = [asdict(t) for t in readings[0].tracks]
         if execute:  # what the robot does with it in physics (``sim.track_ppo.execute``)

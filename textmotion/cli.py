@@ -759,6 +759,8 @@ def _print_timing(meta: dict) -> None:
         print(f"warning: not understood, so not in the motion: {words}", file=sys.stderr)
     if "lengthened" in meta:
         print(f"note: {meta['lengthened']}")
+    if "length_overridden" in meta:
+        print(f"note: the duration asked here is used, not the {meta['length_overridden']} the words say")
     if "segments" in meta:  # "raise your arm, then step forward"
         for seg in meta["segments"]:
             held = f", the last {seg['held_s']:.2f} s holding its final pose" if seg["held_s"] > 0 else ""
@@ -769,6 +771,8 @@ def _print_timing(meta: dict) -> None:
         return
     if meta["duration_predicted"]:
         print(f"duration: {meta['duration_s']:.2f} s (predicted from the text)")
+    elif any(r.get("seconds") for r in meta["understanding"]) and "length_overridden" not in meta:
+        print(f"duration: {meta['duration_s']:.2f} s (as the words ask)")
     if meta["held_s"] > 0:
         print(
             f"the words name a count: {meta['duration_s'] - meta['held_s']:.2f} s of motion, "

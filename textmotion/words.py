@@ -1,4 +1,4 @@
-"""The modifier words of a prompt, read by rule: side, count, tempo, size and direction.
+"""The modifier words of a prompt, read by rule: side, count, tempo, size, direction and length.
 
 These words are few and fixed ("left", "twice", "3 times", "slowly", "a little"), so rules read
 them exactly where a learned head would only be nearly right; the kind of action, which people
@@ -117,6 +117,34 @@ def _counted(text: str) -> tuple[str, int] | None:
     return m.group(0), int(word) if word.isdigit() else _PHRASES.get(word) or NUMBERS[word]
 
 
+# a length said in words: "for 5 seconds", "for a second", "for ten secs", "for 2.5 s", "for half
+# a minute", "for a few seconds" (about three, as people mean it)
+_LENGTH = re.compile(
+    r"\s*\b(?:for|during|lasting) (?:about |around |roughly |some |another )?"
+    r"(?P<n>\d+(?:\.\d+)?|a few|a couple of|half a|an?|"
+    + "|".join(w for w in NUMBERS if not w.isdigit())
+    + r")\s*(?P<unit>seconds?|secs?|s|minutes?|mins?)\b",
+    re.I,
+)
+_VAGUE = {"a few": 3.0, "a couple of": 2.0, "half a": 0.5, "a": 1.0, "an": 1.0}
+
+
+def length(text: str) -> tuple[str, float] | None:
+    """(the words that ask how long, the seconds), or None: "march in place for 5 seconds" ->
+    ("for 5 seconds", 5.0); "hold it for half a minute" -> ("for half a minute", 30.0)."""
+    m = _LENGTH.search(text)
+    if m is None:
+        return None
+    n = m.group("n").lower()
+    amount = float(n) if n[0].isdigit() else _VAGUE.get(n) or float(NUMBERS[n])
+    return m.group(0).strip(), amount * (60.0 if m.group("unit").lower().startswith("m") else 1.0)
+
+
+def without_length(text: str) -> str:
+    """The words with the length taken out (the captions the model learnt from say none)."""
+    return re.sub(r"\s+", " ", _LENGTH.sub("", text)).strip(" ,") or text
+
+
 def side(text: str, sides: tuple[str | None, ...]) -> str | None:
     """The side the words name among ``sides`` (those of the action's kind), or None."""
     if "both" in sides and _BOTH.search(text):
@@ -229,7 +257,18 @@ def vocabulary() -> frozenset[str]:
     """The words these rules read, for the spelling correction (``understanding.wording``)."""
     sources = [
         p.pattern
-        for p in (_SIDE, _BOTH, _PLURAL, _UP, _DOWN, _NUMBER_NOUN, *TEMPO.values(), *SIZE.values(), *DIRECTION.values())
+        for p in (
+            _SIDE,
+            _BOTH,
+            _PLURAL,
+            _UP,
+            _DOWN,
+            _NUMBER_NOUN,
+            _LENGTH,
+            *TEMPO.values(),
+            *SIZE.values(),
+            *DIRECTION.values(),
+        )
     ]
     return frozenset(
         {w for s in sources for w in re.findall(r"\b[a-z]{3,}\b", s)} - {"ing"} | set(NUMBERS) - {"single"}

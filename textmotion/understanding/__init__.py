@@ -18,6 +18,7 @@ from .. import words
 from ..errors import UnknownActionError
 from ..kinds import moved_joints
 from ..robot import JOINT_NAMES
+from ..timing import MAX_DURATION, MIN_DURATION
 from . import segments
 from .negatives import REASONS
 
@@ -34,6 +35,7 @@ BOTH = "both"  # "both" for a kind done with one limb while the other holds the 
 TOO_MANY = "count"  # more repetitions than fit one segment
 HELD = "held"  # a hold of the joints the action needs ("jump without moving your legs")
 ON_THE_SPOT = "on_the_spot"  # backward travel asked of a kind done on the spot ("march backwards")
+LENGTH = "length"  # a length said in words beyond what one segment lasts ("wave for a minute")
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
 # "and" between two clauses, not after a word that carries the motion on ("lean forward and pull the
 # oars back", "back and forth", "nice and slow") nor between the two words of a pair ("up and down",
@@ -96,6 +98,7 @@ class Reading:
     corrections: list[str] = field(default_factory=list)  # misspellings read as words: "'wvae' -> 'wave'"
     negated: list[str] = field(default_factory=list)  # what the words forbid, and how it is done
     ignored: list[str] = field(default_factory=list)  # words nothing here reads ("zombie")
+    seconds: float | None = None  # how long the words ask it to last ("for 5 seconds"), if they do
 
     @property
     def refused(self) -> bool:
@@ -125,7 +128,7 @@ class Reading:
         travel = self.direction and self.direction.replace("_", " ")
         held = self.holds and f"{_parts(self.holds)} held at rest"
         if self.tracks:
-            also = "".join(f", {m}" for m in (travel, held) if m)
+            also = "".join(f", {m}" for m in (travel, held, self.seconds and f"{self.seconds:g} s") if m)
             at_once = "; ".join(t.describe() for t in self.tracks)
             return f"{self.written!r}: at the same time {at_once}{also}" + self.notes()
         mods = [
@@ -133,6 +136,7 @@ class Reading:
             for m in (
                 self.side,
                 f"{self.count} time{'s' if self.count != 1 else ''}" if self.count else None,
+                self.seconds and f"{self.seconds:g} s",
                 self.tempo,
                 self.size,
                 travel,
@@ -169,6 +173,7 @@ class _Said:
     negations: list[Negation]
     beyond: Beyond | None  # a phrase this body cannot do
     ignored: list[str]
+    length: tuple[str, float] | None  # the words that ask how long, and the seconds
 
 
 class Interpreter:
@@ -235,6 +240,7 @@ class Interpreter:
                     corrections=[c for r in sub for c in r.corrections],
                     negated=[g for r in sub for g in r.negated],
                     ignored=[w for r in sub for w in r.ignored],
+                    seconds=max((r.seconds for r in sub if r.seconds), default=None),
                     tracks=[Track(r.text, r.kind, r.side, j, r.count) for r, j in zip(sub, joints, strict=True)],
                 )
             )
@@ -269,6 +275,7 @@ class Interpreter:
                 corrections=[str(c) for c in w.corrections],
                 negated=[g.describe() for g in w.negations],
                 ignored=w.ignored,
+                seconds=w.length[1] if w.length else None,
             )
             out.append(self._refuse(reading, w, reason) or self._modify(reading, w))
         return out
@@ -280,6 +287,9 @@ class Interpreter:
         from .segments import FILLER
 
         w = wording.read(text, self._known_words())
+        # how long is said of the whole segment, and is no part of the action's words
+        length = words.length(w.text)
+        w = replace(w, text=words.without_length(w.text)) if length else w
         rest, negs = negations(w.text)
         if negs:  # "okay, don't do anything": what is left is only an address or politeness
             rest = ", ".join(p for p in re.split(r"\s*,\s*", rest) if p and not FILLER.match(p))
@@ -289,7 +299,7 @@ class Interpreter:
         # forbidden phrase is accounted for whole, its "but" and "without" included
         ignored = [t for t in re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", rest.lower()) if t not in vocab]
         said_as = wording.renamed(rest or w.text)
-        return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored)
+        return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored, length)
 
     def _known_words(self) -> frozenset[str]:
         """The text encoder's whole words: real words, never corrected as misspellings."""
@@ -327,6 +337,14 @@ class Interpreter:
 
         assert r.kind is not None
         k = spec(r.kind)
+        if w.length and not MIN_DURATION <= w.length[1] <= MAX_DURATION:
+            longer = (
+                f'; ask for longer in parts ("{r.kind.replace("_", " ")} for {MAX_DURATION:g} seconds, then ...")'
+                if w.length[1] > MAX_DURATION
+                else ""
+            )
+            span = f"one action lasts {MIN_DURATION:g} to {MAX_DURATION:g} s"
+            return _refused(r, LENGTH, f"{w.length[0]!r}: {span}{longer}")
         # the side and count of what is done, not of what is forbidden ("raise your left arm but not
         # your right"); the way and the manner of the whole
         text = w.rest or w.text
