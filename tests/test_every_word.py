@@ -316,3 +316,20 @@ def test_sample_says_the_length_came_from_the_words_and_refuses_one_too_long(cap
     assert "3.00 s (as the words ask)" in capsys.readouterr().out
     assert main(["sample", "wave for a minute", "--out", str(tmp_path / "m.npz")]) == 3
     assert "'for a minute'" in capsys.readouterr().err
+
+
+def test_a_captions_later_clause_reads_its_verb_as_the_imperative():
+    # the subject is in the first clause only: "turns", "lowers" are the verbs, not unknown words
+    second = textmotion.interpret("a man raises both arms and then lowers them")[1]
+    assert (second.kind, second.ignored) == ("lower", [])
+    back = textmotion.interpret("a person steps forward with the left foot and then steps back")[1]
+    assert (back.kind, back.direction) == ("step", "backward")
+
+
+def test_a_verbs_third_person_form_is_no_misspelling():
+    r = one("she crouches down")  # was spelt into "touches down", a toe touch
+    assert (r.kind, r.corrections) == ("squat", [])
+
+
+def test_up_and_down_asks_for_several():
+    assert one("jump up and down").count is None and one("jump").count == 1

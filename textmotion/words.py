@@ -189,8 +189,8 @@ DIRECTION = {
 # the plural that asks for several of a countable action without a number ("some squats", "a few
 # jumps", "keep nodding", "jump repeatedly")
 _SEVERAL = re.compile(
-    r"\b(?:some|a few|several|many|multiple|repeatedly|again and again|over and over|a bunch of|keep \w+ing|"
-    r"a series of|a set of|in a row|times|reps|squats|jumps|hops|nods|claps|waves|kicks|punches|jabs|bows|"
+    r"\b(?:some|a few|several|many|multiple|repeatedly|again and again|over and over|up and down|a bunch of|"
+    r"keep \w+ing|a series of|a set of|in a row|times|reps|squats|jumps|hops|nods|claps|waves|kicks|punches|jabs|bows|"
     r"stomps|lunges|curls|taps|pushes|shoves|throws|pitches)\b",
     re.I,
 )

@@ -232,7 +232,8 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         if low in SHORTHAND and not (low in ("r", "l") and not _side_context(text, m.end())):
             corrections.append(Correction(word, SHORTHAND[low]))
             return SHORTHAND[low]
-        if len(low) < 3 or low in vocab or low in known_words:
+        # a form of a template verb ("crouches", "lowers") is the verb, not a misspelling of another word
+        if len(low) < 3 or low in vocab or low in known_words or verb_of(low):
             return word
         to = _nearest(low)
         if to is None:
@@ -253,6 +254,11 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
     fixed = re.sub(r"\b([a-z]+) (times)\b", count_fix, fixed, flags=re.I)
     subject = SUBJECT.match(fixed.strip())
     if subject is None:
+        # a later clause of a caption, its subject left in the first ("a person walks forward and
+        # then turns around"): a clause opens with its verb's third-person form only there
+        first = re.match(r"\s*([a-z]+s)\b", fixed, re.I)
+        if first and (verb := verb_of(first.group(1))):
+            fixed = fixed[: first.start(1)] + verb + fixed[first.end(1) :]
         return Wording(fixed, tuple(corrections))
     rest = fixed.strip()[subject.end() :]
     rest = re.sub(r"\b(" + "|".join(_POSSESSIVE) + r")\b", lambda m: _POSSESSIVE[m.group(1).lower()], rest, flags=re.I)
