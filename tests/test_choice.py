@@ -23,6 +23,13 @@ def test_a_count_is_exact_not_a_minimum():
     assert choice.found(four, Reading("clap twice", "clap", 1.0, count=2)) == 4
 
 
+def test_the_repetitions_found_are_those_of_the_side_doing_them():
+    # two right punches asked as one, no side named: the still left arm's 0 is as near 1 as 2 is,
+    # and would have left the draw as it was where a redraw at half the length does one
+    two = _clip("punch", side="right", count=2).motion
+    assert choice.found(two, Reading("punch", "punch", 1.0, count=1)) == 2
+
+
 def test_an_unnamed_side_takes_either_side_and_a_named_one_only_that():
     left = _clip("wave", side="left").motion
     assert choice.failures(left, "wave") == []

@@ -60,7 +60,9 @@ def found(motion: Motion, reading) -> int | None:
     sides = [side] if side is not None else list(KINDS[kind].sides)
     if KINDS[kind].mirrored(side):
         sides = ["right"]  # one arm's action mirrored onto both: the right arm's count is the left's
-    return min((semantics.count(motion, kind, s) for s in sides), key=lambda n: abs(n - count))
+    # a side that does none is not the one doing them ("punch" with no side: the idle arm's 0 and
+    # the punching arm's 2 are equally near 1, and the 0 would retime nothing)
+    return min((semantics.count(motion, kind, s) for s in sides), key=lambda n: (n == 0, abs(n - count)))
 
 
 def verdict(motion: Motion, reading) -> list[Failure]:
