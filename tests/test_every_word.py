@@ -333,3 +333,8 @@ def test_a_verbs_third_person_form_is_no_misspelling():
 
 def test_up_and_down_asks_for_several():
     assert one("jump up and down").count is None and one("jump").count == 1
+
+
+def test_one_leg_asked_of_a_kind_done_on_two_is_named_as_not_in_the_motion():
+    assert one("hop on one foot").ignored == ["on one foot"]  # a jump, on both feet
+    assert one("stand on one leg").ignored == [] and one("stand on one leg").kind == "balance"

@@ -219,6 +219,17 @@ def travel_ahead(text: str) -> str | None:
     return m.group(1) if m else None
 
 
+_ONE_LEG = re.compile(
+    r"\bon (?:one|a single|just one|only one|your (?:left|right)|the (?:left|right)) (?:foot|leg)\b", re.I
+)
+
+
+def one_leg(text: str) -> str | None:
+    """The words that ask for it on one leg ("hop on one foot": "on one foot"), or None."""
+    m = _ONE_LEG.search(text)
+    return m.group(0) if m else None
+
+
 def travel_back(text: str) -> str | None:
     """The phrase that asks to travel backwards ("march backwards", "march in reverse"), or None."""
     m = _TRAVELLING_BACK.search(text)

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import words
 from ..errors import UnknownActionError
-from ..kinds import moved_joints
+from ..kinds import ONE_FOOT, moved_joints
 from ..robot import JOINT_NAMES
 from ..timing import MAX_DURATION, MIN_DURATION
 from . import segments
@@ -381,9 +381,11 @@ class Interpreter:
             part = (clash[0].part or "").replace("_", " ")
             return _refused(r, HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
         # "march forward": done on the spot, so the word is not in the motion, and said so; so is a
-        # count for a kind that is not counted ("walk three steps", "stand still twice")
+        # count for a kind that is not counted ("walk three steps", "stand still twice"), and one
+        # leg asked of a kind the library does on two ("hop on one foot": a jump)
         unsaid = [] if k.travels else [words.travel_ahead(text)]
         unsaid += [] if k.counts else [words.count_phrase(text)]
+        unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
         text = r.text
         if direction == "backward":  # the forward action is drawn and played backwards (``api``)
             text = words.without_direction(text)
