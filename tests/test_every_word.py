@@ -26,6 +26,7 @@ def one(text: str):
         ("raise ur rigth arm", "raise your right arm"),
         ("clap twise", "clap twice"),
         ("nod tree times", "nod three times"),
+        ("jump for times", "jump four times"),  # "for" also begins a length ("for 5 seconds")
         ("turn lfet", "turn left"),
     ],
 )

@@ -119,11 +119,12 @@ def _counted(text: str) -> tuple[str, int] | None:
 
 # a length said in words: "for 5 seconds", "for a second", "for ten secs", "for 2.5 s", "for half
 # a minute", "for a few seconds" (about three, as people mean it)
+_UNITS = r"seconds?|secs?|s|minutes?|mins?"
 _LENGTH = re.compile(
     r"\s*\b(?:for|during|lasting) (?:about |around |roughly |some |another )?"
     r"(?P<n>\d+(?:\.\d+)?|a few|a couple of|half a|an?|"
     + "|".join(w for w in NUMBERS if not w.isdigit())
-    + r")\s*(?P<unit>seconds?|secs?|s|minutes?|mins?)\b",
+    + rf")\s*(?P<unit>{_UNITS})\b",
     re.I,
 )
 _VAGUE = {"a few": 3.0, "a couple of": 2.0, "half a": 0.5, "a": 1.0, "an": 1.0}
@@ -275,7 +276,7 @@ def vocabulary() -> frozenset[str]:
             _UP,
             _DOWN,
             _NUMBER_NOUN,
-            _LENGTH,
+            re.compile(_UNITS),  # not the rest of a length: "for" is also a misheard "four" ("jump for times")
             *TEMPO.values(),
             *SIZE.values(),
             *DIRECTION.values(),
