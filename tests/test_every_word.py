@@ -339,3 +339,10 @@ def test_up_and_down_asks_for_several():
 def test_one_leg_asked_of_a_kind_done_on_two_is_named_as_not_in_the_motion():
     assert one("hop on one foot").ignored == ["on one foot"]  # a jump, on both feet
     assert one("stand on one leg").ignored == [] and one("stand on one leg").kind == "balance"
+
+
+@pytest.mark.parametrize("text", ["raise your arms and hold them there", "bow and hold the pose"])
+def test_the_pose_held_at_the_end_is_no_second_action(text):
+    # "hold them there" alone reads as a hug: a sequence of a raise, then a hug
+    (r,) = textmotion.interpret(text)
+    assert r.kind in ("raise", "bow") and not r.tracks

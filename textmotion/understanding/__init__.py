@@ -411,7 +411,7 @@ class Interpreter:
         with confidence (``SECOND_ACTION``), and a half that only says how the body stays ("and
         wait", "and hold") is no second action."""
         from ..kinds import needed_joints
-        from .segments import BENT, RETURN, forbids_only
+        from .segments import BENT, HOLD_POSE, RETURN, forbids_only
         from .tracks import split_tracks
 
         pairs = {
@@ -427,8 +427,15 @@ class Interpreter:
                 continue
             a, b = next(readings), next(readings)
             first, second = pairs[i]
-            if forbids_only(first) or forbids_only(second) or (RETURN.match(second) and BENT.search(first)):
-                out.append(segment)  # a hold, or the way back up from a bend ("squat down and stand back up")
+            if (
+                forbids_only(first)
+                or forbids_only(second)
+                or (RETURN.match(second) and BENT.search(first))
+                or HOLD_POSE.match(second.strip())
+            ):
+                # a hold, the way back up from a bend ("squat down and stand back up"), or the pose
+                # held at the end ("raise your arms and hold them there")
+                out.append(segment)
                 continue
             # a half refused for a body part this robot lacks, not one that only says what the hand
             # holds ("hold the mug in your hand and drink") or names nothing

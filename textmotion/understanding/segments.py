@@ -48,6 +48,13 @@ MODIFIER = re.compile(
 # even after "then"; "sit down, then stand up" and "sit down, then rise" stay two
 RETURN = re.compile(r"^(?:rise|stand(?! up\b)|come (?:back )?up|straighten up)\b", re.I)
 BENT = re.compile(r"\b(?:squat|crouch|sink|lower your body|bend|dip|duck)\w*\b", re.I)
+# the pose held at the end of the action before it ("raise your arms and hold them there"): no
+# second action ("hold them" alone reads as a hug)
+HOLD_POSE = re.compile(
+    r"^(?:hold|keep|stay)\w*(?: (?:it|them|that|this|the pose|that pose|the position|your arms?|your legs?))?"
+    r"(?: (?:there|still|steady|in place|in position|up|for a (?:moment|second|while)))?\s*$",
+    re.I,
+)
 OTHER_WAY = re.compile(r"^(?:(?:to the |back to the )?(?:left|right)|the other way)(?: again)?$", re.I)
 CONNECTIVE = re.compile(r"^(?:and|and now|then|so|also|and also)$", re.I)  # dropped where a split leaves them alone
 
