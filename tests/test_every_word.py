@@ -346,3 +346,9 @@ def test_the_pose_held_at_the_end_is_no_second_action(text):
     # "hold them there" alone reads as a hug: a sequence of a raise, then a hug
     (r,) = textmotion.interpret(text)
     assert r.kind in ("raise", "bow") and not r.tracks
+
+
+def test_a_captions_pronoun_takes_the_limb_it_named():
+    raised, lowered = textmotion.interpret("a person raises their left arm up and then puts it down")
+    assert (raised.kind, raised.side, lowered.kind, lowered.side) == ("raise", "left", "lower", "left")
+    assert one("the figure nods its head").text == "nod your head"

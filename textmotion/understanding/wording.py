@@ -31,7 +31,8 @@ SUBJECT = re.compile(
     r"(?: (?:is|are|then|now|also|first|slowly|quickly))*\s+",
     re.I,
 )
-_POSSESSIVE = {"his": "your", "her": "your", "their": "your", "himself": "yourself", "herself": "yourself"}
+_POSSESSIVE = {"his": "your", "her": "your", "their": "your", "its": "your"}
+_POSSESSIVE |= {"himself": "yourself", "herself": "yourself"}
 _CLAUSE_START = re.compile(r"(^|(?:,|;|\band\b|\bthen\b|\bwhile\b|\bbefore\b|\bafter\b)\s+)([a-z]+)", re.I)
 _WORD = re.compile(r"[A-Za-z]+")
 _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
