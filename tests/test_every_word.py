@@ -316,7 +316,7 @@ def test_sample_says_the_length_came_from_the_words_and_refuses_one_too_long(cap
     assert main(["sample", "wave for 3 seconds", "--out", str(tmp_path / "w.npz"), "--no-physics"]) == 0
     assert "3.00 s (as the words ask)" in capsys.readouterr().out
     assert main(["sample", "wave for a minute", "--out", str(tmp_path / "m.npz")]) == 3
-    assert "'for a minute'" in capsys.readouterr().err
+    assert "cannot do 'wave for a minute': 'for a minute'" in capsys.readouterr().err  # the words as written
 
 
 def test_a_captions_later_clause_reads_its_verb_as_the_imperative():

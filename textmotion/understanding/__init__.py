@@ -474,7 +474,7 @@ class Plan:
             if r.refused:
                 nearest = f"; nearest actions it knows: {', '.join(r.nearest)}" if r.nearest else ""
                 raise UnknownActionError(
-                    f"cannot do {r.text!r}: {r.why}{nearest} (--force / allow_unknown=True generates anyway)",
+                    f"cannot do {r.written!r}: {r.why}{nearest} (--force / allow_unknown=True generates anyway)",
                     r.nearest,
                     r.reason,
                 )
