@@ -352,3 +352,9 @@ def test_a_captions_pronoun_takes_the_limb_it_named():
     raised, lowered = textmotion.interpret("a person raises their left arm up and then puts it down")
     assert (raised.kind, raised.side, lowered.kind, lowered.side) == ("raise", "left", "lower", "left")
     assert one("the figure nods its head").text == "nod your head"
+
+
+def test_standing_on_the_foot_a_one_foot_action_stands_on_is_no_second_action():
+    r = one("kick with your right leg while standing on your left foot")
+    assert (r.kind, r.side, r.tracks) == ("kick", "right", [])
+    assert one("kick with your right leg while standing on your right foot").refused  # the same leg twice

@@ -198,8 +198,10 @@ class Interpreter:
                 out.append(None)
                 continue
             sub = self._read(parts)
-            # "wave while standing still": a track that only says how the body stands is no action
-            acting = [r for r in sub if r.kind != "idle"]
+            # "wave while standing still": a track that only says how the body stands is no action;
+            # nor is standing on the foot a one-foot action stands on ("kick with your right leg
+            # while standing on your left foot")
+            acting = [r for r in sub if r.kind != "idle" and not _stands_for(r, sub)]
             if acting and len(acting) < len(sub):
                 sub = acting
                 if len(sub) == 1:
@@ -484,6 +486,24 @@ class Plan:
 def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Reading:
     """``r`` refused for ``reason`` (``why`` in words)."""
     return replace(r, kind=None, reason=reason, why=why, confidence=confidence)
+
+
+def _stands_for(r: Reading, others: list[Reading]) -> bool:
+    """Whether ``r`` (a balance on one foot) is only the stance of a one-foot action among
+    ``others`` done with the other leg (or a leg the words do not name)."""
+    from ..kinds import KINDS
+
+    if r.kind != "balance":
+        return False
+    other = {"left": "right", "right": "left"}.get(r.side or "")
+    return any(
+        o is not r
+        and o.kind in KINDS
+        and KINDS[o.kind].infeasible == ONE_FOOT
+        and o.kind != "balance"
+        and (o.side is None or r.side is None or o.side == other)
+        for o in others
+    )
 
 
 def _sure(r: Reading) -> bool:
