@@ -172,6 +172,8 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
     'lower your right arm': arm verbs take the last arm named, others the last limb."""
     # a caption's limb is "their left arm", its verbs "puts it down" ("a person raises their left
     # arm and then puts it down"): the limb is taken as "your ..." and the verb in any form
+    from .wording import yours
+
     limb = re.compile(
         r"\b((?:your|the|his|her|their|its) (?:left|right) (arm|hand|leg|foot)|both (arms|hands))\b", re.I
     )
@@ -180,8 +182,8 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
     for seg in segments:
         found = list(limb.finditer(seg))
         if found:
-            last = _yours(found[-1].group(1))
-            arms = [_yours(m.group(1)) for m in found if (m.group(2) or "").lower() in ("arm", "hand") or m.group(3)]
+            last = yours(found[-1].group(1))
+            arms = [yours(m.group(1)) for m in found if (m.group(2) or "").lower() in ("arm", "hand") or m.group(3)]
             last_arm = arms[-1] if arms else last_arm
         elif re.search(r"\b(it|them)\b", seg, re.I):
             ref = last_arm if arm_verbs.search(seg) and last_arm else last
@@ -189,8 +191,3 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
                 seg = re.sub(r"\b(it|them)\b", ref, seg, count=1, flags=re.I)
         out.append(seg)
     return out
-
-
-def _yours(limb: str) -> str:
-    """ "their left arm" -> "your left arm": the limb as the imperative names it."""
-    return re.sub(r"^(?:his|her|their|its)\b", "your", limb, flags=re.I)

@@ -33,6 +33,7 @@ SUBJECT = re.compile(
 )
 _POSSESSIVE = {"his": "your", "her": "your", "their": "your", "its": "your"}
 _POSSESSIVE |= {"himself": "yourself", "herself": "yourself"}
+_POSSESSIVE_WORD = re.compile(r"\b(" + "|".join(_POSSESSIVE) + r")\b", re.I)
 _CLAUSE_START = re.compile(r"(^|(?:,|;|\band\b|\bthen\b|\bwhile\b|\bbefore\b|\bafter\b)\s+)([a-z]+)", re.I)
 _WORD = re.compile(r"[A-Za-z]+")
 _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
@@ -257,14 +258,17 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
     if subject is None:
         # a later clause of a caption, its subject left in the first ("a person walks forward and
         # then turns around"): a clause opens with its verb's third-person form only there
-        first = re.match(r"\s*([a-z]+s)\b", fixed, re.I)
-        if first and (verb := verb_of(first.group(1))):
-            fixed = fixed[: first.start(1)] + verb + fixed[first.end(1) :]
+        fixed = imperative(fixed, lambda w: verb_of(w) if w.lower().endswith("s") else None)
         return Wording(fixed, tuple(corrections))
     rest = fixed.strip()[subject.end() :]
-    rest = re.sub(r"\b(" + "|".join(_POSSESSIVE) + r")\b", lambda m: _POSSESSIVE[m.group(1).lower()], rest, flags=re.I)
+    rest = yours(rest)
     rest = _CLAUSE_START.sub(lambda m: m.group(1) + (verb_of(m.group(2)) or m.group(2)), rest)
     return Wording(rest, tuple(corrections), third_person=True)
+
+
+def yours(text: str) -> str:
+    """A caption's possessives as the imperative says them: "their left arm" -> "your left arm"."""
+    return _POSSESSIVE_WORD.sub(lambda m: _POSSESSIVE[m.group(1).lower()], text)
 
 
 def _side_context(text: str, end: int) -> bool:
