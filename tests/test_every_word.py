@@ -330,6 +330,9 @@ def test_a_captions_later_clause_reads_its_verb_as_the_imperative():
 def test_a_verbs_third_person_form_is_no_misspelling():
     r = one("she crouches down")  # was spelt into "touches down", a toe touch
     assert (r.kind, r.corrections) == ("squat", [])
+    # nor is that of a verb this body cannot do: "kneels" was spelt into "knees"
+    kneel = one("a person kneels down")
+    assert kneel.refused and kneel.corrections == [] and "kneeling" in kneel.why
 
 
 def test_up_and_down_asks_for_several():

@@ -25,7 +25,7 @@ REASONS: dict[str, str] = {
         "the hips only pitch: there is no hip roll or abduction for splits, side steps or leg raises to the side"
     ),
     "spin": "the waist turns at most 45 degrees either way and the feet cannot pivot: no spins or turning around",
-    "acrobatics": "flips, handstands, cartwheels, lying down and crawling are beyond this body",
+    "acrobatics": "flips, handstands, cartwheels, kneeling, lying down and crawling are beyond this body",
     "not_an_action": "the words name no movement this robot can make",
 }
 

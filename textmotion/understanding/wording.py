@@ -148,10 +148,15 @@ def _strings(value: object) -> str:
 
 @lru_cache(maxsize=1)
 def verbs() -> frozenset[str]:
-    """The verbs that open the caption templates ("wave", "run", "sit"): a clause's first word."""
+    """The verbs that open the caption templates ("wave", "run", "sit") and the phrasings of what
+    this body cannot do ("kneel", "crawl", "shrug"): a clause's first word. A caption's "kneels"
+    is "kneel", refused for what it is, not a misspelt "knees"."""
     from ..synth.phrasings import TEMPLATES
+    from .negatives import NEGATIVES
 
-    return frozenset(t.split()[0].lower() for templates in TEMPLATES.values() for t in templates)
+    refusals = [texts for reason, texts in NEGATIVES.items() if reason != "not_an_action"]
+    firsts = {t.split()[0].lower() for texts in [*TEMPLATES.values(), *refusals] for t in texts}
+    return frozenset(w for w in firsts if not w.endswith("ing"))  # a gerund opens no imperative
 
 
 def _nearest(word: str) -> str | None:
