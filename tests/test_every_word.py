@@ -45,6 +45,10 @@ def test_a_caption_in_the_third_person_reads_as_the_imperative():
     assert read("someone is jumping").text == "jump"
     r = one("the man kicks with his left leg twice")
     assert (r.kind, r.side, r.count) == ("kick", "left", 2)
+    # a terse caption drops the article; an address keeps its verb as it is
+    assert read("person walks forward then turns left").text == "walk forward then turn left"
+    assert read("man, wave").text == "man, wave"
+    assert one("a person hugs themselves").ignored == []
 
 
 def test_what_is_forbidden_is_taken_out_and_a_part_held():
@@ -183,6 +187,9 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
         # "up" and "left" end the first clause: only a pair of such words ("up and down") is one
         (reading,) = textmotion.interpret(text)
         assert {t.kind for t in reading.tracks} == kinds, text
+    # travel forward ends its clause; a lean forward carries on into the bow
+    assert [r.kind for r in textmotion.interpret("a person walks forward and sits down")] == ["walk", "sit_down"]
+    assert [r.kind for r in textmotion.interpret("lean forward and bow")] == ["bow"]
     for text in ("nod up and down", "move your chin down and up", "wave nice and slow", "breathe in and out"):
         assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 

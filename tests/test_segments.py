@@ -18,6 +18,9 @@ TABLE = [
     ),
     ("nod, twice, then bow, slowly", ["nod, twice", "bow, slowly"]),
     ("please, nod", ["please, nod"]),
+    ("nod, wave, and clap", ["nod", "wave", "clap"]),  # a list's last "and" is no word of the clap's
+    ("wave your left hand, then your right", ["wave your left hand", "wave your right"]),
+    ("a man waves his left hand then his right hand", ["a man waves his left hand", "waves his right hand"]),
     ("okay robot, nod, then bow for me", ["okay robot, nod", "bow for me"]),
     ("raise both arms, and finally look down", ["raise both arms", "look down"]),
     (

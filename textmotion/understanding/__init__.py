@@ -45,6 +45,11 @@ _CARRIES_ON = frozenset(("back", "in", "over", "again", "nice", "on", "forward",
 _PAIRED = _CARRIES_ON | frozenset(
     ("up", "down", "left", "right", "out", "off", "forth", "front", "side", "backward", "backwards", "slow", "easy")
 )
+# ... but travel forward ends its clause: "walk forward and sit down" is two actions, where "lean
+# forward and bow" is one
+_TRAVELS_FORWARD = re.compile(
+    r"\b(?:walk|run|jog|march|stroll|step|jump|hop|go|move|head|stride|skip|leap|travel)\w*(?: \w+)? forwards?$", re.I
+)
 
 
 def _and_halves(segment: str) -> list[str]:
@@ -53,7 +58,8 @@ def _and_halves(segment: str) -> list[str]:
     for m in _AND.finditer(segment):
         before, after = re.findall(r"\w+", segment[: m.start()])[-1:], re.findall(r"\w+", segment[m.end() :])[:1]
         word = before[0].lower() if before else ""
-        if word in _CARRIES_ON or (word in _PAIRED and after and after[0].lower() in _PAIRED):
+        carries_on = word in _CARRIES_ON and not _TRAVELS_FORWARD.search(segment[start : m.start()])
+        if carries_on or (word in _PAIRED and after and after[0].lower() in _PAIRED):
             continue
         halves.append(segment[start : m.start()])
         start = m.end()

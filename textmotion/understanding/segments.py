@@ -57,6 +57,7 @@ HOLD_POSE = re.compile(
 )
 OTHER_WAY = re.compile(r"^(?:(?:to the |back to the )?(?:left|right)|the other way)(?: again)?$", re.I)
 CONNECTIVE = re.compile(r"^(?:and|and now|then|so|also|and also)$", re.I)  # dropped where a split leaves them alone
+LEADING_AND = re.compile(r"^(?:and|and also|and now)\s+", re.I)  # a list's last item: "walk, turn, and stop"
 
 
 class SegmentError(TextMotionError):
@@ -72,6 +73,7 @@ def _pieces(text: str) -> list[tuple[str, bool]]:
             continue
         piece = chunk.strip(" .!")
         if piece and not CONNECTIVE.match(piece):
+            piece = LEADING_AND.sub("", piece)
             out.append((piece, sequenced))
         sequenced = False
     return out
@@ -156,13 +158,25 @@ def moved_joints(segment: str) -> set[str]:
     return joints or set(BODY_PARTS["arms"])
 
 
+# a segment that names only the limb: "with the right leg ...", "your right", "his right hand"
+_ONLY_LIMB = re.compile(
+    r"^(?:with|using) (?:the|your|his|her|their) (?:left|right|other)\b"
+    r"|^(?:the|your|his|her|their) (?:left|right|other)(?: (?:one|arm|hand|leg|foot))?(?: too| as well)?$",
+    re.I,
+)
+
+
 def resolve_ellipsis(segments: list[str]) -> list[str]:
-    """'kick with the left leg, then with the right leg': a segment that names only the limb takes
-    the verb of the one before it ('kick with the right leg')."""
+    """'kick with the left leg, then with the right leg', 'wave your left hand, then your right': a
+    segment that names only the limb takes the verb of the one before it ('kick with the right
+    leg', 'wave your right'), a caption's verb after its subject ('a man waves his left hand then
+    his right hand': 'waves his right hand')."""
+    from .wording import SUBJECT
+
     out: list[str] = []
     for seg in segments:
-        if out and re.match(r"^(?:with|using) (?:the|your|his|her|their) (?:left|right|other)\b", seg, re.I):
-            seg = f"{out[-1].split()[0]} {seg}"
+        if out and _ONLY_LIMB.match(seg) and (before := SUBJECT.sub("", out[-1]).split()):
+            seg = f"{before[0]} {seg}"
         out.append(seg)
     return out
 

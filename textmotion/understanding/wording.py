@@ -20,6 +20,7 @@ from rapidfuzz import fuzz, process
 from rapidfuzz.distance import OSA
 
 # shorthand people type to a robot, spelt out before anything else reads the words
+ADDING = ("too", "also", "as well")  # words that say an action is done once more ("then your right too")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
 # negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
 SHORTHAND |= {"dont": "don't", "doesnt": "doesn't", "didnt": "didn't", "wont": "won't", "cant": "can't"}
@@ -27,13 +28,20 @@ NUMBER_WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", 
 # the words people use for the one doing it in a caption ("a person", "the man", "someone", "she")
 SUBJECT = re.compile(
     r"^(?:(?:a|an|the|this|that) (?:person|man|woman|human|figure|guy|girl|boy|child|kid|individual|subject|"
-    r"character|dancer|athlete|robot|humanoid|people)|someone|somebody|he|she|they)"
+    r"character|dancer|athlete|robot|humanoid|people)|someone|somebody|he|she|they"
+    # captions written tersely drop the article ("person walks forward", "man jumps twice")
+    r"|(?:person|man|woman|guy|girl|boy|child|kid)(?= \w+s\b))"
     r"(?: (?:is|are|then|now|also|first|slowly|quickly))*\s+",
     re.I,
 )
 _POSSESSIVE = {"his": "your", "her": "your", "their": "your", "its": "your"}
-_POSSESSIVE |= {"himself": "yourself", "herself": "yourself"}
+_POSSESSIVE |= {"himself": "yourself", "herself": "yourself", "themselves": "yourself", "itself": "yourself"}
 _POSSESSIVE_WORD = re.compile(r"\b(" + "|".join(_POSSESSIVE) + r")\b", re.I)
+# a person's possessive before a limb: outside a caption "her" may be no possessive ("hug her")
+_LIMB_POSSESSIVE = re.compile(
+    r"\b(?:his|her|their)(?= (?:(?:left|right|other) )?(?:arms?|hands?|legs?|foot|feet|knees?|head|fists?|toes)\b)",
+    re.I,
+)
 _CLAUSE_START = re.compile(r"(^|(?:,|;|\band\b|\bthen\b|\bwhile\b|\bbefore\b|\bafter\b)\s+)([a-z]+)", re.I)
 _WORD = re.compile(r"[A-Za-z]+")
 _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
@@ -130,7 +138,8 @@ def vocabulary() -> dict[str, int]:
         synth.SUFFIXES,
         [k.sizes for k in KINDS.values()],
     ]
-    extra = " ".join([*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, SUBJECT.pattern, _strings(framing)])
+    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, SUBJECT.pattern]
+    extra = " ".join([*said, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(extra.replace("_", " ")))
     return dict(counts)
 
@@ -262,7 +271,9 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
     subject = SUBJECT.match(fixed.strip())
     if subject is None:
         # a later clause of a caption, its subject left in the first ("a person walks forward and
-        # then turns around"): a clause opens with its verb's third-person form only there
+        # then turns around"): a clause opens with its verb's third-person form only there, and a
+        # limb's possessive is the caption's ("a man waves his left hand, then his right hand")
+        fixed = _LIMB_POSSESSIVE.sub("your", fixed)
         fixed = imperative(fixed, lambda w: verb_of(w) if w.lower().endswith("s") else None)
         return Wording(fixed, tuple(corrections))
     rest = fixed.strip()[subject.end() :]
