@@ -194,6 +194,16 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
         assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 
 
+def test_a_half_that_is_no_action_leaves_the_action_and_is_named_where_it_is_undone():
+    assert one("wave and wait").kind == "wave"  # read whole, the wait swallowed the wave
+    assert (one("nod and stand still").kind, one("fold your arms and wait").kind) == ("nod", "cross_arms")
+    knock = one("walk to the door and knock")  # the knock was dropped without a word
+    assert (knock.kind, knock.ignored) == ("walk", ["knock"])
+    go = one("go ahead and jump")  # an address: no undone half, and no way to travel
+    assert (go.ignored, go.direction) == ([], None)
+    assert one("swing your arms to and fro").kind == "swing_arms"  # "to and fro" is a pair
+
+
 @pytest.mark.parametrize(
     ("text", "count"),
     [("squat", 1), ("do a squat", 1), ("do some squats", None), ("do 3 squats slowly", 3), ("jump twice", 2)],

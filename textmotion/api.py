@@ -174,7 +174,8 @@ class TextMotionModel:
             read.update(zip(parts, readings, strict=True))
             return [r.reason != "not_an_action" for r in readings]
 
-        segments = self.interpreter.second_actions(split(self._nonempty(text), is_action))
+        segments, resolved = self.interpreter.second_actions(split(self._nonempty(text), is_action))
+        read.update(resolved)
         if len(segments) > MAX_SEGMENTS:
             raise GenerationError(f"{len(segments)} segments; a prompt takes at most {MAX_SEGMENTS}")
         self._check_tokens(segments)

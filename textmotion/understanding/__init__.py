@@ -44,6 +44,7 @@ _AND = re.compile(r"\s+\band\b\s+(?!then\b)", re.I)
 _CARRIES_ON = frozenset(("back", "in", "over", "again", "nice", "on", "forward", "forwards"))
 _PAIRED = _CARRIES_ON | frozenset(
     ("up", "down", "left", "right", "out", "off", "forth", "front", "side", "backward", "backwards", "slow", "easy")
+    + ("to", "fro")  # "to and fro", where "to" alone ends no clause that "fro" could begin
 )
 # ... but travel forward ends its clause: "walk forward and sit down" is two actions, where "lean
 # forward and bow" is one
@@ -411,13 +412,15 @@ class Interpreter:
             ignored=[*r.ignored, *(u for u in unsaid if u)],
         )
 
-    def second_actions(self, segments: list[str]) -> list[str]:
+    def second_actions(self, segments: list[str]) -> tuple[list[str], dict[str, Reading]]:
         """The segments with a second action joined by a plain "and" made explicit, so that it is
         never dropped: "crouch and jump" (both need the legs) becomes two segments, one after the
         other; "clap and jump" (arms and legs) actions at the same time; "jump and spin in the air"
         a segment of its own, which is then refused by name. Both halves must each name an action
         with confidence (``SECOND_ACTION``), and a half that only says how the body stays ("and
-        wait", "and hold") is no second action."""
+        wait", "and hold") is no second action. Also the readings of the segments whose other half
+        is no action (``_one_action``): "wave and wait" is the wave, "walk to the door and knock"
+        the walk, with 'knock' named as not understood."""
         from ..kinds import needed_joints
         from .segments import BENT, HOLD_POSE, RETURN, forbids_only
         from .tracks import split_tracks
@@ -427,13 +430,14 @@ class Interpreter:
             for i, s in enumerate(segments)
             if len(split_tracks(s)) == 1 and len(halves := _and_halves(s)) == 2
         }
-        readings = iter(self._read([h for halves in pairs.values() for h in halves]))
+        readings = iter(self._read([t for i, halves in pairs.items() for t in (*halves, segments[i])]))
         out: list[str] = []
+        resolved: dict[str, Reading] = {}
         for i, segment in enumerate(segments):
             if i not in pairs:
                 out.append(segment)
                 continue
-            a, b = next(readings), next(readings)
+            a, b, whole = next(readings), next(readings), next(readings)
             first, second = pairs[i]
             if (
                 forbids_only(first)
@@ -453,6 +457,9 @@ class Interpreter:
             ]
             if any(named) and not all(r.refused for r in (a, b)):
                 out += list(pairs[i])  # the refused half is refused by name
+            elif one := _one_action(a, b, first, second, whole):
+                resolved[segment] = one
+                out.append(segment)
             elif a.kind != b.kind and all(_an_action(r) for r in (a, b)):
                 assert a.kind is not None and b.kind is not None
                 if set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side)):
@@ -461,7 +468,7 @@ class Interpreter:
                     out.append(f"{segment} at the same time")
             else:
                 out.append(segment)
-        return out
+        return out, resolved
 
     def check(self, texts: list[str]) -> list[Reading]:
         """``read``, raising ``UnknownActionError`` for the first refused text."""
@@ -514,6 +521,27 @@ def _stands_for(r: Reading, others: list[Reading]) -> bool:
 
 def _sure(r: Reading) -> bool:
     return r.confidence >= SECOND_ACTION
+
+
+def _one_action(a: Reading, b: Reading, first: str, second: str, whole: Reading) -> Reading | None:
+    """The reading of "A and B" where one half is an action and the other only says how the body
+    stays or surely names nothing this body does; None where it stays as read whole (``whole``).
+
+    "wave and wait" reads whole as standing still: it is the wave, the wait its end ("fold your arms
+    and wait" reads whole as the folding already; "stand up and wait" is standing). "walk to the
+    door and knock" is the walk, with 'knock' named as not understood."""
+    from .segments import FILLER
+
+    for action, other, said in ((a, b, second.strip()), (b, a, first.strip())):
+        if not _an_action(action):
+            continue
+        done = whole if whole.kind == action.kind else replace(action, said=whole.written)
+        if other.kind == "idle" and _sure(other):
+            stood = whole.kind == "idle" and action.kind != "stand_up"
+            return done if stood else None
+        if other.reason == "not_an_action" and _sure(other) and not FILLER.match(said):
+            return replace(done, ignored=[*done.ignored, said])
+    return None
 
 
 def _an_action(r: Reading) -> bool:
