@@ -194,6 +194,13 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
         assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 
 
+def test_words_said_other_ways_read_as_the_captions_say_them():
+    assert (one("kik with ur rite leg").side, one("do the rite thing").corrections) == ("right", [])
+    assert one("come towards me").direction == "forward"
+    assert one("cheer").kind == "clap"  # was refused as an acrobatic feat
+    assert not one("look around").refused  # was refused as a spin: the waist turns one way and back
+
+
 def test_a_half_that_is_no_action_leaves_the_action_and_is_named_where_it_is_undone():
     assert one("wave and wait").kind == "wave"  # read whole, the wait swallowed the wave
     assert (one("nod and stand still").kind, one("fold your arms and wait").kind) == ("nod", "cross_arms")

@@ -185,7 +185,7 @@ _BACKWARDS = r"\b(?:backwards|backward|in reverse|reversing)\b"
 DIRECTION = {
     "backward": re.compile(rf"{_BACKWARDS}|{_TRAVEL_BACK}|\bback(?:ing)? up\b|\bretreat\w*", re.I),
     "in_place": re.compile(r"\b(?:in place|on the spot|on the same spot|without (?:going|moving) anywhere)\b", re.I),
-    "forward": re.compile(r"\b(?:forwards?|(?<!\bgo )ahead)\b", re.I),  # "go ahead and jump" only asks
+    "forward": re.compile(r"\b(?:forwards?|towards?|(?<!\bgo )ahead)\b", re.I),  # "go ahead and jump" only asks
 }
 # the plural that asks for several of a countable action without a number ("some squats", "a few
 # jumps", "keep nodding", "jump repeatedly")

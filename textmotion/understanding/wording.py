@@ -22,6 +22,7 @@ from rapidfuzz.distance import OSA
 # shorthand people type to a robot, spelt out before anything else reads the words
 ADDING = ("too", "also", "as well")  # words that say an action is done once more ("then your right too")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
+SHORTHAND |= {"rite": "right"}  # a real word, so no misspelling, but a side before a limb
 # negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
 SHORTHAND |= {"dont": "don't", "doesnt": "doesn't", "didnt": "didn't", "wont": "won't", "cant": "can't"}
 NUMBER_WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
@@ -74,6 +75,10 @@ RENAMES = (
         "nod",
     ),
     (re.compile(r"\blean\w* (?:your (?:body|torso|upper body) )?(?:forwards?|over|in)\b", re.I), "bow"),
+    # the neck does not turn, the waist does: looking around is turning it one way and the other
+    (re.compile(r"\blook\w* around\b", re.I), "look left and right"),
+    # a cheer alone is applause, as the captions' "cheer the players with a clap"
+    (re.compile(r"^(?:please )?cheer(?: (?:for me|for us|loudly|along))?$", re.I), "cheer with a clap"),
     (
         re.compile(
             r"^(?:please )?(?:go|move|head|get|back|retreat|step)\w*(?: \w+)?? (?:backwards?|back up)\b|"
@@ -245,7 +250,7 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
     def fix(m: re.Match) -> str:
         word = m.group(0)
         low = word.lower()
-        if low in SHORTHAND and not (low in ("r", "l") and not _side_context(text, m.end())):
+        if low in SHORTHAND and not (low in ("r", "l", "rite") and not _side_context(text, m.end())):
             corrections.append(Correction(word, SHORTHAND[low]))
             return SHORTHAND[low]
         # a form of a template verb ("crouches", "lowers") is the verb, not a misspelling of another word
