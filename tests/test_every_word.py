@@ -201,6 +201,17 @@ def test_words_said_other_ways_read_as_the_captions_say_them():
     assert not one("look around").refused  # was refused as a spin: the waist turns one way and back
 
 
+def test_each_leg_is_one_after_the_other_and_a_number_of_a_kind_done_once_is_named():
+    left, right = textmotion.interpret("do 2 lunges with each leg")
+    assert (left.side, right.side) == ("left", "right")
+    assert left.ignored == ["2 lunges"]  # a lunge is done once: the number is not in the motion
+    assert textmotion.interpret("stand on each foot")[1].text == "stand on your right foot"
+
+
+def test_a_length_without_a_count_asks_for_several():
+    assert one("jump for ten seconds").count is None and one("jump").count == 1  # was one jump in 10 s
+
+
 def test_a_half_that_is_no_action_leaves_the_action_and_is_named_where_it_is_undone():
     assert one("wave and wait").kind == "wave"  # read whole, the wait swallowed the wave
     assert (one("nod and stand still").kind, one("fold your arms and wait").kind) == ("nod", "cross_arms")

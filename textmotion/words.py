@@ -47,7 +47,8 @@ _PHRASES = {"a couple of": 2, "a single": 1, "a dozen": 12, "a hundred": 100, "o
 # Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
 COUNT_NOUNS = (
     "squats?|jumps?|hops?|nods?|claps?|waves?|kicks?|punch(?:es)?|jabs?|bows?|stomps?|steps?|strides?|"
-    "(?:bicep )?curls?|(?:foot )?taps?|push(?:es)?|shoves?|throws?|pitches|reps?|repetitions?|times?"
+    "(?:bicep )?curls?|(?:foot )?taps?|push(?:es)?|shoves?|throws?|pitches|reps?|repetitions?|times?|"
+    "lunges?|salutes?|sips?"  # kinds done once: their number is named as not in the motion
 )
 _COUNT = [
     (re.compile(r"\b(?:just )?once\b", re.I), 1),

@@ -372,8 +372,9 @@ class Interpreter:
                 f"{count} repetitions of {r.kind}: at most {most} fit one segment; ask for them in parts "
                 f'("{r.kind.replace("_", " ")} {most} times, then ...")',
             )
-        if count is None and k.counts and k.default_count[0] == 1 and not words.several(text):
-            count = 1  # "squat", "do a squat": one; "do some squats" is the library's default
+        if count is None and k.counts and k.default_count[0] == 1 and not words.several(text) and not w.length:
+            # "squat", "do a squat": one; "do some squats" and "jump for ten seconds" the library's default
+            count = 1
         direction = words.direction(w.text) if k.travels else None
         if not k.travels and (back := words.travel_back(text)):
             return _refused(

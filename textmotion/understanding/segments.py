@@ -119,7 +119,7 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
             out[-1] = f"{out[-1]}, {pending}"
         else:
             out.append(pending)
-    return resolve_pronouns(resolve_ellipsis(there_and_back(out)))
+    return resolve_pronouns(resolve_ellipsis(each_side(there_and_back(out))))
 
 
 # "walk forward and backward", "run back and forth": travel one way, then the other
@@ -137,6 +137,20 @@ def there_and_back(segments: list[str]) -> list[str]:
     for seg in segments:
         m = _THERE_AND_BACK.match(seg)
         out += [f"{m['verb']} {way}{m['rest']}" for way in ("forward", "backward")] if m else [seg]
+    return out
+
+
+_EACH = re.compile(r"\b(with|using|on) each (leg|foot|arm|hand)\b", re.I)
+
+
+def each_side(segments: list[str]) -> list[str]:
+    """A segment done "with each leg" as two, the left's and then the right's ("do 2 lunges with
+    each leg": two with the left, then two with the right); "both" is at the same time."""
+    out: list[str] = []
+    for seg in segments:
+        m = _EACH.search(seg)
+        sides = ("left", "right") if m else ()
+        out += [f"{seg[: m.start()]}{m[1]} your {side} {m[2]}{seg[m.end() :]}" for side in sides] if m else [seg]
     return out
 
 

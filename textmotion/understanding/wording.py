@@ -56,7 +56,7 @@ RENAMES = (
     (
         re.compile(
             r"\b(?:(?:reach|stretch|extend)\w* (?:(?:out )?(?:your |both |the )?(?:arms|hands) )?(?:out )?"
-            r"(?:forwards?|ahead|straight ahead|straight out)|"
+            r"(?:forwards?|ahead|straight ahead|straight out|in front)|"
             r"(?:hold|put|stick)\w* (?:out )?(?:your |both |the )?(?:arms|hands) (?:straight )?"
             r"(?:out (?:in front|forwards?)|forwards?))\b"
             # not where the reach is part of another action: "reach forward and pull back" (row),
