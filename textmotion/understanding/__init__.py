@@ -423,7 +423,7 @@ class Interpreter:
         is no action (``_one_action``): "wave and wait" is the wave, "walk to the door and knock"
         the walk, with 'knock' named as not understood."""
         from ..kinds import needed_joints
-        from .segments import BENT, HOLD_POSE, RETURN, forbids_only
+        from .segments import BENT, HOLD_POSE, RETURN, forbids_only, resolve_pronouns
         from .tracks import split_tracks
 
         pairs = {
@@ -431,7 +431,9 @@ class Interpreter:
             for i, s in enumerate(segments)
             if len(split_tracks(s)) == 1 and len(halves := _and_halves(s)) == 2
         }
-        readings = iter(self._read([t for i, halves in pairs.items() for t in (*halves, segments[i])]))
+        # each half as read on its own: "raise your left arm and lower it" lowers the left arm
+        said = {i: resolve_pronouns(halves) for i, halves in pairs.items()}
+        readings = iter(self._read([t for i, halves in said.items() for t in (*halves, segments[i])]))
         out: list[str] = []
         resolved: dict[str, Reading] = {}
         for i, segment in enumerate(segments):
@@ -457,14 +459,14 @@ class Interpreter:
                 for r in (a, b)
             ]
             if any(named) and not all(r.refused for r in (a, b)):
-                out += list(pairs[i])  # the refused half is refused by name
+                out += said[i]  # the refused half is refused by name
             elif one := _one_action(a, b, first, second, whole):
                 resolved[segment] = one
                 out.append(segment)
             elif a.kind != b.kind and all(_an_action(r) for r in (a, b)):
                 assert a.kind is not None and b.kind is not None
                 if set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side)):
-                    out += list(pairs[i])
+                    out += said[i]
                 else:
                     out.append(f"{segment} at the same time")
             else:

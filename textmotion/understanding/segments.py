@@ -203,7 +203,9 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
     from .wording import yours
 
     limb = re.compile(
-        r"\b((?:your|the|his|her|their|its) (?:left|right) (arm|hand|leg|foot)|both (arms|hands))\b", re.I
+        r"\b((?:your|the|his|her|their|its) (?:left|right) (arm|hand|leg|foot)"
+        r"|(?:both|your|his|her|their) (arms|hands))\b",
+        re.I,
     )
     arm_verbs = re.compile(r"\b(lower|raise|lift|drop|put|wave|point|hold)(?:s|es|ed|ing)?\b", re.I)
     out, last, last_arm = [], None, None
