@@ -23,6 +23,7 @@ def one(text: str):
     ("typed", "read_as"),
     [
         ("wvae goodbye", "wave goodbye"),
+        ("kiks", "kick"),  # an action's verb before another word as near: was "kids", refused
         ("raise ur rigth arm", "raise your right arm"),
         ("clap twise", "clap twice"),
         ("nod tree times", "nod three times"),
@@ -371,6 +372,9 @@ def test_a_verbs_third_person_form_is_no_misspelling():
     # nor is that of a verb this body cannot do: "kneels" was spelt into "knees"
     kneel = one("a person kneels down")
     assert kneel.refused and kneel.corrections == [] and "kneeling" in kneel.why
+    # nor that of a real word: "limps" was spelt into "lips" and refused as a spin
+    limp = one("a person limps forward")
+    assert (limp.corrections, limp.ignored) == ([], ["limps"])
 
 
 def test_up_and_down_asks_for_several():

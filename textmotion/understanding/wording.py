@@ -181,13 +181,14 @@ def _nearest(word: str) -> str | None:
     if not found:
         return None
     # among equally near words, the one that keeps the first and last letters ("twise": twice,
-    # not twist), then the length ("lfet": left, not let), then the likelier spelling, then the
-    # commoner word
+    # not twist), then an action's verb ("kiks": kicks, not kids), then the length ("lfet": left,
+    # not let), then the likelier spelling, then the commoner word
     return min(
         found,
         key=lambda f: (
             f[1],
             (f[0][0] != word[0]) + (f[0][-1] != word[-1]),
+            f[0] not in verbs() and verb_of(f[0]) is None,
             abs(len(f[0]) - len(word)),
             -fuzz.ratio(word, f[0]),
             -vocab[f[0]],
@@ -231,14 +232,14 @@ def verb_of(word: str) -> str | None:
     w, known = word.lower(), verbs()
     if w in known:
         return None
-    stems = []
-    if w.endswith("ies"):
-        stems.append(w[:-3] + "y")
-    if w.endswith("es"):
-        stems.append(w[:-2])
-    if w.endswith("s"):
-        stems.append(w[:-1])
-    return next((s for s in stems if s in known), None) or gerund_verb(w)
+    return next((s for s in _third_person_stems(w) if s in known), None) or gerund_verb(w)
+
+
+def _third_person_stems(word: str) -> list[str]:
+    """What ``word`` would be without a third-person ending: "dances" -> dance (also "danc")."""
+    stems = [word[:-3] + "y"] if word.endswith("ies") else []
+    stems += [word[:-2]] if word.endswith("es") else []
+    return stems + ([word[:-1]] if word.endswith("s") else [])
 
 
 def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
@@ -253,8 +254,10 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         if low in SHORTHAND and not (low in ("r", "l", "rite") and not _side_context(text, m.end())):
             corrections.append(Correction(word, SHORTHAND[low]))
             return SHORTHAND[low]
-        # a form of a template verb ("crouches", "lowers") is the verb, not a misspelling of another word
-        if len(low) < 3 or low in vocab or low in known_words or verb_of(low):
+        # a form of a template verb ("crouches", "lowers") is the verb, not a misspelling of another
+        # word, and the third person of a real word is no misspelling ("limps" is not "lips")
+        real = low in known_words or any(len(s) >= 4 and s in known_words for s in _third_person_stems(low))
+        if len(low) < 3 or low in vocab or real or verb_of(low):
             return word
         to = _nearest(low)
         if to is None:
