@@ -101,11 +101,19 @@ def test_a_backward_walk_travels_backwards(seed):
         ("lean to the left", "lean to the left"),
         ("jump and spin in the air", "spin in the air"),
         ("turn around", "turn around"),
+        # was two tracks at once, a swim and a march
+        ("a person crawls forward on hands and knees", "crawl"),
+        ("get down on one knee", "down on one knee"),
     ],
 )
 def test_travel_and_leaning_this_body_cannot_do_is_refused_naming_the_phrase(text, phrase):
     readings = textmotion.interpret(text)
     assert any(r.refused and f"'{phrase}'" in r.why for r in readings)
+
+
+@pytest.mark.parametrize("text", ["swim the front crawl", "bounce up and down on your knees", "bend your knees"])
+def test_the_floor_rule_leaves_the_swimming_stroke_and_the_knees_bends(text):
+    assert not any(r.refused for r in textmotion.interpret(text))
 
 
 @pytest.mark.parametrize("text", ["march backwards", "stomp in reverse"])

@@ -44,7 +44,7 @@ _AND = re.compile(r"\s+\band\b\s+(?!then\b)", re.I)
 _CARRIES_ON = frozenset(("back", "in", "over", "again", "nice", "on", "forward", "forwards"))
 _PAIRED = _CARRIES_ON | frozenset(
     ("up", "down", "left", "right", "out", "off", "forth", "front", "side", "backward", "backwards", "slow", "easy")
-    + ("to", "fro")  # "to and fro", where "to" alone ends no clause that "fro" could begin
+    + ("to", "fro", "hands", "knees")  # "to and fro", "on hands and knees": no clause ends at "to" or "hands"
 )
 # ... but travel forward ends its clause: "walk forward and sit down" is two actions, where "lean
 # forward and bow" is one
@@ -324,7 +324,7 @@ class Interpreter:
         def refused(key: str, why: str) -> Reading:  # a rule is sure; the classifier as sure as it is
             return _refused(r, key, why, r.confidence if key == reason else 1.0)
 
-        if w.beyond is not None and reason in (None, "spin", "hip_abduction", "not_an_action"):
+        if w.beyond is not None and reason in (None, "spin", "hip_abduction", "not_an_action", "acrobatics"):
             return refused(w.beyond.rule.replace(" ", "_"), f"{w.beyond.phrase!r}: {WHY[w.beyond.rule]}")
         if w.negations and not w.rest and (reason is not None or r.kind != "idle"):
             phrases = ", ".join(repr(g.phrase) for g in w.negations)

@@ -1,6 +1,7 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
-spins, and leaning sideways. Their words are few and fixed ("in a circle", "sideways", "spin"),
-so a rule names the very phrase in the refusal, where the classifier would only name a reason.
+spins, leaning sideways, and kneeling, crawling or lying on the floor. Their words are few and
+fixed ("in a circle", "sideways", "spin", "kneel"), so a rule names the very phrase in the
+refusal, where the classifier would only name a reason.
 
 A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
 hips do not have.
@@ -51,11 +52,26 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         ),
     ),
 )
+RULES += (
+    (
+        "on the floor",
+        re.compile(
+            # not the swimming stroke ("swim the front crawl", "crawl through the water"), nor a bounce
+            # "up and down on your knees"
+            r"\b(?:(?<!front )(?<!australian )(?<!the )crawl\w*(?! stroke| through (?:the )?water)|kneel\w*|"
+            r"on (?:your |his |her |their )?hands and knees|on all fours|"
+            r"\b(?:get|gets|getting|go|goes|going|(?<!up and )down|drop|drops|fall|falls|stay|stays) on "
+            r"(?:one|both|your|his|her|their) knees?|(?:lie|lies|lying|lay|lays) (?:down|flat|on (?:the|your) \w+))\b",
+            re.I,
+        ),
+    ),
+)
 WHY = {
     "turning travel": "the legs only pitch: there is no hip yaw to turn while travelling",
     "sideways travel": "the hips only pitch: there is no hip roll or abduction to travel sideways",
     "spin": "the waist turns at most 45 degrees either way and the feet cannot pivot: no spins or turning around",
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
+    "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
 }
 
 
