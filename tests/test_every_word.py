@@ -206,6 +206,12 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
         assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 
 
+def test_a_guess_beside_words_not_understood_is_refused_naming_them():
+    hoop = one("a person hula hoops")  # was a bicep curl at 43%
+    assert hoop.refused and "'hoops'" in hoop.why
+    assert one("wave your arms in the air").kind == "wave"  # unsure, but every word understood
+
+
 def test_words_said_other_ways_read_as_the_captions_say_them():
     assert (one("kik with ur rite leg").side, one("do the rite thing").corrections) == ("right", [])
     assert one("come towards me").direction == "forward"

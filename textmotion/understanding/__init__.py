@@ -36,6 +36,7 @@ TOO_MANY = "count"  # more repetitions than fit one segment
 HELD = "held"  # a hold of the joints the action needs ("jump without moving your legs")
 ON_THE_SPOT = "on_the_spot"  # backward travel asked of a kind done on the spot ("march backwards")
 LENGTH = "length"  # a length said in words beyond what one segment lasts ("wave for a minute")
+UNSURE = 0.5  # the classifier's confidence below which a kind beside words not understood is refused
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
 # "and" between two clauses, not after a word that carries the motion on ("lean forward and pull the
 # oars back", "back and forth", "nice and slow") nor between the two words of a pair ("up and down",
@@ -329,11 +330,15 @@ class Interpreter:
         if w.negations and not w.rest and (reason is not None or r.kind != "idle"):
             phrases = ", ".join(repr(g.phrase) for g in w.negations)
             return refused(ONLY_FORBIDS, f"the words only say what not to do ({phrases}): nothing is asked to move")
+        unknown = ", ".join(repr(t) for t in w.ignored)
         if reason is not None:
             if reason in ("not_an_action", "acrobatics") and w.ignored:
-                words_ = ", ".join(repr(t) for t in w.ignored)
-                return refused(reason, f"did not understand {words_}")
+                return refused(reason, f"did not understand {unknown}")
             return refused(reason, REASONS[reason])
+        if w.ignored and r.confidence < UNSURE:
+            # the words not understood are likelier what was asked than a kind read at a guess
+            # ("a person hula hoops": a bicep curl at 43%)
+            return _refused(r, "not_an_action", f"did not understand {unknown}", 1.0 - r.confidence)
         return None
 
     def _modify(self, r: Reading, w: _Said) -> Reading:
