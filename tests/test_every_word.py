@@ -216,6 +216,9 @@ def test_words_said_other_ways_read_as_the_captions_say_them():
     assert (one("kik with ur rite leg").side, one("do the rite thing").corrections) == ("right", [])
     assert one("come towards me").direction == "forward"
     assert one("cheer").kind == "clap"  # was refused as an acrobatic feat
+    # the head's way from the verb where no "up" or "down" is said; the word where one is
+    heads = ("lower your head", "raise your head", "tilt your chin down")
+    assert [one(t).side for t in heads] == ["down", "up", "down"]
     assert not one("look around").refused  # was refused as a spin: the waist turns one way and back
 
 

@@ -76,8 +76,12 @@ _NUMBER_NOUN = re.compile(
 _SIDE = re.compile(r"(?<!all )\b(left|right)\b(?!\s+(?:now|away|here|there|back|after|then|on)\b)", re.I)
 _BOTH = re.compile(r"\b(both|two) (arms|hands|legs|feet)\b|\bboth\b", re.I)
 _PLURAL = re.compile(r"\b(arms|hands)\b", re.I)  # "lower your arms", "hands up": both, where no side is named
-_UP = re.compile(r"\b(up|upward|upwards|sky|ceiling|chin|stars|overhead)\b", re.I)
-_DOWN = re.compile(r"\b(down|downward|downwards|feet|floor|ground|shoes)\b", re.I)
+# the head's way: the word "up" or "down" where one is said ("tilt your chin down"), else what it
+# goes to ("look at the sky") or how ("raise your head" is up, "lower" or "bow your head" down)
+_UP_WORD = re.compile(r"\b(up|upward|upwards)\b", re.I)
+_DOWN_WORD = re.compile(r"\b(down|downward|downwards)\b", re.I)
+_UP = re.compile(r"\b(sky|ceiling|chin|stars|overhead|above|raise|raises|lift|lifts)\b", re.I)
+_DOWN = re.compile(r"\b(feet|floor|ground|shoes|lower|lowers|bow|bows|drop|drops|hang|hangs)\b", re.I)
 
 TEMPO = {
     "slow": re.compile(r"\b(slow|slowly|slow motion|gently and slowly|leisurely)\b", re.I),
@@ -157,11 +161,12 @@ def side(text: str, sides: tuple[str | None, ...]) -> str | None:
     if "both" in sides and not found and _PLURAL.search(text):
         return "both"
     if "up" in sides or "down" in sides:
-        up, down = _UP.search(text), _DOWN.search(text)
-        if up and not down:
-            return "up"
-        if down and not up:
-            return "down"
+        for ups, downs in ((_UP_WORD, _DOWN_WORD), (_UP, _DOWN)):
+            up, down = ups.search(text), downs.search(text)
+            if up and not down:
+                return "up"
+            if down and not up:
+                return "down"
     return None
 
 
@@ -274,6 +279,8 @@ def vocabulary() -> frozenset[str]:
             _SIDE,
             _BOTH,
             _PLURAL,
+            _UP_WORD,
+            _DOWN_WORD,
             _UP,
             _DOWN,
             _NUMBER_NOUN,

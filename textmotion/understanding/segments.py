@@ -29,8 +29,8 @@ _SPLIT = re.compile(
 )
 _FIRST = re.compile(r"^\s*(?:first(?:ly)?|to start|start by)\s*,?\s*", re.I)
 FILLER = re.compile(
-    r"^(?:robot|hey robot|please|now|okay|ok|alright|for me|thanks|thank you|go ahead|right now|"
-    r"again)$",
+    r"^(?:robot|hey robot|hey|hey there|please|now|okay|ok|alright|all right|for me|thanks|thank you|go ahead|"
+    r"right now|again|come on|so|well|yes|yeah|sure|great|cool|good|nice)$",
     re.I,
 )
 FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says
