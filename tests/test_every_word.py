@@ -199,6 +199,8 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
     # a pronoun's limb is the first half's: "lower it" alone read as a lowering at 62%, and the raise was dropped
     for text in ("raise your left arm and lower it", "a person raises their arms and lowers them"):
         assert [r.kind for r in textmotion.interpret(text)] == ["raise", "lower"], text
+    # the way back up from a bend is the bend's, in a caption's verbs too (was a stand_up from a seat)
+    assert [r.kind for r in textmotion.interpret("a person squats down and stands back up")] == ["squat"]
     # travel forward ends its clause; a lean forward carries on into the bow
     assert [r.kind for r in textmotion.interpret("a person walks forward and sits down")] == ["walk", "sit_down"]
     assert [r.kind for r in textmotion.interpret("lean forward and bow")] == ["bow"]

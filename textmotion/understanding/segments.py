@@ -46,7 +46,7 @@ MODIFIER = re.compile(
 # a piece that only finishes the bend before it ("squat down low then rise", "crouch low then come
 # up") or takes its verb the other way ("turn left then right then left") is part of that action,
 # even after "then"; "sit down, then stand up" and "sit down, then rise" stay two
-RETURN = re.compile(r"^(?:rise|stand(?! up\b)|come (?:back )?up|straighten up)\b", re.I)
+RETURN = re.compile(r"^(?:rises?|stands?(?! up\b)|comes? (?:back )?up|straightens? up|gets? back up)\b", re.I)
 BENT = re.compile(r"\b(?:squat|crouch|sink|lower your body|bend|dip|duck)\w*\b", re.I)
 # the pose held at the end of the action before it ("raise your arms and hold them there"): no
 # second action ("hold them" alone reads as a hug)
