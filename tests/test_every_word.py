@@ -231,6 +231,13 @@ def test_each_leg_is_one_after_the_other_and_a_number_of_a_kind_done_once_is_nam
     assert textmotion.interpret("stand on each foot")[1].text == "stand on your right foot"
 
 
+def test_sides_named_both_ways():
+    assert one("wave with your left and right hands").side == "both"  # was the right alone
+    # legs named both ways take turns, in the order said
+    assert [r.side for r in textmotion.interpret("tap with the right and left foot")] == ["right", "left"]
+    assert one("clap with your right hand").ignored == ["with your right hand"]  # a clap takes both
+
+
 def test_a_length_without_a_count_asks_for_several():
     assert one("jump for ten seconds").count is None and one("jump").count == 1  # was one jump in 10 s
 

@@ -74,7 +74,9 @@ _NUMBER_NOUN = re.compile(
 
 # "right now", "right away", "all right" name no side: "lunge with your left leg right now" is a left lunge
 _SIDE = re.compile(r"(?<!all )\b(left|right)\b(?!\s+(?:now|away|here|there|back|after|then|on)\b)", re.I)
-_BOTH = re.compile(r"\b(both|two) (arms|hands|legs|feet)\b|\bboth\b", re.I)
+_BOTH = re.compile(
+    r"\b(both|two|left and right|right and left) (arms|hands|legs|feet)\b|\bboth\b", re.I
+)  # "your left and right hands" are both
 _PLURAL = re.compile(r"\b(arms|hands)\b", re.I)  # "lower your arms", "hands up": both, where no side is named
 # the head's way: the word "up" or "down" where one is said ("tilt your chin down"), else what it
 # goes to ("look at the sky") or how ("raise your head" is up, "lower" or "bow your head" down)
@@ -231,6 +233,15 @@ _ONE_LEG = re.compile(
 )
 
 
+_WITH_SIDE = re.compile(r"\b(?:with|using) (?:your|the|one) (?:left|right) (?:hand|arm|fist|foot|leg)\b", re.I)
+
+
+def with_side(text: str) -> str | None:
+    """The words that name one limb to do it with ("clap with your right hand"), or None."""
+    m = _WITH_SIDE.search(text)
+    return m.group(0) if m else None
+
+
 def one_leg(text: str) -> str | None:
     """The words that ask for it on one leg ("hop on one foot": "on one foot"), or None."""
     m = _ONE_LEG.search(text)
@@ -248,7 +259,11 @@ def both(text: str) -> bool:
     return bool(_BOTH.search(text))
 
 
-_BOTH_ARMS = re.compile(r"\b(?:with |using )?both (?:of your )?(?:hands|arms)\b|\bboth\b", re.I)
+_BOTH_ARMS = re.compile(
+    r"\b(?:with |using )?(?:both (?:of your )?|(?:your |the )?(?:left and right|right and left) )(?:hands|arms)\b"
+    r"|\bboth\b",
+    re.I,
+)
 
 
 def one_arm(text: str) -> str:

@@ -396,11 +396,13 @@ class Interpreter:
             part = (clash[0].part or "").replace("_", " ")
             return _refused(r, HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
         # "march forward": done on the spot, so the word is not in the motion, and said so; so is a
-        # count for a kind that is not counted ("walk three steps", "stand still twice"), and one
-        # leg asked of a kind the library does on two ("hop on one foot": a jump)
+        # count for a kind that is not counted ("walk three steps", "stand still twice"), one leg
+        # asked of a kind the library does on two ("hop on one foot": a jump), and one limb of a
+        # kind done with both or with no side ("clap with your right hand")
         unsaid = [] if k.travels else [words.travel_ahead(text)]
         unsaid += [] if k.counts else [words.count_phrase(text)]
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
+        unsaid += [] if "left" in k.sides else [words.with_side(text)]  # "clap with your right hand"
         text = r.text
         if direction == "backward":  # the forward action is drawn and played backwards (``api``)
             text = words.without_direction(text)

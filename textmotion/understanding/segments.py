@@ -140,7 +140,13 @@ def there_and_back(segments: list[str]) -> list[str]:
     return out
 
 
-_EACH = re.compile(r"\b(with|using|on) each (leg|foot|arm|hand)\b", re.I)
+# "with each leg", and legs named both ways: one stands while the other acts ("kick with your left
+# and right legs"), where two arms act at once
+_EACH = re.compile(
+    r"\b(with|using|on) (?:each (leg|foot|arm|hand)\b|(?:your |the )?(?:left and right|right and left) (leg|foot)s?\b|"
+    r"(?:your |the )?(?:left and right|right and left) (feet)\b)",
+    re.I,
+)
 
 
 def each_side(segments: list[str]) -> list[str]:
@@ -149,8 +155,9 @@ def each_side(segments: list[str]) -> list[str]:
     out: list[str] = []
     for seg in segments:
         m = _EACH.search(seg)
-        sides = ("left", "right") if m else ()
-        out += [f"{seg[: m.start()]}{m[1]} your {side} {m[2]}{seg[m.end() :]}" for side in sides] if m else [seg]
+        sides = ("right", "left") if m and re.search("right and left", m[0], re.I) else ("left", "right")
+        limb = m and (m[2] or m[3] or "foot")
+        out += [f"{seg[: m.start()]}{m[1]} your {side} {limb}{seg[m.end() :]}" for side in sides] if m else [seg]
     return out
 
 
