@@ -231,6 +231,11 @@ def test_each_leg_is_one_after_the_other_and_a_number_of_a_kind_done_once_is_nam
     assert textmotion.interpret("stand on each foot")[1].text == "stand on your right foot"
 
 
+def test_never_stop_asks_to_keep_on():
+    keep = one("never stop waving")  # was refused as a prompt that only forbids
+    assert (keep.kind, keep.negated, keep.ignored) == ("wave", [], [])
+
+
 def test_sides_named_both_ways():
     assert one("wave with your left and right hands").side == "both"  # was the right alone
     # legs named both ways take turns, in the order said

@@ -55,8 +55,9 @@ PATTERNS = (
     re.compile(r"\bwithout\s+(?P<what>[^,;.!]+?)" + _END, re.I),
     # "do not wave", "don't move your arms", "never jump", "not your head"
     re.compile(
+        # ... but "never stop waving", "don't stop" ask to keep on: no negation
         r"(?:^|(?<=[,;])|\b(?:but|and|then|please|just)\b)\s*(?:do not|don't|dont|never|no need to|not|avoid)\s+"
-        r"(?P<what>[^,;.!]+?)" + _END,
+        r"(?!stop\w*\s+\w+ing\b)(?P<what>[^,;.!]+?)" + _END,
         re.I,
     ),
     # "no jumping", "no arms"

@@ -126,6 +126,7 @@ def vocabulary() -> dict[str, int]:
     from .. import synth, words
     from ..kinds import KINDS
     from ..synth.phrasings import TEMPLATES
+    from .negation import PATTERNS
     from .negatives import NEGATIVES
 
     counts: Counter[str] = Counter()
@@ -144,6 +145,7 @@ def vocabulary() -> dict[str, int]:
         [k.sizes for k in KINDS.values()],
     ]
     said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, SUBJECT.pattern]
+    said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
     extra = " ".join([*said, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(extra.replace("_", " ")))
     return dict(counts)
