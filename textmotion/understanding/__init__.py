@@ -187,7 +187,7 @@ class _Said:
 class Interpreter:
     """The classifier and the word rules over a text encoder."""
 
-    def __init__(self, encoder, path=None):
+    def __init__(self, encoder, path=None) -> None:
         from ..kinds import KINDS
         from .classifier import KindClassifier
 
