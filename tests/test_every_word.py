@@ -208,6 +208,12 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
         assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 
 
+def test_a_word_not_understood_is_named_without_echoing_a_flood():
+    (r,) = textmotion.interpret("x" + "a" * 10_000)  # one unknown token to the encoder: read, refused
+    assert r.refused and len(r.why) < 120 and "(10001 characters)" in r.why
+    assert len(r.describe()) < 800  # the explain lines name it shortened too
+
+
 def test_a_guess_beside_words_not_understood_is_refused_naming_them():
     hoop = one("a person hula hoops")  # was a bicep curl at 43%
     assert hoop.refused and "'hoops'" in hoop.why

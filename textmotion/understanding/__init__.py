@@ -36,6 +36,7 @@ TOO_MANY = "count"  # more repetitions than fit one segment
 HELD = "held"  # a hold of the joints the action needs ("jump without moving your legs")
 ON_THE_SPOT = "on_the_spot"  # backward travel asked of a kind done on the spot ("march backwards")
 LENGTH = "length"  # a length said in words beyond what one segment lasts ("wave for a minute")
+LINE = 200  # characters of a segment a line of ``explain`` or a refusal shows
 UNSURE = 0.5  # the classifier's confidence below which a kind beside words not understood is refused
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
 # "and" between two clauses, not after a word that carries the motion on ("lean forward and pull the
@@ -132,13 +133,13 @@ class Reading:
         """One line: 'wave (right, 3 times, slow) 97%' or 'refused: ... (nearest: ...)'."""
         if self.refused:
             nearest = f" (nearest known: {', '.join(self.nearest)})" if self.nearest else ""
-            return f"{self.written!r}: refused, {self.why}{nearest}" + self.notes()
+            return f"{_shown(self.written, LINE)!r}: refused, {self.why}{nearest}" + self.notes()
         travel = self.direction and self.direction.replace("_", " ")
         held = self.holds and f"{_parts(self.holds)} held at rest"
         if self.tracks:
             also = "".join(f", {m}" for m in (travel, held, self.seconds and f"{self.seconds:g} s") if m)
             at_once = "; ".join(t.describe() for t in self.tracks)
-            return f"{self.written!r}: at the same time {at_once}{also}" + self.notes()
+            return f"{_shown(self.written, LINE)!r}: at the same time {at_once}{also}" + self.notes()
         mods = [
             m
             for m in (
@@ -152,14 +153,15 @@ class Reading:
             )
             if m
         ]
-        line = f"{self.written!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
+        said = _shown(self.written, LINE)
+        line = f"{said!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
         return line + self.notes()
 
     def notes(self) -> str:
         """What else became of the words: corrections, what they forbid, what nothing read."""
         notes = [f"read {c}" for c in self.corrections] + [f"forbids {g}" for g in self.negated]
         if self.text != self.written:
-            notes.insert(0, f"the model reads {self.text!r}")
+            notes.insert(0, f"the model reads {_shown(self.text, LINE)!r}")
         if self.ignored:
             notes.append(f"not understood: {', '.join(repr(w) for w in self.ignored)}")
         return "".join(f"\n    {n}" for n in notes)
@@ -307,7 +309,7 @@ class Interpreter:
         vocab = wording.vocabulary()
         # whole words of three letters or more ("i'd" is no word to name) of what is left to do: a
         # forbidden phrase is accounted for whole, its "but" and "without" included
-        ignored = [t for t in re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", rest.lower()) if t not in vocab]
+        ignored = [_shown(t) for t in re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", rest.lower()) if t not in vocab]
         said_as = wording.renamed(rest or w.text)
         return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored, length)
 
@@ -499,7 +501,8 @@ class Plan:
             if r.refused:
                 nearest = f"; nearest actions it knows: {', '.join(r.nearest)}" if r.nearest else ""
                 raise UnknownActionError(
-                    f"cannot do {r.written!r}: {r.why}{nearest} (--force / allow_unknown=True generates anyway)",
+                    f"cannot do {_shown(r.written, LINE)!r}: {r.why}{nearest} "
+                    "(--force / allow_unknown=True generates anyway)",
                     r.nearest,
                     r.reason,
                 )
@@ -527,6 +530,11 @@ def _stands_for(r: Reading, others: list[Reading]) -> bool:
         and (o.side is None or r.side is None or o.side == other)
         for o in others
     )
+
+
+def _shown(words: str, most: int = 40) -> str:
+    """Words as a message names them: a 10 000-letter word is not echoed whole."""
+    return words if len(words) <= most else f"{words[:most]}... ({len(words)} characters)"
 
 
 def _sure(r: Reading) -> bool:
