@@ -428,9 +428,10 @@ class Interpreter:
         other; "clap and jump" (arms and legs) actions at the same time; "jump and spin in the air"
         a segment of its own, which is then refused by name. Both halves must each name an action
         with confidence (``SECOND_ACTION``), and a half that only says how the body stays ("and
-        wait", "and hold") is no second action. Also the readings of the segments whose other half
-        is no action (``_one_action``): "wave and wait" is the wave, "walk to the door and knock"
-        the walk, with 'knock' named as not understood."""
+        wait", "and hold") is no second action. Also the readings it made on the way of the
+        segments it returns (the halves, or the whole), so that none is read again; a segment whose
+        other half is no action has the action's (``_one_action``): "wave and wait" is the wave,
+        "walk to the door and knock" the walk, with 'knock' named as not understood."""
         from ..kinds import needed_joints
         from .segments import BENT, HOLD_POSE, RETURN, forbids_only, resolve_pronouns
         from .tracks import split_tracks
@@ -444,7 +445,13 @@ class Interpreter:
         said = {i: resolve_pronouns(halves) for i, halves in pairs.items()}
         readings = iter(self._read([t for i, halves in said.items() for t in (*halves, segments[i])]))
         out: list[str] = []
+        # the readings made here of the segments returned, so that no segment is read again
         resolved: dict[str, Reading] = {}
+
+        def keep(texts: list[str], read: list[Reading]) -> None:
+            out.extend(texts)
+            resolved.update(zip(texts, read, strict=True))
+
         for i, segment in enumerate(segments):
             if i not in pairs:
                 out.append(segment)
@@ -459,7 +466,7 @@ class Interpreter:
             ):
                 # a hold, the way back up from a bend ("squat down and stand back up"), or the pose
                 # held at the end ("raise your arms and hold them there")
-                out.append(segment)
+                keep([segment], [whole])
                 continue
             # a half refused for a body part this robot lacks, not one that only says what the hand
             # holds ("hold the mug in your hand and drink") or names nothing
@@ -468,18 +475,17 @@ class Interpreter:
                 for r in (a, b)
             ]
             if any(named) and not all(r.refused for r in (a, b)):
-                out += said[i]  # the refused half is refused by name
+                keep(said[i], [a, b])  # the refused half is refused by name
             elif one := _one_action(a, b, first, second, whole):
-                resolved[segment] = one
-                out.append(segment)
+                keep([segment], [one])
             elif a.kind != b.kind and all(_an_action(r) for r in (a, b)):
                 assert a.kind is not None and b.kind is not None
                 if set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side)):
-                    out += said[i]
+                    keep(said[i], [a, b])
                 else:
                     out.append(f"{segment} at the same time")
             else:
-                out.append(segment)
+                keep([segment], [whole])
         return out, resolved
 
     def check(self, texts: list[str]) -> list[Reading]:
