@@ -118,6 +118,11 @@ class Reading:
         """The segment as the user wrote it."""
         return self.said or self.text
 
+    @property
+    def shown(self) -> str:
+        """``written`` as a line of ``explain`` or a refusal shows it (``LINE`` characters at most)."""
+        return _shown(self.written, LINE)
+
     def joints(self) -> list[str]:
         """The joints this segment moves: its kind's (``kinds.moved_joints``), its tracks', or,
         refused, those its words name (``segments.moved_joints``)."""
@@ -133,13 +138,13 @@ class Reading:
         """One line: 'wave (right, 3 times, slow) 97%' or 'refused: ... (nearest: ...)'."""
         if self.refused:
             nearest = f" (nearest known: {', '.join(self.nearest)})" if self.nearest else ""
-            return f"{_shown(self.written, LINE)!r}: refused, {self.why}{nearest}" + self.notes()
+            return f"{self.shown!r}: refused, {self.why}{nearest}" + self.notes()
         travel = self.direction and self.direction.replace("_", " ")
         held = self.holds and f"{_parts(self.holds)} held at rest"
         if self.tracks:
             also = "".join(f", {m}" for m in (travel, held, self.seconds and f"{self.seconds:g} s") if m)
             at_once = "; ".join(t.describe() for t in self.tracks)
-            return f"{_shown(self.written, LINE)!r}: at the same time {at_once}{also}" + self.notes()
+            return f"{self.shown!r}: at the same time {at_once}{also}" + self.notes()
         mods = [
             m
             for m in (
@@ -153,8 +158,7 @@ class Reading:
             )
             if m
         ]
-        said = _shown(self.written, LINE)
-        line = f"{said!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
+        line = f"{self.shown!r}: {self.kind}{' (' + ', '.join(mods) + ')' if mods else ''}, {self.confidence:.0%}"
         return line + self.notes()
 
     def notes(self) -> str:
@@ -507,8 +511,7 @@ class Plan:
             if r.refused:
                 nearest = f"; nearest actions it knows: {', '.join(r.nearest)}" if r.nearest else ""
                 raise UnknownActionError(
-                    f"cannot do {_shown(r.written, LINE)!r}: {r.why}{nearest} "
-                    "(--force / allow_unknown=True generates anyway)",
+                    f"cannot do {r.shown!r}: {r.why}{nearest} (--force / allow_unknown=True generates anyway)",
                     r.nearest,
                     r.reason,
                 )

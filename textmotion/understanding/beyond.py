@@ -51,8 +51,6 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
             re.I,
         ),
     ),
-)
-RULES += (
     (
         "on the floor",
         re.compile(

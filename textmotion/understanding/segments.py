@@ -155,9 +155,12 @@ def each_side(segments: list[str]) -> list[str]:
     out: list[str] = []
     for seg in segments:
         m = _EACH.search(seg)
-        sides = ("right", "left") if m and re.search("right and left", m[0], re.I) else ("left", "right")
-        limb = m and (m[2] or m[3] or "foot")
-        out += [f"{seg[: m.start()]}{m[1]} your {side} {limb}{seg[m.end() :]}" for side in sides] if m else [seg]
+        if m is None:
+            out.append(seg)
+            continue
+        sides = ("right", "left") if re.search("right and left", m[0], re.I) else ("left", "right")
+        limb = m[2] or m[3] or "foot"  # "with your left and right feet": a foot each
+        out += [f"{seg[: m.start()]}{m[1]} your {side} {limb}{seg[m.end() :]}" for side in sides]
     return out
 
 
