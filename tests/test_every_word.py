@@ -440,3 +440,29 @@ def test_standing_on_the_foot_a_one_foot_action_stands_on_is_no_second_action():
     r = one("kick with your right leg while standing on your left foot")
     assert (r.kind, r.side, r.tracks) == ("kick", "right", [])
     assert one("kick with your right leg while standing on your right foot").refused  # the same leg twice
+
+
+@pytest.mark.parametrize(
+    "text, side",
+    [
+        ("lift your left knee", "right"),  # was a balance on the left leg: the lifted one
+        ("a person raises his right leg", "left"),
+        ("stand on your left leg and lift your right knee", "left"),  # was right: the last side said
+        ("balance on your right foot with the left knee up", "right"),
+        ("stand on your right leg", "right"),
+    ],
+)
+def test_a_balance_stands_on_the_leg_the_words_do_not_lift(text, side):
+    r = one(text)
+    assert (r.kind, r.side) == ("balance", side)
+    # the model reads a balance's captions by the leg it stands on
+    assert f"{side} leg" in r.text or f"{side} foot" in r.text
+
+
+def test_a_half_read_at_a_guess_that_the_whole_confirms_is_not_dropped():
+    # "stretch" alone is a reach up at 76%, and "stand up and stretch" one surely: the stand was dropped
+    (r,) = textmotion.interpret("stand up and stretch")
+    assert sorted(t.kind for t in r.tracks) == ["reach_up", "stand_up"]
+    # on the same joints a guess may be the one action told in two clauses: it stays one
+    (wave,) = textmotion.interpret("hold up your left hand and sway it side to side")
+    assert (wave.kind, wave.side, wave.tracks) == ("wave", "left", [])

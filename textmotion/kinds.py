@@ -47,6 +47,9 @@ class KindSpec:
     # it goes somewhere, so the words may say which way ("walk backwards"); a march is on the spot by
     # its program (its grounded pelvis drifts as the high knees come down, which is no travel)
     travels: bool = False
+    # its side is the leg it stands on, so a leg the words lift is the other ("lift your left knee":
+    # a balance on the right leg)
+    stands_on_side: bool = False
 
     def mirrored(self, side: str | None) -> bool:
         """Whether ``side`` is "both" for an action of one arm: the right arm's draw mirrored onto
@@ -112,7 +115,7 @@ KINDS: dict[str, KindSpec] = {
             infeasible=ONE_FOOT,
         ),
         KindSpec("step", "legs", sides=ARM_SIDES, counts=REPS, infeasible=ONE_FOOT, travels=True),
-        KindSpec("balance", "legs", sides=ARM_SIDES, also="arms", infeasible=ONE_FOOT),
+        KindSpec("balance", "legs", sides=ARM_SIDES, also="arms", infeasible=ONE_FOOT, stands_on_side=True),
         KindSpec("jump", "legs", counts=REPS, also="arms", infeasible=ON_TOES, travels=True),
         KindSpec(
             "nod",

@@ -172,6 +172,33 @@ def side(text: str, sides: tuple[str | None, ...]) -> str | None:
     return None
 
 
+# the leg a balance stands on: named ("stand on your left leg", "weight on the right foot"), or the
+# other of a leg the words lift ("lift your left knee", "with the right foot off the ground")
+_STANDS_ON = re.compile(
+    r"\b(?:stand\w*|balanc\w*|weight|stay\w*|rest\w*|support\w*|keep\w*|up|only|hold\w* yourself up) on "
+    r"(?:(?:your|the|his|her|their|its|just|only) )*(left|right) (?:leg|foot)\b",
+    re.I,
+)
+_LIFTS = re.compile(
+    r"\b(?:lift\w*|rais\w*|pick\w* up|hold\w* up|bring\w* up|bend\w*|tuck\w*) (?:up )?"
+    r"(?:your|the|his|her|their|its) (left|right) (?:knee|leg|foot)\b"
+    r"|\b(left|right) (?:knee|leg|foot) (?:up|raised|lifted|in the air|off the (?:ground|floor))\b",
+    re.I,
+)
+
+
+def support_side(text: str) -> tuple[str, bool] | None:
+    """(the leg the words stand on, whether it was read as the other of a lifted leg), or None:
+    "stand on your left leg and lift your right knee" ("left", False), "lift your left knee"
+    ("right", True)."""
+    if m := _STANDS_ON.search(text):
+        return m.group(1).lower(), False
+    if m := _LIFTS.search(text):
+        lifted = (m.group(1) or m.group(2)).lower()
+        return {"left": "right", "right": "left"}[lifted], True
+    return None
+
+
 def tempo(text: str) -> str | None:
     for name, pattern in TEMPO.items():
         if pattern.search(text):

@@ -370,6 +370,9 @@ class Interpreter:
         text = w.rest or w.text
 
         side = words.side(text, k.sides)
+        support = words.support_side(text) if k.stands_on_side else None
+        if support is not None:
+            side = support[0]
         if words.both(text) and side != "both" and k.sides != (None,):
             if k.part != "arm":  # a kick, a step, a lunge: one leg moves while the other holds the body
                 return _refused(r, BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
@@ -414,6 +417,8 @@ class Interpreter:
             text = words.without_direction(text)
         if k.mirrored(side):
             text = words.one_arm(text)
+        if support is not None and support[1]:  # its captions name the leg it stands on, not the lifted one
+            text = f"stand on your {side} leg and raise the other knee"
         return replace(
             r,
             text=text,
@@ -482,12 +487,15 @@ class Interpreter:
                 keep(said[i], [a, b])  # the refused half is refused by name
             elif one := _one_action(a, b, first, second, whole):
                 keep([segment], [one])
-            elif a.kind != b.kind and all(_an_action(r) for r in (a, b)):
+            elif a.kind != b.kind and all(_an_action(r) or _confirmed(r, whole) for r in (a, b)):
                 assert a.kind is not None and b.kind is not None
-                if set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side)):
+                shared = set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side))
+                if shared and all(_an_action(r) for r in (a, b)):
                     keep(said[i], [a, b])
-                else:
+                elif not shared:
                     out.append(f"{segment} at the same time")
+                else:  # a guess on the same joints may be the one action told in two ("hold up your hand and sway it")
+                    keep([segment], [whole])
             else:
                 keep([segment], [whole])
         return out, resolved
@@ -574,6 +582,13 @@ def _one_action(a: Reading, b: Reading, first: str, second: str, whole: Reading)
 def _an_action(r: Reading) -> bool:
     """Whether a half of "A and B" names an action of its own: not a way of standing ("and wait")."""
     return r.kind not in (None, "idle") and _sure(r)
+
+
+def _confirmed(half: Reading, whole: Reading) -> bool:
+    """Whether a half read at a guess names the action that "A and B" surely reads as whole: "stand
+    up and stretch" is a stretch whole and "stretch" alone one at 76%; the stand, on other joints,
+    is then a second action, not a part of the stretch."""
+    return half.kind not in (None, "idle") and half.kind == whole.kind and _sure(whole)
 
 
 def _parts(joints: list[str]) -> str:
