@@ -213,8 +213,19 @@ def size(text: str) -> str | None:
     return None
 
 
+# the verbs of going on foot, and those of going at all, which the rules of going on foot leave out
+# ("move your arms backwards" goes nowhere): the one list of travel verbs every rule reads
+ON_FOOT = ("walk", "run", "jog", "step", "stride", "jump", "hop", "leap", "march", "stroll", "skip", "trot", "stomp")
+GOING = ("go", "move", "head", "travel")
+
+
+def verbs(*groups: tuple[str, ...]) -> str:
+    """A pattern of the verbs of ``groups``, in any form ("walks", "jogging")."""
+    return rf"(?:{'|'.join(v for group in groups for v in group)})\w*"
+
+
 # which way a motion travels; a travel verb must come before "back" ("step back", not "arms back")
-_TRAVEL = r"(?:walk|run|jog|step|stride|jump|hop|leap|move|go|march|stroll|back)\w*"
+_TRAVEL = verbs(ON_FOOT, GOING, ("back",))
 _TRAVEL_BACK = rf"\b({_TRAVEL}) back\b(?! and forth| to| down| up| at)"  # the verb kept as group 1
 _BACKWARDS = r"\b(?:backwards|backward|in reverse|reversing)\b"
 DIRECTION = {
@@ -242,7 +253,7 @@ def direction(text: str) -> str | None:
 
 # "march backwards": a verb of going on foot then, within three words, a word of backward travel
 # (not "move your arms backwards", nor the "forward and backward" of a swing, which go nowhere)
-_ON_FOOT = r"(?:walk|run|jog|step|stride|jump|hop|leap|march|stroll|stomp|skip|trot)\w*"
+_ON_FOOT = verbs(ON_FOOT)
 _TRAVELLING_BACK = re.compile(rf"\b{_ON_FOOT}(?: \w+){{0,3}}? (?<!forward and ){_BACKWARDS}", re.I)
 
 

@@ -50,9 +50,7 @@ _PAIRED = _CARRIES_ON | frozenset(
 )
 # ... but travel forward ends its clause: "walk forward and sit down" is two actions, where "lean
 # forward and bow" is one
-_TRAVELS_FORWARD = re.compile(
-    r"\b(?:walk|run|jog|march|stroll|step|jump|hop|go|move|head|stride|skip|leap|travel)\w*(?: \w+)? forwards?$", re.I
-)
+_TRAVELS_FORWARD = re.compile(rf"\b{words.verbs(words.ON_FOOT, words.GOING)}(?: \w+)? forwards?$", re.I)
 
 
 def _and_halves(segment: str) -> list[str]:

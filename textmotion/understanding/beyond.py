@@ -12,7 +12,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-_TRAVEL = r"(?:walk|run|jog|step|stride|jump|hop|leap|move|go|march|stroll|skip|shuffle|travel|head|dance)\w*"
+from .. import words
+
+_TRAVEL = words.verbs(words.ON_FOOT, words.GOING, ("shuffle", "dance"))
 RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
     (
         "turning travel",
