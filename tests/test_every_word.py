@@ -466,3 +466,12 @@ def test_a_half_read_at_a_guess_that_the_whole_confirms_is_not_dropped():
     # on the same joints a guess may be the one action told in two clauses: it stays one
     (wave,) = textmotion.interpret("hold up your left hand and sway it side to side")
     assert (wave.kind, wave.side, wave.tracks) == ("wave", "left", [])
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_counted_step_backwards_is_judged_as_the_step_it_plays_back(seed):
+    # the forward step played backwards swings the hip back: '>= 1 steps' failed every draw
+    (m,) = textmotion.generate("take one step backwards", seed=seed)
+    (read,) = m.metadata["understanding"]
+    assert (read["kind"], read["direction"], read["count"]) == ("step", "backward", 1)
+    assert m.metadata["checks"]["failed"] == []

@@ -57,6 +57,7 @@ def found(motion: Motion, reading) -> int | None:
     if (what := counted(reading)) is None:
         return None
     kind, side, count = what
+    motion = modifiers.as_drawn(motion, reading)
     sides = [side] if side is not None else list(KINDS[kind].sides)
     if KINDS[kind].mirrored(side):
         sides = ["right"]  # one arm's action mirrored onto both: the right arm's count is the left's
@@ -71,6 +72,7 @@ def verdict(motion: Motion, reading) -> list[Failure]:
     A reading without a kind (a refusal overridden by ``allow_unknown``) has nothing to judge by."""
     if reading.kind is None:
         return []
+    done_as_asked, motion = motion, modifiers.as_drawn(motion, reading)
     if reading.tracks:
         return [f.within(t.kind) for t in reading.tracks for f in failures(motion, t.kind, t.side, t.count, t.joints)]
     if KINDS[reading.kind].mirrored(reading.side):
@@ -86,4 +88,4 @@ def verdict(motion: Motion, reading) -> list[Failure]:
         done = failures(motion, reading.kind, reading.side, reading.count)
     # a hold overrides what the kind would do with those joints ("walk without swinging your arms")
     done = [f for f in done if not (f.joints and set(f.joints) <= set(reading.holds))]
-    return done + modifiers.failures(motion, reading)
+    return done + modifiers.failures(done_as_asked, reading)

@@ -65,6 +65,15 @@ def realise(reading, raw: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(raw)
 
 
+def as_drawn(motion: Motion, reading) -> Motion:
+    """``motion`` in the order the model drew it: a backward travel played forwards again. The kind's
+    checks describe the forward action ("take one step backwards": a hip swung forward, then played
+    back), where the travel is judged on the motion as done (``failures``)."""
+    if reading.direction != "backward":
+        return motion
+    return Motion(motion.positions[::-1], motion.fps, motion.text, motion.metadata)
+
+
 def failures(motion: Motion, reading) -> list[Failure]:
     """What ``motion`` fails of the modifiers ``reading`` asks beyond its kind."""
     from .grounding import ground
