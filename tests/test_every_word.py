@@ -411,7 +411,7 @@ def test_a_verbs_third_person_form_is_no_misspelling():
     assert kneel.refused and kneel.corrections == [] and "kneeling" in kneel.why
     # nor that of a real word: "limps" was spelt into "lips" and refused as a spin
     limp = one("a person limps forward")
-    assert (limp.corrections, limp.ignored) == ([], ["limps"])
+    assert (limp.corrections, limp.kind) == ([], "walk")
 
 
 def test_up_and_down_asks_for_several():

@@ -37,7 +37,13 @@ HELD = "held"  # a hold of the joints the action needs ("jump without moving you
 ON_THE_SPOT = "on_the_spot"  # backward travel asked of a kind done on the spot ("march backwards")
 LENGTH = "length"  # a length said in words beyond what one segment lasts ("wave for a minute")
 LINE = 200  # characters of a segment a line of ``explain`` or a refusal shows
+# words that name no action of their own: a segment whose other words are not understood names none
+_FUNCTION_WORDS = frozenset(
+    ("the", "and", "for", "with", "your", "you", "his", "her", "their", "its", "this", "that", "them", "then")
+    + ("please", "can", "could", "would", "will", "just", "now", "some")
+)
 UNSURE = 0.5  # the classifier's confidence below which a kind beside words not understood is refused
+UNREAD = 0.9  # ... and a kind read from no word understood ("blorp the flurb": a boxing at 53%)
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
 # "and" between two clauses, not after a word that carries the motion on ("lean forward and pull the
 # oars back", "back and forth", "nice and slow") nor between the two words of a pair ("up and down",
@@ -336,12 +342,14 @@ class Interpreter:
             return refused(ONLY_FORBIDS, f"the words only say what not to do ({phrases}): nothing is asked to move")
         unknown = ", ".join(repr(t) for t in w.ignored)
         if reason is not None:
-            if reason in ("not_an_action", "acrobatics") and w.ignored:
+            if w.ignored:  # a reason read beside words not understood is a guess at them
                 return refused(reason, f"did not understand {unknown}")
             return refused(reason, REASONS[reason])
-        if w.ignored and r.confidence < UNSURE:
+        understood = set(re.findall(r"\b[a-z]{3,}\b", (w.rest or w.text).lower())) - set(w.ignored) - _FUNCTION_WORDS
+        if w.ignored and r.confidence < (UNSURE if understood else UNREAD):
             # the words not understood are likelier what was asked than a kind read at a guess
-            # ("a person hula hoops": a bicep curl at 43%)
+            # ("a person hula hoops": a bicep curl at 43%); the encoder knows words the rules do
+            # not ("do the breaststroke" is a swim at 99%)
             return _refused(r, "not_an_action", f"did not understand {unknown}", 1.0 - r.confidence)
         return None
 

@@ -28,7 +28,7 @@ from .negatives import REASONS, gibberish, split
 REFUSE_AT = 0.5
 # sha256 of the shipped classifier (`textmotion understanding fit`'s run, train/README.md): a changed
 # or damaged file is refused, as the diffusion model's and the text encoder's are
-DEFAULT_SHA256 = "1ad780296398891c2037afd45679297298f2657aae86908ba3e127a1ef1d8c07"
+DEFAULT_SHA256 = "b8a6df6f4b743ec1c8cbcce927514f629084f91a79b74371401858b6a6f1d77a"
 HIDDEN = 256
 
 
