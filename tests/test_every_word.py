@@ -218,6 +218,10 @@ def test_a_guess_beside_words_not_understood_is_refused_naming_them():
     hoop = one("a person hula hoops")  # was a bicep curl at 43%
     assert hoop.refused and "'hoops'" in hoop.why
     assert one("wave your arms in the air").kind == "wave"  # unsure, but every word understood
+    # read from no word understood: "blorp the flurb" was a boxing at 53%
+    nonsense = one("blorp the flurb")
+    assert nonsense.refused and "'blorp', 'flurb'" in nonsense.why
+    assert one("do the breaststroke").kind == "swim"  # a word the encoder knows, though no rule does
 
 
 def test_words_said_other_ways_read_as_the_captions_say_them():
