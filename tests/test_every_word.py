@@ -479,3 +479,14 @@ def test_a_counted_step_backwards_is_judged_as_the_step_it_plays_back(seed):
     (read,) = m.metadata["understanding"]
     assert (read["kind"], read["direction"], read["count"]) == ("step", "backward", 1)
     assert m.metadata["checks"]["failed"] == []
+
+
+def test_standing_up_after_an_action_on_the_feet_is_that_actions_end():
+    # a stand-up's draws start seated: after a bow it failed "seated over the first 15%" every draw
+    (bow,) = textmotion.interpret("bow for 2 seconds, then stand up straight")
+    assert (bow.kind, bow.seconds, bow.written) == ("bow", 2.0, "bow for 2 seconds, then stand up straight")
+    assert [r.kind for r in textmotion.interpret("touch your toes, then stand back up")] == ["touch_toes"]
+    # after sitting, and while seated, the stand-up is the way up
+    assert [r.kind for r in textmotion.interpret("sit down, then stand up")] == ["sit_down", "stand_up"]
+    seated = textmotion.interpret("sit down, then wave, then stand up")
+    assert [r.kind for r in seated] == ["sit_down", "wave", "stand_up"]

@@ -50,6 +50,7 @@ class KindSpec:
     # its side is the leg it stands on, so a leg the words lift is the other ("lift your left knee":
     # a balance on the right leg)
     stands_on_side: bool = False
+    seated: Literal["starts", "ends"] | None = None  # its draws start seated (a stand-up) or end so (a sit)
 
     def mirrored(self, side: str | None) -> bool:
         """Whether ``side`` is "both" for an action of one arm: the right arm's draw mirrored onto
@@ -145,8 +146,8 @@ KINDS: dict[str, KindSpec] = {
             also="arms",
             travels=True,
         ),
-        KindSpec("sit_down", "legs", speeds=("slow",), also="arms"),
-        KindSpec("stand_up", "legs", speeds=("slow",), also="arms"),
+        KindSpec("sit_down", "legs", speeds=("slow",), also="arms", seated="ends"),
+        KindSpec("stand_up", "legs", speeds=("slow",), also="arms", seated="starts"),
         KindSpec("lunge", "legs", sides=ARM_SIDES, sizes={"big": ["deep", "as low as you can"]}, infeasible=ONE_FOOT),
         KindSpec(
             "stomp",

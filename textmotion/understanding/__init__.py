@@ -532,6 +532,26 @@ class Plan:
         return self
 
 
+def back_up(readings: list[Reading]) -> list[Reading]:
+    """A sequence's readings with a stand-up that follows an action ending on its feet joined to
+    that action: after a bow or a toe touch the body stands again by the action's own end ("touch
+    your toes, then stand back up" is the toe touch, as "squat down and stand back up" is one
+    squat), where a stand-up's draws start seated."""
+    from ..kinds import KINDS
+
+    out: list[Reading] = []
+    seated = False  # since a sit-down, until a stand-up ("sit down, then wave, then stand up")
+    for r in readings:
+        starts_seated = r.kind is not None and KINDS[r.kind].seated == "starts" and not r.tracks
+        if starts_seated and out and out[-1].kind is not None and not seated:
+            out[-1] = replace(out[-1], said=f"{out[-1].written}, then {r.written}")
+            continue
+        if r.kind is not None:
+            seated = KINDS[r.kind].seated == "ends" or (seated and KINDS[r.kind].seated != "starts")
+        out.append(r)
+    return out
+
+
 def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Reading:
     """``r`` refused for ``reason`` (``why`` in words)."""
     return replace(r, kind=None, reason=reason, why=why, confidence=confidence)
