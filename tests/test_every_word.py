@@ -407,6 +407,12 @@ def test_a_captions_later_clause_reads_its_verb_as_the_imperative():
     assert (back.kind, back.direction) == ("step", "backward")
 
 
+def test_a_captions_misspelt_verb_is_the_verb():
+    # "stnads" is one edit from the verb's stem and two from "stars", which it was spelt into
+    r = one("a person stnads up")
+    assert (r.kind, r.corrections) == ("stand_up", ["'stnads' -> 'stands'"])
+
+
 def test_a_verbs_third_person_form_is_no_misspelling():
     r = one("she crouches down")  # was spelt into "touches down", a toe touch
     assert (r.kind, r.corrections) == ("squat", [])

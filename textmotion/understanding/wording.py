@@ -262,6 +262,15 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         if len(low) < 3 or low in vocab or real or verb_of(low):
             return word
         to = _nearest(low)
+        # a caption's verb misspelt ("stnads"): the verb within fewer edits of the stem than any
+        # word of the whole ("stars", two edits away)
+        stem = _nearest(low[:-1]) if low.endswith("s") and len(low) > 4 else None
+        if (
+            stem is not None
+            and stem in verbs()
+            and (to is None or OSA.distance(low[:-1], stem) < OSA.distance(low, to))
+        ):
+            to = stem + "s"
         if to is None:
             return word
         corrections.append(Correction(word, to))
