@@ -214,6 +214,15 @@ def test_a_word_not_understood_is_named_without_echoing_a_flood():
     assert len(r.describe()) < 800  # the explain lines name it shortened too
 
 
+def test_sample_refuses_a_flood_as_explain_does(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the default file name, from the prompt's words, stays a name the disk takes
+    flood = "x" + "a" * 10_000
+    assert main(["explain", flood]) == 3
+    assert main(["sample", flood]) == 3
+    assert "did not understand" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
+
+
 def test_a_guess_beside_words_not_understood_is_refused_naming_them():
     hoop = one("a person hula hoops")  # was a bicep curl at 43%
     assert hoop.refused and "'hoops'" in hoop.why

@@ -742,9 +742,12 @@ def _track_parser(sub) -> None:
     p.set_defaults(func=cmd_execute)
 
 
+SLUG_CHARS = 60  # at 4 bytes a character and with "_N.npz", a name stays under the usual 255 bytes
+
+
 def _slug(text: str) -> str:
     words = "".join(c if c.isalnum() else " " for c in text.lower()).split()
-    return "_".join(words[:6]) or "motion"
+    return "_".join(words[:6])[:SLUG_CHARS].rstrip("_") or "motion"
 
 
 def _print_understanding(readings: list) -> None:
