@@ -209,16 +209,18 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
 
 
 def test_a_word_not_understood_is_named_without_echoing_a_flood():
-    (r,) = textmotion.interpret("x" + "a" * 10_000)  # one unknown token to the encoder: read, refused
-    assert r.refused and len(r.why) < 120 and "(10001 characters)" in r.why
+    (r,) = textmotion.interpret("x" + "a" * 900)  # one unknown token to the encoder: read, refused
+    assert r.refused and len(r.why) < 120 and "(901 characters)" in r.why
     assert len(r.describe()) < 800  # the explain lines name it shortened too
 
 
-def test_sample_refuses_a_flood_as_explain_does(capsys, tmp_path, monkeypatch):
+def test_a_prompt_over_the_limit_is_bad_input_for_explain_and_sample(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # the default file name, from the prompt's words, stays a name the disk takes
-    flood = "x" + "a" * 10_000
-    assert main(["explain", flood]) == 3
-    assert main(["sample", flood]) == 3
+    for flood in ("x" + "a" * 10_000, "wave " * 2_000):
+        assert main(["explain", flood]) == 2
+        assert main(["sample", flood]) == 2
+        assert "a prompt takes at most 1000" in capsys.readouterr().err
+    assert main(["sample", "x" + "a" * 900]) == 3  # under the limit, the slug of one long word is a name the disk takes
     assert "did not understand" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
 

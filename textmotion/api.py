@@ -29,7 +29,17 @@ from .defaults import (
 from .errors import TextMotionError
 from .failure import Failure, rank, texts
 from .motion import RESAMPLE_SPEED, Motion, limit_steps, low_pass, project
-from .timing import FPS, MAX_DURATION, MAX_FPS, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION, MIN_FPS, hold_last
+from .timing import (
+    FPS,
+    MAX_DURATION,
+    MAX_FPS,
+    MAX_SEGMENTS,
+    MAX_TEXT_CHARS,
+    MAX_TOTAL,
+    MIN_DURATION,
+    MIN_FPS,
+    hold_last,
+)
 
 if TYPE_CHECKING:
     from .understanding import Plan, Reading
@@ -225,6 +235,8 @@ class TextMotionModel:
         text = (text or "").strip()
         if not text:
             raise GenerationError('text is empty: say what the robot should do, e.g. "wave goodbye"')
+        if len(text) > MAX_TEXT_CHARS:
+            raise GenerationError(f"text is {len(text)} characters; a prompt takes at most {MAX_TEXT_CHARS}")
         return text
 
     @property

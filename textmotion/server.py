@@ -30,14 +30,13 @@ from starlette.concurrency import run_in_threadpool
 from . import __version__
 from .defaults import SAMPLER_NAMES
 from .errors import TextMotionError, UnknownActionError
-from .timing import FPS, MAX_FPS, MAX_TOTAL, MIN_DURATION, MIN_FPS
+from .timing import FPS, MAX_FPS, MAX_TEXT_CHARS, MAX_TOTAL, MIN_DURATION, MIN_FPS
 
 if TYPE_CHECKING:
     from .api import TextMotionModel
 
 MAX_BODY_BYTES = 64 * 1024  # a prompt and its options fit in far less
 QUEUE_TIMEOUT_S = 30.0  # how long a request may wait for the model before it is turned away (503)
-MAX_TEXT_CHARS = 1000  # as the CLI's prompt limit
 MAX_SAMPLES = 8
 
 

@@ -2,7 +2,8 @@
 
 One action (one segment of a prompt) lasts ``MIN_DURATION`` to ``MAX_DURATION`` seconds; a prompt
 of several takes at most ``MAX_SEGMENTS`` of them and ``MAX_TOTAL`` seconds in all; motions are
-written at ``MIN_FPS`` to ``MAX_FPS`` frames per second, ``FPS`` unless asked otherwise.
+written at ``MIN_FPS`` to ``MAX_FPS`` frames per second, ``FPS`` unless asked otherwise. A prompt
+is at most ``MAX_TEXT_CHARS`` characters, wherever it comes in (the API, the CLI, the server).
 ``hold_last`` lengthens a motion by holding its last pose (a counted action in a longer clip, a
 segment given more time).
 """
@@ -16,6 +17,7 @@ if TYPE_CHECKING:  # the CLI reads these limits while it builds its options: no 
 
 MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
 MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
+MAX_TEXT_CHARS = 1000  # 8 segments of the encoder's 32-token window fit in far less
 MIN_FPS, MAX_FPS = 1.0, 1000.0  # frame rates a motion is written at
 FPS = 50.0  # the rate of every motion written unless asked otherwise: the synthetic library's, the control loop's
 
