@@ -91,6 +91,13 @@ def test_train_resume_and_execute_from_the_cli(tmp_path, capsys, monkeypatch):
     train_tracker(run, timesteps=4096, n_envs=1, clips=clips, progress=False, resume=True, held_out=clips[:1])
     assert sorted(int(p.name[5:]) for p in (run / "checkpoints").iterdir()) == [1024, 2048, 3072, 4096]
     assert main(["track", "train", "--out", str(tmp_path / "none"), "--resume", "--no-model-samples"]) == 2
+    # a new run from a trained policy counts its steps on from that policy's and starts best/ at its score
+    more = tmp_path / "more"
+    train_tracker(more, timesteps=5120, n_envs=1, clips=clips, progress=False, init=run, held_out=clips[:1])
+    assert sorted(int(p.name[5:]) for p in (more / "checkpoints").iterdir()) == [5120]
+    started = json.loads((more / "best" / "vecnormalize.json").read_text())["info"]
+    assert started["validation_clips"] == 1 and started["timesteps"] in (4096, 5120)
+    assert main(["track", "train", "--out", str(tmp_path / "x"), "--init", str(tmp_path / "nothing")]) == 2
 
     motion = tmp_path / "wave.npz"
     sample_clip(np.random.default_rng(0), kind="wave").motion.save(motion)

@@ -660,9 +660,12 @@ def _walk_parser(sub) -> None:
 def cmd_track_train(args: argparse.Namespace) -> int:
     _require_walk("the tracking policy")
     from .api import TextMotionModel
+    from .sim.ppo import policy_files
     from .sim.track_ppo import check_run, references, train_tracker, validation_clips
 
     check_run(args.out, args.resume)  # before the samples are drawn
+    if args.init is not None:
+        policy_files(args.init)
     # the shipped model's own samples of every kind are trained on (the same ones when resumed)
     generate = None if args.no_model_samples else TextMotionModel().generate
     clips = references(generate=generate)
@@ -676,6 +679,7 @@ def cmd_track_train(args: argparse.Namespace) -> int:
         resume=args.resume,
         validate_every=args.validate_every,
         held_out=validation_clips(generate),
+        init=args.init,
     )
     print(f"wrote {out}/policy.zip (best validated: {out}/best/policy.zip)")
     return 0
@@ -723,6 +727,12 @@ def _track_parser(sub) -> None:
     p.add_argument("--n-envs", type=_count, help="environment processes (default: one per core)")
     p.add_argument("--out", type=_folder_out, default=Path("runs/track"))
     p.add_argument("--resume", action="store_true", help="go on from the run's last checkpoint")
+    p.add_argument(
+        "--init",
+        type=Path,
+        help="go on training a saved policy in a new run (a run folder or its policy.zip; "
+        "--timesteps counts its steps too)",
+    )
     p.add_argument("--no-model-samples", action="store_true", help="train on the synthetic library only")
     p.add_argument("--validate-every", type=_count, default=250_000, help="environment steps between validations")
     p.add_argument("--no-randomize", action="store_true", help="train without domain randomisation")

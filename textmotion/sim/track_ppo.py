@@ -23,7 +23,17 @@ from ..errors import TextMotionError
 from ..motion import Motion
 from ..robot import EFFORT_LIMIT, JOINT_NAMES, NUM_JOINTS
 from .planar import CONTROL_HZ
-from .ppo import Policy, checkpoints, default_processes, load_policy, new_or_resumed, save_policy, vectorized
+from .ppo import (
+    Policy,
+    checkpoints,
+    current_policy,
+    default_processes,
+    load_policy,
+    new_or_resumed,
+    policy_files,
+    save_policy,
+    vectorized,
+)
 from .track_env import STAND_AFTER, Clip, TrackMotionEnv, clip
 
 SYNTHETIC_PER_KIND = 4  # synthetic clips of each kind trained on
@@ -108,15 +118,20 @@ def train_tracker(
     progress: bool = True,
     validate_every: int = 250_000,
     held_out: list[Clip] | None = None,
+    init: str | Path | None = None,
 ) -> Path:
     """Train (or with ``resume`` go on training) a tracking policy into ``out``: ``policy.zip`` and
     ``vecnormalize.json`` (the last iterate), ``best/`` (fewest validation falls), ``checkpoints/``
-    every 100 000 steps, TensorBoard logs. ``timesteps`` counts the whole run, resumed or not;
-    ``held_out``: the clips whose falls choose ``best/`` (default ``validation_clips()``)."""
+    every 100 000 steps, TensorBoard logs. ``timesteps`` counts the policy's whole training, resumed
+    or not; ``held_out``: the clips whose falls choose ``best/`` (default ``validation_clips()``);
+    ``init``: a saved policy (a run folder or its ``policy.zip``) to go on training in a new run, its
+    steps counted in ``timesteps`` and its own validation the score that ``best/`` starts from."""
     # one function: a CleanRL-style trainer, setup, learn and save in the order they happen, every
     # setting in sight; the environment factory and the scorer are closures over its settings
     run = Path(out)
     latest = check_run(run, resume)
+    if init is not None:
+        policy_files(init)  # a bad path fails before any simulator starts
     run.mkdir(parents=True, exist_ok=True)
     clips = clips if clips is not None else references()
     validation_set = held_out if held_out is not None else validation_clips()
@@ -133,9 +148,10 @@ def train_tracker(
         return build
 
     venv = vectorized([make(i) for i in range(n_envs)])
-    model, before = new_or_resumed(venv, seed, run / "tb", TRACK_PPO, latest)
-    if latest is not None:
-        print(f"resuming {run} at {before} steps", flush=True)
+    start = latest if latest is not None else None if init is None else Path(init)
+    model, before = new_or_resumed(venv, seed, run / "tb", TRACK_PPO, start)
+    if start is not None:
+        print(f"{'resuming' if latest else 'going on training'} {start} at {before} steps", flush=True)
     validation = TrackMotionEnv(validation_set, curriculum=False)
 
     def score(policy: Policy) -> tuple[tuple, dict, str]:
@@ -150,6 +166,10 @@ def train_tracker(
     if best_path.exists():  # resumed: the best so far is the one to beat
         kept = json.loads(best_path.read_text())["info"]
         best = (kept["validation_falls"], kept.get("rmse", float("inf")))
+    elif init is not None:  # a policy trained on must beat where it started, or best/ keeps that
+        best, figures, line = score(current_policy(model, venv))
+        print(f"validation of {init}: {line}", flush=True)
+        save_policy(model, venv, run / "best", {"timesteps": before, "init": str(init)} | figures)
     callback = checkpoints(run, venv, before, validate_every, score, best)
     started = time.time()
     try:
@@ -157,7 +177,7 @@ def train_tracker(
             total_timesteps=max(0, timesteps - before),
             progress_bar=progress,
             callback=callback,
-            reset_num_timesteps=not resume,
+            reset_num_timesteps=latest is None,
         )
         info = {
             "timesteps": timesteps,
@@ -166,6 +186,7 @@ def train_tracker(
             "clips": len(clips),
             "randomize": randomize,
             "seed": seed,
+            "init": str(init) if init else None,
         }
         save_policy(model, venv, run, info)
         callback.validate(info)  # the last iterate competes for best/ too
