@@ -186,6 +186,30 @@ def test_a_named_side_is_kept():
     assert one("raise your left arm but not your right arm").side == "left"
 
 
+@pytest.mark.parametrize(
+    ("text", "kind", "side"),
+    [
+        ("the person raises their left arm and waves", "wave", "left"),
+        ("raise your right hand and point", "point", "right"),
+        ("a man raises his left hand and salutes", "salute", "left"),
+    ],
+)
+def test_an_arm_raised_and_a_gesture_is_the_gesture_of_that_arm(text, kind, side):
+    # was a raise of the left arm beside a wave of the right
+    (reading,) = textmotion.interpret(text)
+    assert (reading.kind, reading.side, reading.tracks) == (kind, side, [])
+
+
+def test_a_gaits_swinging_arms_are_the_gait_and_a_knee_lifted_on_a_side_a_balance():
+    # the walk was dropped for an arm swing, and "forward" named as not understood
+    reading = one("a person walks forward with their arms swinging")
+    assert (reading.kind, reading.direction, reading.ignored) == ("walk", "forward", [])
+    # a march, its side dropped: the knee the words lift is the one the other leg stands under
+    for text in ("she lifts her right knee up to her chest", "bring your right knee up to your waist"):
+        assert (one(text).kind, one(text).side) == ("balance", "left"), text
+    assert one("lift a leg").kind == "balance"  # was a kick at 63%
+
+
 def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
     assert [r.kind for r in textmotion.interpret("crouch and jump")] == ["squat", "jump"]
     (tracks,) = textmotion.interpret("clap and jump")

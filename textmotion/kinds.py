@@ -51,6 +51,9 @@ class KindSpec:
     # a balance on the right leg)
     stands_on_side: bool = False
     seated: Literal["starts", "ends"] | None = None  # its draws start seated (a stand-up) or end so (a sit)
+    # its arm goes up first (a wave, a salute): "raise your left hand and wave" is this gesture of
+    # the raised arm, not a raise beside a wave of the other
+    lifts_arm: bool = False
 
     def mirrored(self, side: str | None) -> bool:
         """Whether ``side`` is "both" for an action of one arm: the right arm's draw mirrored onto
@@ -73,12 +76,13 @@ KINDS: dict[str, KindSpec] = {
             counts=REPS,
             default_count=(2, 4),
             sizes={"small": ["slightly", "a little"], "big": ["big", "enthusiastically"]},
+            lifts_arm=True,
         ),
         KindSpec(
             "raise", "arm", sides=("left", "right", "both"), sizes={"big": ["as high as you can", "all the way up"]}
         ),
         KindSpec("lower", "arm", sides=("left", "right", "both")),
-        KindSpec("point", "arm", sides=ARM_SIDES),
+        KindSpec("point", "arm", sides=ARM_SIDES, lifts_arm=True),
         KindSpec("reach_up", "arms", sizes={"big": ["on your toes", "as high as you can"]}),
         KindSpec("clap", "arms", counts=REPS, default_count=(3, 5), sizes={"big": ["loudly", "enthusiastically"]}),
         KindSpec("punch", "arm", sides=ARM_SIDES, counts=REPS, default_count=(1, 2), speeds=("fast",)),
@@ -171,7 +175,7 @@ KINDS: dict[str, KindSpec] = {
         KindSpec("tiptoe", "legs", sizes={"big": ["as high as you can", "up high"]}, infeasible=ON_TOES),
         KindSpec("touch_toes", "body", counts=(1, 2, 3), sizes={"big": ["all the way down"]}),
         KindSpec("bounce", "legs", counts=(3, 4, 5), default_count=(3, 6), sizes={"small": ["gently", "lightly"]}),
-        KindSpec("salute", "arm", sides=ARM_SIDES, speeds=("fast",), unnamed_side="right"),
+        KindSpec("salute", "arm", sides=ARM_SIDES, speeds=("fast",), unnamed_side="right", lifts_arm=True),
         KindSpec("scratch_head", "arm", sides=ARM_SIDES),
         KindSpec("cross_arms", "arms"),
         KindSpec(
@@ -196,7 +200,7 @@ KINDS: dict[str, KindSpec] = {
         ),
         KindSpec("bicep_curl", "arm", sides=("left", "right", "both"), counts=REPS, default_count=(2, 4)),
         KindSpec("push", "arms", counts=REPS, default_count=(1, 2), speeds=("slow",)),
-        KindSpec("beckon", "arm", sides=ARM_SIDES, counts=(2, 3, 4), default_count=(2, 4)),
+        KindSpec("beckon", "arm", sides=ARM_SIDES, counts=(2, 3, 4), default_count=(2, 4), lifts_arm=True),
         KindSpec("hug", "arms"),
     )
 }

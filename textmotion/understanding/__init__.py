@@ -491,6 +491,8 @@ class Interpreter:
             ]
             if any(named) and not all(r.refused for r in (a, b)):
                 keep(said[i], [a, b])  # the refused half is refused by name
+            elif gesture := _raised_for(a, b):
+                keep([gesture], [replace(self._read([gesture])[0], said=whole.written)])
             elif one := _one_action(a, b, first, second, whole):
                 keep([segment], [one])
             elif a.kind != b.kind and all(_an_action(r) or _confirmed(r, whole) for r in (a, b)):
@@ -603,6 +605,19 @@ def _one_action(a: Reading, b: Reading, first: str, second: str, whole: Reading)
         if other.reason == "not_an_action" and _sure(other) and not FILLER.match(said):
             return replace(done, ignored=[*done.ignored, said])
     return None
+
+
+def _raised_for(a: Reading, b: Reading) -> str | None:
+    """The words of "raise your left hand and wave" as the one gesture they ask for ("wave with
+    your left hand"): an arm raised on a side the words name, then a gesture that lifts its arm
+    (``KindSpec.lifts_arm``) and names no side of its own; None for any other pair."""
+    from ..kinds import KINDS
+
+    if a.kind != "raise" or a.side is None or not _sure(a) or not _sure(b) or b.side is not None:
+        return None
+    if b.kind not in KINDS or not KINDS[b.kind].lifts_arm:
+        return None
+    return f"{b.text} with {'both hands' if a.side == 'both' else f'your {a.side} hand'}"
 
 
 def _an_action(r: Reading) -> bool:

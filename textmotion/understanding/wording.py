@@ -19,6 +19,8 @@ from functools import lru_cache
 from rapidfuzz import fuzz, process
 from rapidfuzz.distance import OSA
 
+from .. import words
+
 # shorthand people type to a robot, spelt out before anything else reads the words
 ADDING = ("too", "also", "as well")  # words that say an action is done once more ("then your right too")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
@@ -87,13 +89,34 @@ RENAMES = (
         ),
         "walk backwards",
     ),
+    # a gait swings its arms of itself: "walk forward with your arms swinging" is the walk (read
+    # whole it was an arm swing, and the walk was dropped)
+    (
+        re.compile(
+            rf"\b({words.verbs(words.ON_FOOT)}\b[^,;]*?),? with (?:your |the |both )?arms "
+            r"(?:swinging|swaying|pumping|moving)(?: (?:naturally|freely|loosely|at your sides|by your sides))?\b",
+            re.I,
+        ),
+        r"\1",
+    ),
+    # a knee brought up on a side the words name is a balance on the other leg, whatever the words
+    # say of how high ("lift your right knee up to your chest" read as a march, its side dropped)
+    (
+        re.compile(
+            r"^(?:please )?(?:lift|raise|bring|pull|draw)\w* (?:up )?(your (?:left|right) knee)(?: up)?"
+            r"(?: (?:high|to(?:wards)? your (?:chest|waist|hips?|belly)))*$",
+            re.I,
+        ),
+        r"lift \1",
+    ),
+    (re.compile(r"^(?:please )?(?:lift|raise)\w* a (leg|knee)\b", re.I), r"lift one \1"),  # was a kick at 63%
 )
 
 
 def renamed(text: str) -> str:
     """``text`` with an action said in other words than the captions' put in theirs (``RENAMES``)."""
-    for pattern, words in RENAMES:
-        text = pattern.sub(words, text)
+    for pattern, put in RENAMES:
+        text = pattern.sub(put, text)
     return text
 
 
