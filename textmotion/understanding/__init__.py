@@ -208,62 +208,11 @@ class Interpreter:
 
     def read(self, texts: list[str]) -> list[Reading]:
         """One reading per segment text; a segment of actions at the same time gets ``tracks``."""
-        from .tracks import TrackConflict, assign_joints, split_tracks
+        from .tracks import split_tracks
 
         out: list[Reading | None] = []
         for text, parts in zip(texts, [split_tracks(t) for t in texts], strict=True):
-            if len(parts) == 1:
-                out.append(None)
-                continue
-            sub = self._read(parts)
-            # "wave while standing still": a track that only says how the body stands is no action;
-            # nor is standing on the foot a one-foot action stands on ("kick with your right leg
-            # while standing on your left foot")
-            acting = [r for r in sub if r.kind != "idle" and not _stands_for(r, sub)]
-            if acting and len(acting) < len(sub):
-                sub = acting
-                if len(sub) == 1:
-                    out.append(replace(sub[0], said=text))
-                    continue
-            refused = next((r for r in sub if r.refused), None)
-            if refused is not None:
-                out.append(
-                    Reading(
-                        text,
-                        None,
-                        refused.confidence,
-                        reason=refused.reason,
-                        nearest=refused.nearest,
-                        why=f"{refused.text!r}: {refused.why}",
-                    )
-                )
-                continue
-            try:
-                joints = assign_joints([(r.text, r.kind, r.side) for r in sub if r.kind is not None])
-            except TrackConflict as e:
-                out.append(Reading(text, None, 1.0, reason=CONFLICT, why=str(e)))
-                continue
-            first = sub[0]
-            out.append(
-                Reading(
-                    text,
-                    first.kind,
-                    min(r.confidence for r in sub),
-                    side=first.side,
-                    count=first.count,
-                    tempo=first.tempo,
-                    size=first.size,
-                    nearest=first.nearest,
-                    direction=next((r.direction for r in sub if r.direction), None),
-                    holds=[j for j in JOINT_NAMES if any(j in r.holds for r in sub)],
-                    said=text,
-                    corrections=[c for r in sub for c in r.corrections],
-                    negated=[g for r in sub for g in r.negated],
-                    ignored=[w for r in sub for w in r.ignored],
-                    seconds=max((r.seconds for r in sub if r.seconds), default=None),
-                    tracks=[Track(r.text, r.kind, r.side, j, r.count) for r, j in zip(sub, joints, strict=True)],
-                )
-            )
+            out.append(_at_once(text, self._read(parts)) if len(parts) > 1 else None)
         plain = [t for t, r in zip(texts, out, strict=False) if r is None]
         readings = iter(self._read(plain))
         return [r if r is not None else next(readings) for r in out]
@@ -447,8 +396,7 @@ class Interpreter:
         segments it returns (the halves, or the whole), so that none is read again; a segment whose
         other half is no action has the action's (``_one_action``): "wave and wait" is the wave,
         "walk to the door and knock" the walk, with 'knock' named as not understood."""
-        from ..kinds import needed_joints
-        from .segments import BENT, HOLD_POSE, RETURN, forbids_only, resolve_pronouns
+        from .segments import resolve_pronouns
         from .tracks import split_tracks
 
         pairs = {
@@ -462,51 +410,55 @@ class Interpreter:
         out: list[str] = []
         # the readings made here of the segments returned, so that no segment is read again
         resolved: dict[str, Reading] = {}
-
-        def keep(texts: list[str], read: list[Reading]) -> None:
-            out.extend(texts)
-            resolved.update(zip(texts, read, strict=True))
-
         for i, segment in enumerate(segments):
             if i not in pairs:
                 out.append(segment)
                 continue
             a, b, whole = next(readings), next(readings), next(readings)
-            first, second = pairs[i]
-            if (
-                forbids_only(first)
-                or forbids_only(second)
-                or (RETURN.match(second) and BENT.search(first))
-                or HOLD_POSE.match(second.strip())
-            ):
-                # a hold, the way back up from a bend ("squat down and stand back up"), or the pose
-                # held at the end ("raise your arms and hold them there")
-                keep([segment], [whole])
-                continue
-            # a half refused for a body part this robot lacks, not one that only says what the hand
-            # holds ("hold the mug in your hand and drink") or names nothing
-            named = [
-                r.refused and r.reason not in ("not_an_action", "hands") and r.confidence >= SECOND_ACTION
-                for r in (a, b)
-            ]
-            if any(named) and not all(r.refused for r in (a, b)):
-                keep(said[i], [a, b])  # the refused half is refused by name
-            elif gesture := _raised_for(a, b):
-                keep([gesture], [replace(self._read([gesture])[0], said=whole.written)])
-            elif one := _one_action(a, b, first, second, whole):
-                keep([segment], [one])
-            elif a.kind != b.kind and all(_an_action(r) or _confirmed(r, whole) for r in (a, b)):
-                assert a.kind is not None and b.kind is not None
-                shared = set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side))
-                if shared and all(_an_action(r) for r in (a, b)):
-                    keep(said[i], [a, b])
-                elif not shared:
-                    out.append(f"{segment} at the same time")
-                else:  # a guess on the same joints may be the one action told in two ("hold up your hand and sway it")
-                    keep([segment], [whole])
-            else:
-                keep([segment], [whole])
+            texts, read = self._pair(segment, pairs[i], said[i], (a, b), whole)
+            out.extend(texts)
+            resolved.update(zip(texts, read, strict=False))  # none for a segment of two tracks, read later
         return out, resolved
+
+    def _pair(
+        self, segment: str, halves: list[str], said: list[str], read: tuple[Reading, Reading], whole: Reading
+    ) -> tuple[list[str], list[Reading]]:
+        """What "A and B" (``segment``, cut into ``halves``, each ``said`` with its pronouns resolved
+        and ``read``; ``whole`` read whole) becomes: its segments and their readings, or one segment
+        of two actions at the same time, with no reading yet (``read`` gives it its tracks)."""
+        from ..kinds import needed_joints
+        from .segments import BENT, HOLD_POSE, RETURN, forbids_only
+
+        (first, second), (a, b) = halves, read
+        if (
+            forbids_only(first)
+            or forbids_only(second)
+            or (RETURN.match(second) and BENT.search(first))
+            or HOLD_POSE.match(second.strip())
+        ):
+            # a hold, the way back up from a bend ("squat down and stand back up"), or the pose
+            # held at the end ("raise your arms and hold them there")
+            return [segment], [whole]
+        # a half refused for a body part this robot lacks, not one that only says what the hand
+        # holds ("hold the mug in your hand and drink") or names nothing
+        named = [
+            r.refused and r.reason not in ("not_an_action", "hands") and r.confidence >= SECOND_ACTION for r in (a, b)
+        ]
+        if any(named) and not all(r.refused for r in (a, b)):
+            return said, [a, b]  # the refused half is refused by name
+        if gesture := _raised_for(a, b):
+            return [gesture], [replace(self._read([gesture])[0], said=whole.written)]
+        if one := _one_action(a, b, first, second, whole):
+            return [segment], [one]
+        if a.kind != b.kind and all(_an_action(r) or _confirmed(r, whole) for r in (a, b)):
+            assert a.kind is not None and b.kind is not None
+            shared = set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side))
+            if shared and all(_an_action(r) for r in (a, b)):
+                return said, [a, b]
+            if not shared:
+                return [f"{segment} at the same time"], []
+            # a guess on the same joints may be the one action told in two ("hold up your hand and sway it")
+        return [segment], [whole]
 
     def check(self, texts: list[str]) -> list[Reading]:
         """``read``, raising ``UnknownActionError`` for the first refused text."""
@@ -552,6 +504,49 @@ def back_up(readings: list[Reading]) -> list[Reading]:
             seated = KINDS[r.kind].seated == "ends" or (seated and KINDS[r.kind].seated != "starts")
         out.append(r)
     return out
+
+
+def _at_once(text: str, sub: list[Reading]) -> Reading:
+    """The reading of ``text``, a segment of actions at the same time read part by part (``sub``):
+    each a ``Track`` on the joints it is given (``tracks.assign_joints``), or the segment refused
+    for its first refused part or for two parts that need the same joints."""
+    from .tracks import TrackConflict, assign_joints
+
+    # "wave while standing still": a track that only says how the body stands is no action; nor is
+    # standing on the foot a one-foot action stands on ("kick with your right leg while standing
+    # on your left foot")
+    acting = [r for r in sub if r.kind != "idle" and not _stands_for(r, sub)]
+    if acting and len(acting) < len(sub):
+        sub = acting
+        if len(sub) == 1:
+            return replace(sub[0], said=text)
+    refused = next((r for r in sub if r.refused), None)
+    if refused is not None:
+        why = f"{refused.text!r}: {refused.why}"
+        return Reading(text, None, refused.confidence, reason=refused.reason, nearest=refused.nearest, why=why)
+    try:
+        joints = assign_joints([(r.text, r.kind, r.side) for r in sub if r.kind is not None])
+    except TrackConflict as e:
+        return Reading(text, None, 1.0, reason=CONFLICT, why=str(e))
+    first = sub[0]
+    return Reading(
+        text,
+        first.kind,
+        min(r.confidence for r in sub),
+        side=first.side,
+        count=first.count,
+        tempo=first.tempo,
+        size=first.size,
+        nearest=first.nearest,
+        direction=next((r.direction for r in sub if r.direction), None),
+        holds=[j for j in JOINT_NAMES if any(j in r.holds for r in sub)],
+        said=text,
+        corrections=[c for r in sub for c in r.corrections],
+        negated=[g for r in sub for g in r.negated],
+        ignored=[w for r in sub for w in r.ignored],
+        seconds=max((r.seconds for r in sub if r.seconds), default=None),
+        tracks=[Track(r.text, r.kind, r.side, j, r.count) for r, j in zip(sub, joints, strict=True)],
+    )
 
 
 def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Reading:

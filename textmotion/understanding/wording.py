@@ -146,7 +146,7 @@ def vocabulary() -> dict[str, int]:
     often the templates use it (ties between corrections go to the commoner word)."""
     from collections import Counter
 
-    from .. import synth, words
+    from .. import synth
     from ..kinds import KINDS
     from ..synth.phrasings import TEMPLATES
     from .negation import PATTERNS
