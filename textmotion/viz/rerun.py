@@ -137,6 +137,14 @@ def _log_sample(
             indexes=[times],
             columns=joint.compute_transform_columns(values.tolist(), clamp=False),
         )
+    _log_joint_plots(rec, prefix, motion, times)
+    if validation is not None:
+        _log_validation(rec, prefix, i, motion, validation, root)
+
+
+def _log_joint_plots(rec, prefix: str, motion: Motion, times) -> None:
+    """Each joint's angle as a series under ``prefix``, grouped by limb, with its two limits."""
+    import rerun as rr
 
     for j, name in enumerate(JOINT_NAMES):
         path = f"{prefix}/joints/{LIMB_OF[name]}/{name}"
@@ -154,8 +162,6 @@ def _log_sample(
                 indexes=[rr.TimeColumn(TIMELINE, duration=motion.times[[0, -1]])],
                 columns=rr.Scalars.columns(scalars=[float(value)] * 2),
             )
-    if validation is not None:
-        _log_validation(rec, prefix, i, motion, validation, root)
 
 
 def _log_ghost(rec, tree) -> None:
