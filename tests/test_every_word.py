@@ -128,7 +128,7 @@ def test_forward_travel_asked_of_an_action_done_on_the_spot_is_named_as_not_in_t
     assert one("walk forward").ignored == [] and one("walk forward").direction == "forward"
 
 
-@pytest.mark.parametrize("text, phrase", [("walk three steps", "three steps"), ("stand still twice", "twice")])
+@pytest.mark.parametrize("text, phrase", [("march three steps", "three steps"), ("stand still twice", "twice")])
 def test_a_count_asked_of_a_kind_that_is_not_counted_is_named_as_not_in_the_motion(text, phrase):
     r = one(text)
     assert r.count is None and r.ignored == [phrase]
@@ -208,6 +208,33 @@ def test_a_gaits_swinging_arms_are_the_gait_and_a_knee_lifted_on_a_side_a_balanc
     for text in ("she lifts her right knee up to her chest", "bring your right knee up to your waist"):
         assert (one(text).kind, one(text).side) == ("balance", "left"), text
     assert one("lift a leg").kind == "balance"  # was a kick at 63%
+
+
+@pytest.mark.parametrize(
+    ("text", "count", "direction"),
+    [
+        ("a person walks forward four steps", 4, "forward"),
+        ("the person walks backwards three steps", 3, "backward"),
+        ("walk 2 steps", 2, None),
+    ],
+)
+def test_a_number_of_steps_walked_is_a_count_of_steps(text, count, direction):
+    # the walk left 'four steps' undone, named as not understood
+    reading = one(text)
+    assert (reading.kind, reading.count, reading.direction, reading.ignored) == ("step", count, direction, [])
+
+
+def test_arms_or_hands_in_the_plural_are_both_and_lifted_in_front_are_raised():
+    assert one("wave your hands").side == "both" and one("wave goodbye with your hand").side is None
+    assert (one("hold your arms out in front of you").kind, one("hold your arms out in front of you").side) == (
+        "point",
+        "both",
+    )
+    # was refused as the arms raised out to the sides
+    assert (one("a person lifts their arms in front of them").kind, one("lift both arms forward").side) == (
+        "raise",
+        "both",
+    )
 
 
 def test_a_second_action_is_a_sequence_or_a_track_never_dropped():

@@ -332,6 +332,8 @@ class Interpreter:
             if k.part != "arm":  # a kick, a step, a lunge: one leg moves while the other holds the body
                 return _refused(r, BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
             side = "both"  # one arm's draw done by both (``modifiers``: the right arm's mirrored)
+        elif side is None and k.part == "arm" and k.sides != (None,) and words.plural_arms(text):
+            side = "both"  # "wave your hands", "hold your arms out in front": both, as "lower your arms" is
         count = words.count(text) if k.counts else None
         if count is not None and count > max(k.counts):
             most = max(k.counts)

@@ -110,6 +110,26 @@ RENAMES = (
         r"lift \1",
     ),
     (re.compile(r"^(?:please )?(?:lift|raise)\w* a (leg|knee)\b", re.I), r"lift one \1"),  # was a kick at 63%
+    # a number of steps is a count of steps, not words a walk leaves undone ("walk forward four steps")
+    (
+        re.compile(
+            r"\b(?:walk|step)\w* (forwards?|backwards?|back|ahead) ((?:one|two|three|four|five|[1-5]) steps?)\b", re.I
+        ),
+        r"take \2 \1",
+    ),
+    (
+        re.compile(r"\b(?:walk|step)\w* ((?:one|two|three|four|five|[1-5]) steps?)\b", re.I),
+        r"take \1",
+    ),
+    # the arms lifted in front are raised forward (read as the arms out to the sides, refused)
+    (
+        re.compile(
+            r"\blift\w* (?:up )?(your|both|the) (arms|hands) (?:up )?"
+            r"(?:in front(?: of (?:you|them|him|her))?|forwards?)\b",
+            re.I,
+        ),
+        r"raise \1 \2 in front of you",
+    ),
 )
 
 
