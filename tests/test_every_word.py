@@ -237,6 +237,20 @@ def test_arms_or_hands_in_the_plural_are_both_and_lifted_in_front_are_raised():
     )
 
 
+def test_a_run_of_a_few_steps_is_a_run():
+    assert one("run a few steps").kind == "run"  # was a walk at 97%
+    assert (one("a person runs a few steps forward").kind, one("a person runs a few steps forward").direction) == (
+        "run",
+        "forward",
+    )
+
+
+def test_a_count_before_a_limb_said_alone_keeps_the_verb_before_it():
+    # "twice with your left" was a twist
+    readings = textmotion.interpret("kick twice with your right foot then twice with your left")
+    assert [(r.kind, r.side, r.count) for r in readings] == [("kick", "right", 2), ("kick", "left", 2)]
+
+
 def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
     assert [r.kind for r in textmotion.interpret("crouch and jump")] == ["squat", "jump"]
     (tracks,) = textmotion.interpret("clap and jump")

@@ -183,9 +183,12 @@ def moved_joints(segment: str) -> set[str]:
 
 
 # a segment that names only the limb: "with the right leg ...", "your right", "his right hand"
+# a count said before the limb ("then twice with your left") belongs to the verb taken, as after it
+_TIMES = r"(?:once|twice|thrice|again|(?:one|two|three|four|five|\d+) times) "
 _ONLY_LIMB = re.compile(
-    r"^(?:with|using) (?:the|your|his|her|their) (?:left|right|other)\b"
-    r"|^(?:the|your|his|her|their) (?:left|right|other)(?: (?:one|arm|hand|leg|foot))?(?: too| as well)?$",
+    rf"^(?:{_TIMES})?(?:with|using) (?:the|your|his|her|their) (?:left|right|other)\b"
+    rf"|^(?:{_TIMES})?(?:the|your|his|her|their) (?:left|right|other)(?: (?:one|arm|hand|leg|foot))?"
+    r"(?: too| as well)?$",
     re.I,
 )
 

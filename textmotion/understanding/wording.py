@@ -121,6 +121,15 @@ RENAMES = (
         re.compile(r"\b(?:walk|step)\w* ((?:one|two|three|four|five|[1-5]) steps?)\b", re.I),
         r"take \1",
     ),
+    # a run of a few steps is a run, not a walk ("run a few steps" read as a walk at 97%)
+    (
+        re.compile(
+            r"\b((?:run|jog|sprint)\w*(?: forwards?| backwards?| ahead| in place)?) "
+            r"(?:a few|a couple of|some|several) (?:steps|strides)\b",
+            re.I,
+        ),
+        r"\1",
+    ),
     # the arms lifted in front are raised forward (read as the arms out to the sides, refused)
     (
         re.compile(
