@@ -237,6 +237,23 @@ def test_arms_or_hands_in_the_plural_are_both_and_lifted_in_front_are_raised():
     )
 
 
+def test_a_way_said_alone_keeps_the_travel_before_it():
+    # "backward" alone was refused as acrobatics
+    readings = textmotion.interpret("a person walks forward then backward")
+    assert [(r.kind, r.direction) for r in readings] == [("walk", "forward"), ("walk", "backward")]
+
+
+def test_a_backward_lean_is_refused_naming_it_and_the_head_tipped_back_looks_up():
+    # "lean back" was a bow, forward, at 99%
+    for text in ("a person leans back", "arch your back"):
+        (r,) = textmotion.interpret(text)
+        assert r.refused and r.reason == "backward_lean", text
+    assert one("lean forward and back").kind == "bow" and one("bend down and come back up").kind == "touch_toes"
+    # "tilt your head back" was refused as a shake of the head
+    assert (one("tilt your head back").kind, one("tilt your head back").side) == ("look", "up")
+    assert (one("tilt your head forward").kind, one("tilt your head forward").side) == ("look", "down")
+
+
 def test_a_run_of_a_few_steps_is_a_run():
     assert one("run a few steps").kind == "run"  # was a walk at 97%
     assert (one("a person runs a few steps forward").kind, one("a person runs a few steps forward").direction) == (

@@ -82,8 +82,8 @@ _PLURAL = re.compile(r"\b(arms|hands)\b", re.I)  # "lower your arms", "hands up"
 # goes to ("look at the sky") or how ("raise your head" is up, "lower" or "bow your head" down)
 _UP_WORD = re.compile(r"\b(up|upward|upwards)\b", re.I)
 _DOWN_WORD = re.compile(r"\b(down|downward|downwards)\b", re.I)
-_UP = re.compile(r"\b(sky|ceiling|chin|stars|overhead|above|raise|raises|lift|lifts)\b", re.I)
-_DOWN = re.compile(r"\b(feet|floor|ground|shoes|lower|lowers|bow|bows|drop|drops|hang|hangs)\b", re.I)
+_UP = re.compile(r"\b(sky|ceiling|chin|stars|overhead|above|raise|raises|lift|lifts|head back(?:wards?)?)\b", re.I)
+_DOWN = re.compile(r"\b(feet|floor|ground|shoes|lower|lowers|bow|bows|drop|drops|hang|hangs|head forwards?)\b", re.I)
 
 TEMPO = {
     "slow": re.compile(r"\b(slow|slowly|slow motion|gently and slowly|leisurely)\b", re.I),

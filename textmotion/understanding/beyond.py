@@ -1,10 +1,10 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
-spins, leaning sideways, and kneeling, crawling or lying on the floor. Their words are few and
+spins, leaning sideways or back, and kneeling, crawling or lying on the floor. Their words are few and
 fixed ("in a circle", "sideways", "spin", "kneel"), so a rule names the very phrase in the
 refusal, where the classifier would only name a reason.
 
 A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
-hips do not have.
+hips do not have; the library has no backward lean.
 """
 
 from __future__ import annotations
@@ -54,6 +54,16 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         ),
     ),
     (
+        "backward lean",
+        # the trunk's, not the head's ("tilt your head back" looks up), nor a way back ("bend back up")
+        re.compile(
+            r"\b(?:lean\w*|bend\w*|arch\w*|tilt\w*|tip\w*) (?:your (?:body|torso|upper body|trunk) )?"
+            r"(?:far |slightly |all the way )?(?:back|backwards?)\b(?! up| down| to| into| and forth| again)"
+            r"|\b(?:arch\w* (?:your |the )?back|back ?bends?)\b",
+            re.I,
+        ),
+    ),
+    (
         "on the floor",
         re.compile(
             # not the swimming stroke ("swim the front crawl", "crawl through the water"), nor a bounce
@@ -72,6 +82,8 @@ WHY = {
     "spin": "the waist turns at most 45 degrees either way and the feet cannot pivot: no spins or turning around",
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
+    "backward lean": "the hips extend only 0.5 rad behind upright and there is no backward lean among the actions "
+    "this body has learnt (a lean forward is a bow)",
 }
 
 

@@ -193,16 +193,22 @@ _ONLY_LIMB = re.compile(
 )
 
 
+# a segment that says only which way ("walk forward, then backward"): the travel before it, back
+_ONLY_WAY = re.compile(r"^(?:backwards?|back|forwards?|ahead)(?: again)?$", re.I)
+
+
 def resolve_ellipsis(segments: list[str]) -> list[str]:
     """'kick with the left leg, then with the right leg', 'wave your left hand, then your right': a
-    segment that names only the limb takes the verb of the one before it ('kick with the right
-    leg', 'wave your right'), a caption's verb after its subject ('a man waves his left hand then
-    his right hand': 'waves his right hand')."""
+    segment that names only the limb, or only the way ('walk forward, then backward'), takes the
+    verb of the one before it ('kick with the right leg', 'wave your right', 'walk backward'), a
+    caption's verb after its subject ('a man waves his left hand then his right hand': 'waves his
+    right hand')."""
     from .wording import SUBJECT
 
     out: list[str] = []
     for seg in segments:
-        if out and _ONLY_LIMB.match(seg) and (before := SUBJECT.sub("", out[-1]).split()):
+        alone = _ONLY_LIMB.match(seg) or _ONLY_WAY.match(seg.strip())
+        if out and alone and (before := SUBJECT.sub("", out[-1]).split()):
             seg = f"{before[0]} {seg}"
         out.append(seg)
     return out

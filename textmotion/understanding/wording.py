@@ -77,6 +77,12 @@ RENAMES = (
         "nod",
     ),
     (re.compile(r"\blean\w* (?:your (?:body|torso|upper body) )?(?:forwards?|over|in)\b", re.I), "bow"),
+    # the head tipped back or forward is the neck's pitch, up or down (read as a shake, refused)
+    (
+        re.compile(r"\b(?:tilt|tip|throw|lean|put|move|drop)\w* (?:your |the )?head (?:back(?:wards?)?)\b", re.I),
+        "look up",
+    ),
+    (re.compile(r"\b(?:tilt|tip|lean|move|drop)\w* (?:your |the )?head forwards?\b", re.I), "look down"),
     # the neck does not turn, the waist does: looking around is turning it one way and the other
     (re.compile(r"\blook\w* around\b", re.I), "look left and right"),
     # a cheer alone is applause, as the captions' "cheer the players with a clap"
