@@ -254,6 +254,16 @@ def test_a_backward_lean_is_refused_naming_it_and_the_head_tipped_back_looks_up(
     assert (one("tilt your head forward").kind, one("tilt your head forward").side) == ("look", "down")
 
 
+def test_arms_held_up_as_the_body_goes_are_a_raise_at_the_same_time():
+    # the arms were dropped: "walk with your arms raised" was the walk alone
+    for text in ("walk with your arms raised", "someone jumps up high with both arms raised"):
+        (reading,) = textmotion.interpret(text)
+        assert ("raise", "both") in [(t.kind, t.side) for t in reading.tracks], text
+    assert one("wave with your arms up").tracks == []  # an action of the arms keeps them
+    # going sideways, diagonally included, is refused naming it (was a walk, 'diagonally' not understood)
+    assert one("a person walks diagonally").reason == "sideways_travel"
+
+
 def test_a_run_of_a_few_steps_is_a_run():
     assert one("run a few steps").kind == "run"  # was a walk at 97%
     assert (one("a person runs a few steps forward").kind, one("a person runs a few steps forward").direction) == (

@@ -30,7 +30,8 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         "sideways travel",
         re.compile(
             rf"\b(?:{_TRAVEL}|slide|sidle|strafe)\w*(?: \w+)?? "
-            r"(?:sideways|to the (?:left|right)(?! (?:foot|leg|arm|hand))|leftward|rightward|to one side|to the side)\b"
+            r"(?:sideways|to the (?:left|right)(?! (?:foot|leg|arm|hand))|leftward|rightward|to one side|to the side|"
+            r"diagonally|diagonal)\b"
             r"|\b(?:side ?steps?|sidesteps?|side-steps?|shuffle sideways|crab ?walk\w*|grapevine|side shuffle)\b",
             re.I,
         ),

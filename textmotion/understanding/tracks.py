@@ -1,7 +1,8 @@
 """Actions at the same time ("walk while waving"): a segment's tracks and the joints each drives.
 
 ``split_tracks`` cuts a segment at "while", "whilst", "as you", "at the same time as" and
-"... and ... at the same time"; ``assign_joints`` gives every joint to one track: each track's
+"... and ... at the same time", and takes the arms held up as the body goes ("jump with your arms
+raised") as a raise of both at the same time; ``assign_joints`` gives every joint to one track: each track's
 kind needs some joints (a wave its arm, a walk its legs, a nod the neck) and may also move
 others (a walk swings the arms); needed joints go to their track, and two tracks needing the
 same joint is a ``TrackConflict``; the joints no track needs follow the first track that moves
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import re
 
+from .. import words
 from ..errors import TextMotionError
 from ..kinds import needed_joints, spec
 from ..robot import BODY_PARTS
@@ -25,6 +27,14 @@ _WHILE = re.compile(
 )
 _SAME_TIME = re.compile(r"\s*,?\s*\b(?:at the same time|simultaneously|together|all at once)\s*$", re.I)
 _AND = re.compile(r"\s+\band\b\s+", re.I)
+# arms held up as the body goes are an action of the arms at the same time ("walk with your arms
+# raised" was the walk alone, the arms dropped)
+_ARMS_UP = re.compile(
+    r",? with (?:your |the |both |his |her |their )?(?:arms|hands) (?:raised|up|held up|in the air|"
+    r"(?:above|over) (?:your|his|her|their) heads?)\b",
+    re.I,
+)
+_GOES = re.compile(rf"\b{words.verbs(words.ON_FOOT)}\b", re.I)
 
 
 class TrackConflict(TextMotionError):
@@ -36,6 +46,8 @@ def split_tracks(segment: str) -> list[str]:
     parts = [p for p in _WHILE.split(segment) if p.strip()]
     if len(parts) == 1 and _SAME_TIME.search(segment):
         parts = [p for p in _AND.split(_SAME_TIME.sub("", segment)) if p.strip()]
+    if len(parts) == 1 and (up := _ARMS_UP.search(segment)) and _GOES.search(segment[: up.start()]):
+        parts = [segment[: up.start()] + segment[up.end() :], "raise both arms"]
     # a gerund after "while" is read as the verb the caption templates use ("waving" -> wave)
     return [imperative(p.strip(" ,."), gerund_verb) for p in parts]
 
