@@ -29,6 +29,10 @@ def one(text: str):
         ("nod tree times", "nod three times"),
         ("jump for times", "jump four times"),  # "for" also begins a length ("for 5 seconds")
         ("turn lfet", "turn left"),
+        ("clap 3 tims", "clap 3 times"),  # was "3 tips", the count lost
+        ("jump up and dwn", "jump up and down"),  # was "don", a piece of "don't"
+        ("raise your let arm", "raise your left arm"),  # a real word, but where only a side stands
+        ("nod 2 ties", "nod 2 times"),
     ],
 )
 def test_misspellings_are_read_as_the_words_meant(typed, read_as):
@@ -39,6 +43,10 @@ def test_misspellings_are_read_as_the_words_meant(typed, read_as):
 
 def test_real_words_are_not_corrected():
     assert read("walk like a zombie", frozenset({"zombie"})).corrections == ()
+    # ... except where the words around them say what must stand there: a side, or "times"
+    assert read("raise your let arm", frozenset({"let"})).text == "raise your left arm"
+    assert read("clap 3 ties", frozenset({"ties"})).text == "clap 3 times"
+    assert read("let your arms hang", frozenset({"let"})).text == "let your arms hang"
 
 
 def test_a_caption_in_the_third_person_reads_as_the_imperative():

@@ -47,6 +47,9 @@ _LIMB_POSSESSIVE = re.compile(
 )
 _CLAUSE_START = re.compile(r"(^|(?:,|;|\band\b|\bthen\b|\bwhile\b|\bbefore\b|\bafter\b)\s+)([a-z]+)", re.I)
 _WORD = re.compile(r"[A-Za-z]+")
+# a word with an apostrophe: its pieces ("don" of "don't") are no words a misspelling was meant as
+_APOSTROPHED = re.compile(r"[A-Za-z]+(?:'[A-Za-z]+)+")
+_AFTER_NUMBER = re.compile(rf"\b(?:\d+|{'|'.join(NUMBER_WORDS)})\s+$", re.I)
 _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
 
 
@@ -190,7 +193,7 @@ def vocabulary() -> dict[str, int]:
     counts: Counter[str] = Counter()
     for texts in [*TEMPLATES.values(), *NEGATIVES.values()]:
         for t in texts:
-            counts.update(w.lower() for w in _WORD.findall(t))
+            counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", t)))
     # the words the captions are framed and modified with ("thrice", "could you", "at a slow pace")
     framing = [
         synth.SPEED_WORDS,
@@ -205,7 +208,7 @@ def vocabulary() -> dict[str, int]:
     said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, SUBJECT.pattern]
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
     extra = " ".join([*said, _strings(framing)])
-    counts.update(w.lower() for w in _WORD.findall(extra.replace("_", " ")))
+    counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
     return dict(counts)
 
 
@@ -314,6 +317,11 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         if low in SHORTHAND and not (low in ("r", "l", "rite") and not _side_context(text, m.end())):
             corrections.append(Correction(word, SHORTHAND[low]))
             return SHORTHAND[low]
+        # where the words around it say what it must be, a real word too is a misspelling: a side
+        # before a limb ("your let arm", "the ight hand"), "times" after a number ("3 ties")
+        if (meant := _meant_here(low, text, m)) is not None:
+            corrections.append(Correction(word, meant))
+            return meant
         # a form of a template verb ("crouches", "lowers") is the verb, not a misspelling of another
         # word, and the third person of a real word is no misspelling ("limps" is not "lips")
         real = low in known_words or any(len(s) >= 4 and s in known_words for s in _third_person_stems(low))
@@ -362,6 +370,25 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
 def yours(text: str) -> str:
     """A caption's possessives as the imperative says them: "their left arm" -> "your left arm"."""
     return _POSSESSIVE_WORD.sub(lambda m: _POSSESSIVE[m.group(1).lower()], text)
+
+
+_SIDES = ("left", "right")
+_LIMB_AFTER = re.compile(r"\s+(?:arms?|hands?|legs?|foot|feet|knees?|fists?|elbows?|side)\b", re.I)
+_OWNER_BEFORE = re.compile(r"\b(?:your|the|his|her|their|my|ur)\s+$", re.I)
+
+
+def _meant_here(low: str, text: str, m: re.Match) -> str | None:
+    """The word ``low`` (at ``m`` in ``text``) must be where it stands, misspelt: a side, one edit
+    from "left" or "right", between a possessive and a limb ("your let arm"), and "times", one
+    edit away, after a number ("3 ties"); None elsewhere and for those words spelt right."""
+    if low in (*_SIDES, "times") or len(low) < 3:
+        return None
+    if _LIMB_AFTER.match(text, m.end()) and _OWNER_BEFORE.search(text[: m.start()]):
+        near = [side for side in _SIDES if OSA.distance(low, side) <= 1]
+        return near[0] if len(near) == 1 else None
+    if _AFTER_NUMBER.search(text[: m.start()]) and OSA.distance(low, "times") <= 1:
+        return "times"
+    return None
 
 
 def _side_context(text: str, end: int) -> bool:
