@@ -33,6 +33,8 @@ def one(text: str):
         ("jump up and dwn", "jump up and down"),  # was "don", a piece of "don't"
         ("raise your let arm", "raise your left arm"),  # a real word, but where only a side stands
         ("nod 2 ties", "nod 2 times"),
+        ("raise both rms", "raise both arms"),  # a limb after "both" or a possessive
+        ("nod your haed", "nod your head"),  # two letters swapped: head, not hand
     ],
 )
 def test_misspellings_are_read_as_the_words_meant(typed, read_as):

@@ -245,7 +245,7 @@ def _nearest(word: str) -> str | None:
         return None
     # among equally near words, the one that keeps the first and last letters ("twise": twice,
     # not twist), then an action's verb ("kiks": kicks, not kids), then the length ("lfet": left,
-    # not let), then the likelier spelling, then the commoner word
+    # not let), then the same letters swapped, then the likelier spelling, then the commoner word
     return min(
         found,
         key=lambda f: (
@@ -253,6 +253,7 @@ def _nearest(word: str) -> str | None:
             (f[0][0] != word[0]) + (f[0][-1] != word[-1]),
             f[0] not in verbs() and verb_of(f[0]) is None,
             abs(len(f[0]) - len(word)),
+            sorted(f[0]) != sorted(word),  # two letters swapped ("haed": head, not hand)
             -fuzz.ratio(word, f[0]),
             -vocab[f[0]],
         ),
@@ -375,6 +376,8 @@ def yours(text: str) -> str:
 _SIDES = ("left", "right")
 _LIMB_AFTER = re.compile(r"\s+(?:arms?|hands?|legs?|foot|feet|knees?|fists?|elbows?|side)\b", re.I)
 _OWNER_BEFORE = re.compile(r"\b(?:your|the|his|her|their|my|ur)\s+$", re.I)
+_BOTH_BEFORE = re.compile(r"\bboth\s+$", re.I)
+_LIMBS = ("arms", "arm", "hands", "hand", "legs", "leg", "feet", "foot", "head", "knees", "knee", "fists", "elbows")
 
 
 def _meant_here(low: str, text: str, m: re.Match) -> str | None:
@@ -383,9 +386,15 @@ def _meant_here(low: str, text: str, m: re.Match) -> str | None:
     edit away, after a number ("3 ties"); None elsewhere and for those words spelt right."""
     if low in (*_SIDES, "times") or len(low) < 3:
         return None
-    if _LIMB_AFTER.match(text, m.end()) and _OWNER_BEFORE.search(text[: m.start()]):
+    owned = _OWNER_BEFORE.search(text[: m.start()])
+    if _LIMB_AFTER.match(text, m.end()) and owned:
         near = [side for side in _SIDES if OSA.distance(low, side) <= 1]
         return near[0] if len(near) == 1 else None
+    # a limb after a possessive ("raise your ars", "both rms"), where the word is none of the captions'
+    if (owned or _BOTH_BEFORE.search(text[: m.start()])) and low not in vocabulary():
+        near = [limb for limb in _LIMBS if OSA.distance(low, limb) <= 1]
+        kept = [limb for limb in near if (limb[0], limb[-1]) == (low[0], low[-1])]  # "ars": arms, not arm
+        return (kept or near)[0] if len(kept or near) == 1 else None
     if _AFTER_NUMBER.search(text[: m.start()]) and OSA.distance(low, "times") <= 1:
         return "times"
     return None
