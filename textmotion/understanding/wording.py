@@ -23,6 +23,9 @@ from .. import words
 
 # shorthand people type to a robot, spelt out before anything else reads the words
 ADDING = ("too", "also", "as well")  # words that say an action is done once more ("then your right too")
+# words that only address the robot or soften the request ("could you kindly wave", "hey buddy, nod"):
+# read, so never named as not understood nor corrected
+POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
 SHORTHAND |= {"rite": "right"}  # a real word, so no misspelling, but a side before a limb
 # negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
@@ -205,7 +208,7 @@ def vocabulary() -> dict[str, int]:
         synth.SUFFIXES,
         [k.sizes for k in KINDS.values()],
     ]
-    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, SUBJECT.pattern]
+    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, SUBJECT.pattern]
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
     extra = " ".join([*said, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
