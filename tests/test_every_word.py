@@ -253,6 +253,20 @@ def test_a_way_said_alone_keeps_the_travel_before_it():
     assert [(r.kind, r.direction) for r in readings] == [("walk", "forward"), ("walk", "backward")]
 
 
+def test_a_knee_or_a_pace_said_alone_keeps_the_action_before_it():
+    # the second knee was a balance on the same leg; "speeds up" a look up
+    knees = textmotion.interpret("a person lifts their left knee then their right knee")
+    assert [(r.kind, r.side) for r in knees] == [("balance", "right"), ("balance", "left")]
+    walks = textmotion.interpret("someone walks forward slowly and then speeds up")
+    assert [(r.kind, r.tempo) for r in walks] == [("walk", "slow"), ("walk", "fast")]
+
+
+def test_a_caption_verb_ending_in_ing_is_a_verb():
+    # "bring" and "swing" were taken for gerunds: "brings" was named as not understood
+    (reading,) = textmotion.interpret("a person brings their arms back down")
+    assert reading.kind == "lower" and reading.ignored == []
+
+
 def test_a_backward_lean_is_refused_naming_it_and_the_head_tipped_back_looks_up():
     # "lean back" was a bow, forward, at 99%
     for text in ("a person leans back", "arch your back"):

@@ -187,7 +187,7 @@ def moved_joints(segment: str) -> set[str]:
 _TIMES = r"(?:once|twice|thrice|again|(?:one|two|three|four|five|\d+) times) "
 _ONLY_LIMB = re.compile(
     rf"^(?:{_TIMES})?(?:with|using) (?:the|your|his|her|their) (?:left|right|other)\b"
-    rf"|^(?:{_TIMES})?(?:the|your|his|her|their) (?:left|right|other)(?: (?:one|arm|hand|leg|foot))?"
+    rf"|^(?:{_TIMES})?(?:the|your|his|her|their) (?:left|right|other)(?: (?:one|arm|hand|leg|foot|knee|fist))?"
     r"(?: too| as well)?$",
     re.I,
 )
@@ -195,12 +195,18 @@ _ONLY_LIMB = re.compile(
 
 # a segment that says only which way ("walk forward, then backward"): the travel before it, back
 _ONLY_WAY = re.compile(r"^(?:backwards?|back|forwards?|ahead)(?: again)?$", re.I)
+# ... or only how fast ("walk slowly and then speed up"): the action before it, at that pace
+_ONLY_PACE = {
+    "fast": re.compile(r"^(?:speeds? up|speeding up|go(?:es)? faster|(?:a bit |a little )?faster)$", re.I),
+    "slowly": re.compile(r"^(?:slows? down|slowing down|go(?:es)? slower|(?:a bit |a little )?slower)$", re.I),
+}
 
 
 def resolve_ellipsis(segments: list[str]) -> list[str]:
     """'kick with the left leg, then with the right leg', 'wave your left hand, then your right': a
-    segment that names only the limb, or only the way ('walk forward, then backward'), takes the
-    verb of the one before it ('kick with the right leg', 'wave your right', 'walk backward'), a
+    segment that names only the limb, the way ('walk forward, then backward') or the pace ('then
+    speed up'), takes the verb of the one before it ('kick with the right leg', 'wave your
+    right', 'walk backward', 'walk fast'), a
     caption's verb after its subject ('a man waves his left hand then his right hand': 'waves his
     right hand')."""
     from .wording import SUBJECT
@@ -208,8 +214,9 @@ def resolve_ellipsis(segments: list[str]) -> list[str]:
     out: list[str] = []
     for seg in segments:
         alone = _ONLY_LIMB.match(seg) or _ONLY_WAY.match(seg.strip())
-        if out and alone and (before := SUBJECT.sub("", out[-1]).split()):
-            seg = f"{before[0]} {seg}"
+        pace = next((p for p, pattern in _ONLY_PACE.items() if pattern.match(seg.strip())), None)
+        if out and (alone or pace) and (before := SUBJECT.sub("", out[-1]).split()):
+            seg = f"{before[0]} {pace or seg}"
         out.append(seg)
     return out
 

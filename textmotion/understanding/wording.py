@@ -236,7 +236,8 @@ def verbs() -> frozenset[str]:
 
     refusals = [texts for reason, texts in NEGATIVES.items() if reason != "not_an_action"]
     firsts = {t.split()[0].lower() for texts in [*TEMPLATES.values(), *refusals] for t in texts}
-    return frozenset(w for w in firsts if not w.endswith("ing"))  # a gerund opens no imperative
+    # a gerund opens no imperative ("boxing", "dancing"), but "bring" and "swing" are verbs
+    return frozenset(w for w in firsts if not (w.endswith("ing") and firsts & {w[:-3], w[:-3] + "e", w[:-4]}))
 
 
 def _nearest(word: str) -> str | None:
