@@ -261,6 +261,15 @@ def test_a_knee_or_a_pace_said_alone_keeps_the_action_before_it():
     assert [(r.kind, r.tempo) for r in walks] == [("walk", "slow"), ("walk", "fast")]
 
 
+def test_going_somewhere_comes_first_and_a_whole_less_sure_than_its_halves_is_two_actions():
+    # the walk was dropped: the whole read as a push at 93%, the walk half a guess at 63%
+    walked = textmotion.interpret("a person walks up to something and pushes it")
+    assert [r.kind for r in walked] == ["walk", "push"]
+    # the crouch was dropped: the whole a turn at 70%, its halves a squat (100%) and a look around (95%)
+    (both,) = textmotion.interpret("a person crouches down and looks around")
+    assert sorted(t.kind for t in both.tracks) == ["squat", "twist"]
+
+
 def test_a_caption_verb_ending_in_ing_is_a_verb():
     # "bring" and "swing" were taken for gerunds: "brings" was named as not understood
     (reading,) = textmotion.interpret("a person brings their arms back down")

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import words
 from ..errors import UnknownActionError
-from ..kinds import ONE_FOOT, moved_joints
+from ..kinds import KINDS, ONE_FOOT, moved_joints
 from ..robot import JOINT_NAMES
 from ..timing import MAX_DURATION, MIN_DURATION
 from . import segments
@@ -45,6 +45,7 @@ _FUNCTION_WORDS = frozenset(
 UNSURE = 0.5  # the classifier's confidence below which a kind beside words not understood is refused
 UNREAD = 0.9  # ... and a kind read from no word understood ("blorp the flurb": a boxing at 53%)
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
+HALF_SURE = 0.9  # ... or, where "A and B" read whole is less sure than the half, in that half
 # "and" between two clauses, not after a word that carries the motion on ("lean forward and pull the
 # oars back", "back and forth", "nice and slow") nor between the two words of a pair ("up and down",
 # "down and up", "left and right"): "stand up and wave" and "turn left and wave" are two actions
@@ -57,6 +58,12 @@ _PAIRED = _CARRIES_ON | frozenset(
 # ... but travel forward ends its clause: "walk forward and sit down" is two actions, where "lean
 # forward and bow" is one
 _TRAVELS_FORWARD = re.compile(rf"\b{words.verbs(words.ON_FOOT, words.GOING)}(?: \w+)? forwards?$", re.I)
+
+
+# a clause of going somewhere ("walk up to the box", "go over to the door")
+_GOES_TO = re.compile(
+    rf"\b{words.verbs(words.ON_FOOT, words.GOING)}(?: (?:up|over|across|back|straight))? (?:to|towards?|into)\b", re.I
+)
 
 
 def _and_halves(segment: str) -> list[str]:
@@ -198,7 +205,6 @@ class Interpreter:
     """The classifier and the word rules over a text encoder."""
 
     def __init__(self, encoder, path=None) -> None:
-        from ..kinds import KINDS
         from .classifier import KindClassifier
 
         self.encoder = encoder
@@ -452,7 +458,10 @@ class Interpreter:
             return [gesture], [replace(self._read([gesture])[0], said=whole.written)]
         if one := _one_action(a, b, first, second, whole):
             return [segment], [one]
-        if a.kind != b.kind and all(_an_action(r) or _confirmed(r, whole) for r in (a, b)):
+        if _GOES_TO.search(first) and a.kind in KINDS and KINDS[a.kind].travels and _an_action(b):
+            # "walk up to the box and push it": the way there comes first, whatever it goes to
+            return said, [a, b]
+        if a.kind != b.kind and all(_an_action(r) or _confirmed(r, whole) or _surer(r, whole) for r in (a, b)):
             assert a.kind is not None and b.kind is not None
             shared = set(needed_joints(a.kind, a.side)) & set(needed_joints(b.kind, b.side))
             if shared and all(_an_action(r) for r in (a, b)):
@@ -493,7 +502,6 @@ def back_up(readings: list[Reading]) -> list[Reading]:
     that action: after a bow or a toe touch the body stands again by the action's own end ("touch
     your toes, then stand back up" is the toe touch, as "squat down and stand back up" is one
     squat), where a stand-up's draws start seated."""
-    from ..kinds import KINDS
 
     out: list[Reading] = []
     seated = False  # since a sit-down, until a stand-up ("sit down, then wave, then stand up")
@@ -559,7 +567,6 @@ def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Read
 def _stands_for(r: Reading, others: list[Reading]) -> bool:
     """Whether ``r`` (a balance on one foot) is only the stance of a one-foot action among
     ``others`` done with the other leg (or a leg the words do not name)."""
-    from ..kinds import KINDS
 
     if r.kind != "balance":
         return False
@@ -608,7 +615,6 @@ def _raised_for(a: Reading, b: Reading) -> str | None:
     """The words of "raise your left hand and wave" as the one gesture they ask for ("wave with
     your left hand"): an arm raised on a side the words name, then a gesture that lifts its arm
     (``KindSpec.lifts_arm``) and names no side of its own; None for any other pair."""
-    from ..kinds import KINDS
 
     if a.kind != "raise" or a.side is None or not _sure(a) or not _sure(b) or b.side is not None:
         return None
@@ -620,6 +626,13 @@ def _raised_for(a: Reading, b: Reading) -> str | None:
 def _an_action(r: Reading) -> bool:
     """Whether a half of "A and B" names an action of its own: not a way of standing ("and wait")."""
     return r.kind not in (None, "idle") and _sure(r)
+
+
+def _surer(half: Reading, whole: Reading) -> bool:
+    """Whether a half read at a near-sure guess (``HALF_SURE``) reads surer than "A and B" read whole
+    does: "crouch down and look around" is a turn at 70% whole, its halves a squat at 100% and a
+    look around at 95%, so the whole is no one action the halves tell in two."""
+    return half.kind not in (None, "idle") and half.confidence >= HALF_SURE and half.confidence > whole.confidence
 
 
 def _confirmed(half: Reading, whole: Reading) -> bool:
