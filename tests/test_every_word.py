@@ -333,6 +333,10 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
         assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 
 
+def test_a_word_not_understood_is_named_once():
+    assert one("jump and shout").ignored == ["shout"]  # was named twice
+
+
 def test_words_that_only_address_or_soften_are_read():
     assert one("robot, could you kindly raise your left arm for me please").ignored == []  # 'kindly' was named
     assert one("hey buddy, wave").kind == "wave"

@@ -607,7 +607,7 @@ def _one_action(a: Reading, b: Reading, first: str, second: str, whole: Reading)
             stood = whole.kind == "idle" and action.kind != "stand_up"
             return done if stood else None
         if other.reason == "not_an_action" and _sure(other) and not FILLER.match(said):
-            return replace(done, ignored=[*done.ignored, said])
+            return replace(done, ignored=list(dict.fromkeys([*done.ignored, said])))  # once each
     return None
 
 
