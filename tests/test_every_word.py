@@ -333,6 +333,12 @@ def test_a_second_action_is_a_sequence_or_a_track_never_dropped():
         assert len(textmotion.interpret(text)) == 1 and not textmotion.interpret(text)[0].tracks, text
 
 
+@pytest.mark.parametrize(("text", "count"), [("jump 3x", 3), ("clap x3", 3), ("do a pair of claps", 2)])
+def test_counts_written_as_reps_are_read(text, count):
+    # "3x" was no count (a single jump), "a pair of" a word not understood
+    assert (one(text).count, one(text).ignored) == (count, [])
+
+
 def test_a_word_not_understood_is_named_once():
     assert one("jump and shout").ignored == ["shout"]  # was named twice
 

@@ -43,7 +43,7 @@ NUMBERS = {
     "hundred": 100,
     "dozen": 12,
 }
-_PHRASES = {"a couple of": 2, "a single": 1, "a dozen": 12, "a hundred": 100, "one hundred": 100}
+_PHRASES = {"a couple of": 2, "a pair of": 2, "a single": 1, "a dozen": 12, "a hundred": 100, "one hundred": 100}
 # Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
 COUNT_NOUNS = (
     "squats?|jumps?|hops?|nods?|claps?|waves?|kicks?|punch(?:es)?|jabs?|bows?|stomps?|steps?|strides?|"
@@ -63,7 +63,7 @@ COUNT_MODIFIERS = (
     "nice|good|strong|powerful|proper|jumping|left|right|side|front|forward"
 )
 _NUMBER_NOUN = re.compile(
-    r"\b(a couple of|a single|a dozen|(?:a|one) hundred|one|two|three|four|five|six|seven|eight|nine|ten|"
+    r"\b(a couple of|a pair of|a single|a dozen|(?:a|one) hundred|one|two|three|four|five|six|seven|eight|nine|ten|"
     r"eleven|twelve|fifteen|twenty|thirty|fifty|[1-9]\d*)\s+(?:more\s+)?(?:(?:"
     + COUNT_MODIFIERS
     + r")\s+){0,2}(?:"
@@ -112,11 +112,17 @@ def count_phrase(text: str) -> str | None:
     return found[0] if found else None
 
 
+# a count written as people write reps: "jump 3x", "clap x3"
+_TIMES_X = re.compile(r"\b(?:([1-9]\d?) ?x|x ?([1-9]\d?))\b", re.I)
+
+
 def _counted(text: str) -> tuple[str, int] | None:
     """(the words naming a count, the count), or None."""
     for pattern, n in _COUNT:
         if m := pattern.search(text):
             return m.group(0), n
+    if m := _TIMES_X.search(text):
+        return m.group(0), int(m.group(1) or m.group(2))
     m = _NUMBER_NOUN.search(text)
     if m is None:  # "a few times", "several", "some" fix no number
         return None
