@@ -212,8 +212,9 @@ def test_an_arm_raised_and_a_gesture_is_the_gesture_of_that_arm(text, kind, side
 
 def test_a_gaits_swinging_arms_are_the_gait_and_a_knee_lifted_on_a_side_a_balance():
     # the walk was dropped for an arm swing, and "forward" named as not understood
-    reading = one("a person walks forward with their arms swinging")
-    assert (reading.kind, reading.direction, reading.ignored) == ("walk", "forward", [])
+    for text in ("a person walks forward with their arms swinging", "walk forward swinging your arms naturally"):
+        reading = one(text)
+        assert (reading.kind, reading.direction, reading.ignored) == ("walk", "forward", []), text
     # a march, its side dropped: the knee the words lift is the one the other leg stands under
     for text in ("she lifts her right knee up to her chest", "bring your right knee up to your waist"):
         assert (one(text).kind, one(text).side) == ("balance", "left"), text

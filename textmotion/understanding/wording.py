@@ -101,12 +101,13 @@ RENAMES = (
         ),
         "walk backwards",
     ),
-    # a gait swings its arms of itself: "walk forward with your arms swinging" is the walk (read
-    # whole it was an arm swing, and the walk was dropped)
+    # a gait swings its arms of itself: "walk forward with your arms swinging" ("... swinging your
+    # arms naturally") is the walk (read whole it was an arm swing, and the walk was dropped)
     (
         re.compile(
-            rf"\b({words.verbs(words.ON_FOOT)}\b[^,;]*?),? with (?:your |the |both )?arms "
-            r"(?:swinging|swaying|pumping|moving)(?: (?:naturally|freely|loosely|at your sides|by your sides))?\b",
+            rf"\b({words.verbs(words.ON_FOOT)}\b[^,;]*?),? (?:with (?:your |the |both )?arms "
+            r"(?:swinging|swaying|pumping|moving)|(?:swinging|swaying|pumping) (?:your |the |both )?arms)"
+            r"(?: (?:naturally|freely|loosely|at your sides|by your sides))?\b",
             re.I,
         ),
         r"\1",
