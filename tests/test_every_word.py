@@ -298,6 +298,18 @@ def test_arms_held_up_as_the_body_goes_are_a_raise_at_the_same_time():
     assert one("a person walks diagonally").reason == "sideways_travel"
 
 
+@pytest.mark.parametrize(
+    ("text", "kind", "side"),
+    [
+        ("wave me over with your right hand", "beckon", "right"),  # was a wave
+        ("incline your head down", "look", "down"),  # was a nod
+        ("look up toward the sign", "look", "up"),  # was a point
+    ],
+)
+def test_words_said_other_ways_for_a_beckon_and_a_look(text, kind, side):
+    assert (one(text).kind, one(text).side) == (kind, side)
+
+
 def test_a_run_of_a_few_steps_is_a_run():
     assert one("run a few steps").kind == "run"  # was a walk at 97%
     assert (one("a person runs a few steps forward").kind, one("a person runs a few steps forward").direction) == (

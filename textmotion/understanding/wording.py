@@ -89,6 +89,15 @@ RENAMES = (
         "look up",
     ),
     (re.compile(r"\b(?:tilt|tip|lean|move|drop)\w* (?:your |the )?head forwards?\b", re.I), "look down"),
+    # the head inclined is tilted; a look up or down "toward the sign" is the look, not a point at it
+    # (read as a point)
+    (re.compile(r"\bincline\w* (your |the )?head\b", re.I), r"tilt \1head"),
+    (
+        re.compile(r"\b(look\w* (?:up|down|upwards?|downwards?)) (?:toward|towards) (?:the |a |your )?\w+\b", re.I),
+        r"\1",
+    ),
+    # waving someone over asks them to come: a beckon, not a wave
+    (re.compile(r"\bwave\w* (?:me|us|someone|somebody|them|him|her|people) over\b", re.I), "beckon"),
     # the neck does not turn, the waist does: looking around is turning it one way and the other
     (re.compile(r"\blook\w* around\b", re.I), "look left and right"),
     # a cheer alone is applause, as the captions' "cheer the players with a clap"
