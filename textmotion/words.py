@@ -193,12 +193,6 @@ _LIFTS = re.compile(
 )
 
 
-def plural_arms(text: str) -> bool:
-    """Whether the words name the arms or hands in the plural ("wave your hands"): both, where
-    they name no side."""
-    return bool(_PLURAL.search(text))
-
-
 def support_side(text: str) -> tuple[str, bool] | None:
     """(the leg the words stand on, whether it was read as the other of a lifted leg), or None:
     "stand on your left leg and lift your right knee" ("left", False), "lift your left knee"

@@ -330,16 +330,16 @@ class Interpreter:
         # your right"); the way and the manner of the whole
         text = w.rest or w.text
 
-        side = words.side(text, k.sides)
+        # an action of one arm may be done by both (``modifiers``: the right arm's draw mirrored), so
+        # its words read "both" as a raise's do: "with both hands", and "your hands" with no side named
+        one_arm = k.part == "arm" and k.sides != (None,)
+        side = words.side(text, (*k.sides, "both") if one_arm and "both" not in k.sides else k.sides)
         support = words.support_side(text) if k.stands_on_side else None
         if support is not None:
             side = support[0]
         if words.both(text) and side != "both" and k.sides != (None,):
-            if k.part != "arm":  # a kick, a step, a lunge: one leg moves while the other holds the body
-                return _refused(r, BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
-            side = "both"  # one arm's draw done by both (``modifiers``: the right arm's mirrored)
-        elif side is None and k.part == "arm" and k.sides != (None,) and words.plural_arms(text):
-            side = "both"  # "wave your hands", "hold your arms out in front": both, as "lower your arms" is
+            # a kick, a step, a lunge: one leg moves while the other holds the body
+            return _refused(r, BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
         count = words.count(text) if k.counts else None
         if count is not None and count > max(k.counts):
             most = max(k.counts)
@@ -502,7 +502,6 @@ def back_up(readings: list[Reading]) -> list[Reading]:
     that action: after a bow or a toe touch the body stands again by the action's own end ("touch
     your toes, then stand back up" is the toe touch, as "squat down and stand back up" is one
     squat), where a stand-up's draws start seated."""
-
     out: list[Reading] = []
     seated = False  # since a sit-down, until a stand-up ("sit down, then wave, then stand up")
     for r in readings:
@@ -567,7 +566,6 @@ def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Read
 def _stands_for(r: Reading, others: list[Reading]) -> bool:
     """Whether ``r`` (a balance on one foot) is only the stance of a one-foot action among
     ``others`` done with the other leg (or a leg the words do not name)."""
-
     if r.kind != "balance":
         return False
     other = {"left": "right", "right": "left"}.get(r.side or "")
@@ -615,7 +613,6 @@ def _raised_for(a: Reading, b: Reading) -> str | None:
     """The words of "raise your left hand and wave" as the one gesture they ask for ("wave with
     your left hand"): an arm raised on a side the words name, then a gesture that lifts its arm
     (``KindSpec.lifts_arm``) and names no side of its own; None for any other pair."""
-
     if a.kind != "raise" or a.side is None or not _sure(a) or not _sure(b) or b.side is not None:
         return None
     if b.kind not in KINDS or not KINDS[b.kind].lifts_arm:
