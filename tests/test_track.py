@@ -188,3 +188,23 @@ def test_sample_execute_chooses_a_draw_the_tracker_executes():
     assert not seq.metadata["execution"]["fell"] or any(f.startswith("execution: fell") for f in failed)
     (plain,) = textmotion.generate("kick with your left leg", seed=0)
     assert plain.metadata["checks"]["physics"].startswith("not judged")  # the standing replay cannot pass a kick
+
+
+def test_a_damaged_policy_file_is_bad_input_for_every_command_that_loads_one(tmp_path, capsys):
+    from textmotion.sim.track_ppo import default_policy_path
+
+    motion = tmp_path / "wave.npz"
+    sample_clip(np.random.default_rng(0), kind="wave").motion.save(motion)
+    shipped = default_policy_path()
+    truncated = tmp_path / "truncated.zip"  # a download cut short: SB3 raised "wasn't a zip-file"
+    truncated.write_bytes(shipped.read_bytes()[:100])
+    truncated.with_suffix(".json").write_text(shipped.with_suffix(".json").read_text())
+    stats = tmp_path / "stats.zip"  # a good policy beside statistics cut short: json raised
+    stats.write_bytes(shipped.read_bytes())
+    stats.with_suffix(".json").write_text('{"mean": [1')
+    for policy in (truncated, stats):
+        assert main(["execute", str(motion), "--policy", str(policy)]) == 2
+        assert str(policy) in capsys.readouterr().err
+    # track train refuses it before drawing any sample
+    assert main(["track", "train", "--init", str(truncated), "--out", str(tmp_path / "run")]) == 2
+    assert not (tmp_path / "run").exists()

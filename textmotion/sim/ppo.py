@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -88,15 +89,11 @@ def new_or_resumed(venv, seed: int, tensorboard: Path, overrides: dict | None = 
         model = PPO("MlpPolicy", venv, learning_rate=annealed, seed=seed, verbose=0, device="cpu", **params)
         model.tensorboard_log = str(tensorboard)
         return model, 0
-    policy_path, stats_path = policy_files(start)
-    stats = json.loads(stats_path.read_text())
+    model, stats = _read_policy(start, env=venv, tensorboard_log=str(tensorboard))
     before = int(stats.get("info", {}).get("timesteps", 0))
     rms = cast(RunningMeanStd, venv.obs_rms)  # one observation space: one running mean
     rms.mean, rms.var = np.array(stats["mean"]), np.array(stats["var"])
     rms.count = float(max(before, 1))  # the statistics carry their own weight on
-    model = PPO.load(
-        str(policy_path), env=venv, device="cpu", tensorboard_log=str(tensorboard), custom_objects=SCHEDULE
-    )
     return model, before
 
 
@@ -182,22 +179,38 @@ def policy_files(path: str | Path) -> tuple[Path, Path]:
     stats_path = path.with_name("vecnormalize.json") if path.name == "policy.zip" else path.with_suffix(".json")
     if not path.exists() or not stats_path.exists():
         raise TextMotionError(f"{path}: no policy there (need {path.name} and {stats_path.name})")
+    if not zipfile.is_zipfile(path):  # a truncated download or copy, caught before any work starts
+        raise TextMotionError(f"{path}: not a policy file (SB3 saves a policy as a .zip archive)")
     return path, stats_path
 
 
-def load_policy(path: str | Path, name: str, sha256: str | None = None) -> Policy:
-    """The policy at ``path`` (a run folder or its ``policy.zip``) with its normalisation, called
-    ``name``; a shipped one is checked against its ``sha256`` before SB3 unpickles it."""
+def _read_policy(path: str | Path, name: str | None = None, sha256: str | None = None, **load: Any) -> tuple[Any, dict]:
+    """(the SB3 PPO saved at ``path``, a run folder or its ``policy.zip``, loaded with ``load``;
+    its statistics file as a dict): a damaged file is a ``TextMotionError`` naming it, not
+    SB3's traceback. A shipped one (``name``, ``sha256``) is checked before SB3 unpickles it."""
     from stable_baselines3 import PPO
 
     policy_path, stats_path = policy_files(path)
     if sha256 is not None:
         from ..text import check_pinned
 
-        check_pinned(policy_path, sha256, name, TextMotionError)
-    stats = json.loads(stats_path.read_text())
+        check_pinned(policy_path, sha256, name or str(policy_path), TextMotionError)
+    try:
+        stats = json.loads(stats_path.read_text())
+        if not all(key in stats for key in ("mean", "var", "clip_obs", "epsilon")):
+            raise ValueError("its statistics lack mean, var, clip_obs or epsilon")
+        model = PPO.load(str(policy_path), device="cpu", custom_objects=SCHEDULE, **load)
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as e:  # json's decode error is a ValueError
+        raise TextMotionError(f"{policy_path}: cannot read the policy: {e}") from None
+    return model, stats
+
+
+def load_policy(path: str | Path, name: str, sha256: str | None = None) -> Policy:
+    """The policy at ``path`` (a run folder or its ``policy.zip``) with its normalisation, called
+    ``name``; a shipped one is checked against its ``sha256`` before SB3 unpickles it."""
+    model, stats = _read_policy(path, name, sha256)
     return Policy(
-        PPO.load(str(policy_path), device="cpu", custom_objects=SCHEDULE),
+        model,
         np.array(stats["mean"]),
         np.array(stats["var"]),
         stats["clip_obs"],
