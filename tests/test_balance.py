@@ -20,8 +20,8 @@ def _clip(kind, seed=0):
 def test_every_kind_means_the_same_after_balancing(kind):
     motion, tags = _clip(kind)
     balanced, report = balance(motion)
-    before = semantics.check(motion, kind, tags["side"], tags["count"])
-    after = semantics.check(balanced, kind, tags["side"], tags["count"])
+    before = semantics.check(motion, kind, tags["side"], tags["count"], tags["direction"])
+    after = semantics.check(balanced, kind, tags["side"], tags["count"], tags["direction"])
     assert before == after == [], (kind, report.summary())
     steps = np.abs(np.diff(balanced.positions, axis=0)) * balanced.fps
     assert (steps <= VELOCITY_LIMIT * 1.001).all()

@@ -12,9 +12,10 @@ from textmotion.cli import main
 from textmotion.diffusion.model import ModelConfig, MotionDiffusion, blur_text, caption_counts
 from textmotion.diffusion.schedule import SAMPLERS, Schedule
 from textmotion.motion import Motion, project
-from textmotion.synth import write_dataset
+from textmotion.synth import KINDS, sample_clip, write_dataset
 from textmotion.text import TextEncoder
 from textmotion.training import TrainConfig, embed_captions, fit_duration_head, refit_heads, train
+from textmotion.training.data import backward_kinds
 
 
 def test_the_api_names_every_sampler():
@@ -87,13 +88,26 @@ def test_the_unet_activation_is_a_setting_and_older_checkpoints_read_as_mish():
 
 
 def test_training_writes_a_safetensors_checkpoint_with_its_config(tiny_run):
-    _, out, cfg = tiny_run
+    data, out, cfg = tiny_run
     assert (out / "model.safetensors").exists() and (out / "config.json").exists()
     config = json.loads((out / "config.json").read_text())
     assert config["encoder"]["name"] == "all-MiniLM-L6-v2" and config["step"] == cfg.steps
     model, _ = MotionDiffusion.load(out)
     assert float(model.std.min()) > 0  # per-joint normalisation travels with the model
     assert not list(out.glob(".*")), "temporary files left behind"
+    # what the data did backwards, so that the understanding sends "walk backwards" as written
+    assert config["backward_kinds"] == backward_kinds([data])
+    assert set(config["backward_kinds"]) <= {k for k in KINDS if KINDS[k].backward}
+
+
+def test_the_kinds_a_dataset_does_backwards_are_read_from_its_tags(tmp_path):
+    from textmotion.dataset import write_part
+
+    walk = sample_clip(np.random.default_rng(0), kind="walk", direction="backward")
+    wave = sample_clip(np.random.default_rng(0), kind="wave")
+    lines = write_part(tmp_path, 0, [(c.motion, c.texts, c.tags) for c in (walk, wave)], shard=False)
+    (tmp_path / "manifest.jsonl").write_text("\n".join(lines) + "\n")
+    assert backward_kinds([tmp_path]) == ["walk"]
 
 
 @pytest.mark.slow

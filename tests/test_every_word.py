@@ -103,6 +103,16 @@ def test_a_backward_walk_travels_backwards(seed):
     assert ground(forward).root_position[-1, 0] >= 0.3
 
 
+def test_a_backward_travel_goes_to_a_model_that_learned_it_as_written():
+    from textmotion.understanding import Interpreter
+
+    encoder = textmotion.default_model().encoder
+    (learned,) = Interpreter(encoder, backward_kinds=["walk"]).read(["walk backwards"])
+    assert (learned.direction, learned.played_back, learned.text) == ("backward", False, "walk backwards")
+    (drawn_forward,) = Interpreter(encoder).read(["walk backwards"])
+    assert (drawn_forward.direction, drawn_forward.played_back, drawn_forward.text) == ("backward", True, "walk")
+
+
 @pytest.mark.parametrize(
     ("text", "phrase"),
     [

@@ -97,8 +97,9 @@ def test_repeating_kinds_take_counts_one_to_five(kind):
     assert KINDS[kind].spec.counts == (1, 2, 3, 4, 5)
     for count in (1, 5):
         clip = sample_clip(np.random.default_rng(count), kind=kind, count=count, speed=None)
-        assert semantics.count(clip.motion, kind, clip.tags["side"]) == clip.tags["count"]
-        assert semantics.check(clip.motion, kind, clip.tags["side"], count=clip.tags["count"]) == []
+        way = clip.tags["direction"]
+        assert semantics.count(clip.motion, kind, clip.tags["side"], way) == clip.tags["count"]
+        assert semantics.check(clip.motion, kind, clip.tags["side"], clip.tags["count"], way) == []
 
 
 def test_a_salute_without_a_side_is_a_right_salute():
@@ -122,7 +123,10 @@ def test_every_clip_means_its_kind_and_stays_in_limits(kind):
     for seed in range(40):
         clip = sample_clip(np.random.default_rng(seed), kind=kind)
         count = clip.tags["count"] if clip.tags["count_named"] else None
-        assert semantics.check(clip.motion, kind, clip.tags["side"], count) == [], (seed, clip.tags)
+        assert semantics.check(clip.motion, kind, clip.tags["side"], count, clip.tags["direction"]) == [], (
+            seed,
+            clip.tags,
+        )
         assert 1.0 <= clip.motion.duration <= 10.0
         _, report = project(clip.motion)
         assert report.frames_changed == 0, (seed, report.summary())
@@ -133,7 +137,8 @@ def test_counts_named_in_the_caption_are_the_counts_in_the_motion(kind):
     for count in KINDS[kind].spec.counts:
         for seed in range(10):
             clip = sample_clip(np.random.default_rng(seed), kind=kind, count=count, speed=None)
-            assert semantics.count(clip.motion, kind, clip.tags["side"]) == clip.tags["count"] == count
+            way = clip.tags["direction"]
+            assert semantics.count(clip.motion, kind, clip.tags["side"], way) == clip.tags["count"] == count
 
 
 def test_the_checks_tell_sides_apart():
@@ -142,7 +147,8 @@ def test_the_checks_tell_sides_apart():
     ):
         for side in KINDS[kind].spec.sides:
             clip = sample_clip(np.random.default_rng(1), kind=kind, side=side)
-            assert semantics.check(clip.motion, kind, semantics.opposite_side(kind, side)), (kind, side)
+            other = semantics.opposite_side(kind, side)
+            assert semantics.check(clip.motion, kind, other, direction=clip.tags["direction"]), (kind, side)
 
 
 def test_the_checks_tell_kinds_apart():
@@ -243,3 +249,47 @@ def test_five_bows_fit_one_clip():
     for seed in range(5):
         clip = sample_clip(np.random.default_rng(seed), kind="bow", count=5)
         assert clip.tags["count"] == 5 and semantics.count(clip.motion, "bow") == 5
+
+
+@pytest.mark.parametrize("kind", sorted(k for k in KINDS if KINDS[k].backward))
+def test_a_backward_clip_travels_backwards_and_is_captioned_so(kind):
+    from textmotion.grounding import ground
+    from textmotion.modifiers import travel_failures
+    from textmotion.synth import templates
+
+    short = 0
+    for seed in range(60):
+        clip = sample_clip(np.random.default_rng(seed), kind=kind, direction="backward")
+        tags = clip.tags
+        count = tags["count"] if tags["count_named"] else None
+        assert semantics.check(clip.motion, kind, tags["side"], count, "backward") == [], (seed, tags)
+        assert ground(clip.motion).root_position[-1, 0] < -0.1, (seed, tags)  # the pelvis goes back
+        short += bool(travel_failures(clip.motion, "backward"))
+        assert all(templates(KINDS[kind], "backward")[i] in KINDS[kind].backward for i in tags["templates"])
+        assert not any("forward" in t for t in clip.texts), clip.texts
+    # a single step, held at its end, goes back about as far as a single step forward goes ahead
+    assert short <= (20 if kind == "step" else 1), short
+
+
+def test_a_backward_step_is_told_from_a_forward_one():
+    back = sample_clip(np.random.default_rng(0), kind="step", side="left", direction="backward").motion
+    ahead = sample_clip(np.random.default_rng(0), kind="step", side="left").motion
+    assert semantics.check(back, "step", "left", direction="backward") == []
+    assert semantics.check(back, "step", "left")  # a forward step's hip never swings ahead
+    assert semantics.check(ahead, "step", "left", direction="backward")
+
+
+def test_only_kinds_with_a_backward_program_draw_backwards():
+    drawn = {sample_clip(np.random.default_rng(s), kind="walk").tags["direction"] for s in range(40)}
+    assert drawn == {None, "backward"}
+    with pytest.raises(ValueError, match="travels 'backward'"):
+        sample_clip(np.random.default_rng(0), kind="run", direction="backward")
+
+
+def test_held_out_backward_captions_come_from_held_out_templates():
+    from textmotion.synth.phrasings import BACKWARD_HELD_OUT
+
+    walk = KINDS["walk"]
+    n = len(walk.backward)
+    assert set(template_pool(walk, "heldout", None, "backward")) == set(range(n - BACKWARD_HELD_OUT, n))
+    assert set(template_pool(walk, "train", None, "backward")) == set(range(n - BACKWARD_HELD_OUT))

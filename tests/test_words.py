@@ -50,3 +50,23 @@ def test_a_length_said_in_words_is_read_in_seconds(text, phrase, seconds):
 @pytest.mark.parametrize("text", ["jump for joy", "walk forward", "wave 5 times", "step forward for me"])
 def test_words_that_say_no_length_read_none(text):
     assert words.length(text) is None and words.without_length(text) == text
+
+
+@pytest.mark.parametrize(
+    ("text", "way"),
+    [
+        ("back away from the door", "backward"),
+        ("back off", "backward"),
+        ("backpedal", "backward"),
+        ("walk rearward", "backward"),
+        ("take a pace back", "backward"),
+        ("step your left leg back", "backward"),
+        ("step your right foot out behind you", "backward"),
+        ("reverse your steps", "backward"),
+        ("walk back to the door", None),  # a return, not a walk backwards
+        ("swing your leg back and forth", None),
+        ("put your foot back down", None),
+    ],
+)
+def test_the_ways_of_saying_backwards_are_read_as_backwards(text, way):
+    assert words.direction(text) == way

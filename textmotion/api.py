@@ -165,7 +165,7 @@ class TextMotionModel:
         if self._interpreter is None:
             from .understanding import Interpreter
 
-            self._interpreter = Interpreter(self.encoder)
+            self._interpreter = Interpreter(self.encoder, backward_kinds=self.config.get("backward_kinds", ()))
         return self._interpreter
 
     def segments(self, text: str) -> list[str]:

@@ -19,19 +19,31 @@ from .robot import BODY_PARTS, JOINT_NAMES
 
 
 def failures(
-    motion: Motion, kind: str, side: str | None = None, count: int | None = None, joints: Sequence[str] | None = None
+    motion: Motion,
+    kind: str,
+    side: str | None = None,
+    count: int | None = None,
+    joints: Sequence[str] | None = None,
+    direction: str | None = None,
 ) -> list[Failure]:
     """The conditions of ``kind`` that ``motion`` fails, with exactly ``count`` repetitions where
     the words name one. Where the words name no side of a sided kind ("wave hello") either side
     will do; ``joints``: only the conditions about the joints a track drives (a walk's "arms swing
-    opposite to the legs" belongs to the wave's arm in "walk while waving")."""
+    opposite to the legs" belongs to the wave's arm in "walk while waving"); ``direction``: the
+    way a travel is drawn ("backward": a step back sets the foot down behind)."""
     driven = set(joints) if joints is not None else None
     sides = [side] if side is not None or KINDS[kind].sides == (None,) else list(KINDS[kind].sides)
     best: list[Failure] | None = None
     for s in sides:
-        failed = [f for f in semantics.check(motion, kind, s, count) if driven is None or set(f.joints) <= driven]
+        failed = [
+            f for f in semantics.check(motion, kind, s, count, direction) if driven is None or set(f.joints) <= driven
+        ]
         # the checks ask for at least ``count``; "clap twice" is two claps, not four
-        if count is not None and kind in semantics.COUNTERS and (found := semantics.count(motion, kind, s)) > count:
+        if (
+            count is not None
+            and kind in semantics.COUNTERS
+            and (found := semantics.count(motion, kind, s, direction)) > count
+        ):
             failed.append(Failure("words", f"{found} repetitions, not {count}"))
         if best is None or len(failed) < len(best):
             best = failed
@@ -63,7 +75,14 @@ def found(motion: Motion, reading) -> int | None:
         sides = ["right"]  # one arm's action mirrored onto both: the right arm's count is the left's
     # a side that does none is not the one doing them ("punch" with no side: the idle arm's 0 and
     # the punching arm's 2 are equally near 1, and the 0 would retime nothing)
-    return min((semantics.count(motion, kind, s) for s in sides), key=lambda n: (n == 0, abs(n - count)))
+    way = drawn_way(reading) if kind == reading.kind else None
+    return min((semantics.count(motion, kind, s, way) for s in sides), key=lambda n: (n == 0, abs(n - count)))
+
+
+def drawn_way(reading) -> str | None:
+    """The way of travel the draw of ``reading`` goes, as its kind's checks read it: a travel
+    played back was drawn forward (``modifiers.as_drawn``)."""
+    return None if reading.played_back else reading.direction
 
 
 def verdict(motion: Motion, reading) -> list[Failure]:
@@ -85,7 +104,7 @@ def verdict(motion: Motion, reading) -> list[Failure]:
             )
         ]
     else:
-        done = failures(motion, reading.kind, reading.side, reading.count)
+        done = failures(motion, reading.kind, reading.side, reading.count, direction=drawn_way(reading))
     # a hold overrides what the kind would do with those joints ("walk without swinging your arms")
     done = [f for f in done if not (f.joints and set(f.joints) <= set(reading.holds))]
     return done + modifiers.failures(done_as_asked, reading)

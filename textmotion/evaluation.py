@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from . import atomic, evaluator, semantics
+from . import atomic, evaluator, modifiers, semantics
 from .dataset import load_dataset
 from .failure import texts as failure_texts
 from .motion import Motion
@@ -52,10 +52,11 @@ def heldout_cases(data: str | Path, per_kind: int) -> dict[str, list]:
 def score(gen: Motion, real: Motion, text: str, tags: dict, note: str | None = None) -> dict:
     """One held-out caption's row: the rule checks of its kind on the generated motion (side and
     named count included) and on the real one, the side error, what the understanding read, the
-    projection's figures and the jerk of both."""
-    kind, side = tags["kind"], tags.get("side")
+    projection's figures and the jerk of both. A caption of backward travel is judged backwards,
+    its travel included."""
+    kind, side, way = tags["kind"], tags.get("side"), tags.get("direction")
     count = tags["count"] if tags.get("count_named") else None
-    failed = semantics.check(gen, kind, side, count)
+    failed = semantics.check(gen, kind, side, count, way) + modifiers.travel_failures(gen, way)
     other = semantics.opposite_side(kind, side)
     understood = gen.metadata["understanding"]
     row = {
@@ -66,8 +67,8 @@ def score(gen: Motion, real: Motion, text: str, tags: dict, note: str | None = N
         "failed": failure_texts(failed),
         "refused": any(u["kind"] is None for u in understood),
         "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
-        "side_error": bool(failed) and other is not None and not semantics.check(gen, kind, other, count),
-        "real_passed": not semantics.check(real, kind, side, count),
+        "side_error": bool(failed) and other is not None and not semantics.check(gen, kind, other, count, way),
+        "real_passed": not semantics.check(real, kind, side, count, way) + modifiers.travel_failures(real, way),
         "projection_share": gen.metadata["projection"]["share_changed"],
         "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
         "jerk": _jerk(gen),
@@ -75,7 +76,7 @@ def score(gen: Motion, real: Motion, text: str, tags: dict, note: str | None = N
         "note": note,
     }
     if tags.get("count_named") and kind in semantics.COUNTERS:
-        row["count"], row["count_found"] = tags["count"], semantics.count(gen, kind, side)
+        row["count"], row["count_found"] = tags["count"], semantics.count(gen, kind, side, way)
     return row
 
 

@@ -1,8 +1,9 @@
 """A draw made to do what the understanding read beyond its kind: joints held at rest ("without
-moving your arms"), travel backwards ("walk backwards": the forward action the model knows, played
-backwards, so the grounded pelvis goes back as the feet push forward; the rule checks judge the
-travel the words ask, forward, backward or on the spot), and an action of one arm
-done by both ("wave with both hands": the right arm's draw mirrored onto the left).
+moving your arms"), travel backwards (a kind the model learned backwards, as a walk or a step of
+the synthetic library, is drawn so; any other that travels (a run, a jump) is the forward action
+played backwards, ``Reading.played_back``, so the grounded pelvis goes back as the feet push
+forward; the rule checks judge the travel the words ask, forward, backward or on the spot), and an
+action of one arm done by both ("wave with both hands": the right arm's draw mirrored onto the left).
 
 ``inpaint`` turns a reading into the sampler's known entries (held joints known at rest, in the
 draw's own time order); ``realise`` turns the sampler's raw output into the motion the words ask.
@@ -32,9 +33,8 @@ def inpaint(
     reading, frames: int, known: np.ndarray | None, known_mask: np.ndarray | None, lead_known_mask: np.ndarray | None
 ) -> tuple[np.ndarray | None, np.ndarray | None, np.ndarray | None]:
     """The known entries [frames, 14] the sampler keeps for ``reading``: the caller's, in the
-    order the draw runs (reversed for a backward travel), with the held joints known at rest."""
-    backward = reading.direction == "backward"
-    if backward:
+    order the draw runs (reversed for a travel played back), with the held joints known at rest."""
+    if reading.played_back:
         known, known_mask, lead_known_mask = (
             None if a is None else a[::-1].copy() for a in (known, known_mask, lead_known_mask)
         )
@@ -51,7 +51,7 @@ def inpaint(
 
 def realise(reading, raw: np.ndarray) -> np.ndarray:
     """Raw draws [N, frames, 14] as the words ask: played backwards, mirrored, held at rest."""
-    if reading.direction == "backward":
+    if reading.played_back:
         raw = raw[:, ::-1]
     if reading.kind is not None and spec(reading.kind).mirrored(reading.side):
         raw = raw.copy()
@@ -66,30 +66,37 @@ def realise(reading, raw: np.ndarray) -> np.ndarray:
 
 
 def as_drawn(motion: Motion, reading) -> Motion:
-    """``motion`` in the order the model drew it: a backward travel played forwards again. The kind's
-    checks describe the forward action ("take one step backwards": a hip swung forward, then played
-    back), where the travel is judged on the motion as done (``failures``)."""
-    if reading.direction != "backward":
+    """``motion`` in the order the model drew it: a travel played back played forwards again. The
+    kind's checks then describe the forward action ("run backwards": a run, played back), where the
+    travel is judged on the motion as done (``failures``)."""
+    if not reading.played_back:
         return motion
     return Motion(motion.positions[::-1], motion.fps, motion.text, motion.metadata)
 
 
 def failures(motion: Motion, reading) -> list[Failure]:
     """What ``motion`` fails of the modifiers ``reading`` asks beyond its kind."""
-    from .grounding import ground
-
     failed = []
     held = _held(reading)
     if held:
         stray = float(np.abs(motion.positions[:, held]).max())
         if stray > HELD_TOLERANCE:
             failed.append(Failure("words", f"held joints stray {stray:.2f} rad from rest", tuple(reading.holds)))
-    if reading.direction is not None:
-        travel = float(ground(motion).root_position[-1, 0])
-        need = TRAVEL_SPEED * motion.duration
-        ok = {"forward": travel >= need, "backward": travel <= -need, "in_place": abs(travel) <= need}
-        if not ok[reading.direction]:
-            way = {"forward": f"{need:.2f} m forward", "backward": f"{need:.2f} m backwards"}
-            asked = way.get(reading.direction, f"on the spot (within {need:.2f} m)")
-            failed.append(Failure("words", f"travels {travel:+.2f} m, not {asked}"))
-    return failed
+    return failed + travel_failures(motion, reading.direction)
+
+
+def travel_failures(motion: Motion, direction: str | None) -> list[Failure]:
+    """Whether the grounded pelvis of ``motion`` goes the way the words say ("forward",
+    "backward", "in_place"; None: any way), at ``TRAVEL_SPEED`` at the least (on the spot: at most)."""
+    from .grounding import ground
+
+    if direction is None:
+        return []
+    travel = float(ground(motion).root_position[-1, 0])
+    need = TRAVEL_SPEED * motion.duration
+    ok = {"forward": travel >= need, "backward": travel <= -need, "in_place": abs(travel) <= need}
+    if ok[direction]:
+        return []
+    way = {"forward": f"{need:.2f} m forward", "backward": f"{need:.2f} m backwards"}
+    asked = way.get(direction, f"on the spot (within {need:.2f} m)")
+    return [Failure("words", f"travels {travel:+.2f} m, not {asked}")]

@@ -102,10 +102,11 @@ def _corr(a: np.ndarray, b: np.ndarray) -> float:
 class _Q:
     """Joint access by short names: q["l_hip_pitch"], q.arm("left") -> (pitch, yaw, elbow)."""
 
-    def __init__(self, motion: Motion, count: int | None = None):
+    def __init__(self, motion: Motion, count: int | None = None, direction: str | None = None):
         self.p = motion.positions.astype(np.float64)
         self.fps = motion.fps
         self.count = count
+        self.backward = direction == "backward"  # a travel done backwards ("step back")
 
     def reps(self, default: int) -> int:
         """The repetitions a check asks for: the count the words named, else the kind's minimum."""
@@ -334,7 +335,16 @@ def _first_above(x: np.ndarray, value: float) -> float:
 
 
 def _steps(q: _Q) -> int:
-    """Forward swings of either hip of >= 0.4 that end in front (>= 0.3)."""
+    """Swings of either hip that end with the foot set down: forward swings of >= 0.4 that end in
+    front (>= 0.3), or for a step back, backward swings of >= 0.25 that end behind (<= -0.25; the
+    hips extend only 0.5 rad)."""
+    if q.backward:
+        return sum(
+            1
+            for s in ("left", "right")
+            for _, end, size in zigzag(q.leg(s)[0], 0.25)
+            if size < 0 and q.leg(s)[0][end] <= -0.25
+        )
     return sum(
         1
         for s in ("left", "right")
@@ -348,8 +358,12 @@ def _step(q: _Q, side: str | None) -> list[Failure]:
     f: list[Failure] = []
     hip, knee, _ = q.leg(side)
     other = q.leg(_other(side))[0]
-    lead = _first_above(hip, 0.3)
-    _need(f, lead < _first_above(other, 0.3), f"{side} hip passes 0.3 first")
+    if q.backward:
+        lead = _first_above(-hip, 0.25)
+        _need(f, lead < _first_above(-other, 0.25), f"{side} hip passes -0.25 first")
+    else:
+        lead = _first_above(hip, 0.3)
+        _need(f, lead < _first_above(other, 0.3), f"{side} hip passes 0.3 first")
     _need(f, knee.max() >= 0.25, f"{side} knee bends >= 0.25")
     _need(f, max(hip.max(), other.max()) < 1.0, "hips stay < 1.0")
     if q.count is not None:
@@ -832,17 +846,21 @@ COUNTERS: dict[str, Callable[[_Q, str | None], int]] = {
 }
 
 
-def check(motion: Motion, kind: str, side: str | None = None, count: int | None = None) -> list[Failure]:
+def check(
+    motion: Motion, kind: str, side: str | None = None, count: int | None = None, direction: str | None = None
+) -> list[Failure]:
     """Conditions of ``kind`` (on ``side``) that ``motion`` fails; empty when it is that motion.
-    ``count``: the repetitions the words named, asked for instead of the kind's minimum."""
+    ``count``: the repetitions the words named, asked for instead of the kind's minimum;
+    ``direction``: "backward" for a travel done backwards (a step back sets the foot down behind;
+    how far the pelvis goes is ``modifiers``' rule)."""
     if kind not in CHECKS:
         raise KeyError(f"unknown kind {kind!r}; known: {', '.join(sorted(CHECKS))}")
-    return CHECKS[kind](_Q(motion, count), side)
+    return CHECKS[kind](_Q(motion, count, direction), side)
 
 
-def count(motion: Motion, kind: str, side: str | None = None) -> int:
+def count(motion: Motion, kind: str, side: str | None = None, direction: str | None = None) -> int:
     """How many repetitions of ``kind`` the motion shows (kinds with a counter only)."""
-    return COUNTERS[kind](_Q(motion), side)
+    return COUNTERS[kind](_Q(motion, None, direction), side)
 
 
 def opposite_side(kind: str, side: str | None) -> str | None:

@@ -234,8 +234,15 @@ def verbs(*groups: tuple[str, ...]) -> str:
 _TRAVEL = verbs(ON_FOOT, GOING, ("back",))
 _TRAVEL_BACK = rf"\b({_TRAVEL}) back\b(?! and forth| to| down| up| at)"  # the verb kept as group 1
 _BACKWARDS = r"\b(?:backwards|backward|in reverse|reversing)\b"
+# said of the body going back: "back away", "backpedal", "a pace back", "put your foot back", a foot
+# set down behind ("step your left foot out behind you")
+_GOING_BACK = (
+    r"\bback(?:s|ed|ing)? (?:up|away|off)\b|\bretreat\w*|\bbackpedal\w*|\brearwards?\b"
+    r"|\b(?:paces?|strides?|foot|leg) back\b(?! to| down| up| and forth)|\bstep\w*(?: \w+){0,4}? behind\b"
+    r"|\breverse (?:your |the )?steps?\b"
+)
 DIRECTION = {
-    "backward": re.compile(rf"{_BACKWARDS}|{_TRAVEL_BACK}|\bback(?:ing)? up\b|\bretreat\w*", re.I),
+    "backward": re.compile(rf"{_BACKWARDS}|{_TRAVEL_BACK}|{_GOING_BACK}", re.I),
     "in_place": re.compile(r"\b(?:in place|on the spot|on the same spot|without (?:going|moving) anywhere)\b", re.I),
     "forward": re.compile(r"\b(?:forwards?|towards?|(?<!\bgo )ahead)\b", re.I),  # "go ahead and jump" only asks
 }

@@ -20,7 +20,7 @@ from ..motion import Motion
 from ..timing import FPS, MAX_DURATION, MIN_DURATION
 from . import everyday_kinds  # noqa: F401  (registers the everyday kinds beside the foundation's)
 from .kinds import KINDS, SPEED_FACTOR, Kind, Params
-from .phrasings import HELD_OUT, IMPLIED_SIDE
+from .phrasings import BACKWARD_HELD_OUT, HELD_OUT, IMPLIED_SIDE
 from .timeline import Timeline, rest_pose
 
 SPEED_WORDS = {
@@ -61,6 +61,7 @@ NOUNS = {
     "throw": [("make", "throw", "throws", " with {hand}"), ("do", "throw", "throws", " with {arm}")],
 }
 NOUN_SHARE = 0.35  # of the captions that name a count
+BACKWARD_SHARE = 0.3  # of the clips of a kind with backward templates that travel backwards
 # The frames of a request; a question frame ends in "?".
 PREFIXES = [
     "",
@@ -112,13 +113,20 @@ def names_side(template: str) -> bool:
     return any(f"{{{p}}}" in template for p in ("side", "arm", "hand", "leg", "foot"))
 
 
-def template_pool(kind: Kind, split: str, side: str | None) -> list[int]:
-    """Indices of the templates a clip of this split and side may be captioned with."""
-    n = len(kind.templates)
-    indices = range(n - HELD_OUT, n) if split == "heldout" else range(n - HELD_OUT)
+def templates(kind: Kind, direction: str | None) -> list[str]:
+    """The caption templates of ``kind`` travelling in ``direction``."""
+    return kind.backward if direction == "backward" else kind.templates
+
+
+def template_pool(kind: Kind, split: str, side: str | None, direction: str | None = None) -> list[int]:
+    """Indices of the templates (``templates``) a clip of this split, side and direction may be
+    captioned with."""
+    texts = templates(kind, direction)
+    n, held_out = len(texts), BACKWARD_HELD_OUT if direction == "backward" else HELD_OUT
+    indices = range(n - held_out, n) if split == "heldout" else range(n - held_out)
     pool = []
     for i in indices:
-        template = kind.templates[i]
+        template = texts[i]
         implied = IMPLIED_SIDE.get((kind.name, template))
         if implied is None and not names_side(template):
             # the words may say it without a placeholder ("lower your arms": both)
@@ -140,10 +148,11 @@ def caption(kind: Kind, template: int, tags: dict, rng: np.random.Generator) -> 
     """One caption: a template (or, for a named count, now and then a noun form such as "do three
     squats") with its side filled in, the modifiers' words, and a frame."""
     words = []
-    if tags.get("count_named") and kind.name in NOUNS and rng.random() < NOUN_SHARE:
+    backward = tags.get("direction") == "backward"  # the noun forms say "forward"
+    if tags.get("count_named") and kind.name in NOUNS and not backward and rng.random() < NOUN_SHARE:
         text = _noun_phrase(kind, tags, rng)
     else:
-        text = kind.templates[template]
+        text = templates(kind, tags.get("direction"))[template]
         if tags.get("count_named"):
             words.append(str(rng.choice(COUNT_WORDS[tags["count"]])))
         elif kind.spec.counts and rng.random() < 0.1:
@@ -172,7 +181,7 @@ class Clip:
 
 def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifiers) -> dict:
     """A clip's modifiers, drawn at random except those given in ``modifiers`` (side, count, speed,
-    size); a count given is named in the captions."""
+    size, direction); a count given is named in the captions."""
     side = modifiers.get("side", str(rng.choice(np.asarray(k.spec.sides))) if k.spec.sides != (None,) else None)
     count_named = "count" in modifiers or (bool(k.spec.counts) and rng.random() < 0.45)
     if "count" in modifiers:
@@ -185,6 +194,10 @@ def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifie
         )
     speed = modifiers.get("speed", rng.choice(k.spec.speeds) if k.spec.speeds and rng.random() < 0.3 else None)
     size = modifiers.get("size", rng.choice(sorted(k.spec.sizes)) if k.spec.sizes and rng.random() < 0.3 else None)
+    # drawn last and only for such kinds, so that every other clip of a seed stays as it was
+    direction = modifiers.get("direction", "backward" if k.backward and rng.random() < BACKWARD_SHARE else None)
+    if direction not in (None, "backward") or (direction and not k.backward):
+        raise ValueError(f"kind {k.name} has no program that travels {direction!r}")
     return {
         "kind": k.name,
         "side": None if side is None else str(side),
@@ -192,13 +205,14 @@ def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifie
         "count_named": count_named,
         "speed": None if speed is None else str(speed),
         "size": None if size is None else str(size),
+        "direction": direction,
         "split": split,
     }
 
 
 def captions(k: Kind, tags: dict, rng: np.random.Generator, num: int) -> tuple[list[str], list[int]]:
     """Up to ``num`` captions of a clip with these tags, from distinct templates of its split."""
-    pool = template_pool(k, tags["split"], tags["side"])
+    pool = template_pool(k, tags["split"], tags["side"], tags["direction"])
     chosen = [int(i) for i in rng.choice(pool, size=min(num, len(pool)), replace=False)]
     return [caption(k, i, tags, rng) for i in chosen], chosen
 
@@ -211,13 +225,13 @@ def sample_clip(
     fps: float = FPS,
     **modifiers,
 ) -> Clip:
-    """Draw one clip. ``modifiers`` (side, count, speed, size) fix what would otherwise be random;
-    a count given here is named in the captions."""
+    """Draw one clip. ``modifiers`` (side, count, speed, size, direction) fix what would otherwise
+    be random; a count given here is named in the captions."""
     k = KINDS[kind] if kind else KINDS[str(rng.choice(sorted(KINDS)))]
     tags = draw_tags(k, rng, split, **modifiers)
     speed_factor = float(rng.uniform(*SPEED_FACTOR[tags["speed"]]))
     for attempt in range(14):
-        params = Params(rng, tags["side"], tags["count"], tags["speed"], tags["size"], speed_factor)
+        params = Params(rng, tags["side"], tags["count"], tags["speed"], tags["size"], speed_factor, tags["direction"])
         timeline = Timeline(rest_pose(rng))
         k.program(timeline, params)
         duration = max(timeline.t, MIN_DURATION)
@@ -294,4 +308,15 @@ def write_dataset(
     return out
 
 
-__all__ = ["FPS", "KINDS", "Clip", "caption", "captions", "draw_tags", "sample_clip", "template_pool", "write_dataset"]
+__all__ = [
+    "FPS",
+    "KINDS",
+    "Clip",
+    "caption",
+    "captions",
+    "draw_tags",
+    "sample_clip",
+    "template_pool",
+    "templates",
+    "write_dataset",
+]

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kinds import ARM_SIDES, KindSpec, spec
-from .phrasings import MIN_TEMPLATES, TEMPLATES
+from .phrasings import BACKWARD_TEMPLATES, MIN_TEMPLATES, TEMPLATES
 from .posture import over_feet
 from .timeline import Timeline
 
@@ -36,6 +36,11 @@ class Params:
     speed: str | None = None  # "slow", "fast" or None
     size: str | None = None  # "small", "big" or None
     speed_factor: float = 1.0
+    direction: str | None = None  # "backward" for a kind that travels and has backward templates
+
+    @property
+    def backward(self) -> bool:
+        return self.direction == "backward"
 
     def dur(self, low: float, high: float) -> float:
         """A movement duration in seconds, scaled by the tempo."""
@@ -52,6 +57,8 @@ class Kind:
     spec: KindSpec
     program: Callable[[Timeline, Params], None]
     templates: list[str]
+    # the templates of its backward travel; empty where its program only goes forward or on the spot
+    backward: list[str]
 
     @property
     def name(self) -> str:
@@ -63,13 +70,14 @@ KINDS: dict[str, Kind] = {}
 
 def kind(name: str) -> Callable:
     """Register the program of the kind ``name`` of the registry; its caption templates are
-    ``phrasings.TEMPLATES[name]``."""
+    ``phrasings.TEMPLATES[name]`` (and ``phrasings.BACKWARD_TEMPLATES[name]`` where its program
+    honours ``Params.direction``)."""
 
     def register(program: Callable[[Timeline, Params], None]) -> Callable:
         templates = TEMPLATES[name]
         if len(templates) < MIN_TEMPLATES:
             raise ValueError(f"kind {name!r} needs at least {MIN_TEMPLATES} caption templates, has {len(templates)}")
-        KINDS[name] = Kind(spec(name), program, templates)
+        KINDS[name] = Kind(spec(name), program, templates, BACKWARD_TEMPLATES.get(name, []))
         return program
 
     return register
@@ -251,8 +259,10 @@ def _swing_arms(tl: Timeline, p: Params) -> None:
 def _gait(
     tl: Timeline, p: Params, hip: tuple[float, float], knee: tuple[float, float], arm: float, half: float
 ) -> None:
-    """Walk or march in place: the hips alternate, each knee bends as its leg swings forward,
-    each arm swings with the opposite leg. Keys sit where each joint turns (zero velocity)."""
+    """Walk or march in place: the hips alternate, each knee bends as its leg swings (forward, or
+    back for ``p.backward``, so that the planted foot's hip sweeps the other way and carries the
+    pelvis with it), each arm swings with the opposite leg. Keys sit where each joint turns (zero
+    velocity)."""
     (hip_back, hip_front), (knee_stance, knee_swing) = hip, knee
     # The knee must bend and straighten within one half-step: slow the gait rather than the knee.
     half = max(half, 2 * 1.875 * (knee_swing - knee_stance) / 8.5, 1.875 * (hip_front - hip_back) / 7.0)
@@ -260,17 +270,19 @@ def _gait(
     lead = p.rng.choice(ARM_SIDES)
     order = [lead, _other(lead)]
     for i in range(2 * p.count):
-        front, back = order[i % 2], order[(i + 1) % 2]
-        hf, kf, _ = _leg(front)
-        hb, kb, _ = _leg(back)
-        tl.key(t + half / 2, **{kf: knee_swing + p.u(-0.05, 0.05)})  # mid-swing: knee at its peak
+        swing, planted = order[i % 2], order[(i + 1) % 2]
+        front, back = (planted, swing) if p.backward else (swing, planted)
+        hf, _, _ = _leg(front)
+        hb, _, _ = _leg(back)
+        ks, kp = _leg(swing)[1], _leg(planted)[1]
+        tl.key(t + half / 2, **{ks: knee_swing + p.u(-0.05, 0.05)})  # mid-swing: knee at its peak
         tl.key(
             t + half,
             **{
                 hf: hip_front + p.u(-0.05, 0.05),
                 hb: hip_back + p.u(-0.03, 0.03),
-                kf: knee_stance,
-                kb: knee_stance,
+                ks: knee_stance,
+                kp: knee_stance,
                 _arm(back)[0]: -arm,
                 _arm(front)[0]: arm * 0.5,
             },
@@ -349,11 +361,16 @@ def _kick(tl: Timeline, p: Params) -> None:
 
 @kind("step")
 def _step(tl: Timeline, p: Params) -> None:
-    """Steps forward from a standing start, leading with ``side``; more than one alternate legs."""
+    """Steps forward from a standing start, leading with ``side``; more than one alternate legs.
+    Backwards (``_step_back``), the leading foot is set down behind."""
     tl.hold(p.u(0.2, 0.5))
     for i in range(p.count):
         hip, knee, ankle = _leg(p.side if i % 2 == 0 else _other(p.side))
         ohip, oknee, oankle = _leg(_other(p.side) if i % 2 == 0 else p.side)
+        if p.backward:
+            _step_back(tl, p, (hip, knee, ankle), (ohip, oknee, oankle))
+            tl.hold(p.u(0.6, 1.5) if i == p.count - 1 else p.u(0.1, 0.3))
+            continue
         tl.move(p.dur(0.3, 0.45), **{hip: p.u(0.5, 0.65), knee: p.u(0.4, 0.6)})
         tl.move(
             p.dur(0.3, 0.45),
@@ -367,6 +384,31 @@ def _step(tl: Timeline, p: Params) -> None:
             },
         )
         tl.hold(p.u(0.6, 1.5) if i == p.count - 1 else p.u(0.1, 0.3))
+
+
+def _step_back(tl: Timeline, p: Params, lead: tuple[str, str, str], other: tuple[str, str, str]) -> None:
+    """One step back: the leading foot leaves the floor (a foot swept back while it still bears
+    the weight would carry the pelvis forward), goes back as the standing leg's hip flexes, which
+    carries the pelvis back over it, its ankle turning as much the other way to keep the sole
+    flat, and is set down behind."""
+    (hip, knee, ankle), (ohip, oknee, oankle) = lead, other
+    # the ankle lifts the toes as the knee bends: a toe dipping below the standing sole would bear the weight
+    tl.move(p.dur(0.15, 0.2), **{knee: p.u(0.6, 0.8), ankle: p.u(0.35, 0.45)})
+    tl.move(
+        p.dur(0.25, 0.35),
+        **{hip: -p.u(0.1, 0.2), ohip: p.u(0.1, 0.15), oknee: p.u(0.05, 0.12), oankle: -p.u(0.0, 0.05)},
+    )
+    tl.move(
+        p.dur(0.35, 0.5),
+        **{
+            hip: -p.u(0.36, 0.44),
+            knee: p.u(0.05, 0.12),
+            ankle: p.u(0.25, 0.35),
+            ohip: p.u(0.32, 0.4),
+            oknee: p.u(0.05, 0.12),
+            oankle: -p.u(0.15, 0.22),
+        },
+    )
 
 
 @kind("balance")

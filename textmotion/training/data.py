@@ -8,11 +8,20 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from ..dataset import ShardStream, is_sharded, load_dataset, load_entry
+from ..dataset import ShardStream, is_sharded, load_dataset, load_entry, read_manifest
 from ..diffusion.model import MotionDiffusion, caption_counts
 from ..motion import pad_motions
 from ..text import TextEncoder, pad_tokens
 from .config import TrainConfig
+
+
+def backward_kinds(sources: list[str | Path]) -> list[str]:
+    """The kinds some clip of ``sources`` does travelling backwards (the ``direction`` tag of the
+    synthetic library): a model trained on them draws "walk backwards" as it reads, where for any
+    other kind the forward draw is played backwards (``modifiers``)."""
+    return sorted(
+        {str(e.tags["kind"]) for d in sources for e in read_manifest(d) if e.tags.get("direction") == "backward"}
+    )
 
 
 class ClipBank:

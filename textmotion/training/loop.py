@@ -18,7 +18,7 @@ from .. import atomic
 from ..diffusion.model import MotionDiffusion
 from ..text import TextEncoder, check_compatible
 from .config import ConfigError, TrainConfig
-from .data import Mixture, build_data
+from .data import Mixture, backward_kinds, build_data
 from .heads import fit_heads, understanding_classifier
 from .state import check_run_folder, load_state, resume_step, save_state, state_digest
 
@@ -92,7 +92,7 @@ def train(
     sources = [data] if isinstance(data, (str, Path)) else list(data)
     if mix is not None and (len(mix) != len(sources) or min(mix) < 0 or sum(mix) <= 0):
         raise ConfigError(f"--mix needs one non-negative share per dataset ({len(sources)}), not all zero; got {mix}")
-    model = _new_model(cfg, encoder, init)
+    model, init_info = _new_model(cfg, encoder, init)
     progress = progress and rank == 0
     bank = build_data(
         sources, cfg, encoder, model, rank, world, cfg.seed + (resume_step(out) if resume else 0), mix, progress
@@ -122,6 +122,8 @@ def train(
             torch.manual_seed(cfg.seed + rank + step)
     extra = {
         "data": [str(d) for d in sources],
+        # a fine-tune keeps what its model learned to draw backwards, and learns what its data adds
+        "backward_kinds": sorted({*backward_kinds(sources), *init_info.get("backward_kinds", [])}),
         "mix": mix,
         "clips": len(bank),
         "world_size": world,
@@ -137,14 +139,15 @@ def train(
     return out
 
 
-def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) -> MotionDiffusion:
-    """The model to train: loaded from ``init`` (fine-tuning; ``cfg.model`` becomes its config)
-    or new from ``cfg.model``, with the understanding classifier's kind head where the recipe asks."""
+def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) -> tuple[MotionDiffusion, dict]:
+    """The model to train and what ``init``'s checkpoint records (empty for a new one): loaded
+    from ``init`` (fine-tuning; ``cfg.model`` becomes its config) or new from ``cfg.model``, with
+    the understanding classifier's kind head where the recipe asks."""
     if init is not None:
         model, init_config = MotionDiffusion.load(init)
         check_compatible(init_config["encoder"], encoder.info)
         cfg.model = model.config
-        return model
+        return model, init_config
     cfg.model.encoder = encoder.info.to_dict()
     cfg.model.text_dim = encoder.info.dim
     classifier = None
@@ -154,7 +157,7 @@ def _new_model(cfg: TrainConfig, encoder: TextEncoder, init: str | Path | None) 
     model = MotionDiffusion(cfg.model)
     if classifier is not None:
         model.use_classifier(classifier)
-    return model
+    return model, {}
 
 
 @torch.no_grad()

@@ -9,6 +9,7 @@ rules (``textmotion.words``); ``generate``, ``sequence`` and ``edit`` refuse thr
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field, replace
 from typing import TYPE_CHECKING
 
@@ -113,6 +114,8 @@ class Reading:
     tracks: list[Track] = field(default_factory=list)  # actions at the same time ("walk while waving")
     why: str = ""  # the refusal in words, when refused
     direction: str | None = None  # "backward", "in_place", "forward" (kinds that travel), or None
+    # a backward travel of a kind the model never drew backwards: its forward draw, played backwards
+    played_back: bool = False
     holds: list[str] = field(default_factory=list)  # joints held at rest ("without moving your arms")
     said: str = ""  # the segment as written (``text`` is what the model reads)
     corrections: list[str] = field(default_factory=list)  # misspellings read as words: "'wvae' -> 'wave'"
@@ -150,7 +153,7 @@ class Reading:
         if self.refused:
             nearest = f" (nearest known: {', '.join(self.nearest)})" if self.nearest else ""
             return f"{self.shown!r}: refused, {self.why}{nearest}" + self.notes()
-        travel = self.direction and self.direction.replace("_", " ")
+        travel = self.direction and self.direction.replace("_", " ") + (", played back" if self.played_back else "")
         held = self.holds and f"{_parts(self.holds)} held at rest"
         if self.tracks:
             also = "".join(f", {m}" for m in (travel, held, self.seconds and f"{self.seconds:g} s") if m)
@@ -204,12 +207,16 @@ class _Said:
 class Interpreter:
     """The classifier and the word rules over a text encoder."""
 
-    def __init__(self, encoder, path=None) -> None:
+    def __init__(self, encoder, path=None, backward_kinds: Iterable[str] = ()) -> None:
+        """``backward_kinds``: the kinds the model learned to draw travelling backwards (its
+        checkpoint's ``backward_kinds``); "walk backwards" goes to the model as written for
+        those, and as the forward action played backwards for any other."""
         from .classifier import KindClassifier
 
         self.encoder = encoder
         self.classifier, self.info = KindClassifier.load(path, encoder)
         self.kinds = KINDS
+        self.backward_kinds = frozenset(backward_kinds)
         self._known: frozenset[str] | None = None
 
     def read(self, texts: list[str]) -> list[Reading]:
@@ -376,7 +383,8 @@ class Interpreter:
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
         unsaid += [] if "left" in k.sides else [words.with_side(text)]  # "clap with your right hand"
         text = r.text
-        if direction == "backward":  # the forward action is drawn and played backwards (``api``)
+        played_back = direction == "backward" and r.kind not in self.backward_kinds
+        if played_back:  # the forward action is drawn and played backwards (``modifiers``)
             text = words.without_direction(text)
         if k.mirrored(side):
             text = words.one_arm(text)
@@ -390,6 +398,7 @@ class Interpreter:
             tempo=words.tempo(w.text),
             size=words.size(w.text),
             direction=direction,
+            played_back=played_back,
             holds=[j for j in JOINT_NAMES if j in held],
             ignored=[*r.ignored, *(u for u in unsaid if u)],
         )
@@ -548,6 +557,7 @@ def _at_once(text: str, sub: list[Reading]) -> Reading:
         size=first.size,
         nearest=first.nearest,
         direction=next((r.direction for r in sub if r.direction), None),
+        played_back=next((r.played_back for r in sub if r.direction), False),
         holds=[j for j in JOINT_NAMES if any(j in r.holds for r in sub)],
         said=text,
         corrections=[c for r in sub for c in r.corrections],
