@@ -264,11 +264,10 @@ def test_a_backward_clip_travels_backwards_and_is_captioned_so(kind):
         count = tags["count"] if tags["count_named"] else None
         assert semantics.check(clip.motion, kind, tags["side"], count, "backward") == [], (seed, tags)
         assert ground(clip.motion).root_position[-1, 0] < -0.1, (seed, tags)  # the pelvis goes back
-        short += bool(travel_failures(clip.motion, "backward"))
+        short += bool(travel_failures(clip.motion, "backward", tags["count"] if KINDS[kind].spec.counted else None))
         assert all(templates(KINDS[kind], "backward")[i] in KINDS[kind].backward for i in tags["templates"])
         assert not any("forward" in t for t in clip.texts), clip.texts
-    # a single step, held at its end, goes back about as far as a single step forward goes ahead
-    assert short <= (20 if kind == "step" else 1), short
+    assert short <= 1, short
 
 
 def test_a_backward_step_is_told_from_a_forward_one():
@@ -293,3 +292,13 @@ def test_held_out_backward_captions_come_from_held_out_templates():
     n = len(walk.backward)
     assert set(template_pool(walk, "heldout", None, "backward")) == set(range(n - BACKWARD_HELD_OUT, n))
     assert set(template_pool(walk, "train", None, "backward")) == set(range(n - BACKWARD_HELD_OUT))
+
+
+def test_a_counted_travel_asks_a_step_length_for_each_step():
+    from textmotion.modifiers import travel_failures
+
+    clips = [sample_clip(np.random.default_rng(s), kind="step", count=1, direction="backward") for s in range(10)]
+    assert all(travel_failures(c.motion, "backward", 1) == [] for c in clips)
+    # held still after one step, the body's mean speed is below a walk's
+    assert any(travel_failures(c.motion, "backward") for c in clips)
+    assert all(travel_failures(c.motion, "forward", 1) for c in clips)

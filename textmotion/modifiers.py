@@ -23,6 +23,10 @@ HELD_TOLERANCE = 0.05  # rad from rest a held joint may stray
 # m/s the grounded pelvis travels, at the least, forward or backward as the words say (0.3 m in 4 s);
 # on the spot, at most
 TRAVEL_SPEED = 0.3 / 4.0
+# m a counted travel (steps) goes at the least per repetition, where that asks less than the speed:
+# "take one step back" is one step's length, however long the body then stands (the library's
+# single steps go 0.14-0.24 m, held 0.6-1.5 s at their end)
+STEP_TRAVEL = 0.12
 
 
 def _held(reading) -> list[int]:
@@ -82,18 +86,22 @@ def failures(motion: Motion, reading) -> list[Failure]:
         stray = float(np.abs(motion.positions[:, held]).max())
         if stray > HELD_TOLERANCE:
             failed.append(Failure("words", f"held joints stray {stray:.2f} rad from rest", tuple(reading.holds)))
-    return failed + travel_failures(motion, reading.direction)
+    steps = (reading.count or 1) if reading.kind is not None and spec(reading.kind).counted else None
+    return failed + travel_failures(motion, reading.direction, steps)
 
 
-def travel_failures(motion: Motion, direction: str | None) -> list[Failure]:
+def travel_failures(motion: Motion, direction: str | None, steps: int | None = None) -> list[Failure]:
     """Whether the grounded pelvis of ``motion`` goes the way the words say ("forward",
-    "backward", "in_place"; None: any way), at ``TRAVEL_SPEED`` at the least (on the spot: at most)."""
+    "backward", "in_place"; None: any way), at ``TRAVEL_SPEED`` at the least (on the spot: at most),
+    or for ``steps`` of a counted travel, ``STEP_TRAVEL`` each where that is less."""
     from .grounding import ground
 
     if direction is None:
         return []
     travel = float(ground(motion).root_position[-1, 0])
     need = TRAVEL_SPEED * motion.duration
+    if steps is not None and direction != "in_place":
+        need = min(need, STEP_TRAVEL * steps)
     ok = {"forward": travel >= need, "backward": travel <= -need, "in_place": abs(travel) <= need}
     if ok[direction]:
         return []
