@@ -192,6 +192,8 @@ def edit(
         text, src.num_frames, seed=seed, known=src.positions, known_mask=_mask(src.num_frames, joints), **kwargs
     )
     out = Motion(raw, mfps, text).resample(motion.fps)
+    # a length between two of the model's frames comes back a frame longer: the motion's length rules
+    out = Motion(out.positions[: motion.num_frames].copy(), out.fps, out.text, out.metadata)
     keep_idx = [JOINT_NAMES.index(j) for j in joints]
     out.positions[:, keep_idx] = motion.positions[: out.num_frames, keep_idx]  # bit-exact, not resampled twice
     projected, report = project(out)
