@@ -81,12 +81,13 @@ def test_generate_reports_what_the_kept_draw_fails(model):
 
 
 def test_the_kept_draw_stands_up_in_physics_where_the_first_falls(model):
-    text = "touch your toes"  # its first draw's centre of mass leaves the support in 22% of the frames
-    first = model.generate(text, seed=0, physics=False)[0]
-    assert standing_failures(first), "the first draw stands: pick a harder prompt or seed for this test"
-    judged = model.generate(text, seed=0)[0]
-    assert standing_failures(judged) == [] and choice.verdict(judged, model.interpret(text)[0]) == []
-    assert judged.metadata["checks"]["failed"] == []
+    text = "touch your toes"  # a toe touch's centre of mass often leaves the support as drawn
+    falling = [s for s in range(8) if standing_failures(model.generate(text, seed=s, physics=False)[0])]
+    assert falling, "every first draw stands: pick a harder prompt for this test"
+    for seed in falling[:2]:
+        judged = model.generate(text, seed=seed)[0]
+        assert standing_failures(judged) == [] and choice.verdict(judged, model.interpret(text)[0]) == [], seed
+        assert judged.metadata["checks"]["failed"] == []
 
 
 def test_more_candidates_keep_a_draw_that_passes_where_the_first_fails(model):
