@@ -67,8 +67,9 @@ def _check_candidates(candidates: int) -> None:
 # folder and the sha256 of their weights (a changed or damaged file is refused)
 SHIPPED = {
     # train/default.toml's run: DPM-Solver++, 8 steps
-    "default": ("default_model", "9a38ea9a215c01b1a5ce5581ed6026c774480a875c75267ac4ceae1031aa7ffa"),
-    # textmotion distill of the default (--student-steps 2 --steps 2000 on 6000 clips): DDIM, 2 steps
+    "default": ("default_model", "5d1ae4a0da2993c4ebb03f0040efcb1129aba9ceba901aa1ff9dbf2bd121a433"),
+    # textmotion distill (--student-steps 2 --steps 2000 on 6000 clips) of a default trained on the
+    # library without backward travel, the teacher named in its config: DDIM, 2 steps
     "fast": ("fast_model", "8c8a4ae42572917b5ef0d372139aacf806f17a2cfd461a307ce3ae9a3300ba99"),
 }
 
