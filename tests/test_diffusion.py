@@ -97,7 +97,7 @@ def test_training_writes_a_safetensors_checkpoint_with_its_config(tiny_run):
     assert not list(out.glob(".*")), "temporary files left behind"
     # what the data did backwards, so that the understanding sends "walk backwards" as written
     assert config["backward_kinds"] == backward_kinds([data])
-    assert set(config["backward_kinds"]) <= {k for k in KINDS if KINDS[k].backward}
+    assert set(config["backward_kinds"]) <= {k for k in KINDS if KINDS[k].backward_templates}
 
 
 def test_the_kinds_a_dataset_does_backwards_are_read_from_its_tags(tmp_path):

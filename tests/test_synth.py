@@ -251,7 +251,7 @@ def test_five_bows_fit_one_clip():
         assert clip.tags["count"] == 5 and semantics.count(clip.motion, "bow") == 5
 
 
-@pytest.mark.parametrize("kind", sorted(k for k in KINDS if KINDS[k].backward))
+@pytest.mark.parametrize("kind", sorted(k for k in KINDS if KINDS[k].backward_templates))
 def test_a_backward_clip_travels_backwards_and_is_captioned_so(kind):
     from textmotion.grounding import ground
     from textmotion.modifiers import travel_failures
@@ -265,7 +265,7 @@ def test_a_backward_clip_travels_backwards_and_is_captioned_so(kind):
         assert semantics.check(clip.motion, kind, tags["side"], count, "backward") == [], (seed, tags)
         assert ground(clip.motion).root_position[-1, 0] < -0.1, (seed, tags)  # the pelvis goes back
         short += bool(travel_failures(clip.motion, "backward", tags["count"] if KINDS[kind].spec.counted else None))
-        assert all(templates(KINDS[kind], "backward")[i] in KINDS[kind].backward for i in tags["templates"])
+        assert all(templates(KINDS[kind], "backward")[i] in KINDS[kind].backward_templates for i in tags["templates"])
         assert not any("forward" in t for t in clip.texts), clip.texts
     assert short <= 1, short
 
@@ -289,7 +289,7 @@ def test_held_out_backward_captions_come_from_held_out_templates():
     from textmotion.synth.phrasings import BACKWARD_HELD_OUT
 
     walk = KINDS["walk"]
-    n = len(walk.backward)
+    n = len(walk.backward_templates)
     assert set(template_pool(walk, "heldout", None, "backward")) == set(range(n - BACKWARD_HELD_OUT, n))
     assert set(template_pool(walk, "train", None, "backward")) == set(range(n - BACKWARD_HELD_OUT))
 

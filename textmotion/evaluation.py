@@ -18,6 +18,7 @@ import numpy as np
 
 from . import atomic, evaluator, modifiers, semantics
 from .dataset import load_dataset
+from .failure import Failure
 from .failure import texts as failure_texts
 from .kinds import KINDS
 from .motion import Motion
@@ -58,7 +59,11 @@ def score(gen: Motion, real: Motion, text: str, tags: dict, note: str | None = N
     kind, side, way = tags["kind"], tags.get("side"), tags.get("direction")
     count = tags["count"] if tags.get("count_named") else None
     steps = tags.get("count") if KINDS[kind].counted else None
-    failed = semantics.check(gen, kind, side, count, way) + modifiers.travel_failures(gen, way, steps)
+
+    def judged(m: Motion) -> list[Failure]:
+        return semantics.check(m, kind, side, count, way) + modifiers.travel_failures(m, way, steps)
+
+    failed = judged(gen)
     other = semantics.opposite_side(kind, side)
     understood = gen.metadata["understanding"]
     row = {
@@ -70,7 +75,7 @@ def score(gen: Motion, real: Motion, text: str, tags: dict, note: str | None = N
         "refused": any(u["kind"] is None for u in understood),
         "understood_kind": understood[0]["kind"] if len(understood) == 1 else None,
         "side_error": bool(failed) and other is not None and not semantics.check(gen, kind, other, count, way),
-        "real_passed": not semantics.check(real, kind, side, count, way) + modifiers.travel_failures(real, way, steps),
+        "real_passed": not judged(real),
         "projection_share": gen.metadata["projection"]["share_changed"],
         "velocity_clips": gen.metadata["projection"]["velocity_clipped"],
         "jerk": _jerk(gen),

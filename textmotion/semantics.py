@@ -334,23 +334,22 @@ def _first_above(x: np.ndarray, value: float) -> float:
     return float(idx[0]) if len(idx) else float("inf")
 
 
+# (swing, reach), rad: a step's hip swings at least this far and ends this far in front, or for a
+# step back, behind (the hips extend only 0.5 rad)
+_STEP_HIP = {False: (0.4, 0.3), True: (0.25, 0.25)}
+
+
+def _step_hip(q: _Q, side: str) -> np.ndarray:
+    """The ``side`` hip's pitch the way the steps go: negated for a step back."""
+    return -q.leg(side)[0] if q.backward else q.leg(side)[0]
+
+
 def _steps(q: _Q) -> int:
-    """Swings of either hip that end with the foot set down: forward swings of >= 0.4 that end in
-    front (>= 0.3), or for a step back, backward swings of >= 0.25 that end behind (<= -0.25; the
-    hips extend only 0.5 rad)."""
-    if q.backward:
-        return sum(
-            1
-            for s in ("left", "right")
-            for _, end, size in zigzag(q.leg(s)[0], 0.25)
-            if size < 0 and q.leg(s)[0][end] <= -0.25
-        )
-    return sum(
-        1
-        for s in ("left", "right")
-        for _, end, size in zigzag(q.leg(s)[0], 0.4)
-        if size > 0 and q.leg(s)[0][end] >= 0.3
-    )
+    """Swings of either hip that end with the foot set down: swings of ``_STEP_HIP``'s size the way
+    the steps go that end as far in front (behind, for a step back)."""
+    swing, reach = _STEP_HIP[q.backward]
+    hips = (_step_hip(q, s) for s in ("left", "right"))
+    return sum(1 for hip in hips for _, end, size in zigzag(hip, swing) if size > 0 and hip[end] >= reach)
 
 
 @_check("step")
@@ -358,12 +357,10 @@ def _step(q: _Q, side: str | None) -> list[Failure]:
     f: list[Failure] = []
     hip, knee, _ = q.leg(side)
     other = q.leg(_other(side))[0]
-    if q.backward:
-        lead = _first_above(-hip, 0.25)
-        _need(f, lead < _first_above(-other, 0.25), f"{side} hip passes -0.25 first")
-    else:
-        lead = _first_above(hip, 0.3)
-        _need(f, lead < _first_above(other, 0.3), f"{side} hip passes 0.3 first")
+    reach = _STEP_HIP[q.backward][1]
+    lead = _first_above(_step_hip(q, _sided(side)), reach)
+    passed = -reach if q.backward else reach
+    _need(f, lead < _first_above(_step_hip(q, _other(side)), reach), f"{side} hip passes {passed} first")
     _need(f, knee.max() >= 0.25, f"{side} knee bends >= 0.25")
     _need(f, max(hip.max(), other.max()) < 1.0, "hips stay < 1.0")
     if q.count is not None:

@@ -115,7 +115,7 @@ def names_side(template: str) -> bool:
 
 def templates(kind: Kind, direction: str | None) -> list[str]:
     """The caption templates of ``kind`` travelling in ``direction``."""
-    return kind.backward if direction == "backward" else kind.templates
+    return kind.backward_templates if direction == "backward" else kind.templates
 
 
 def template_pool(kind: Kind, split: str, side: str | None, direction: str | None = None) -> list[int]:
@@ -195,8 +195,9 @@ def draw_tags(k: Kind, rng: np.random.Generator, split: str = "train", **modifie
     speed = modifiers.get("speed", rng.choice(k.spec.speeds) if k.spec.speeds and rng.random() < 0.3 else None)
     size = modifiers.get("size", rng.choice(sorted(k.spec.sizes)) if k.spec.sizes and rng.random() < 0.3 else None)
     # drawn last and only for such kinds, so that every other clip of a seed stays as it was
-    direction = modifiers.get("direction", "backward" if k.backward and rng.random() < BACKWARD_SHARE else None)
-    if direction not in (None, "backward") or (direction and not k.backward):
+    backward = bool(k.backward_templates) and rng.random() < BACKWARD_SHARE
+    direction = modifiers.get("direction", "backward" if backward else None)
+    if direction not in (None, "backward") or (direction and not k.backward_templates):
         raise ValueError(f"kind {k.name} has no program that travels {direction!r}")
     return {
         "kind": k.name,

@@ -58,7 +58,7 @@ class Kind:
     program: Callable[[Timeline, Params], None]
     templates: list[str]
     # the templates of its backward travel; empty where its program only goes forward or on the spot
-    backward: list[str]
+    backward_templates: list[str]
 
     @property
     def name(self) -> str:
@@ -369,20 +369,19 @@ def _step(tl: Timeline, p: Params) -> None:
         ohip, oknee, oankle = _leg(_other(p.side) if i % 2 == 0 else p.side)
         if p.backward:
             _step_back(tl, p, (hip, knee, ankle), (ohip, oknee, oankle))
-            tl.hold(p.u(0.6, 1.5) if i == p.count - 1 else p.u(0.1, 0.3))
-            continue
-        tl.move(p.dur(0.3, 0.45), **{hip: p.u(0.5, 0.65), knee: p.u(0.4, 0.6)})
-        tl.move(
-            p.dur(0.3, 0.45),
-            **{
-                hip: p.u(0.32, 0.42),
-                knee: p.u(0.05, 0.12),
-                ankle: p.u(0.0, 0.1),
-                ohip: -p.u(0.2, 0.3),
-                oknee: p.u(0.05, 0.12),
-                oankle: p.u(0.1, 0.25),
-            },
-        )
+        else:
+            tl.move(p.dur(0.3, 0.45), **{hip: p.u(0.5, 0.65), knee: p.u(0.4, 0.6)})
+            tl.move(
+                p.dur(0.3, 0.45),
+                **{
+                    hip: p.u(0.32, 0.42),
+                    knee: p.u(0.05, 0.12),
+                    ankle: p.u(0.0, 0.1),
+                    ohip: -p.u(0.2, 0.3),
+                    oknee: p.u(0.05, 0.12),
+                    oankle: p.u(0.1, 0.25),
+                },
+            )
         tl.hold(p.u(0.6, 1.5) if i == p.count - 1 else p.u(0.1, 0.3))
 
 
