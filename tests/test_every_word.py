@@ -43,6 +43,12 @@ def test_misspellings_are_read_as_the_words_meant(typed, read_as):
     assert wording.corrections  # and each is shown
 
 
+@pytest.mark.parametrize("text", ["backpedal quickly", "retreat three steps"])
+def test_the_words_of_backward_travel_are_known_words(text):
+    (reading,) = textmotion.interpret(text)
+    assert reading.direction == "backward" and not reading.corrections and not reading.ignored, reading
+
+
 def test_real_words_are_not_corrected():
     assert read("walk like a zombie", frozenset({"zombie"})).corrections == ()
     # ... except where the words around them say what must stand there: a side, or "times"

@@ -193,18 +193,19 @@ class Wording:
 
 @lru_cache(maxsize=1)
 def vocabulary() -> dict[str, int]:
-    """Every word of the caption templates, the refusal phrasings and the modifier rules, with how
-    often the templates use it (ties between corrections go to the commoner word)."""
+    """Every word of the caption templates (backward travel's too), the refusal phrasings and the
+    modifier rules, with how often the templates use it (ties between corrections go to the
+    commoner word)."""
     from collections import Counter
 
     from .. import synth
     from ..kinds import KINDS
-    from ..synth.phrasings import TEMPLATES
+    from ..synth.phrasings import BACKWARD_TEMPLATES, TEMPLATES
     from .negation import PATTERNS
     from .negatives import NEGATIVES
 
     counts: Counter[str] = Counter()
-    for texts in [*TEMPLATES.values(), *NEGATIVES.values()]:
+    for texts in [*TEMPLATES.values(), *BACKWARD_TEMPLATES.values(), *NEGATIVES.values()]:
         for t in texts:
             counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", t)))
     # the words the captions are framed and modified with ("thrice", "could you", "at a slow pace")
@@ -241,11 +242,12 @@ def verbs() -> frozenset[str]:
     """The verbs that open the caption templates ("wave", "run", "sit") and the phrasings of what
     this body cannot do ("kneel", "crawl", "shrug"): a clause's first word. A caption's "kneels"
     is "kneel", refused for what it is, not a misspelt "knees"."""
-    from ..synth.phrasings import TEMPLATES
+    from ..synth.phrasings import BACKWARD_TEMPLATES, TEMPLATES
     from .negatives import NEGATIVES
 
     refusals = [texts for reason, texts in NEGATIVES.items() if reason != "not_an_action"]
-    firsts = {t.split()[0].lower() for texts in [*TEMPLATES.values(), *refusals] for t in texts}
+    templates = [*TEMPLATES.values(), *BACKWARD_TEMPLATES.values()]
+    firsts = {t.split()[0].lower() for texts in [*templates, *refusals] for t in texts}
     # a gerund opens no imperative ("boxing", "dancing"), but "bring" and "swing" are verbs
     return frozenset(w for w in firsts if not (w.endswith("ing") and firsts & {w[:-3], w[:-3] + "e", w[:-4]}))
 
