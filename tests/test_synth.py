@@ -141,6 +141,16 @@ def test_counts_named_in_the_caption_are_the_counts_in_the_motion(kind):
             assert semantics.count(clip.motion, kind, clip.tags["side"], way) == clip.tags["count"] == count
 
 
+@pytest.mark.parametrize("kind", sorted(semantics.COUNTERS))
+def test_a_named_count_is_part_of_the_check(kind):
+    # the judge picks draws by the check: a count the check does not ask for is a count dropped
+    for count in KINDS[kind].spec.counts:
+        clip = sample_clip(np.random.default_rng(count), kind=kind, count=count, speed=None)
+        side, way = clip.tags["side"], clip.tags["direction"]
+        assert semantics.check(clip.motion, kind, side, count, way) == []
+        assert semantics.check(clip.motion, kind, side, count + 1, way) != []
+
+
 def test_the_checks_tell_sides_apart():
     for kind in sorted(
         k for k in KINDS if KINDS[k].spec.sides != (None,) and k not in ("raise", "lower", "bicep_curl")

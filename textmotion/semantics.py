@@ -415,6 +415,8 @@ def _twist(q: _Q, side: str | None) -> list[Failure]:
     waist = q["waist_yaw"]
     _need(f, len(zigzag(waist, 0.4)) >= 2, ">= 2 waist swings of >= 0.4")
     _need(f, np.ptp(waist) >= 0.6, "waist range >= 0.6")
+    if q.count is not None:
+        _need(f, _twists(q) >= q.count, f">= {q.count} twists")
     return f
 
 
@@ -467,6 +469,8 @@ def _swing_arms(q: _Q, side: str | None) -> list[Failure]:
     lp, rp = q["l_shoulder_pitch"], q["r_shoulder_pitch"]
     _need(f, _corr(lp, rp) <= -0.4, "shoulders in anti-phase (correlation <= -0.4)")
     _need(f, min(len(zigzag(lp, 0.3)), len(zigzag(rp, 0.3))) >= 2, ">= 2 swings of each arm")
+    if q.count is not None:
+        _need(f, _arm_swings(q) >= q.count, f">= {q.count} arm swings")
     _need(f, max(np.ptp(q["l_hip_pitch"]), np.ptp(q["r_hip_pitch"])) < 0.25, "hips move < 0.25", "legs")
     return f
 
