@@ -25,6 +25,8 @@ from textmotion import words
         ("jump 20 times", 20),
         ("clap a dozen times", 12),
         ("do one hundred jumps", 100),
+        ("put your right foot one step in front of the other 5 times", 5),
+        ("take one step back four times", 4),
     ],
 )
 def test_counts_are_read_in_words_digits_and_noun_forms(text, count):

@@ -112,6 +112,7 @@ def count_phrase(text: str) -> str | None:
     return found[0] if found else None
 
 
+_REPETITIONS = re.compile(r"\b(?:times?|reps?|repetitions?)$", re.I)
 # a count written as people write reps: "jump 3x", "clap x3"
 _TIMES_X = re.compile(r"\b(?:([1-9]\d?) ?x|x ?([1-9]\d?))\b", re.I)
 
@@ -123,9 +124,12 @@ def _counted(text: str) -> tuple[str, int] | None:
             return m.group(0), n
     if m := _TIMES_X.search(text):
         return m.group(0), int(m.group(1) or m.group(2))
-    m = _NUMBER_NOUN.search(text)
-    if m is None:  # "a few times", "several", "some" fix no number
+    found = list(_NUMBER_NOUN.finditer(text))
+    if not found:  # "a few times", "several", "some" fix no number
         return None
+    # "put one foot in front of the other 5 times", "take one step back 3 times": the times name
+    # the repetitions, a number before the action's own noun describes one of them
+    m = next((m for m in found if _REPETITIONS.search(m.group(0))), found[0])
     word = m.group(1).lower()
     return m.group(0), int(word) if word.isdigit() else _PHRASES.get(word) or NUMBERS[word]
 
