@@ -448,6 +448,16 @@ def test_a_half_that_is_no_action_leaves_the_action_and_is_named_where_it_is_und
 
 
 @pytest.mark.parametrize(
+    ("text", "kind", "named"),
+    [("walk and say hello", "walk", "say hello"), ("go to the window and wave", "wave", "go to the window")],
+)
+def test_a_half_read_whole_as_the_other_is_named_not_dropped(text, kind, named):
+    # the half is too unsure a guess for a second action, and it is on other joints than the whole's
+    reading = one(text)
+    assert (reading.kind, reading.ignored) == (kind, [named])
+
+
+@pytest.mark.parametrize(
     ("text", "count"),
     [("squat", 1), ("do a squat", 1), ("do some squats", None), ("do 3 squats slowly", 3), ("jump twice", 2)],
 )

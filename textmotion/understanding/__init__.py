@@ -478,7 +478,7 @@ class Interpreter:
             if not shared:
                 return [f"{segment} at the same time"], []
             # a guess on the same joints may be the one action told in two ("hold up your hand and sway it")
-        return [segment], [whole]
+        return [segment], [_naming_the_rest(whole, (a, b), (first, second))]
 
     def check(self, texts: list[str]) -> list[Reading]:
         """``read``, raising ``UnknownActionError`` for the first refused text."""
@@ -617,6 +617,24 @@ def _one_action(a: Reading, b: Reading, first: str, second: str, whole: Reading)
         if other.reason == "not_an_action" and _sure(other) and not FILLER.match(said):
             return replace(done, ignored=list(dict.fromkeys([*done.ignored, said])))  # once each
     return None
+
+
+def _naming_the_rest(whole: Reading, read: tuple[Reading, Reading], halves: tuple[str, str]) -> Reading:
+    """Where "A and B" reads whole as one half's action, the other half named as not understood where it
+    is no part of that action: refused, or a guess on other joints ("walk and say hello" is the walk
+    with 'say hello' named, where "hold up your hand and sway it" is one wave)."""
+    from ..kinds import needed_joints
+    from .segments import FILLER
+
+    if whole.kind not in KINDS:
+        return whole
+    kept = set(needed_joints(whole.kind, whole.side))
+    for r, other, said in ((read[0], read[1], halves[1]), (read[1], read[0], halves[0])):
+        if r.kind != whole.kind or other.kind == whole.kind or FILLER.match(said.strip()):
+            continue
+        if other.kind not in KINDS or not kept & set(needed_joints(other.kind, other.side)):
+            return replace(whole, ignored=list(dict.fromkeys([*whole.ignored, said.strip()])))
+    return whole
 
 
 def _raised_for(a: Reading, b: Reading) -> str | None:
