@@ -109,6 +109,16 @@ def test_a_backward_walk_travels_backwards(seed):
     assert ground(forward).root_position[-1, 0] >= 0.3
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_return_walks_forward_to_the_place(seed):
+    # the shipped model draws "walk back" backwards: the return goes to it as a walk to the place
+    r = one("walk back to the door")
+    assert (r.direction, r.text) == ("forward", "walk to the door")
+    (m,) = textmotion.generate("walk back towards the wall", duration=4.0, seed=seed, physics=False)
+    assert ground(m).root_position[-1, 0] >= 0.3
+
+
 def test_a_backward_travel_goes_to_a_model_that_learned_it_as_written():
     from textmotion.understanding import Interpreter
 

@@ -65,7 +65,8 @@ def test_words_that_say_no_length_read_none(text):
         ("step your left leg back", "backward"),
         ("step your right foot out behind you", "backward"),
         ("reverse your steps", "backward"),
-        ("walk back to the door", None),  # a return, not a walk backwards
+        ("walk back to the door", "forward"),  # a return, not a walk backwards
+        ("walk back towards the wall", "forward"),
         ("swing your leg back and forth", None),
         ("put your foot back down", None),
     ],

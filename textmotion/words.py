@@ -236,19 +236,23 @@ def verbs(*groups: tuple[str, ...]) -> str:
 
 # which way a motion travels; a travel verb must come before "back" ("step back", not "arms back")
 _TRAVEL = verbs(ON_FOOT, GOING, ("back",))
-_TRAVEL_BACK = rf"\b({_TRAVEL}) back\b(?! and forth| to| down| up| at)"  # the verb kept as group 1
+# "walk back to the door", "go back towards the wall", "head back home": a return, which goes forward
+_RETURNING = r" (?:to|towards?|into|home)\b"
+_RETURN = rf"\b({_TRAVEL}) back(?={_RETURNING})"  # the verb kept as group 1
+_TRAVEL_BACK = rf"\b({_TRAVEL}) back\b(?! and forth| down| up| at|{_RETURNING})"  # the verb kept as group 1
 _BACKWARDS = r"\b(?:backwards|backward|in reverse|reversing)\b"
 # said of the body going back: "back away", "backpedal", "a pace back", "put your foot back", a foot
 # set down behind ("step your left foot out behind you")
 _GOING_BACK = (
     r"\bback(?:s|ed|ing)? (?:up|away|off)\b|\bretreat\w*|\bbackpedal\w*|\brearwards?\b"
-    r"|\b(?:paces?|strides?|foot|leg) back\b(?! to| down| up| and forth)|\bstep\w*(?: \w+){0,4}? behind\b"
+    rf"|\b(?:paces?|strides?|foot|leg) back\b(?! down| up| and forth|{_RETURNING})|\bstep\w*(?: \w+){{0,4}}? behind\b"
     r"|\breverse (?:your |the )?steps?\b"
 )
 DIRECTION = {
     "backward": re.compile(rf"{_BACKWARDS}|{_TRAVEL_BACK}|{_GOING_BACK}", re.I),
     "in_place": re.compile(r"\b(?:in place|on the spot|on the same spot|without (?:going|moving) anywhere)\b", re.I),
-    "forward": re.compile(r"\b(?:forwards?|towards?|(?<!\bgo )ahead)\b", re.I),  # "go ahead and jump" only asks
+    # "go ahead and jump" only asks
+    "forward": re.compile(rf"\b(?:forwards?|towards?|(?<!\bgo )ahead)\b|{_RETURN}", re.I),
 }
 # the plural that asks for several of a countable action without a number ("some squats", "a few
 # jumps", "keep nodding", "jump repeatedly")
@@ -333,6 +337,13 @@ def without_direction(text: str) -> str:
     text = re.sub(rf"\s*{_BACKWARDS}", "", text, flags=re.I)
     text = re.sub(_TRAVEL_BACK, r"\1", text, flags=re.I)
     return re.sub(r"\s+", " ", text).strip(" ,") or text
+
+
+def without_return(text: str) -> str:
+    """The words of a return with its "back" taken out, as the captions say a forward travel to a
+    place: a model that draws "walk back" backwards would walk backwards to the door
+    ("walk back to the door" -> "walk to the door")."""
+    return re.sub(_RETURN, r"\1", text, flags=re.I)
 
 
 def several(text: str) -> bool:

@@ -382,7 +382,7 @@ class Interpreter:
         unsaid += [] if k.counts else [words.count_phrase(text)]
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
         unsaid += [] if "left" in k.sides else [words.with_side(text)]  # "clap with your right hand"
-        text = r.text
+        text = words.without_return(r.text) if k.travels else r.text
         played_back = direction == "backward" and r.kind not in self.backward_kinds
         if played_back:  # the forward action is drawn and played backwards (``modifiers``)
             text = words.without_direction(text)
