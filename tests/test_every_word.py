@@ -109,6 +109,13 @@ def test_a_backward_walk_travels_backwards(seed):
     assert ground(forward).root_position[-1, 0] >= 0.3
 
 
+@pytest.mark.parametrize("text", ["backpedal", "could you backpedal", "can you back up please"])
+def test_backing_away_alone_is_a_backward_walk(text):
+    # "backpedal" alone was refused as acrobatics, and "could you ..." kept a rename from matching
+    r = one(text)
+    assert (r.kind, r.direction) == ("walk", "backward")
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_a_return_walks_forward_to_the_place(seed):

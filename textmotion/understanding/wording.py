@@ -54,6 +54,8 @@ _WORD = re.compile(r"[A-Za-z]+")
 _APOSTROPHED = re.compile(r"[A-Za-z]+(?:'[A-Za-z]+)+")
 _AFTER_NUMBER = re.compile(rf"\b(?:\d+|{'|'.join(NUMBER_WORDS)})\s+$", re.I)
 _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
+# how a request that is the whole prompt may open: "please ...", "could you ..."
+_ASKED = r"^(?:please |(?:could|can|would|will) you (?:please )?)?"
 
 
 # actions said in words the captions do not use for them, read as the words they do use: a
@@ -101,11 +103,11 @@ RENAMES = (
     # the neck does not turn, the waist does: looking around is turning it one way and the other
     (re.compile(r"\blook\w* around\b", re.I), "look left and right"),
     # a cheer alone is applause, as the captions' "cheer the players with a clap"
-    (re.compile(r"^(?:please )?cheer(?: (?:for me|for us|loudly|along))?$", re.I), "cheer with a clap"),
+    (re.compile(rf"{_ASKED}cheer(?: (?:for me|for us|loudly|along))?$", re.I), "cheer with a clap"),
     (
         re.compile(
-            r"^(?:please )?(?:go|move|head|get|back|retreat|step)\w*(?: \w+)?? (?:backwards?|back up)\b|"
-            r"^(?:please )?(?:back(?:ing)? up|back away|retreat\w*)\b",
+            rf"{_ASKED}(?:go|move|head|get|back|retreat|step)\w*(?: \w+)?? (?:backwards?|back up)\b|"
+            rf"{_ASKED}(?:back(?:ing)? up|back away|retreat\w*|backpedal\w*)\b",
             re.I,
         ),
         "walk backwards",
@@ -125,13 +127,13 @@ RENAMES = (
     # say of how high ("lift your right knee up to your chest" read as a march, its side dropped)
     (
         re.compile(
-            r"^(?:please )?(?:lift|raise|bring|pull|draw)\w* (?:up )?(your (?:left|right) knee)(?: up)?"
+            rf"{_ASKED}(?:lift|raise|bring|pull|draw)\w* (?:up )?(your (?:left|right) knee)(?: up)?"
             r"(?: (?:high|to(?:wards)? your (?:chest|waist|hips?|belly)))*$",
             re.I,
         ),
         r"lift \1",
     ),
-    (re.compile(r"^(?:please )?(?:lift|raise)\w* a (leg|knee)\b", re.I), r"lift one \1"),  # was a kick at 63%
+    (re.compile(rf"{_ASKED}(?:lift|raise)\w* a (leg|knee)\b", re.I), r"lift one \1"),  # was a kick at 63%
     # a number of steps is a count of steps, not words a walk leaves undone ("walk forward four steps")
     (
         re.compile(
