@@ -482,6 +482,16 @@ def test_counts_are_exact_including_one(text, count):
     assert one(text).count == count
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_singular_punch_is_one_punch(seed):
+    # the library's punch without a number is one or two: the model is told the one, and every
+    # draw of "punch" had shown two
+    assert one("punch").text == "punch once"
+    (m,) = textmotion.generate("punch", seed=seed, physics=False)
+    assert m.metadata["checks"]["failed"] == []
+
+
 @pytest.mark.parametrize(
     ("text", "named"),
     [

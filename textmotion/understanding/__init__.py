@@ -356,8 +356,10 @@ class Interpreter:
                 f"{count} repetitions of {r.kind}: at most {most} fit one segment; ask for them in parts "
                 f'("{r.kind.replace("_", " ")} {most} times, then ...")',
             )
-        if count is None and k.counts and k.default_count[0] == 1 and not words.several(text) and not w.length:
-            # "squat", "do a squat": one; "do some squats" and "jump for ten seconds" the library's default
+        # "squat", "do a squat": one; "do some squats" and "jump for ten seconds" the library's default
+        singular = count is None and bool(k.counts) and k.default_count[0] == 1
+        singular = singular and not words.several(text) and not w.length
+        if singular:
             count = 1
         direction = words.direction(w.text) if k.travels else None
         if not k.travels and (back := words.travel_back(text)):
@@ -383,6 +385,10 @@ class Interpreter:
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
         unsaid += [] if "left" in k.sides else [words.with_side(text)]  # "clap with your right hand"
         text = words.without_return(r.text) if k.travels else r.text
+        if singular and k.default_count[1] > 1:
+            # the model learnt "punch" without a number as the library's one or two: the one is
+            # said in the captions' words
+            text = f"{text} once"
         played_back = direction == "backward" and r.kind not in self.backward_kinds
         if played_back:  # the forward action is drawn and played backwards (``modifiers``)
             text = words.without_direction(text)
