@@ -713,3 +713,35 @@ def test_standing_up_after_an_action_on_the_feet_is_that_actions_end():
     assert [r.kind for r in textmotion.interpret("sit down, then stand up")] == ["sit_down", "stand_up"]
     seated = textmotion.interpret("sit down, then wave, then stand up")
     assert [r.kind for r in seated] == ["sit_down", "wave", "stand_up"]
+
+
+def test_a_plain_text_reads_back_as_the_reading_it_says():
+    # the words generation falls back on are a training caption's: the understanding reads them as
+    # the reading they were made from, for every kind and side
+    from dataclasses import replace
+
+    from textmotion.kinds import KINDS
+    from textmotion.understanding.plain import plain_text
+
+    interpreter = textmotion.default_model().interpreter
+    for name, k in KINDS.items():
+        for side in k.sides:
+            count = 2 if 2 in k.counts else None
+            reading = replace(one(name.replace("_", " ")), kind=name, side=side, count=count, tempo="slow")
+            (back,) = interpreter.read([plain_text(reading)])
+            assert (back.kind, back.side, back.count, back.tempo) == (name, side or back.side, count, "slow"), name
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_reading_the_words_do_not_draw_is_drawn_from_the_captions_words(seed):
+    from dataclasses import replace
+
+    from textmotion.understanding import Plan
+
+    plan = textmotion.default_model().plan("wave with your left hand twice")
+    # words that draw no wave, under a reading of a left wave twice: every draw fails its words
+    lost = replace(plan.readings[0], text="the quiet stone sleeps under the old bridge")
+    (m,) = textmotion.generate(Plan(plan.text, [lost]), seed=seed, physics=False)
+    assert m.metadata["drawn_as"] == "wave with your left hand twice"
+    assert m.metadata["checks"]["failed"] == []

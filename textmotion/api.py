@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -40,6 +40,7 @@ from .timing import (
     MIN_FPS,
     hold_last,
 )
+from .understanding.plain import plain_text
 
 if TYPE_CHECKING:
     from .understanding import Plan, Reading
@@ -644,10 +645,19 @@ class TextMotionModel:
             return judged
 
         drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
+        read_as = [reading] * num_samples  # the words each kept draw was drawn from
+        plain = plain_text(reading) if candidates > 1 else None
+        for i in range(num_samples if plain is not None and plain != reading.text else 0):
+            if drawn[i][1]:  # no draw for the words as written passes them: the captions' words
+                said = replace(reading, text=plain)
+                again = None if seed is None else seed + 1 + RETIMES * num_samples + i
+                redrawn = self._draw(said, active, 1, candidates, again, judge_at(active), **sampling)[0]
+                if rank(redrawn[1]) < rank(drawn[i][1]):
+                    drawn[i], read_as[i] = redrawn, said
         for i in range(num_samples if candidates > 1 else 0):
             drawn[i] = self._recount(
                 drawn[i],
-                reading,
+                read_as[i],
                 frames if not predicted else None,
                 candidates,
                 None if seed is None else seed + 1 + RETIMES * i,
@@ -658,7 +668,11 @@ class TextMotionModel:
         info |= {"sampler": sampler, "duration_predicted": predicted}
         checks = {"candidates": candidates, "physics": physics_judge}
         asked = None if duration is None else (frames, duration)
-        return [self._finished(d, i, reading, fps, balance, asked, info, checks) for i, d in enumerate(drawn)]
+        out = [self._finished(d, i, reading, fps, balance, asked, info, checks) for i, d in enumerate(drawn)]
+        for m, said in zip(out, read_as, strict=True):
+            if said is not reading:
+                m.metadata["drawn_as"] = said.text  # what the model read (``understanding.plain``)
+        return out
 
     def _finished(
         self,
