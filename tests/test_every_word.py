@@ -745,3 +745,17 @@ def test_a_reading_the_words_do_not_draw_is_drawn_from_the_captions_words(seed):
     (m,) = textmotion.generate(Plan(plan.text, [lost]), seed=seed, physics=False)
     assert m.metadata["drawn_as"] == "wave with your left hand twice"
     assert m.metadata["checks"]["failed"] == []
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "way", "count"),
+    [
+        ("take a few steps back", "walk", "backward", None),
+        ("take some steps forward", "walk", "forward", None),
+        ("take a couple of steps back", "step", "backward", 2),
+    ],
+)
+def test_steps_with_no_number_are_a_walk(text, kind, way, count):
+    # a step is one by the library's default: "a few steps back" was one step back
+    r = one(text)
+    assert (r.kind, r.direction, r.count) == (kind, way, count)

@@ -154,6 +154,9 @@ RENAMES = (
         ),
         r"\1",
     ),
+    # steps with no number are a walk: a step is one by the library's default, so "take a few steps
+    # back" was one step back
+    (re.compile(r"\b(?:take|make|do)\w* (?:a few|some|several) (?:more )?steps\b", re.I), "walk"),
     # the arms lifted in front are raised forward (read as the arms out to the sides, refused)
     (
         re.compile(
