@@ -162,7 +162,8 @@ def sequence(
                 "end_frame": round(b * scale),
                 "seam_blend_s": c,
             }
-            for s, d, h, (a, b), c in zip(segments, durations, held, bounds, blends, strict=False)
+            # the words as written ("crouch"), not as the model read them ("crouch once")
+            for s, d, h, (a, b), c in zip([r.written for r in readings], durations, held, bounds, blends, strict=False)
         ],
         "projection": report.to_dict(),
     }
