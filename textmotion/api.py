@@ -646,14 +646,15 @@ class TextMotionModel:
 
         drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
         read_as = [reading] * num_samples  # the words each kept draw was drawn from
-        plain = plain_text(reading) if candidates > 1 else None
-        for i in range(num_samples if plain is not None and plain != reading.text else 0):
-            if drawn[i][1]:  # no draw for the words as written passes them: the captions' words
-                said = replace(reading, text=plain)
-                again = None if seed is None else seed + 1 + RETIMES * num_samples + i
-                redrawn = self._draw(said, active, 1, candidates, again, judge_at(active), **sampling)[0]
-                if rank(redrawn[1]) < rank(drawn[i][1]):
-                    drawn[i], read_as[i] = redrawn, said
+        # no draw for the words as written passes them: draw from the captions' words
+        failing = [i for i, (_, failed) in enumerate(drawn) if failed] if candidates > 1 else []
+        plain = plain_text(reading) if failing else None
+        said = replace(reading, text=plain) if plain not in (None, reading.text) else None
+        for i in failing if said is not None else []:
+            again = None if seed is None else seed + 1 + RETIMES * num_samples + i
+            redrawn = self._draw(said, active, 1, candidates, again, judge_at(active), **sampling)[0]
+            if rank(redrawn[1]) < rank(drawn[i][1]):
+                drawn[i], read_as[i] = redrawn, said
         for i in range(num_samples if candidates > 1 else 0):
             drawn[i] = self._recount(
                 drawn[i],
@@ -669,9 +670,9 @@ class TextMotionModel:
         checks = {"candidates": candidates, "physics": physics_judge}
         asked = None if duration is None else (frames, duration)
         out = [self._finished(d, i, reading, fps, balance, asked, info, checks) for i, d in enumerate(drawn)]
-        for m, said in zip(out, read_as, strict=True):
-            if said is not reading:
-                m.metadata["drawn_as"] = said.text  # what the model read (``understanding.plain``)
+        for m, r in zip(out, read_as, strict=True):
+            if r is not reading:
+                m.metadata["drawn_as"] = r.text  # what the model read (``understanding.plain``)
         return out
 
     def _finished(

@@ -20,7 +20,6 @@ from . import atomic, evaluator, modifiers, semantics
 from .dataset import load_dataset
 from .failure import Failure
 from .failure import texts as failure_texts
-from .kinds import KINDS
 from .motion import Motion
 from .timing import clip_duration
 
@@ -58,7 +57,7 @@ def score(gen: Motion, real: Motion, text: str, tags: dict, note: str | None = N
     its travel included."""
     kind, side, way = tags["kind"], tags.get("side"), tags.get("direction")
     count = tags["count"] if tags.get("count_named") else None
-    steps = tags.get("count") if KINDS[kind].counted else None
+    steps = modifiers.travel_steps(kind, tags.get("count"))
 
     def judged(m: Motion) -> list[Failure]:
         return semantics.check(m, kind, side, count, way) + modifiers.travel_failures(m, way, steps)

@@ -86,8 +86,13 @@ def failures(motion: Motion, reading) -> list[Failure]:
         stray = float(np.abs(motion.positions[:, held]).max())
         if stray > HELD_TOLERANCE:
             failed.append(Failure("words", f"held joints stray {stray:.2f} rad from rest", tuple(reading.holds)))
-    steps = (reading.count or 1) if reading.kind is not None and spec(reading.kind).counted else None
-    return failed + travel_failures(motion, reading.direction, steps)
+    return failed + travel_failures(motion, reading.direction, travel_steps(reading.kind, reading.count))
+
+
+def travel_steps(kind: str | None, count: int | None) -> int | None:
+    """The repetitions a travel of ``kind`` is asked ``STEP_TRAVEL`` for (``travel_failures``): its
+    count, one where none is named; None for a kind that is not counted."""
+    return (count or 1) if kind is not None and spec(kind).counted else None
 
 
 def travel_failures(motion: Motion, direction: str | None, steps: int | None = None) -> list[Failure]:

@@ -239,13 +239,16 @@ _TRAVEL = verbs(ON_FOOT, GOING, ("back",))
 # "walk back to the door", "go back towards the wall", "head back home": a return, which goes forward
 _RETURNING = r" (?:to|towards?|into|home)\b"
 _RETURN = rf"\b({_TRAVEL}) back(?={_RETURNING})"  # the verb kept as group 1
-_TRAVEL_BACK = rf"\b({_TRAVEL}) back\b(?! and forth| down| up| at|{_RETURNING})"  # the verb kept as group 1
+# what follows a "back" that goes nowhere backwards ("back and forth", "put your foot back down") or
+# that returns
+_NOT_BACKWARDS = rf"(?! and forth| down| up|{_RETURNING})"
+_TRAVEL_BACK = rf"\b({_TRAVEL}) back\b(?! at){_NOT_BACKWARDS}"  # the verb kept as group 1
 _BACKWARDS = r"\b(?:backwards|backward|in reverse|reversing)\b"
 # said of the body going back: "back away", "backpedal", "a pace back", "put your foot back", a foot
 # set down behind ("step your left foot out behind you")
 _GOING_BACK = (
     r"\bback(?:s|ed|ing)? (?:up|away|off)\b|\bretreat\w*|\bbackpedal\w*|\brearwards?\b"
-    rf"|\b(?:paces?|strides?|foot|leg) back\b(?! down| up| and forth|{_RETURNING})|\bstep\w*(?: \w+){{0,4}}? behind\b"
+    rf"|\b(?:paces?|strides?|foot|leg) back\b{_NOT_BACKWARDS}|\bstep\w*(?: \w+){{0,4}}? behind\b"
     r"|\breverse (?:your |the )?steps?\b"
 )
 DIRECTION = {

@@ -621,7 +621,7 @@ def _one_action(a: Reading, b: Reading, first: str, second: str, whole: Reading)
             stood = whole.kind == "idle" and action.kind != "stand_up"
             return done if stood else None
         if other.reason == "not_an_action" and _sure(other) and not FILLER.match(said):
-            return replace(done, ignored=list(dict.fromkeys([*done.ignored, said])))  # once each
+            return _naming(done, said)
     return None
 
 
@@ -639,8 +639,13 @@ def _naming_the_rest(whole: Reading, read: tuple[Reading, Reading], halves: tupl
         if r.kind != whole.kind or other.kind == whole.kind or FILLER.match(said.strip()):
             continue
         if other.kind not in KINDS or not kept & set(needed_joints(other.kind, other.side)):
-            return replace(whole, ignored=list(dict.fromkeys([*whole.ignored, said.strip()])))
+            return _naming(whole, said.strip())
     return whole
+
+
+def _naming(r: Reading, phrase: str) -> Reading:
+    """``r`` with ``phrase`` among the words it names as not understood, once."""
+    return replace(r, ignored=list(dict.fromkeys([*r.ignored, phrase])))
 
 
 def _raised_for(a: Reading, b: Reading) -> str | None:

@@ -34,7 +34,7 @@ def plain_text(reading) -> str | None:
         return None
     text = templates[said_so[0]].format(**synth.side_phrases(side))
     said = [text.rstrip("?")]
-    if reading.count is not None and reading.count in synth.COUNT_WORDS and k.counted:
+    if reading.count in synth.COUNT_WORDS and k.counted:
         said.append(synth.COUNT_WORDS[reading.count][0])
     if reading.tempo in synth.SPEED_WORDS:
         said.append(synth.SPEED_WORDS[reading.tempo][0])
