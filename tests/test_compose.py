@@ -259,6 +259,28 @@ def test_tracks_drive_their_own_joints_in_one_sample(model):
         model.generate("wave with your right hand while punching with your right hand")
 
 
+def test_a_one_arm_action_at_the_same_time_naming_no_arm_is_the_right_arms_and_read_so(model):
+    # its joints are the right arm's: its check and the model's words say so too (a check of
+    # either arm judged "sit down and wave" by the left, which the sit-down drives)
+    ((sit, wave),) = [r.tracks for r in model.interpret("sit down and wave")]
+    assert sit.kind == "sit_down" and "r_shoulder_pitch" not in sit.joints
+    assert (wave.kind, wave.side, wave.joints) == ("wave", "right", BODY_PARTS["right_arm"])
+    assert wave.text == "wave with your right hand"
+    ((_, left),) = [r.tracks for r in model.interpret("sit down and wave with your left hand")]
+    assert (left.side, left.joints) == ("left", BODY_PARTS["left_arm"])
+
+
+@pytest.mark.parametrize("prompt", ["sit down and wave", "lunge and punch", "stomp and clap"])
+def test_actions_no_draw_does_together_are_drawn_apart_and_joined_by_joints(model, prompt):
+    # no draw of these passes with every track's text driving one sample; drawn each on its own
+    # (a counted one at its own length, then held: one stomp while clapping), a draw on 3 of 3 seeds passes
+    for seed in range(3):
+        m = model.generate(prompt, seed=seed)[0]
+        assert m.metadata["checks"]["failed"] == [], (prompt, seed)
+        assert m.metadata.get("tracks_drawn_apart") in (None, True)
+    assert any(model.generate(prompt, seed=s)[0].metadata.get("tracks_drawn_apart") for s in range(3))
+
+
 def test_the_lead_track_moves_as_its_words_alone_and_the_others_follow_it(model):
     from textmotion.robot import JOINT_INDEX
 

@@ -73,3 +73,17 @@ def test_words_that_say_no_length_read_none(text):
 )
 def test_the_ways_of_saying_backwards_are_read_as_backwards(text, way):
     assert words.direction(text) == way
+
+
+@pytest.mark.parametrize(
+    "text, said",
+    [
+        ("wave", "wave with your right hand"),
+        ("raise your arm", "raise your right arm"),
+        ("wave goodbye twice", "wave goodbye with your right hand twice"),
+        ("punch quickly 3 times", "punch with your right hand quickly 3 times"),
+        ("drink from a cup!", "drink from a cup with your right hand!"),
+    ],
+)
+def test_a_one_arm_action_is_said_of_the_right_arm_where_the_captions_put_a_side(text, said):
+    assert words.on_the_right(text) == said

@@ -281,10 +281,12 @@ class TextMotionModel:
         known: np.ndarray | None = None,
         known_mask: np.ndarray | None = None,
         lead_known_mask: np.ndarray | None = None,
+        apart: bool = False,
     ) -> np.ndarray:
         """Raw samples [N, frames, 14] at the model's frame rate (not projected) for the text of
         ``reading`` (an ``understanding.Reading``; with tracks, each track's text drives its joints;
-        ``lead_known_mask``: see ``MotionDiffusion.sample``)."""
+        ``lead_known_mask``: see ``MotionDiffusion.sample``). ``apart``: each track is drawn as an
+        action of the whole body and gives its joints to the sample, as SINC composes body parts."""
         import torch
 
         from .diffusion.model import within_limits
@@ -308,22 +310,36 @@ class TextMotionModel:
         masks = torch.tensor([[j in t.joints for j in JOINT_NAMES] for t in tracks], device=self.device)
         count = self._counts(texts, [t.count for t in tracks])
         fps = self.model.config.fps
-        raw = self.model.sample(
-            pooled[:, None].expand(-1, b, -1),
-            tokens[:, None].expand(-1, b, -1, -1),
-            pad[:, None].expand(-1, b, -1),
-            frames,
-            steps=steps,
-            guidance=guidance,
-            sampler=sampler,
-            generator=generator,
-            known=k,
-            known_mask=km,
-            lead_known_mask=lkm,
-            part_masks=masks,
-            count=None if count is None else count[:, None].expand(-1, b),
-            constrain=within_limits(fps),
-        )
+        if apart and lkm is not None:
+            raise ValueError("tracks drawn apart keep no lead's known frames: lead_known_mask needs them together")
+        # together: one draw whose every step each track's text drives on its joints; apart: a
+        # draw per track (its text alone), each giving the sample its joints; a counted one lasts
+        # as long as its count, then holds ("stomp and clap": one stomp, not three while clapping)
+        together = [slice(None)] if not apart else [slice(i, i + 1) for i in range(len(tracks))]
+        raw = torch.zeros(b, frames, len(JOINT_NAMES), device=self.device)
+        for i, t in enumerate(together):
+            n = frames
+            if apart and tracks[i].count is not None:
+                own = self._predicted_seconds(texts[t], pooled[t])
+                n = min(frames, max(2, round(own * fps)))
+            drawn = self.model.sample(
+                pooled[t, None].expand(-1, b, -1),
+                tokens[t, None].expand(-1, b, -1, -1),
+                pad[t, None].expand(-1, b, -1),
+                n,
+                steps=steps,
+                guidance=guidance,
+                sampler=sampler,
+                generator=generator,
+                known=None if k is None else k[:, :n],
+                known_mask=None if km is None else km[:, :n],
+                lead_known_mask=lkm,
+                part_masks=None if apart else masks,
+                count=None if count is None else count[t, None].expand(-1, b),
+                constrain=within_limits(fps),
+            )
+            drawn = torch.cat([drawn, drawn[:, -1:].expand(-1, frames - n, -1)], dim=1)
+            raw = drawn if not apart else torch.where(masks[t][0, None, None], drawn, raw)
         return realise(reading, _smoothed(raw.cpu().numpy(), fps, known, known_mask))
 
     def _counts(self, texts: list[str], read: list[int | None] | None = None):
@@ -646,15 +662,20 @@ class TextMotionModel:
 
         drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
         read_as = [reading] * num_samples  # the words each kept draw was drawn from
-        # no draw for the words as written passes them: draw from the captions' words
+        drawn_how = [sampling] * num_samples  # ... and how (its tracks together or apart)
+        # no draw for the words as written passes them: draw from the captions' words, and actions
+        # at the same time that no draw does together each on its own
         failing = [i for i, (_, failed) in enumerate(drawn) if failed] if candidates > 1 else []
         plain = plain_text(reading) if failing else None
         said = replace(reading, text=plain) if plain not in (None, reading.text) else None
-        for i in failing if said is not None else []:
-            again = None if seed is None else seed + 1 + RETIMES * num_samples + i
-            redrawn = self._draw(said, active, 1, candidates, again, judge_at(active), **sampling)[0]
-            if rank(redrawn[1]) < rank(drawn[i][1]):
-                drawn[i], read_as[i] = redrawn, said
+        ways = [] if said is None else [(said, sampling)]
+        ways += [(reading, sampling | {"guidance": guidance, "apart": True})] if failing and reading.tracks else []
+        for way, how in ways:
+            for i in [i for i in failing if drawn[i][1]]:
+                again = None if seed is None else seed + 1 + RETIMES * num_samples + i
+                redrawn = self._draw(way, active, 1, candidates, again, judge_at(active), **how)[0]
+                if rank(redrawn[1]) < rank(drawn[i][1]):
+                    drawn[i], read_as[i], drawn_how[i] = redrawn, way, how
         for i in range(num_samples if candidates > 1 else 0):
             drawn[i] = self._recount(
                 drawn[i],
@@ -663,16 +684,18 @@ class TextMotionModel:
                 candidates,
                 None if seed is None else seed + 1 + RETIMES * i,
                 judge_at,
-                sampling,
+                drawn_how[i],
             )
         info = {"model": str(self.path), "seed": seed, "steps": steps, "guidance": sampling["guidance"]}
         info |= {"sampler": sampler, "duration_predicted": predicted}
         checks = {"candidates": candidates, "physics": physics_judge}
         asked = None if duration is None else (frames, duration)
         out = [self._finished(d, i, reading, fps, balance, asked, info, checks) for i, d in enumerate(drawn)]
-        for m, r in zip(out, read_as, strict=True):
+        for m, r, how in zip(out, read_as, drawn_how, strict=True):
             if r is not reading:
                 m.metadata["drawn_as"] = r.text  # what the model read (``understanding.plain``)
+            if how.get("apart"):
+                m.metadata["tracks_drawn_apart"] = True
         return out
 
     def _finished(

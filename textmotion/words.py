@@ -334,6 +334,25 @@ def one_arm(text: str) -> str:
     return re.sub(r"\s+", " ", _BOTH_ARMS.sub("with your right hand", text, count=1)).strip()
 
 
+_ONE_LIMB = re.compile(r"\b(?:your|the|a|one|his|her|their) (arm|hand|fist)\b", re.I)
+_TRAILING = re.compile(
+    rf"\s+(?:{'|'.join(p.pattern for p in [*TEMPO.values(), *SIZE.values()])}|once\b|twice\b|thrice\b|"
+    r"(?:\w+ )?times?\b|\d+ ?x\b)",
+    re.I,
+)
+
+
+def on_the_right(text: str) -> str:
+    """The words of an action of one arm that names none said of the right arm, as the captions
+    say a side: "raise your arm" -> "raise your right arm", "wave hello twice" -> "wave hello with
+    your right hand twice" (a count, tempo or size stays after the side, where captions put it)."""
+    if _ONE_LIMB.search(text):
+        return _ONE_LIMB.sub(lambda m: f"your right {m.group(1)}", text, count=1)
+    cut = _TRAILING.search(text)
+    at = cut.start() if cut else len(text.rstrip(" .!?"))
+    return f"{text[:at]} with your right hand{text[at:]}"
+
+
 def without_direction(text: str) -> str:
     """The words with "backwards" taken out: the forward action the model draws, to be played
     backwards ("walk backwards" -> "walk", "step back with your left foot" -> "step with your left foot")."""

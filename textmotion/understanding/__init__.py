@@ -530,6 +530,15 @@ def back_up(readings: list[Reading]) -> list[Reading]:
     return out
 
 
+def _on_one_arm(r: Reading) -> Reading:
+    """A part at the same time of an action of one arm whose words name no arm, done by the right
+    arm (the joints ``kinds.needed_joints`` gives it), and said so to the model: a draw of "wave"
+    alone waves either arm, and the other part's draw drives the left ("sit down and wave")."""
+    if r.kind is None or r.side is not None or KINDS[r.kind].part != "arm" or "right" not in KINDS[r.kind].sides:
+        return r
+    return replace(r, side="right", text=words.on_the_right(r.text))
+
+
 def _at_once(text: str, sub: list[Reading]) -> Reading:
     """The reading of ``text``, a segment of actions at the same time read part by part (``sub``):
     each a ``Track`` on the joints it is given (``tracks.assign_joints``), or the segment refused
@@ -548,6 +557,7 @@ def _at_once(text: str, sub: list[Reading]) -> Reading:
     if refused is not None:
         why = f"{refused.text!r}: {refused.why}"
         return Reading(text, None, refused.confidence, reason=refused.reason, nearest=refused.nearest, why=why)
+    sub = [_on_one_arm(r) for r in sub]
     try:
         joints = assign_joints([(r.text, r.kind, r.side) for r in sub if r.kind is not None])
     except TrackConflict as e:
