@@ -493,16 +493,43 @@ def test_a_singular_punch_is_one_punch(seed):
 
 
 @pytest.mark.parametrize(
-    ("text", "named"),
+    ("text", "kind", "counts"),
     [
-        ("clap 10 times", "10 repetitions"),
-        ("jump 20 times", "20 repetitions"),
-        ("clap a dozen times", "12 repetitions"),
+        ("clap 10 times", "clap", [5, 5]),
+        ("nod 6 times", "nod", [3, 3]),
+        ("clap a dozen times", "clap", [4, 4, 4]),
+        ("walk forward 10 steps", "step", [5, 5]),
     ],
 )
-def test_a_count_beyond_a_segment_is_refused_naming_it(text, named):
-    r = one(text)
-    assert r.refused and named in r.why
+def test_a_count_beyond_a_segment_is_done_in_consecutive_segments(text, kind, counts):
+    # the model learnt at most five repetitions in a clip: ten claps are five, then five more,
+    # each said in the captions' words, and nothing of the count is dropped
+    readings = textmotion.interpret(text)
+    assert [(r.kind, r.count) for r in readings] == [(kind, n) for n in counts]
+    assert [r.written for r in readings] == [f"{text} ({i + 1} of {len(counts)})" for i in range(len(counts))]
+
+
+@pytest.mark.parametrize(
+    ("text", "named"),
+    [
+        ("jump 50 times", "at most 40 fit one prompt"),
+        ("clap 12 times, then nod 12 times, then bow 12 times", "at most 5 fit one segment of a longer prompt"),
+    ],
+)
+def test_a_count_beyond_a_prompt_is_refused_naming_it(text, named):
+    refused = [r for r in textmotion.interpret(text) if r.refused]
+    assert refused and all(named in r.why for r in refused)
+
+
+@pytest.mark.slow
+def test_ten_claps_are_ten_claps():
+    from textmotion import semantics
+    from textmotion.motion import Motion
+
+    (m,) = textmotion.generate("clap ten times", seed=0, physics=False)
+    segments = m.metadata["segments"]
+    shown = [semantics.count(Motion(m.positions[s["start_frame"] : s["end_frame"]], m.fps), "clap") for s in segments]
+    assert (len(segments), sum(shown)) == (2, 10)
 
 
 @pytest.mark.parametrize(
@@ -759,3 +786,16 @@ def test_steps_with_no_number_are_a_walk(text, kind, way, count):
     # a step is one by the library's default: "a few steps back" was one step back
     r = one(text)
     assert (r.kind, r.direction, r.count) == (kind, way, count)
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "side"),
+    [
+        ("a person stands still and then starts jogging", "run", None),  # "jogging" was named as not understood
+        ("he begins to wave", "wave", None),
+        ("a person holds their arms out in front of them", "point", "both"),  # "of them" was a beckon
+    ],
+)
+def test_a_caption_s_framing_words_are_read_not_named(text, kind, side):
+    last = textmotion.interpret(text)[-1]
+    assert (last.kind, last.side, last.ignored) == (kind, side, [])

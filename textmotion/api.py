@@ -207,11 +207,11 @@ class TextMotionModel:
         """What the prompt asks for, per segment (``understanding.Reading``: kind, side, count,
         tempo, size, or the refusal and why)."""
         segments, read = self._segmented(text)
-        from .understanding import back_up
+        from .understanding import back_up, in_parts
 
         fresh = iter(self.interpreter.read([s for s in segments if s not in read]))
         # a copy each: a segment said twice ("wave, then wave") is two readings
-        return back_up([copy.deepcopy(read[s]) if s in read else next(fresh) for s in segments])
+        return in_parts(back_up([copy.deepcopy(read[s]) if s in read else next(fresh) for s in segments]))
 
     def plan(self, text: str) -> Plan:
         """The prompt read once (``understanding.Plan``): what ``explain`` prints, and what

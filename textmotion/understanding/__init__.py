@@ -19,7 +19,7 @@ from .. import words
 from ..errors import UnknownActionError
 from ..kinds import KINDS, ONE_FOOT, moved_joints
 from ..robot import JOINT_NAMES
-from ..timing import MAX_DURATION, MIN_DURATION
+from ..timing import MAX_DURATION, MAX_SEGMENTS, MIN_DURATION
 from . import segments
 from .negatives import REASONS
 
@@ -278,8 +278,10 @@ class Interpreter:
         classified = wording.renamed(rest if negs and rest else w.text)
         vocab = wording.vocabulary()
         # whole words of three letters or more ("i'd" is no word to name) of what is left to do: a
-        # forbidden phrase is accounted for whole, its "but" and "without" included
-        ignored = [_shown(t) for t in re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", rest.lower()) if t not in vocab]
+        # forbidden phrase is accounted for whole, its "but" and "without" included; a form of a
+        # template verb is that verb ("jogging": jog)
+        found = re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", rest.lower())
+        ignored = [_shown(t) for t in found if t not in vocab and wording.verb_of(t) is None]
         said_as = wording.renamed(rest or w.text)
         return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored, length)
 
@@ -348,14 +350,11 @@ class Interpreter:
             # a kick, a step, a lunge: one leg moves while the other holds the body
             return _refused(r, BOTH, f"'both' for {r.kind}: it is done with one leg while the other holds the body")
         count = words.count(text) if k.counts else None
-        if count is not None and count > max(k.counts):
+        if count is not None and count > max(k.counts) * MAX_SEGMENTS:
             most = max(k.counts)
-            return _refused(
-                r,
-                TOO_MANY,
-                f"{count} repetitions of {r.kind}: at most {most} fit one segment; ask for them in parts "
-                f'("{r.kind.replace("_", " ")} {most} times, then ...")',
-            )
+            why = f"{count} repetitions of {r.kind}: at most {most * MAX_SEGMENTS} fit one prompt "
+            why += f"({MAX_SEGMENTS} segments of {most})"
+            return _refused(r, TOO_MANY, why)
         # "squat", "do a squat": one; "do some squats" and "jump for ten seconds" the library's default
         singular = count is None and bool(k.counts) and k.default_count[0] == 1
         singular = singular and not words.several(text) and not w.length
@@ -558,6 +557,11 @@ def _at_once(text: str, sub: list[Reading]) -> Reading:
         why = f"{refused.text!r}: {refused.why}"
         return Reading(text, None, refused.confidence, reason=refused.reason, nearest=refused.nearest, why=why)
     sub = [_on_one_arm(r) for r in sub]
+    for r in sub:  # a track is one segment: its count cannot go on in another
+        if r.kind is not None and r.count is not None and r.count > max(KINDS[r.kind].counts, default=r.count):
+            most = max(KINDS[r.kind].counts)
+            why = f"{r.written!r}: {_too_many(r.kind, r.count, most, 'one segment')}"
+            return Reading(text, None, 1.0, reason=TOO_MANY, nearest=r.nearest, why=why)
     try:
         joints = assign_joints([(r.text, r.kind, r.side) for r in sub if r.kind is not None])
     except TrackConflict as e:
@@ -582,6 +586,41 @@ def _at_once(text: str, sub: list[Reading]) -> Reading:
         seconds=max((r.seconds for r in sub if r.seconds), default=None),
         tracks=[Track(r.text, r.kind, r.side, j, r.count) for r, j in zip(sub, joints, strict=True)],
     )
+
+
+def _too_many(kind: str, count: int, most: int, where: str) -> str:
+    """Why ``count`` repetitions of ``kind`` are refused: at most ``most`` fit ``where``."""
+    return (
+        f"{count} repetitions of {kind}: at most {most} fit {where}; ask for them in parts "
+        f'("{kind.replace("_", " ")} {most} times, then ...")'
+    )
+
+
+def in_parts(readings: list[Reading]) -> list[Reading]:
+    """The readings with a count beyond what one segment holds done in consecutive segments, as
+    evenly as they go ("squat 10 times": five squats, then five more; the model learnt at most
+    five in a clip), each said to the model in the captions' words; refused where the prompt
+    would then take more than ``MAX_SEGMENTS``."""
+    from .plain import plain_text
+
+    out: list[Reading] = []
+    for r in readings:
+        k = KINDS.get(r.kind or "")
+        if k is None or not k.counts or r.count is None or r.count <= max(k.counts) or r.tracks:
+            out.append(r)
+            continue
+        n = -(-r.count // max(k.counts))
+        for i in range(n):
+            part = replace(r, count=r.count // n + (i < r.count % n), said=f"{r.written} ({i + 1} of {n})")
+            out.append(replace(part, text=plain_text(part) or part.text))
+    if len(out) <= MAX_SEGMENTS:
+        return out
+    return [
+        _refused(r, TOO_MANY, _too_many(r.kind, r.count, max(KINDS[r.kind].counts), "one segment of a longer prompt"))
+        if r.kind and r.count and KINDS[r.kind].counts and r.count > max(KINDS[r.kind].counts) and not r.tracks
+        else r
+        for r in readings
+    ]
 
 
 def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Reading:

@@ -26,6 +26,8 @@ ADDING = ("too", "also", "as well")  # words that say an action is done once mor
 # words that only address the robot or soften the request ("could you kindly wave", "hey buddy, nod"):
 # read, so never named as not understood nor corrected
 POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot")
+# words that say when an action sets in, and add nothing to it ("starts jogging", "begins to wave")
+ASPECT = ("start", "starts", "started", "starting", "begin", "begins", "began", "beginning", "continue", "continues")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
 SHORTHAND |= {"rite": "right"}  # a real word, so no misspelling, but a side before a limb
 # negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
@@ -56,6 +58,8 @@ _AFTER_NUMBER = re.compile(rf"\b(?:\d+|{'|'.join(NUMBER_WORDS)})\s+$", re.I)
 _GERUND = re.compile(r"^(\w+?)(e?)ing$", re.I)
 # how a request that is the whole prompt may open: "please ...", "could you ..."
 _ASKED = r"^(?:please |(?:could|can|would|will) you (?:please )?)?"
+# a number of steps, as many as a prompt's segments hold ("walk forward ten steps": two segments of five)
+_STEPS = "|".join(w for w in words.NUMBERS if not w.isdigit() and words.NUMBERS[w] <= 40) + r"|[1-9]\d?"
 
 
 # actions said in words the captions do not use for them, read as the words they do use: a
@@ -136,13 +140,11 @@ RENAMES = (
     (re.compile(rf"{_ASKED}(?:lift|raise)\w* a (leg|knee)\b", re.I), r"lift one \1"),  # was a kick at 63%
     # a number of steps is a count of steps, not words a walk leaves undone ("walk forward four steps")
     (
-        re.compile(
-            r"\b(?:walk|step)\w* (forwards?|backwards?|back|ahead) ((?:one|two|three|four|five|[1-5]) steps?)\b", re.I
-        ),
+        re.compile(rf"\b(?:walk|step)\w* (forwards?|backwards?|back|ahead) ((?:{_STEPS}) steps?)\b", re.I),
         r"take \2 \1",
     ),
     (
-        re.compile(r"\b(?:walk|step)\w* ((?:one|two|three|four|five|[1-5]) steps?)\b", re.I),
+        re.compile(rf"\b(?:walk|step)\w* ((?:{_STEPS}) steps?)\b", re.I),
         r"take \1",
     ),
     # a run of a few steps is a run, not a walk ("run a few steps" read as a walk at 97%)
@@ -224,7 +226,7 @@ def vocabulary() -> dict[str, int]:
         synth.SUFFIXES,
         [k.sizes for k in KINDS.values()],
     ]
-    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, SUBJECT.pattern]
+    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *ASPECT, SUBJECT.pattern]
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
     extra = " ".join([*said, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
@@ -389,8 +391,14 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
     return Wording(rest, tuple(corrections), third_person=True)
 
 
+# the person's place after a preposition: "in front of them" is in front of the robot
+_PLACE_OF = re.compile(r"\b(in front of|behind|above|over|beside|next to|around|below|under) (?:him|her|them)\b", re.I)
+
+
 def yours(text: str) -> str:
-    """A caption's possessives as the imperative says them: "their left arm" -> "your left arm"."""
+    """A caption's possessives as the imperative says them: "their left arm" -> "your left arm",
+    "in front of them" -> "in front of you"."""
+    text = _PLACE_OF.sub(r"\1 you", text)
     return _POSSESSIVE_WORD.sub(lambda m: _POSSESSIVE[m.group(1).lower()], text)
 
 
