@@ -622,9 +622,14 @@ def test_a_length_the_words_say_is_read_and_taken_out_of_what_the_model_reads():
 @pytest.mark.parametrize(
     ("text", "phrase"), [("wave for a minute", "'for a minute'"), ("nod for half a second", "'for half a second'")]
 )
-def test_a_length_beyond_one_action_is_refused_naming_it(text, phrase):
+def test_a_length_beyond_a_prompt_is_refused_naming_it(text, phrase):
     r = one(text)
-    assert r.refused and r.why.startswith(phrase) and "1 to 10 s" in r.why
+    assert r.refused and r.why.startswith(phrase) and "1 to 30 s" in r.why
+
+
+def test_a_length_beyond_one_segment_goes_on_in_segments_of_equal_length():
+    parts = textmotion.interpret("nod for 20 seconds")
+    assert [(r.kind, r.seconds) for r in parts] == [("nod", 10.0), ("nod", 10.0)]
 
 
 def test_generate_lasts_as_long_as_the_words_say_unless_the_call_asks_a_length():
@@ -799,3 +804,59 @@ def test_steps_with_no_number_are_a_walk(text, kind, way, count):
 def test_a_caption_s_framing_words_are_read_not_named(text, kind, side):
     last = textmotion.interpret(text)[-1]
     assert (last.kind, last.side, last.ignored) == (kind, side, [])
+
+
+@pytest.mark.parametrize(
+    ("text", "metres", "unit"),
+    [
+        ("walk forward 2 meters", 2.0, "2 meters"),
+        ("walk 1.5 m backwards", 1.5, "1.5 m"),
+        ("walk ten feet", 3.048, "ten feet"),
+        ("walk half a metre", 0.5, "half a metre"),
+    ],
+)
+def test_a_distance_is_read_in_the_units_people_say(text, metres, unit):
+    from textmotion import words
+
+    assert words.distance(text) == (unit, pytest.approx(metres))
+    assert words.distance("jump with two feet") is None  # the body's feet
+
+
+def test_a_walk_s_distance_is_the_seconds_it_takes_at_its_pace_and_a_run_s_is_named():
+    from textmotion.kinds import WALK_PACE
+
+    walk = one("walk forward 2 meters")
+    assert (walk.kind, walk.direction, walk.metres, walk.ignored) == ("walk", "forward", 2.0, [])
+    assert walk.text == "walk forward"  # the captions say no distance
+    assert walk.seconds == pytest.approx(2.0 / WALK_PACE[None])
+    assert one("walk 1 metre backwards slowly").seconds == pytest.approx(1.0 / WALK_PACE["slow"])
+    assert one("run 5 meters").ignored == ["5 meters"]  # the model's runs keep to the spot: not done, and said
+    far = one("walk 20 meters")
+    assert far.refused and "'20 meters'" in far.why
+    parts = textmotion.interpret("walk forward 3 meters")  # 12 s of walking: two segments of 1.5 m
+    assert [(r.kind, r.metres) for r in parts] == [("walk", 1.5), ("walk", 1.5)]
+
+
+def test_a_distance_is_judged_by_how_far_the_pelvis_goes():
+    from textmotion.grounding import ground
+    from textmotion.modifiers import DISTANCE_TOLERANCE, travel_failures
+    from textmotion.synth import sample_clip
+
+    walk = sample_clip(np.random.default_rng(0), kind="walk", direction=None).motion
+    gone = float(ground(walk).root_position[-1, 0])
+    assert gone > 0.3
+    assert travel_failures(walk, "forward", metres=gone) == []
+    assert travel_failures(walk, "forward", metres=gone / (1 - DISTANCE_TOLERANCE) * 1.05)  # too short
+    assert travel_failures(walk, "forward", metres=gone / (1 + DISTANCE_TOLERANCE) * 0.95)  # too far
+    assert travel_failures(walk, "backward", metres=gone)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1])
+def test_walk_two_meters_goes_two_meters(seed):
+    from textmotion.grounding import ground
+    from textmotion.modifiers import DISTANCE_TOLERANCE
+
+    (m,) = textmotion.generate("walk forward 2 meters", seed=seed)
+    assert m.metadata["checks"]["failed"] == []
+    assert abs(float(ground(m).root_position[-1, 0]) - 2.0) <= DISTANCE_TOLERANCE * 2.0

@@ -24,6 +24,9 @@ Part = Literal["arm", "arms", "legs", "head", "waist", "body"]
 
 REPS = (1, 2, 3, 4, 5)  # the counts a caption may name for a kind that repeats
 ARM_SIDES = ("left", "right")
+# m/s the shipped model's walks travel, by tempo, and backwards with none named: medians of its
+# kept draws (eval/travel_pace.py, eval/results/travel_pace.md)
+WALK_PACE: dict[str | None, float] = {None: 0.24, "slow": 0.12, "fast": 0.25, "backward": 0.28}
 
 # why a kind's draws cannot pass the free-floating standing replay (``sim.standing``)
 ONE_FOOT = "a one-foot phase: the weight must move sideways over the foot, and there is no hip roll"
@@ -47,6 +50,10 @@ class KindSpec:
     # it goes somewhere, so the words may say which way ("walk backwards"); a march is on the spot by
     # its program (its grounded pelvis drifts as the high knees come down, which is no travel)
     travels: bool = False
+    # m/s its draws travel at, by tempo (None: none named; "backward": backwards, none named), where
+    # a distance the words ask ("walk 2 meters") is done as the seconds it takes at that pace; empty:
+    # no distance is read of it
+    pace: dict[str | None, float] = field(default_factory=dict)
     # its side is the leg it stands on, so a leg the words lift is the other ("lift your left knee":
     # a balance on the right leg)
     stands_on_side: bool = False
@@ -100,6 +107,7 @@ KINDS: dict[str, KindSpec] = {
             sizes={"small": ["with small steps"], "big": ["with long strides"]},
             also="arms",
             travels=True,
+            pace=WALK_PACE,
         ),
         KindSpec("march", "legs", default_count=(3, 4), also="arms"),
         KindSpec(

@@ -27,6 +27,10 @@ TRAVEL_SPEED = 0.3 / 4.0
 # "take one step back" is one step's length, however long the body then stands (the library's
 # single steps go 0.14-0.24 m, held 0.6-1.5 s at their end)
 STEP_TRAVEL = 0.12
+# a distance the words ask ("walk 2 meters") is gone within this share of it, either way: a walk's
+# draws vary in pace by about a fifth (eval/results/travel_pace.md)
+DISTANCE_TOLERANCE = 0.3
+_WAYS = {"forward": "forward", "backward": "backwards"}  # a way of travel, as a failure says it
 
 
 def _held(reading) -> list[int]:
@@ -86,7 +90,8 @@ def failures(motion: Motion, reading) -> list[Failure]:
         stray = float(np.abs(motion.positions[:, held]).max())
         if stray > HELD_TOLERANCE:
             failed.append(Failure("words", f"held joints stray {stray:.2f} rad from rest", tuple(reading.holds)))
-    return failed + travel_failures(motion, reading.direction, travel_steps(reading.kind, reading.count))
+    steps = travel_steps(reading.kind, reading.count)
+    return failed + travel_failures(motion, reading.direction, steps, reading.metres)
 
 
 def travel_steps(kind: str | None, count: int | None) -> int | None:
@@ -95,21 +100,28 @@ def travel_steps(kind: str | None, count: int | None) -> int | None:
     return (count or 1) if kind is not None and spec(kind).counted else None
 
 
-def travel_failures(motion: Motion, direction: str | None, steps: int | None = None) -> list[Failure]:
+def travel_failures(
+    motion: Motion, direction: str | None, steps: int | None = None, metres: float | None = None
+) -> list[Failure]:
     """Whether the grounded pelvis of ``motion`` goes the way the words say ("forward",
     "backward", "in_place"; None: any way), at ``TRAVEL_SPEED`` at the least (on the spot: at most),
-    or for ``steps`` of a counted travel, ``STEP_TRAVEL`` each where that is less."""
+    or for ``steps`` of a counted travel, ``STEP_TRAVEL`` each where that is less; ``metres``: as
+    far as the words ask, within ``DISTANCE_TOLERANCE`` of it."""
     from .grounding import ground
 
     if direction is None:
         return []
     travel = float(ground(motion).root_position[-1, 0])
+    if metres is not None and direction != "in_place":
+        gone = travel if direction == "forward" else -travel
+        if abs(gone - metres) <= DISTANCE_TOLERANCE * metres:
+            return []
+        return [Failure("words", f"travels {travel:+.2f} m, not {metres:.2f} m {_WAYS[direction]}")]
     need = TRAVEL_SPEED * motion.duration
     if steps is not None and direction != "in_place":
         need = min(need, STEP_TRAVEL * steps)
     ok = {"forward": travel >= need, "backward": travel <= -need, "in_place": abs(travel) <= need}
     if ok[direction]:
         return []
-    way = {"forward": f"{need:.2f} m forward", "backward": f"{need:.2f} m backwards"}
-    asked = way.get(direction, f"on the spot (within {need:.2f} m)")
+    asked = f"{need:.2f} m {_WAYS[direction]}" if direction in _WAYS else f"on the spot (within {need:.2f} m)"
     return [Failure("words", f"travels {travel:+.2f} m, not {asked}")]

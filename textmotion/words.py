@@ -158,6 +158,37 @@ def length(text: str) -> tuple[str, float] | None:
     return m.group(0).strip(), amount * (60.0 if m.group("unit").lower().startswith("m") else 1.0)
 
 
+# a distance said in words: "2 meters", "three metres", "1.5 m", "half a metre", "10 feet"
+_DISTANCE_UNITS = {"m": 1.0, "meter": 1.0, "metre": 1.0, "cm": 0.01, "centimeter": 0.01, "centimetre": 0.01}
+_DISTANCE_UNITS |= {"ft": 0.3048, "feet": 0.3048, "foot": 0.3048, "yard": 0.9144}
+_DISTANCE = re.compile(
+    # "jump with two feet", "land on both feet": the body's feet
+    r"\s*\b(?:for |about |around |roughly )?(?<!with )(?<!on )(?<!using )(?<!your )(?P<n>\d+(?:\.\d+)?|half an?|an?|"
+    + "|".join(w for w in NUMBERS if not w.isdigit())
+    + r")\s*(?P<unit>m|cm|ft|feet|(?:centi)?met(?:er|re)s?|yards?)\b(?: (?:away|far))?",
+    re.I,
+)
+
+
+def distance(text: str) -> tuple[str, float] | None:
+    """(the words that ask how far, the metres), or None: "walk forward 2 meters" -> ("2 meters",
+    2.0); "walk ten feet back" -> ("ten feet", 3.05). A foot of the body is no distance: a number
+    comes first."""
+    m = _DISTANCE.search(text)
+    if m is None:
+        return None
+    n = m.group("n").lower()
+    amount = float(n) if n[0].isdigit() else 0.5 if n.startswith("half") else 1.0 if n in ("a", "an") else NUMBERS[n]
+    unit = m.group("unit").lower()
+    unit = unit if unit == "feet" else unit.rstrip("s")
+    return m.group(0).strip(), float(amount) * _DISTANCE_UNITS[unit]
+
+
+def without_distance(text: str) -> str:
+    """The words with the distance taken out (the captions the model learnt from say none)."""
+    return re.sub(r"\s+", " ", _DISTANCE.sub("", text)).strip(" ,") or text
+
+
 def without_length(text: str) -> str:
     """The words with the length taken out (the captions the model learnt from say none)."""
     return re.sub(r"\s+", " ", _LENGTH.sub("", text)).strip(" ,") or text
@@ -388,6 +419,7 @@ def vocabulary() -> frozenset[str]:
             _DOWN,
             _NUMBER_NOUN,
             re.compile(_UNITS),  # not the rest of a length: "for" is also a misheard "four" ("jump for times")
+            re.compile("|".join(f"{u}|{u}s" for u in _DISTANCE_UNITS)),  # a distance's units, not the rest of it
             *TEMPO.values(),
             *SIZE.values(),
             *DIRECTION.values(),

@@ -19,7 +19,7 @@ from .. import words
 from ..errors import UnknownActionError
 from ..kinds import KINDS, ONE_FOOT, moved_joints
 from ..robot import JOINT_NAMES
-from ..timing import MAX_DURATION, MAX_SEGMENTS, MIN_DURATION
+from ..timing import MAX_DURATION, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION
 from . import segments
 from .negatives import REASONS
 
@@ -122,6 +122,7 @@ class Reading:
     negated: list[str] = field(default_factory=list)  # what the words forbid, and how it is done
     ignored: list[str] = field(default_factory=list)  # words nothing here reads ("zombie")
     seconds: float | None = None  # how long the words ask it to last ("for 5 seconds"), if they do
+    metres: float | None = None  # how far the words ask it to go ("walk 2 meters"), if they do
 
     @property
     def refused(self) -> bool:
@@ -164,7 +165,8 @@ class Reading:
             for m in (
                 self.side,
                 f"{self.count} time{'s' if self.count != 1 else ''}" if self.count else None,
-                self.seconds and f"{self.seconds:g} s",
+                self.metres and f"{self.metres:.3g} m",
+                self.seconds and f"{self.seconds:.3g} s",
                 self.tempo,
                 self.size,
                 travel,
@@ -327,17 +329,19 @@ class Interpreter:
 
         assert r.kind is not None
         k = spec(r.kind)
-        if w.length and not MIN_DURATION <= w.length[1] <= MAX_DURATION:
-            longer = (
-                f'; ask for longer in parts ("{r.kind.replace("_", " ")} for {MAX_DURATION:g} seconds, then ...")'
-                if w.length[1] > MAX_DURATION
-                else ""
-            )
-            span = f"one action lasts {MIN_DURATION:g} to {MAX_DURATION:g} s"
-            return _refused(r, LENGTH, f"{w.length[0]!r}: {span}{longer}")
         # the side and count of what is done, not of what is forbidden ("raise your left arm but not
         # your right"); the way and the manner of the whole
         text = w.rest or w.text
+        tempo = words.tempo(w.text)
+        # a distance is the seconds it takes at the kind's pace ("walk 2 meters": 8 s of walking)
+        far = words.distance(text) if k.pace else None
+        pace = k.pace.get(tempo or ("backward" if words.direction(w.text) == "backward" else None), k.pace.get(None))
+        seconds = far[1] / pace if far and pace else r.seconds
+        asked = far[0] if far else w.length[0] if w.length else ""
+        if seconds is not None and not MIN_DURATION <= seconds <= MAX_TOTAL:
+            took = f" ({seconds:.1f} s at {pace:g} m/s)" if far else ""
+            span = f"a prompt lasts {MIN_DURATION:g} to {MAX_TOTAL:g} s"
+            return _refused(r, LENGTH, f"{asked!r}{took}: {span}")
 
         # an action of one arm may be done by both (``modifiers``: the right arm's draw mirrored), so
         # its words read "both" as a raise's do: "with both hands", and "your hands" with no side named
@@ -383,7 +387,9 @@ class Interpreter:
         unsaid += [] if k.counts else [words.count_phrase(text)]
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
         unsaid += [] if "left" in k.sides else [words.with_side(text)]  # "clap with your right hand"
+        unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]  # "run 5 meters": on the spot
         text = words.without_return(r.text) if k.travels else r.text
+        text = words.without_distance(text) if far else text
         if singular and k.default_count[1] > 1:
             # the model learnt "punch" without a number as the library's one or two: the one is
             # said in the captions' words
@@ -400,9 +406,11 @@ class Interpreter:
             text=text,
             side=side,
             count=count,
-            tempo=words.tempo(w.text),
+            tempo=tempo,
             size=words.size(w.text),
-            direction=direction,
+            direction=direction if direction or not far else "forward",
+            seconds=seconds,
+            metres=far[1] if far else None,
             played_back=played_back,
             holds=[j for j in JOINT_NAMES if j in held],
             ignored=[*r.ignored, *(u for u in unsaid if u)],
@@ -606,21 +614,41 @@ def in_parts(readings: list[Reading]) -> list[Reading]:
     out: list[Reading] = []
     for r in readings:
         k = KINDS.get(r.kind or "")
-        if k is None or not k.counts or r.count is None or r.count <= max(k.counts) or r.tracks:
+        n = max(_parts_for(r), 1)
+        if k is None or n == 1:
             out.append(r)
             continue
-        n = -(-r.count // max(k.counts))
         for i in range(n):
-            part = replace(r, count=r.count // n + (i < r.count % n), said=f"{r.written} ({i + 1} of {n})")
-            out.append(replace(part, text=plain_text(part) or part.text))
+            part = replace(r, said=f"{r.written} ({i + 1} of {n})")
+            if r.count is not None:
+                part = replace(part, count=r.count // n + (i < r.count % n))
+                part = replace(part, text=plain_text(part) or part.text)
+            if r.seconds is not None:  # "march in place for 20 seconds", "walk 5 meters"
+                metres = None if r.metres is None else r.metres / n
+                part = replace(part, seconds=r.seconds / n, metres=metres)
+            out.append(part)
     if len(out) <= MAX_SEGMENTS:
         return out
-    return [
-        _refused(r, TOO_MANY, _too_many(r.kind, r.count, max(KINDS[r.kind].counts), "one segment of a longer prompt"))
-        if r.kind and r.count and KINDS[r.kind].counts and r.count > max(KINDS[r.kind].counts) and not r.tracks
-        else r
-        for r in readings
-    ]
+    return [_refused(r, TOO_MANY, _beyond_one(r)) if _parts_for(r) > 1 else r for r in readings]
+
+
+def _parts_for(r: Reading) -> int:
+    """The consecutive segments ``r``'s count and length take (``in_parts``): 1 where one holds
+    them; a segment of actions at the same time is one."""
+    if r.kind is None or r.tracks:
+        return 1
+    most = max(KINDS[r.kind].counts, default=0)
+    by_count = -(-r.count // most) if r.count and most else 1
+    return max(by_count, -int(-(r.seconds or 0) // MAX_DURATION), 1)
+
+
+def _beyond_one(r: Reading) -> str:
+    """Why ``r`` is refused in a prompt too long to go on in parts."""
+    assert r.kind is not None
+    most = max(KINDS[r.kind].counts, default=0)
+    if r.count and most and r.count > most:
+        return _too_many(r.kind, r.count, most, "one segment of a longer prompt")
+    return f"{r.seconds:g} s: one segment of a longer prompt lasts at most {MAX_DURATION:g} s"
 
 
 def _refused(r: Reading, reason: str, why: str, confidence: float = 1.0) -> Reading:
