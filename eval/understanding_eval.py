@@ -77,6 +77,8 @@ def _track_right(expected: str, kind: str | None, side: str | None, r: Reading) 
             return False
         if key == "secs" and r.seconds != float(value):
             return False
+        if key == "m" and (r.metres is None or abs(r.metres - float(value)) > 1e-6):
+            return False
         if key == "hold" and not set(BODY_PARTS[value]) <= set(r.holds):
             return False
     return True

@@ -299,16 +299,9 @@ class TextMotionModel:
             for a, dtype in ((known, np.float32), (known_mask, bool), (lead_known_mask, bool))
         )
         from .robot import JOINT_NAMES
-        from .understanding import Track
 
-        # "walk while waving": each track's text drives its joints at every step; one action is
-        # one track of every joint (the mask is then all ones: the same sample)
-        tracks = reading.tracks or [Track(reading.text, reading.kind, reading.side, list(JOINT_NAMES), reading.count)]
-        tracks = sorted(tracks, key=lambda t: -len(t.joints))  # the lead first: it drives the most joints
+        tracks, (pooled, tokens, pad), masks, count = self._tracks(reading)
         texts = [t.text for t in tracks]
-        pooled, tokens, pad = self._text_batch(texts)
-        masks = torch.tensor([[j in t.joints for j in JOINT_NAMES] for t in tracks], device=self.device)
-        count = self._counts(texts, [t.count for t in tracks])
         fps = self.model.config.fps
         if apart and lkm is not None:
             raise ValueError("tracks drawn apart keep no lead's known frames: lead_known_mask needs them together")
@@ -316,31 +309,42 @@ class TextMotionModel:
         # draw per track (its text alone), each giving the sample its joints; a counted one lasts
         # as long as its count, then holds ("stomp and clap": one stomp, not three while clapping)
         together = [slice(None)] if not apart else [slice(i, i + 1) for i in range(len(tracks))]
+        shared = {"steps": steps, "guidance": guidance, "sampler": sampler, "generator": generator}
+        shared |= {"lead_known_mask": lkm, "part_masks": None if apart else masks, "constrain": within_limits(fps)}
         raw = torch.zeros(b, frames, len(JOINT_NAMES), device=self.device)
         for i, t in enumerate(together):
-            n = frames
-            if apart and tracks[i].count is not None:
-                own = self._predicted_seconds(texts[t], pooled[t])
-                n = min(frames, max(2, round(own * fps)))
+            counted = apart and tracks[i].count is not None
+            n = min(frames, max(2, round(self._predicted_seconds(texts[t], pooled[t]) * fps))) if counted else frames
+            texts_b = [a[t, None].expand(-1, b, *a.shape[1:]) for a in (pooled, tokens, pad)]
             drawn = self.model.sample(
-                pooled[t, None].expand(-1, b, -1),
-                tokens[t, None].expand(-1, b, -1, -1),
-                pad[t, None].expand(-1, b, -1),
+                texts_b[0],
+                texts_b[1],
+                texts_b[2],
                 n,
-                steps=steps,
-                guidance=guidance,
-                sampler=sampler,
-                generator=generator,
                 known=None if k is None else k[:, :n],
                 known_mask=None if km is None else km[:, :n],
-                lead_known_mask=lkm,
-                part_masks=None if apart else masks,
                 count=None if count is None else count[t, None].expand(-1, b),
-                constrain=within_limits(fps),
+                **shared,
             )
             drawn = torch.cat([drawn, drawn[:, -1:].expand(-1, frames - n, -1)], dim=1)
             raw = drawn if not apart else torch.where(masks[t][0, None, None], drawn, raw)
         return realise(reading, _smoothed(raw.cpu().numpy(), fps, known, known_mask))
+
+    def _tracks(self, reading) -> tuple[list, tuple, Any, Any]:
+        """``reading``'s tracks, the lead first (it drives the most joints), with their texts
+        encoded (pooled, tokens, padding), their joint masks [K, 14] and count levels: "walk
+        while waving": each track's text drives its joints; one action is one track of every
+        joint (its mask all ones)."""
+        import torch
+
+        from .robot import JOINT_NAMES
+        from .understanding import Track
+
+        tracks = reading.tracks or [Track(reading.text, reading.kind, reading.side, list(JOINT_NAMES), reading.count)]
+        tracks = sorted(tracks, key=lambda t: -len(t.joints))
+        texts = [t.text for t in tracks]
+        masks = torch.tensor([[j in t.joints for j in JOINT_NAMES] for t in tracks], device=self.device)
+        return tracks, self._text_batch(texts), masks, self._counts(texts, [t.count for t in tracks])
 
     def _counts(self, texts: list[str], read: list[int | None] | None = None):
         """The texts' count levels for a model conditioned on counts (None for one that is not):
@@ -627,6 +631,8 @@ class TextMotionModel:
         return lengths
 
     def _generate_one(self, reading, duration: float | None, o: _Options) -> list[Motion]:
+        """``generate`` of one segment: its draws judged (``judge``), drawn again where they fail
+        (``_again``) and re-timed where the count is off (``_recount``), then finished."""
         num_samples, seed, fps, candidates, balance = o.num_samples, o.seed, o.fps, o.candidates, o.balance
         text = reading.text
         predicted = duration is None
@@ -661,21 +667,8 @@ class TextMotionModel:
             return judged
 
         drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
-        read_as = [reading] * num_samples  # the words each kept draw was drawn from
-        drawn_how = [sampling] * num_samples  # ... and how (its tracks together or apart)
-        # no draw for the words as written passes them: draw from the captions' words, and actions
-        # at the same time that no draw does together each on its own
-        failing = [i for i, (_, failed) in enumerate(drawn) if failed] if candidates > 1 else []
-        plain = plain_text(reading) if failing else None
-        said = replace(reading, text=plain) if plain not in (None, reading.text) else None
-        ways = [] if said is None else [(said, sampling)]
-        ways += [(reading, sampling | {"guidance": guidance, "apart": True})] if failing and reading.tracks else []
-        for way, how in ways:
-            for i in [i for i in failing if drawn[i][1]]:
-                again = None if seed is None else seed + 1 + RETIMES * num_samples + i
-                redrawn = self._draw(way, active, 1, candidates, again, judge_at(active), **how)[0]
-                if rank(redrawn[1]) < rank(drawn[i][1]):
-                    drawn[i], read_as[i], drawn_how[i] = redrawn, way, how
+        alone = sampling | {"guidance": guidance}  # a track drawn apart is drawn as one action
+        read_as, drawn_how = self._again(drawn, reading, active, candidates, seed, judge_at(active), sampling, alone)
         for i in range(num_samples if candidates > 1 else 0):
             drawn[i] = self._recount(
                 drawn[i],
@@ -734,6 +727,36 @@ class TextMotionModel:
                 f"{n} repetitions take {clip / model_fps:.1f} s; {asked[1]:g} s were asked"
             )
         return projected
+
+    def _again(
+        self,
+        drawn: list,
+        reading,
+        active: int,
+        candidates: int,
+        seed: int | None,
+        judged: Callable,
+        sampling: dict,
+        sampling_alone: dict,
+    ) -> tuple[list, list[dict]]:
+        """The judged ``drawn`` samples no draw of which passes drawn again, in place: from the
+        captions' words (``understanding.plain``), and actions at the same time that no draw does
+        together each on its own (``_sample``'s ``apart``, at ``sampling_alone``); what each kept
+        draw was drawn from (the reading) and how (the sampling)."""
+        n = len(drawn)
+        read_as, drawn_how = [reading] * n, [sampling] * n
+        failing = [i for i, (_, failed) in enumerate(drawn) if failed] if candidates > 1 else []
+        plain = plain_text(reading) if failing else None
+        said = replace(reading, text=plain) if plain not in (None, reading.text) else None
+        ways = [] if said is None else [(said, sampling)]
+        ways += [(reading, sampling_alone | {"apart": True})] if failing and reading.tracks else []
+        for way, how in ways:
+            for i in [i for i in failing if drawn[i][1]]:
+                again = None if seed is None else seed + 1 + RETIMES * n + i
+                redrawn = self._draw(way, active, 1, candidates, again, judged, **how)[0]
+                if rank(redrawn[1]) < rank(drawn[i][1]):
+                    drawn[i], read_as[i], drawn_how[i] = redrawn, way, how
+        return read_as, drawn_how
 
     def _recount(
         self,
