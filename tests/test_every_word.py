@@ -466,7 +466,7 @@ def test_a_half_that_is_no_action_leaves_the_action_and_is_named_where_it_is_und
 
 @pytest.mark.parametrize(
     ("text", "kind", "named"),
-    [("walk and say hello", "walk", "say hello"), ("go to the window and wave", "wave", "go to the window")],
+    [("walk and say hello", "walk", "say hello"), ("wave and say something", "wave", "say something")],
 )
 def test_a_half_read_whole_as_the_other_is_named_not_dropped(text, kind, named):
     # the half is too unsure a guess for a second action, and it is on other joints than the whole's
@@ -860,3 +860,18 @@ def test_walk_two_meters_goes_two_meters(seed):
     (m,) = textmotion.generate("walk forward 2 meters", seed=seed)
     assert m.metadata["checks"]["failed"] == []
     assert abs(float(ground(m).root_position[-1, 0]) - 2.0) <= DISTANCE_TOLERANCE * 2.0
+
+
+@pytest.mark.parametrize(
+    ("text", "direction"),
+    [
+        ("make your way backwards across the room", "backward"),  # was refused as a turn
+        ("go over to the table", None),  # was a row
+        ("approach me", None),  # was refused as no movement
+    ],
+)
+def test_going_somewhere_is_a_walk(text, direction):
+    r = one(text)
+    assert (r.kind, r.direction) == ("walk", direction)
+    assert [r.kind for r in textmotion.interpret("go to the window and wave")] == ["walk", "wave"]
+    assert one("go into a squat").kind == "squat"

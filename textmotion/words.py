@@ -278,7 +278,8 @@ _BACKWARDS = r"\b(?:backwards|backward|in reverse|reversing)\b"
 # said of the body going back: "back away", "backpedal", "a pace back", "put your foot back", a foot
 # set down behind ("step your left foot out behind you")
 _GOING_BACK = (
-    r"\bback(?:s|ed|ing)? (?:up|away|off)\b|\bretreat\w*|\bbackpedal\w*|\brearwards?\b"
+    r"\bback(?:s|ed|ing)? (?:yourself |himself |herself |themselves )?(?:up|away|off)\b"
+    r"|\bretreat\w*|\bbackpedal\w*|\brearwards?\b"
     rf"|\b(?:paces?|strides?|foot|leg) back\b{_NOT_BACKWARDS}|\bstep\w*(?: \w+){{0,4}}? behind\b"
     r"|\breverse (?:your |the )?steps?\b"
 )

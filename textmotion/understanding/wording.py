@@ -108,10 +108,21 @@ RENAMES = (
     (re.compile(r"\blook\w* around\b", re.I), "look left and right"),
     # a cheer alone is applause, as the captions' "cheer the players with a clap"
     (re.compile(rf"{_ASKED}cheer(?: (?:for me|for us|loudly|along))?$", re.I), "cheer with a clap"),
+    # travel said as going somewhere is a walk ("make your way across the room", "go over to the
+    # table": read as a point, a row, or refused for hands); "go into a squat" is no travel
+    (re.compile(r"\b(?:make|makes|making) (?:your|my|his|her|their|its) way\b", re.I), "walk"),
+    (
+        re.compile(
+            r"\b(?:go|goes|going|head|heads|heading)( over| up| back)? (to|towards?|across)\b(?! (?:sleep|bed)\b)", re.I
+        ),
+        r"walk\1 \2",
+    ),
+    (re.compile(r"\b(?:approach|approaches|approaching)\b", re.I), "walk towards"),
     (
         re.compile(
             rf"{_ASKED}(?:go|move|head|get|back|retreat|step)\w*(?: \w+)?? (?:backwards?|back up)\b|"
-            rf"{_ASKED}(?:back(?:ing)? up|back away|retreat\w*|backpedal\w*)\b",
+            rf"{_ASKED}(?:back(?:ing)? (?:yourself )?up|back (?:away|off)|retreat\w*|backpedal\w*|"
+            r"reverse (?:your steps|course|direction)|(?:walk|move|go)\w* in reverse)\b",
             re.I,
         ),
         "walk backwards",
