@@ -875,3 +875,23 @@ def test_going_somewhere_is_a_walk(text, direction):
     assert (r.kind, r.direction) == ("walk", direction)
     assert [r.kind for r in textmotion.interpret("go to the window and wave")] == ["walk", "wave"]
     assert one("go into a squat").kind == "squat"
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "side"),
+    [
+        ("twist your upper body to the right", "turn", "right"),  # the "right" was dropped: a twist has no side
+        ("turn left then right", "twist", None),  # the left was dropped: a turn to the right
+        ("twist left and right", "twist", None),
+        ("turn to the left", "turn", "left"),
+    ],
+)
+def test_one_side_of_an_action_done_both_ways_is_its_one_sided_kind(text, kind, side):
+    r = one(text)
+    assert (r.kind, r.side, r.ignored) == (kind, side, [])
+
+
+def test_a_side_named_of_an_action_with_none_is_named_not_dropped():
+    assert one("bow to the left").ignored == ["to the left"]
+    assert one("clap with your right hand").ignored == ["with your right hand"]
+    assert one("march left right left").ignored == []  # a cadence names both

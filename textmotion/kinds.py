@@ -54,6 +54,8 @@ class KindSpec:
     # a distance the words ask ("walk 2 meters") is done as the seconds it takes at that pace; empty:
     # no distance is read of it
     pace: dict[str | None, float] = field(default_factory=dict)
+    # the kind it is where the words name one side of a kind done to both ("twist to the right": a turn)
+    one_side: str | None = None
     # its side is the leg it stands on, so a leg the words lift is the other ("lift your left knee":
     # a balance on the right leg)
     stands_on_side: bool = False
@@ -144,6 +146,7 @@ KINDS: dict[str, KindSpec] = {
             "waist",
             counts=(2, 3),
             default_count=(2, 3),
+            one_side="turn",
             sizes={"small": ["slightly", "gently"], "big": ["as far as you can"]},
         ),
         KindSpec("bow", "legs", counts=REPS, sizes={"big": ["deeply", "low"]}, also="head"),

@@ -336,6 +336,23 @@ def with_side(text: str) -> str | None:
     return m.group(0) if m else None
 
 
+_SIDE_PHRASE = re.compile(rf"(?:\b(?:to|towards|on) (?:the|your) )?{_SIDE.pattern}", re.I)
+
+
+_SIDE_WORD = re.compile(r"(?<!all )\b(left|right)\b(?!\s+(?:now|away)\b)", re.I)  # "then" may follow: "left then right"
+
+
+def sides_named(text: str) -> set[str]:
+    """The sides the words name, of left and right: "twist to the left" {left}, "left then right" both."""
+    return {m.lower() for m in _SIDE_WORD.findall(text)}
+
+
+def side_phrase(text: str) -> str | None:
+    """The words that name a side, left or right ("to the right", "left"), or None."""
+    m = _SIDE_PHRASE.search(text)
+    return m.group(0) if m else None
+
+
 def one_leg(text: str) -> str | None:
     """The words that ask for it on one leg ("hop on one foot": "on one foot"), or None."""
     m = _ONE_LEG.search(text)

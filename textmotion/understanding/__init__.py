@@ -328,6 +328,13 @@ class Interpreter:
         from ..robot import BODY_PARTS
 
         assert r.kind is not None
+        # a kind done both ways is its one-sided kind where the words name one side ("twist to the
+        # right": a turn), and that kind is it where they name both ("turn left, then right")
+        named = len(words.sides_named(w.rest or w.text))
+        both_ways = next((b.name for b in KINDS.values() if b.one_side == r.kind), None)
+        kind = spec(r.kind).one_side if named == 1 else both_ways if named == 2 else None
+        r = replace(r, kind=kind or r.kind)
+        assert r.kind is not None
         k = spec(r.kind)
         # the side and count of what is done, not of what is forbidden ("raise your left arm but not
         # your right"); the way and the manner of the whole
@@ -386,7 +393,9 @@ class Interpreter:
         unsaid = [] if k.travels else [words.travel_ahead(text)]
         unsaid += [] if k.counts else [words.count_phrase(text)]
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
-        unsaid += [] if "left" in k.sides else [words.with_side(text)]  # "clap with your right hand"
+        # "clap with your right hand", "bow to the left"
+        one_side = words.side_phrase(text) if len(words.sides_named(text)) == 1 else None  # "left and right": both ways
+        unsaid += [] if "left" in k.sides else [words.with_side(text) or one_side]
         unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]  # "run 5 meters": on the spot
         text = words.without_return(r.text) if k.travels else r.text
         text = words.without_distance(text) if far else text
