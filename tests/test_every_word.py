@@ -895,3 +895,21 @@ def test_a_side_named_of_an_action_with_none_is_named_not_dropped():
     assert one("bow to the left").ignored == ["to the left"]
     assert one("clap with your right hand").ignored == ["with your right hand"]
     assert one("march left right left").ignored == []  # a cadence names both
+
+
+@pytest.mark.parametrize(
+    ("text", "side"),
+    [
+        ("raise your right arm then your left", "left"),  # "raise your left" was read as a turn
+        ("raise your left arm, then the other one", "right"),  # "the other" had no side
+        ("stomp your left foot, then the other", "right"),
+    ],
+)
+def test_a_limb_said_again_by_its_side_alone_is_that_limb(text, side):
+    first, then = textmotion.interpret(text)
+    assert (then.kind, then.side) == (first.kind, side)
+
+
+def test_the_manner_of_a_forbidden_phrase_is_not_the_action_s():
+    assert one("jump three times but not too high").size is None  # was "big", from "high"
+    assert one("walk without hurrying").tempo is None  # was "fast", from "hurry"

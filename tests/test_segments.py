@@ -20,7 +20,7 @@ TABLE = [
     ("please, nod", ["please, nod"]),
     ("come on, dance with me", ["come on, dance with me"]),  # was a segment of its own, idle at 48%
     ("nod, wave, and clap", ["nod", "wave", "clap"]),  # a list's last "and" is no word of the clap's
-    ("wave your left hand, then your right", ["wave your left hand", "wave your right"]),
+    ("wave your left hand, then your right", ["wave your left hand", "wave your right hand"]),
     ("a man waves his left hand then his right hand", ["a man waves his left hand", "waves his right hand"]),
     ("okay robot, nod, then bow for me", ["okay robot, nod", "bow for me"]),
     ("raise both arms, and finally look down", ["raise both arms", "look down"]),

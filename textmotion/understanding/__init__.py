@@ -336,10 +336,10 @@ class Interpreter:
         r = replace(r, kind=kind or r.kind)
         assert r.kind is not None
         k = spec(r.kind)
-        # the side and count of what is done, not of what is forbidden ("raise your left arm but not
-        # your right"); the way and the manner of the whole
+        # the side, count, tempo and size of what is done, not of what is forbidden ("raise your left
+        # arm but not your right", "jump but not too high", "walk without hurrying"); the way of the whole
         text = w.rest or w.text
-        tempo = words.tempo(w.text)
+        tempo = words.tempo(text)
         # a distance is the seconds it takes at the kind's pace ("walk 2 meters": 8 s of walking)
         far = words.distance(text) if k.pace else None
         pace = k.pace.get(tempo or ("backward" if words.direction(w.text) == "backward" else None), k.pace.get(None))
@@ -416,7 +416,7 @@ class Interpreter:
             side=side,
             count=count,
             tempo=tempo,
-            size=words.size(w.text),
+            size=words.size(text),
             direction=direction if direction or not far else "forward",
             seconds=seconds,
             metres=far[1] if far else None,

@@ -202,6 +202,10 @@ _ONLY_PACE = {
 }
 
 
+_LIMB_NAMED = re.compile(r"\b(left|right) (arm|hand|leg|foot|knee|fist)\b", re.I)
+_SIDE_ALONE = re.compile(r"\b(left|right|other)(?: one)?( too| as well)?$", re.I)
+
+
 def resolve_ellipsis(segments: list[str]) -> list[str]:
     """'kick with the left leg, then with the right leg', 'wave your left hand, then your right': a
     segment that names only the limb, the way ('walk forward, then backward') or the pace ('then
@@ -217,6 +221,12 @@ def resolve_ellipsis(segments: list[str]) -> list[str]:
         pace = next((p for p, pattern in _ONLY_PACE.items() if pattern.match(seg.strip())), None)
         if out and (alone or pace) and (before := SUBJECT.sub("", out[-1]).split()):
             seg = f"{before[0]} {pace or seg}"
+            # "raise your right arm, then your left": the limb too ("raise your left" read as a
+            # turn), and "the other" is the other side
+            if (limb := _LIMB_NAMED.search(out[-1])) and (side := _SIDE_ALONE.search(seg)):
+                said = side.group(1).lower()
+                said = {"left": "right", "right": "left"}[limb.group(1).lower()] if said == "other" else said
+                seg = f"{seg[: side.start()]}{said} {limb.group(2)}{side.group(2) or ''}"
         out.append(seg)
     return out
 
