@@ -69,9 +69,9 @@ def _check_candidates(candidates: int) -> None:
 SHIPPED = {
     # train/default.toml's run: DPM-Solver++, 8 steps
     "default": ("default_model", "5d1ae4a0da2993c4ebb03f0040efcb1129aba9ceba901aa1ff9dbf2bd121a433"),
-    # textmotion distill (--student-steps 2 --steps 4000 on 6000 clips) of the default, the teacher
+    # textmotion distill (--student-steps 2 --steps 8000 on 6000 clips) of the default, the teacher
     # named in its config: DDIM, 2 steps
-    "fast": ("fast_model", "e8b5d89804242e868b43f44c57b3639ee0809be64652bd9fc2b91ee1d3d36d35"),
+    "fast": ("fast_model", "716d960b91f15fc21fff438e5cb7730b673a9a97ef6ed3c5f8b20aee0320c058"),
 }
 
 
