@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import words
 from ..errors import UnknownActionError
-from ..kinds import KINDS, ONE_FOOT, moved_joints
+from ..kinds import KINDS, ONE_FOOT, KindSpec, moved_joints
 from ..robot import JOINT_NAMES
 from ..timing import MAX_DURATION, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION
 from . import segments
@@ -340,15 +340,9 @@ class Interpreter:
         # arm but not your right", "jump but not too high", "walk without hurrying"); the way of the whole
         text = w.rest or w.text
         tempo = words.tempo(text)
-        # a distance is the seconds it takes at the kind's pace ("walk 2 meters": 8 s of walking)
-        far = words.distance(text) if k.pace else None
-        pace = k.pace.get(tempo or ("backward" if words.direction(w.text) == "backward" else None), k.pace.get(None))
-        seconds = far[1] / pace if far and pace else r.seconds
-        asked = far[0] if far else w.length[0] if w.length else ""
-        if seconds is not None and not MIN_DURATION <= seconds <= MAX_TOTAL:
-            took = f" ({seconds:.1f} s at {pace:g} m/s)" if far else ""
-            span = f"a prompt lasts {MIN_DURATION:g} to {MAX_TOTAL:g} s"
-            return _refused(r, LENGTH, f"{asked!r}{took}: {span}")
+        far, seconds, too_long = _how_long(k, w, text, tempo, r.seconds)
+        if too_long:
+            return _refused(r, LENGTH, too_long)
 
         # an action of one arm may be done by both (``modifiers``: the right arm's draw mirrored), so
         # its words read "both" as a raise's do: "with both hands", and "your hands" with no side named
@@ -603,6 +597,22 @@ def _at_once(text: str, sub: list[Reading]) -> Reading:
         seconds=max((r.seconds for r in sub if r.seconds), default=None),
         tracks=[Track(r.text, r.kind, r.side, j, r.count) for r, j in zip(sub, joints, strict=True)],
     )
+
+
+def _how_long(
+    k: KindSpec, w: _Said, text: str, tempo: str | None, seconds: float | None
+) -> tuple[tuple[str, float] | None, float | None, str | None]:
+    """The distance the words ask of kind ``k`` (the phrase, metres), the seconds the segment
+    lasts (the length said, or the distance at the kind's pace: "walk 2 meters" is 8 s of walking),
+    and why that is refused where it is beyond a prompt (None where it is not)."""
+    far = words.distance(text) if k.pace else None
+    pace = k.pace.get(tempo or ("backward" if words.direction(w.text) == "backward" else None), k.pace.get(None))
+    seconds = far[1] / pace if far and pace else seconds
+    if seconds is None or MIN_DURATION <= seconds <= MAX_TOTAL:
+        return far, seconds, None
+    asked = far[0] if far else w.length[0] if w.length else ""
+    took = f" ({seconds:.1f} s at {pace:g} m/s)" if far else ""
+    return far, seconds, f"{asked!r}{took}: a prompt lasts {MIN_DURATION:g} to {MAX_TOTAL:g} s"
 
 
 def _too_many(kind: str, count: int, most: int, where: str) -> str:
