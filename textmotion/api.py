@@ -315,11 +315,11 @@ class TextMotionModel:
         for i, t in enumerate(together):
             counted = apart and tracks[i].count is not None
             n = min(frames, max(2, round(self._predicted_seconds(texts[t], pooled[t]) * fps))) if counted else frames
-            texts_b = [a[t, None].expand(-1, b, *a.shape[1:]) for a in (pooled, tokens, pad)]
+            pooled_b, tokens_b, pad_b = [a[t, None].expand(-1, b, *a.shape[1:]) for a in (pooled, tokens, pad)]
             drawn = self.model.sample(
-                texts_b[0],
-                texts_b[1],
-                texts_b[2],
+                pooled_b,
+                tokens_b,
+                pad_b,
                 n,
                 known=None if k is None else k[:, :n],
                 known_mask=None if km is None else km[:, :n],
@@ -667,8 +667,7 @@ class TextMotionModel:
             return judged
 
         drawn = self._draw(reading, active, num_samples, candidates, seed, judge_at(active), **sampling)
-        alone = sampling | {"guidance": guidance}  # a track drawn apart is drawn as one action
-        read_as, drawn_how = self._again(drawn, reading, active, candidates, seed, judge_at(active), sampling, alone)
+        read_as, drawn_how = self._again(drawn, reading, active, candidates, seed, judge_at(active), sampling, guidance)
         for i in range(num_samples if candidates > 1 else 0):
             drawn[i] = self._recount(
                 drawn[i],
@@ -737,19 +736,19 @@ class TextMotionModel:
         seed: int | None,
         judged: Callable,
         sampling: dict,
-        sampling_alone: dict,
+        guidance: float,
     ) -> tuple[list, list[dict]]:
         """The judged ``drawn`` samples no draw of which passes drawn again, in place: from the
         captions' words (``understanding.plain``), and actions at the same time that no draw does
-        together each on its own (``_sample``'s ``apart``, at ``sampling_alone``); what each kept
-        draw was drawn from (the reading) and how (the sampling)."""
+        together each on its own (``_sample``'s ``apart``, at the ``guidance`` of one action, not
+        the tracks'); what each kept draw was drawn from (the reading) and how (the sampling)."""
         n = len(drawn)
         read_as, drawn_how = [reading] * n, [sampling] * n
         failing = [i for i, (_, failed) in enumerate(drawn) if failed] if candidates > 1 else []
         plain = plain_text(reading) if failing else None
         said = replace(reading, text=plain) if plain not in (None, reading.text) else None
         ways = [] if said is None else [(said, sampling)]
-        ways += [(reading, sampling_alone | {"apart": True})] if failing and reading.tracks else []
+        ways += [(reading, sampling | {"guidance": guidance, "apart": True})] if failing and reading.tracks else []
         for way, how in ways:
             for i in [i for i in failing if drawn[i][1]]:
                 again = None if seed is None else seed + 1 + RETIMES * n + i

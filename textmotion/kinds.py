@@ -244,3 +244,6 @@ def moved_joints(kind: str, side: str | None) -> list[str]:
 
 INFEASIBLE: dict[str, str] = {k.name: k.infeasible for k in KINDS.values() if k.infeasible}
 """The kinds this body cannot do in the standing replay, each with the reason."""
+
+BOTH_WAYS: dict[str, str] = {k.one_side: k.name for k in KINDS.values() if k.one_side}
+"""The kind done both ways of each one-sided kind (``KindSpec.one_side``): "turn" -> "twist"."""

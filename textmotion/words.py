@@ -160,7 +160,7 @@ def length(text: str) -> tuple[str, float] | None:
 
 # a distance said in words: "2 meters", "three metres", "1.5 m", "half a metre", "10 feet"
 _DISTANCE_UNITS = {"m": 1.0, "meter": 1.0, "metre": 1.0, "cm": 0.01, "centimeter": 0.01, "centimetre": 0.01}
-_DISTANCE_UNITS |= {"ft": 0.3048, "feet": 0.3048, "foot": 0.3048, "yard": 0.9144}
+_DISTANCE_UNITS |= {"ft": 0.3048, "feet": 0.3048, "yard": 0.9144}  # "one foot" is a foot of the body
 _DISTANCE = re.compile(
     # "jump with two feet", "land on both feet": the body's feet
     r"\s*\b(?:for |about |around |roughly )?(?<!with )(?<!on )(?<!using )(?<!your )(?P<n>\d+(?:\.\d+)?|half an?|an?|"

@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import words
 from ..errors import UnknownActionError
-from ..kinds import KINDS, ONE_FOOT, KindSpec, moved_joints
+from ..kinds import BOTH_WAYS, KINDS, ONE_FOOT, KindSpec, moved_joints
 from ..robot import JOINT_NAMES
 from ..timing import MAX_DURATION, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION
 from . import segments
@@ -330,17 +330,17 @@ class Interpreter:
         assert r.kind is not None
         # a kind done both ways is its one-sided kind where the words name one side ("twist to the
         # right": a turn), and that kind is it where they name both ("turn left, then right")
-        named = len(words.sides_named(w.rest or w.text))
-        both_ways = next((b.name for b in KINDS.values() if b.one_side == r.kind), None)
-        kind = spec(r.kind).one_side if named == 1 else both_ways if named == 2 else None
+        text = w.rest or w.text
+        named = len(words.sides_named(text))
+        kind = spec(r.kind).one_side if named == 1 else BOTH_WAYS.get(r.kind) if named == 2 else None
         r = replace(r, kind=kind or r.kind)
         assert r.kind is not None
         k = spec(r.kind)
         # the side, count, tempo and size of what is done, not of what is forbidden ("raise your left
         # arm but not your right", "jump but not too high", "walk without hurrying"); the way of the whole
-        text = w.rest or w.text
         tempo = words.tempo(text)
-        far, seconds, too_long = _how_long(k, w, text, tempo, r.seconds)
+        direction = words.direction(w.text) if k.travels else None
+        far, seconds, too_long = _how_long(k, w, text, tempo, direction, r.seconds)
         if too_long:
             return _refused(r, LENGTH, too_long)
 
@@ -365,7 +365,6 @@ class Interpreter:
         singular = singular and not words.several(text) and not w.length
         if singular:
             count = 1
-        direction = words.direction(w.text) if k.travels else None
         if not k.travels and (back := words.travel_back(text)):
             return _refused(
                 r,
@@ -388,7 +387,7 @@ class Interpreter:
         unsaid += [] if k.counts else [words.count_phrase(text)]
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
         # "clap with your right hand", "bow to the left"
-        one_side = words.side_phrase(text) if len(words.sides_named(text)) == 1 else None  # "left and right": both ways
+        one_side = words.side_phrase(text) if named == 1 else None  # "left and right": both ways
         unsaid += [] if "left" in k.sides else [words.with_side(text) or one_side]
         unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]  # "run 5 meters": on the spot
         text = words.without_return(r.text) if k.travels else r.text
@@ -600,13 +599,14 @@ def _at_once(text: str, sub: list[Reading]) -> Reading:
 
 
 def _how_long(
-    k: KindSpec, w: _Said, text: str, tempo: str | None, seconds: float | None
+    k: KindSpec, w: _Said, text: str, tempo: str | None, direction: str | None, seconds: float | None
 ) -> tuple[tuple[str, float] | None, float | None, str | None]:
     """The distance the words ask of kind ``k`` (the phrase, metres), the seconds the segment
-    lasts (the length said, or the distance at the kind's pace: "walk 2 meters" is 8 s of walking),
-    and why that is refused where it is beyond a prompt (None where it is not)."""
+    lasts (the length said, or the distance at the kind's pace, by its tempo or way: "walk 2
+    meters" is 8 s of walking), and why that is refused where it is beyond a prompt (None where
+    it is not)."""
     far = words.distance(text) if k.pace else None
-    pace = k.pace.get(tempo or ("backward" if words.direction(w.text) == "backward" else None), k.pace.get(None))
+    pace = k.pace.get(tempo or ("backward" if direction == "backward" else None), k.pace.get(None))
     seconds = far[1] / pace if far and pace else seconds
     if seconds is None or MIN_DURATION <= seconds <= MAX_TOTAL:
         return far, seconds, None
@@ -632,9 +632,8 @@ def in_parts(readings: list[Reading]) -> list[Reading]:
 
     out: list[Reading] = []
     for r in readings:
-        k = KINDS.get(r.kind or "")
-        n = max(_parts_for(r), 1)
-        if k is None or n == 1:
+        n = _parts_for(r)
+        if n == 1:
             out.append(r)
             continue
         for i in range(n):
