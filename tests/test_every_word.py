@@ -521,6 +521,21 @@ def test_a_count_beyond_a_prompt_is_refused_naming_it(text, named):
     assert refused and all(named in r.why for r in refused)
 
 
+def test_a_count_in_parts_is_named_by_its_parts_where_the_durations_do_not_fit():
+    from textmotion.api import GenerationError
+
+    with pytest.raises(GenerationError, match=r"1 durations for 2 segments: \['clap 10 times \(1 of 2\)'"):
+        textmotion.generate("clap 10 times", durations=[3.0], physics=False)
+
+
+def test_a_count_in_parts_longer_than_a_prompt_names_its_parts():
+    from textmotion.api import GenerationError
+
+    # its four segments of five jumps take 10 s each: the length of the whole is the error
+    with pytest.raises(GenerationError, match=r"in all \('jump 20 times \(1 of 4\)' 10.0 s, .*at most 30 s"):
+        textmotion.generate("jump 20 times", physics=False)
+
+
 @pytest.mark.slow
 def test_ten_claps_are_ten_claps():
     from textmotion import semantics

@@ -610,7 +610,7 @@ class TextMotionModel:
     def _segment_durations(self, readings: list, total: float | None, durations: list[float] | None) -> list[float]:
         """Seconds per segment (``readings``, one each): as given, or ``total`` shared in proportion
         to the predicted lengths."""
-        segments = [r.text for r in readings]
+        segments = [r.written for r in readings]  # as the user wrote them: "clap 10 times (1 of 2)"
         if durations is not None:
             if len(durations) != len(segments):
                 noun = "segment" if len(segments) == 1 else "segments"
@@ -627,7 +627,8 @@ class TextMotionModel:
                     f"segment {seg!r}: {d:.2f} s{why}; a segment lasts {MIN_DURATION:g} to {MAX_DURATION:g} s"
                 )
         if sum(lengths) > MAX_TOTAL:
-            raise GenerationError(f"the segments last {sum(lengths):.1f} s in all; at most {MAX_TOTAL:g} s")
+            each = ", ".join(f"{seg!r} {d:.1f} s" for seg, d in zip(segments, lengths, strict=True))
+            raise GenerationError(f"the segments last {sum(lengths):.1f} s in all ({each}); at most {MAX_TOTAL:g} s")
         return lengths
 
     def _generate_one(self, reading, duration: float | None, o: _Options) -> list[Motion]:
