@@ -321,6 +321,22 @@ def test_a_backward_lean_is_refused_naming_it_and_the_head_tipped_back_looks_up(
     assert (one("tilt your head forward").kind, one("tilt your head forward").side) == ("look", "down")
 
 
+@pytest.mark.parametrize(
+    ("text", "phrase"),
+    [
+        ("a person walks up the hill", "up the hill"),
+        ("climb the stairs", "climb the stairs"),
+        ("someone walks down a flight of stairs", "down a flight of stairs"),
+        ("climb a ladder", "climb a ladder"),
+    ],
+)
+def test_ground_that_is_not_flat_is_refused_naming_it(text, phrase):
+    # "walk up the hill" was a walk at 55%, the hill dropped; stairs were "no movement this robot can make"
+    (r,) = textmotion.interpret(text)
+    assert r.refused and r.reason == "not_flat_ground" and repr(phrase) in r.why, (text, r.why)
+    assert one("take three steps up to the line").kind == "step"
+
+
 def test_arms_held_up_as_the_body_goes_are_a_raise_at_the_same_time():
     # the arms were dropped: "walk with your arms raised" was the walk alone
     for text in ("walk with your arms raised", "someone jumps up high with both arms raised"):
@@ -928,3 +944,32 @@ def test_a_limb_said_again_by_its_side_alone_is_that_limb(text, side):
 def test_the_manner_of_a_forbidden_phrase_is_not_the_action_s():
     assert one("jump three times but not too high").size is None  # was "big", from "high"
     assert one("walk without hurrying").tempo is None  # was "fast", from "hurry"
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "model_reads"),
+    [
+        ("someone performs a squat and holds it", "squat", "perform a squat once"),
+        ("a person crouches down low and stays there", "squat", "crouch down low once"),
+        ("bow and hold it for three seconds", "bow", "bow"),
+        ("touch your toes and hold", "touch_toes", "touch your toes"),
+    ],
+)
+def test_the_deepest_pose_asked_to_be_kept_is_read_as_kept(text, kind, model_reads):
+    # "and holds it" went to the model, which learnt no holds: the squat came back up
+    r = one(text)
+    assert (r.kind, r.stays, r.text, r.ignored) == (kind, True, model_reads, [])
+    # a pose that stays by itself keeps it; a repeated action has none to keep, and says so
+    assert not one("raise your arm and hold it up").stays
+    assert one("wave and hold it").ignored == ["and hold it"]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_kept_pose_is_held_at_the_bottom_to_the_end(seed):
+    (m,) = textmotion.generate("squat and hold it", seed=seed)
+    last = m.positions[-int(m.fps) :]  # the last second
+    knees = last[:, [JOINT_INDEX["l_knee_pitch"], JOINT_INDEX["r_knee_pitch"]]]
+    assert np.ptp(last, axis=0).max() < 1e-6 and knees.min() >= 1.0, knees[-1]
+    assert m.metadata["checks"]["failed"] == []
+    (squat,) = textmotion.generate("squat", seed=seed)  # comes back up
+    assert squat.positions[-1, JOINT_INDEX["l_knee_pitch"]] < 0.5

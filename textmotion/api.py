@@ -38,6 +38,8 @@ from .timing import (
     MAX_TOTAL,
     MIN_DURATION,
     MIN_FPS,
+    STAY_SECONDS,
+    clip_duration,
     hold_last,
 )
 from .understanding.plain import plain_text
@@ -440,9 +442,11 @@ class TextMotionModel:
         return self._reading_seconds(self.interpreter.read([self._nonempty(text)])[0])
 
     def _reading_seconds(self, reading) -> float:
-        """``predict_duration`` of what the understanding read (its tracks' texts, if any)."""
+        """``predict_duration`` of what the understanding read (its tracks' texts, if any), and
+        ``STAY_SECONDS`` more where its deepest pose is kept."""
         texts = [t.text for t in reading.tracks] or [reading.text]
-        return self._predicted_seconds(texts, self._text_batch(texts)[0])
+        seconds = self._predicted_seconds(texts, self._text_batch(texts)[0])
+        return clip_duration(seconds + STAY_SECONDS) if reading.stays else seconds
 
     def _predicted_seconds(self, texts: list[str], pooled) -> float:
         """The longest of the texts' (pooled embeddings ``pooled``) predicted lengths, in seconds

@@ -63,6 +63,9 @@ class KindSpec:
     # its arm goes up first (a wave, a salute): "raise your left hand and wave" is this gesture of
     # the raised arm, not a raise beside a wave of the other
     lifts_arm: bool = False
+    # its deepest pose may be kept to the end ("squat and hold it", "bow and stay there"): the draw is
+    # cut where its needed joints are furthest from the first pose and that pose held (``modifiers``)
+    holds_deepest: bool = False
 
     def mirrored(self, side: str | None) -> bool:
         """Whether ``side`` is "both" for an action of one arm: the right arm's draw mirrored onto
@@ -119,6 +122,7 @@ KINDS: dict[str, KindSpec] = {
             default_count=(1, 2),
             sizes={"big": ["deep", "as low as you can"]},
             also="arms",
+            holds_deepest=True,
         ),
         KindSpec(
             "kick",
@@ -149,7 +153,7 @@ KINDS: dict[str, KindSpec] = {
             one_side="turn",
             sizes={"small": ["slightly", "gently"], "big": ["as far as you can"]},
         ),
-        KindSpec("bow", "legs", counts=REPS, sizes={"big": ["deeply", "low"]}, also="head"),
+        KindSpec("bow", "legs", counts=REPS, sizes={"big": ["deeply", "low"]}, also="head", holds_deepest=True),
         KindSpec("idle", "body", speeds=()),
         KindSpec("dance", "body", default_count=(2, 3)),
         KindSpec(
@@ -184,7 +188,7 @@ KINDS: dict[str, KindSpec] = {
             infeasible=ONE_FOOT,
         ),
         KindSpec("tiptoe", "legs", sizes={"big": ["as high as you can", "up high"]}, infeasible=ON_TOES),
-        KindSpec("touch_toes", "body", counts=(1, 2, 3), sizes={"big": ["all the way down"]}),
+        KindSpec("touch_toes", "body", counts=(1, 2, 3), sizes={"big": ["all the way down"]}, holds_deepest=True),
         KindSpec("bounce", "legs", counts=(3, 4, 5), default_count=(3, 6), sizes={"small": ["gently", "lightly"]}),
         KindSpec("salute", "arm", sides=ARM_SIDES, speeds=("fast",), unnamed_side="right", lifts_arm=True),
         KindSpec("scratch_head", "arm", sides=ARM_SIDES),

@@ -2,8 +2,9 @@
 moving your arms"), travel backwards (a kind the model learned backwards, as a walk or a step of
 the synthetic library, is drawn so; any other that travels (a run, a jump) is the forward action
 played backwards, ``Reading.played_back``, so the grounded pelvis goes back as the feet push
-forward; the rule checks judge the travel the words ask, forward, backward or on the spot), and an
-action of one arm done by both ("wave with both hands": the right arm's draw mirrored onto the left).
+forward; the rule checks judge the travel the words ask, forward, backward or on the spot), an
+action of one arm done by both ("wave with both hands": the right arm's draw mirrored onto the left),
+and the deepest pose kept to the end ("squat and hold it": the draw cut there and that pose held).
 
 ``inpaint`` turns a reading into the sampler's known entries (held joints known at rest, in the
 draw's own time order); ``realise`` turns the sampler's raw output into the motion the words ask.
@@ -15,11 +16,14 @@ from __future__ import annotations
 import numpy as np
 
 from .failure import Failure
-from .kinds import spec
+from .kinds import needed_joints, spec
 from .motion import Motion
 from .robot import BODY_PARTS, JOINT_INDEX
 
 HELD_TOLERANCE = 0.05  # rad from rest a held joint may stray
+# of the furthest a draw's needed joints go from its first pose: its deepest pose is the furthest
+# point of the first stretch beyond this share ("squat and hold it"), of the last for a count
+DEEPEST = 0.9
 # m/s the grounded pelvis travels, at the least, forward or backward as the words say (0.3 m in 4 s);
 # on the spot, at most
 TRAVEL_SPEED = 0.3 / 4.0
@@ -66,11 +70,30 @@ def realise(reading, raw: np.ndarray) -> np.ndarray:
         for left, right in zip(BODY_PARTS["left_arm"], BODY_PARTS["right_arm"], strict=True):
             # shoulder yaw turns each forearm outward for positive angles on either side: a copy mirrors
             raw[..., JOINT_INDEX[left]] = raw[..., JOINT_INDEX[right]]
+    if reading.stays:
+        raw = np.stack([held_at_deepest(r, reading) for r in raw])
     held = _held(reading)
     if held:
         raw = raw.copy()
         raw[..., held] = 0.0
     return np.ascontiguousarray(raw)
+
+
+def held_at_deepest(raw: np.ndarray, reading) -> np.ndarray:
+    """One draw [frames, 14] cut at its deepest pose, that pose held to its end: where the joints
+    its kind needs are furthest from the first pose, in the first stretch of frames beyond
+    ``DEEPEST`` of that (the last, for a count of more than one)."""
+    joints = [JOINT_INDEX[j] for j in needed_joints(reading.kind, reading.side)]
+    away = np.linalg.norm(raw[:, joints] - raw[:1, joints], axis=1)
+    deep = away >= DEEPEST * away.max()
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], deep.astype(np.int8), [0]])))
+    starts, ends = edges[::2], edges[1::2]
+    last = (reading.count or 1) > 1
+    start, end = (starts[-1], ends[-1]) if last else (starts[0], ends[0])
+    at = start + int(np.argmax(away[start:end]))
+    out = raw.copy()
+    out[at:] = raw[at]
+    return out
 
 
 def as_drawn(motion: Motion, reading) -> Motion:

@@ -19,6 +19,7 @@ MIN_DURATION, MAX_DURATION = 1.0, 10.0  # seconds of one action (one segment)
 MAX_SEGMENTS, MAX_TOTAL = 8, 30.0  # a multi-part prompt: at most this many segments and seconds
 MAX_TEXT_CHARS = 1000  # 8 segments of the encoder's 32-token window fit in far less
 MIN_FPS, MAX_FPS = 1.0, 1000.0  # frame rates a motion is written at
+STAY_SECONDS = 2.0  # s a deepest pose kept ("squat and hold it") adds to the action, where no length is said
 FPS = 50.0  # the rate of every motion written unless asked otherwise: the synthetic library's, the control loop's
 
 

@@ -359,6 +359,30 @@ def one_leg(text: str) -> str | None:
     return m.group(0) if m else None
 
 
+# the deepest pose kept once reached: "squat and hold it", "crouch down and stay there"; at the end of
+# the words (or before their length: "bow and hold it for three seconds"), so that "hold your arms
+# still" (a hold of joints) and "hold up your hand" (a raise) are not read as it
+_STAYS = re.compile(
+    r",?\s*\b(?:and |then )?(?:"
+    r"hold(?:s|ing)?(?: (?:it|that|this|the (?:pose|position|stretch)))?(?: there| still| down| low)?|"
+    r"stay(?:s|ing)? (?:there|down|low|down there|in (?:that|this|the) (?:pose|position))|"
+    r"remain(?:s|ing)? (?:there|down|low)"
+    r")(?=\s*(?:[,.!?]|\bfor\b|$))",
+    re.I,
+)
+
+
+def stays(text: str) -> str | None:
+    """The words that ask for the deepest pose to be kept ("squat and hold it": "and hold it"), or None."""
+    m = _STAYS.search(text)
+    return m.group(0).strip(" ,") if m else None
+
+
+def without_stays(text: str) -> str:
+    """The words with the hold of the pose taken out (the captions the model learnt from say none)."""
+    return re.sub(r"\s+", " ", _STAYS.sub("", text)).strip(" ,") or text
+
+
 def travel_back(text: str) -> str | None:
     """The phrase that asks to travel backwards ("march backwards", "march in reverse"), or None."""
     m = _TRAVELLING_BACK.search(text)

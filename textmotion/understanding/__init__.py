@@ -123,6 +123,7 @@ class Reading:
     ignored: list[str] = field(default_factory=list)  # words nothing here reads ("zombie")
     seconds: float | None = None  # how long the words ask it to last ("for 5 seconds"), if they do
     metres: float | None = None  # how far the words ask it to go ("walk 2 meters"), if they do
+    stays: bool = False  # its deepest pose is kept to the end ("squat and hold it": ``KindSpec.holds_deepest``)
 
     @property
     def refused(self) -> bool:
@@ -171,6 +172,7 @@ class Reading:
                 self.size,
                 travel,
                 held,
+                self.stays and "held at its deepest",
             )
             if m
         ]
@@ -392,6 +394,11 @@ class Interpreter:
         unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]  # "run 5 meters": on the spot
         text = words.without_return(r.text) if k.travels else r.text
         text = words.without_distance(text) if far else text
+        stays = words.stays(text)
+        if stays and k.holds_deepest:  # the model learnt no holds: the draw is cut at its deepest
+            text = words.without_stays(text)
+        elif stays and k.default_count[1] > 1:  # "wave and hold it": an action that repeats has no pose to keep
+            unsaid.append(stays)
         if singular and k.default_count[1] > 1:
             # the model learnt "punch" without a number as the library's one or two: the one is
             # said in the captions' words
@@ -415,6 +422,7 @@ class Interpreter:
             metres=far[1] if far else None,
             played_back=played_back,
             holds=[j for j in JOINT_NAMES if j in held],
+            stays=bool(stays) and k.holds_deepest,
             ignored=[*r.ignored, *(u for u in unsaid if u)],
         )
 
@@ -466,10 +474,10 @@ class Interpreter:
             forbids_only(first)
             or forbids_only(second)
             or (RETURN.match(second) and BENT.search(first))
-            or HOLD_POSE.match(second.strip())
+            or HOLD_POSE.match(words.without_length(second).strip())
         ):
             # a hold, the way back up from a bend ("squat down and stand back up"), or the pose
-            # held at the end ("raise your arms and hold them there")
+            # held at the end ("raise your arms and hold them there", "bow and hold it for 3 seconds")
             return [segment], [whole]
         # a half refused for a body part this robot lacks, not one that only says what the hand
         # holds ("hold the mug in your hand and drink") or names nothing

@@ -1,7 +1,8 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
-spins, leaning sideways or back, and kneeling, crawling or lying on the floor. Their words are few and
-fixed ("in a circle", "sideways", "spin", "kneel"), so a rule names the very phrase in the
-refusal, where the classifier would only name a reason.
+spins, leaning sideways or back, kneeling, crawling or lying on the floor, and ground that is not
+flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle", "sideways", "spin",
+"kneel", "stairs"), so a rule names the very phrase in the refusal, where the classifier would
+only name a reason.
 
 A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
 hips do not have; the library has no backward lean.
@@ -76,6 +77,17 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
             re.I,
         ),
     ),
+    (
+        "not flat ground",
+        # "up the steps" is a stair, "three steps up" a count of steps on the flat
+        re.compile(
+            r"\b(?:climb\w*(?: (?:up|down|over|onto|into))?(?: (?:the|a|some|your) \w+)?|"
+            r"(?:up|down) (?:the |a |some |a flight of )?(?:steps|stairs?|staircases?|stairways?|hill|hills|"
+            r"slopes?|ramps?|inclines?|mountain)|"
+            r"stairs?|staircases?|stairways?|upstairs|downstairs|uphill|downhill|ladders?)\b",
+            re.I,
+        ),
+    ),
 )
 WHY = {
     "turning travel": "the legs only pitch: there is no hip yaw to turn while travelling",
@@ -83,6 +95,8 @@ WHY = {
     "spin": "the waist turns at most 45 degrees either way and the feet cannot pivot: no spins or turning around",
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
+    "not flat ground": "the motions are made for a flat floor: there are no stairs, slopes or ladders to climb in "
+    "this robot's world",
     "backward lean": "the hips extend only 0.5 rad behind upright and there is no backward lean among the actions "
     "this body has learnt (a lean forward is a bow)",
 }

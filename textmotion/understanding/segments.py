@@ -52,7 +52,7 @@ BENT = re.compile(r"\b(?:squat|crouch|sink|lower your body|bend|dip|duck)\w*\b",
 # second action ("hold them" alone reads as a hug)
 HOLD_POSE = re.compile(
     r"^(?:hold|keep|stay)\w*(?: (?:it|them|that|this|the pose|that pose|the position|your arms?|your legs?))?"
-    r"(?: (?:there|still|steady|in place|in position|up|for a (?:moment|second|while)))?\s*$",
+    r"(?: (?:there|still|steady|in place|in position|up|down|low|for a (?:moment|second|while)))?\s*$",
     re.I,
 )
 OTHER_WAY = re.compile(r"^(?:(?:to the |back to the )?(?:left|right)|the other way)(?: again)?$", re.I)
