@@ -973,3 +973,39 @@ def test_a_kept_pose_is_held_at_the_bottom_to_the_end(seed):
     assert m.metadata["checks"]["failed"] == []
     (squat,) = textmotion.generate("squat", seed=seed)  # comes back up
     assert squat.positions[-1, JOINT_INDEX["l_knee_pitch"]] < 0.5
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "tempo", "model_reads"),
+    [
+        ("a person slowly bends down", "touch_toes", "slow", "bend down slowly"),
+        ("a person slowly walks forward", "walk", "slow", "walk forward slowly"),
+        ("the person is slowly walking backwards", "walk", "slow", "walk backwards slowly"),
+        ("someone quickly claps", "clap", "fast", "clap quickly"),
+    ],
+)
+def test_the_manner_said_before_a_captions_verb_is_kept(text, kind, tempo, model_reads):
+    # "slowly" and "quickly" were taken as part of the subject and dropped
+    r = one(text)
+    assert (r.kind, r.tempo, r.text) == (kind, tempo, model_reads)
+    first, second = textmotion.interpret("a man quickly jumps twice and then waves")
+    assert (first.kind, first.count, first.tempo, second.kind, second.tempo) == ("jump", 2, "fast", "wave", None)
+
+
+def test_a_pace_said_alone_as_an_adverb_keeps_the_action_before_it():
+    # "then quickly" was a run
+    for text, tempos in (
+        ("a person claps slowly and then quickly", ["slow", "fast"]),
+        ("nod, then slowly", [None, "slow"]),
+    ):
+        readings = textmotion.interpret(text)
+        assert [(r.kind, r.tempo) for r in readings] == [(readings[0].kind, t) for t in tempos], text
+        assert readings[0].kind in ("clap", "nod")
+
+
+def test_a_place_behind_a_persons_head_is_your_head_and_a_look_over_the_shoulder_a_turn_of_the_head():
+    # "behind her head" went to the model as "behind you head"; the look over the shoulder was a shrug
+    assert one("she puts her hands behind her head").text == "put your hands behind your head"
+    assert one("a person holds their arms out in front of them").kind == "point"
+    r = one("a person looks over their shoulder")
+    assert r.refused and r.reason == "head_turned" and "neck yaw" in r.why

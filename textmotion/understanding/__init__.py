@@ -43,6 +43,9 @@ _FUNCTION_WORDS = frozenset(
     ("the", "and", "for", "with", "your", "you", "his", "her", "their", "its", "this", "that", "them", "then")
     + ("please", "can", "could", "would", "will", "just", "now", "some")
 )
+# the classifier's reasons that a rule's phrase (``beyond``) overrides: where the words hold one, it
+# names the very phrase, and these reasons are guesses at it ("look over your shoulder": a shrug)
+_GUESSED_OVER_A_RULE = (None, "spin", "hip_abduction", "not_an_action", "acrobatics", "shoulder_elevation")
 UNSURE = 0.5  # the classifier's confidence below which a kind beside words not understood is refused
 UNREAD = 0.9  # ... and a kind read from no word understood ("blorp the flurb": a boxing at 53%)
 SECOND_ACTION = 0.95  # the classifier's confidence in each half of "A and B" that makes B a second action
@@ -303,7 +306,7 @@ class Interpreter:
         def refused(key: str, why: str) -> Reading:  # a rule is sure; the classifier as sure as it is
             return _refused(r, key, why, r.confidence if key == reason else 1.0)
 
-        if w.beyond is not None and reason in (None, "spin", "hip_abduction", "not_an_action", "acrobatics"):
+        if w.beyond is not None and reason in _GUESSED_OVER_A_RULE:
             return refused(w.beyond.rule.replace(" ", "_"), f"{w.beyond.phrase!r}: {WHY[w.beyond.rule]}")
         if w.negations and not w.rest and (reason is not None or r.kind != "idle"):
             phrases = ", ".join(repr(g.phrase) for g in w.negations)

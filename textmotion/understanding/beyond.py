@@ -1,6 +1,6 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
-spins, leaning sideways or back, kneeling, crawling or lying on the floor, and ground that is not
-flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle", "sideways", "spin",
+spins, leaning sideways or back, kneeling, crawling or lying on the floor, looking over a shoulder,
+and ground that is not flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle", "sideways", "spin",
 "kneel", "stairs"), so a rule names the very phrase in the refusal, where the classifier would
 only name a reason.
 
@@ -14,6 +14,7 @@ import re
 from dataclasses import dataclass
 
 from .. import words
+from .negatives import REASONS
 
 _TRAVEL = words.verbs(words.ON_FOOT, words.GOING, ("shuffle", "dance"))
 RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
@@ -78,6 +79,13 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         ),
     ),
     (
+        # the classifier takes the shoulder for a shrug
+        "head turned",
+        re.compile(
+            r"\blook\w* (?:back )?(?:over|behind) (?:your|his|her|their|one|the) (?:left |right )?shoulders?\b", re.I
+        ),
+    ),
+    (
         "not flat ground",
         # "up the steps" is a stair, "three steps up" a count of steps on the flat
         re.compile(
@@ -95,6 +103,7 @@ WHY = {
     "spin": "the waist turns at most 45 degrees either way and the feet cannot pivot: no spins or turning around",
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
+    "head turned": REASONS["neck_yaw"],
     "not flat ground": "the motions are made for a flat floor: there are no stairs, slopes or ladders to climb in "
     "this robot's world",
     "backward lean": "the hips extend only 0.5 rad behind upright and there is no backward lean among the actions "

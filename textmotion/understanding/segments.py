@@ -197,8 +197,15 @@ _ONLY_LIMB = re.compile(
 _ONLY_WAY = re.compile(r"^(?:backwards?|back|forwards?|ahead)(?: again)?$", re.I)
 # ... or only how fast ("walk slowly and then speed up"): the action before it, at that pace
 _ONLY_PACE = {
-    "fast": re.compile(r"^(?:speeds? up|speeding up|go(?:es)? faster|(?:a bit |a little )?faster)$", re.I),
-    "slowly": re.compile(r"^(?:slows? down|slowing down|go(?:es)? slower|(?:a bit |a little )?slower)$", re.I),
+    "fast": re.compile(
+        r"^(?:speeds? up|speeding up|go(?:es)? faster|(?:(?:a bit|a little|much) )?(?:faster|quicker)|"
+        r"(?:more )?(?:quickly|rapidly)|fast)$",
+        re.I,
+    ),
+    "slowly": re.compile(
+        r"^(?:slows? down|slowing down|go(?:es)? slower|(?:(?:a bit|a little|much) )?slower|(?:more )?slowly|slow)$",
+        re.I,
+    ),
 }
 
 

@@ -39,9 +39,12 @@ SUBJECT = re.compile(
     r"character|dancer|athlete|robot|humanoid|people)|someone|somebody|he|she|they"
     # captions written tersely drop the article ("person walks forward", "man jumps twice")
     r"|(?:person|man|woman|guy|girl|boy|child|kid)(?= \w+s\b))"
-    r"(?: (?:is|are|then|now|also|first|slowly|quickly))*\s+",
+    r"(?: (?:is|are|then|now|also|first))*(?P<how>(?: [a-z]+ly)*)\s+",
     re.I,
 )
+# where a clause ends, so that the manner said before a caption's verb ("a person slowly walks
+# forward") goes after the verb's words ("walk forward slowly"), as the imperative says it
+_CLAUSE_END = re.compile(r",|;|\b(?:and|then|while|before|after)\b", re.I)
 _POSSESSIVE = {"his": "your", "her": "your", "their": "your", "its": "your"}
 _POSSESSIVE |= {"himself": "yourself", "herself": "yourself", "themselves": "yourself", "itself": "yourself"}
 _POSSESSIVE_WORD = re.compile(r"\b(" + "|".join(_POSSESSIVE) + r")\b", re.I)
@@ -397,13 +400,23 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         fixed = imperative(fixed, lambda w: verb_of(w) if w.lower().endswith("s") else None)
         return Wording(fixed, tuple(corrections))
     rest = fixed.strip()[subject.end() :]
+    if how := subject.group("how").strip():
+        end = _CLAUSE_END.search(rest)
+        at = end.start() if end else len(rest)
+        rest = f"{rest[:at].rstrip()} {how} {rest[at:]}".strip()
     rest = yours(rest)
     rest = _CLAUSE_START.sub(lambda m: m.group(1) + (verb_of(m.group(2)) or m.group(2)), rest)
     return Wording(rest, tuple(corrections), third_person=True)
 
 
 # the person's place after a preposition: "in front of them" is in front of the robot
-_PLACE_OF = re.compile(r"\b(in front of|behind|above|over|beside|next to|around|below|under) (?:him|her|them)\b", re.I)
+# ("behind her head" is her head: a possessive)
+_PLACE_OF = re.compile(
+    r"\b(in front of|behind|above|over|beside|next to|around|below|under) (?:him|her|them)\b"
+    r"(?! (?:(?:left|right|own) )?(?:head|back|neck|body|face|chest|waist|hips?|shoulders?|arms?|hands?|legs?|"
+    r"feet|foot|knees?|ears?)\b)",
+    re.I,
+)
 
 
 def yours(text: str) -> str:
