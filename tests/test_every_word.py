@@ -482,12 +482,14 @@ def test_a_half_that_is_no_action_leaves_the_action_and_is_named_where_it_is_und
 
 @pytest.mark.parametrize(
     ("text", "kind", "named"),
-    [("walk and say hello", "walk", "say hello"), ("wave and say something", "wave", "say something")],
+    [("walk and say something", "walk", "say something"), ("wave and say something", "wave", "say something")],
 )
 def test_a_half_read_whole_as_the_other_is_named_not_dropped(text, kind, named):
     # the half is too unsure a guess for a second action, and it is on other joints than the whole's
     reading = one(text)
     assert (reading.kind, reading.ignored) == (kind, [named])
+    # a greeting said is a wave, done with the walk
+    assert sorted(t.kind for t in one("walk and say hello").tracks) == ["walk", "wave"]
 
 
 @pytest.mark.parametrize(
@@ -1009,3 +1011,14 @@ def test_a_place_behind_a_persons_head_is_your_head_and_a_look_over_the_shoulder
     assert one("a person holds their arms out in front of them").kind == "point"
     r = one("a person looks over their shoulder")
     assert r.refused and r.reason == "head_turned" and "neck yaw" in r.why
+
+
+@pytest.mark.parametrize(
+    ("text", "kind"),
+    [("say goodbye", "wave"), ("a person says hello", "wave"), ("say yes", "nod"), ("give me a high five", "raise")],
+)
+def test_a_greeting_or_an_answer_said_is_the_gesture_it_is(text, kind):
+    # "say goodbye" was refused as no movement, a high five as "no fingers"
+    assert one(text).kind == kind
+    r = one("say no")
+    assert r.refused and "neck yaw" in r.why

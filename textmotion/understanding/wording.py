@@ -105,6 +105,17 @@ RENAMES = (
         re.compile(r"\b(look\w* (?:up|down|upwards?|downwards?)) (?:toward|towards) (?:the |a |your )?\w+\b", re.I),
         r"\1",
     ),
+    # a greeting said is waved, a yes nodded and a no a shake of the head ("say goodbye" was refused
+    # as no movement); a high five is a hand raised high (refused for fingers, which it does not need)
+    (re.compile(r"\bsay(?:s|ing)? (hi|hello|hey|goodbye|good-bye|bye|bye-bye|farewell)\b", re.I), r"wave \1"),
+    (re.compile(r"\bsay(?:s|ing)? yes\b", re.I), "nod yes"),
+    (re.compile(r"\bsay(?:s|ing)? no\b", re.I), "shake your head no"),
+    (
+        re.compile(
+            r"\b(?:(?:give|gives|giving|do|does) (?:me |us |someone |him |her |them )?an? )?high[- ]?fives?\b", re.I
+        ),
+        "raise your hand up high",
+    ),
     # waving someone over asks them to come: a beckon, not a wave
     (re.compile(r"\bwave\w* (?:me|us|someone|somebody|them|him|her|people) over\b", re.I), "beckon"),
     # the neck does not turn, the waist does: looking around is turning it one way and the other
