@@ -1022,3 +1022,24 @@ def test_a_greeting_or_an_answer_said_is_the_gesture_it_is(text, kind):
     assert one(text).kind == kind
     r = one("say no")
     assert r.refused and "neck yaw" in r.why
+
+
+def test_an_arm_the_words_forbid_leaves_the_other_to_do_a_one_arm_action():
+    # "but not with your right hand" was named as not done, and the wave could be the right hand's
+    r = one("wave but not with your right hand")
+    assert (r.side, r.holds, r.text) == ("left", BODY_PARTS["right_arm"], "wave with your left hand")
+    assert one("point, but not with your left hand").side == "right"
+    assert one("clap without using your left hand").refused  # both arms needed
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_free_arm_does_it_and_the_forbidden_one_stays_at_rest(seed):
+    (m,) = textmotion.generate("wave but not with your right hand", seed=seed)
+    right = [JOINT_INDEX[j] for j in BODY_PARTS["right_arm"]]
+    assert np.abs(m.positions[:, right]).max() <= 0.05 and m.metadata["checks"]["failed"] == []
+
+
+def test_a_way_and_a_number_of_steps_said_alone_keep_the_travel_before_it():
+    # "backward two steps" was a walk at 51%, 'two steps' not understood
+    readings = textmotion.interpret("walk forward four steps and then backward two steps")
+    assert [(r.kind, r.count, r.direction) for r in readings] == [("step", 4, "forward"), ("step", 2, "backward")]

@@ -86,4 +86,4 @@ def test_the_ways_of_saying_backwards_are_read_as_backwards(text, way):
     ],
 )
 def test_a_one_arm_action_is_said_of_the_right_arm_where_the_captions_put_a_side(text, said):
-    assert words.on_the_right(text) == said
+    assert words.on_the_side(text, "right") == said

@@ -415,15 +415,15 @@ _TRAILING = re.compile(
 )
 
 
-def on_the_right(text: str) -> str:
-    """The words of an action of one arm that names none said of the right arm, as the captions
+def on_the_side(text: str, side: str) -> str:
+    """The words of an action of one arm that names none said of the ``side`` arm, as the captions
     say a side: "raise your arm" -> "raise your right arm", "wave hello twice" -> "wave hello with
     your right hand twice" (a count, tempo or size stays after the side, where captions put it)."""
     if _ONE_LIMB.search(text):
-        return _ONE_LIMB.sub(lambda m: f"your right {m.group(1)}", text, count=1)
+        return _ONE_LIMB.sub(lambda m: f"your {side} {m.group(1)}", text, count=1)
     cut = _TRAILING.search(text)
     at = cut.start() if cut else len(text.rstrip(" .!?"))
-    return f"{text[:at]} with your right hand{text[at:]}"
+    return f"{text[:at]} with your {side} hand{text[at:]}"
 
 
 def without_direction(text: str) -> str:

@@ -353,6 +353,8 @@ class Interpreter:
         # its words read "both" as a raise's do: "with both hands", and "your hands" with no side named
         one_arm = k.part == "arm" and k.sides != (None,)
         side = words.side(text, (*k.sides, "both") if one_arm and "both" not in k.sides else k.sides)
+        free = _the_free_arm(w.negations) if side is None and one_arm else None
+        side = free or side  # "wave but not with your right hand": the other hand
         support = words.support_side(text) if k.stands_on_side else None
         if support is not None:
             side = support[0]
@@ -411,6 +413,8 @@ class Interpreter:
             text = words.without_direction(text)
         if k.mirrored(side):
             text = words.one_arm(text)
+        if free:
+            text = words.on_the_side(text, free)
         if support is not None and support[1]:  # its captions name the leg it stands on, not the lifted one
             text = f"stand on your {side} leg and raise the other knee"
         return replace(
@@ -556,7 +560,13 @@ def _on_one_arm(r: Reading) -> Reading:
     alone waves either arm, and the other part's draw drives the left ("sit down and wave")."""
     if r.kind is None or r.side is not None or KINDS[r.kind].part != "arm" or "right" not in KINDS[r.kind].sides:
         return r
-    return replace(r, side="right", text=words.on_the_right(r.text))
+    return replace(r, side="right", text=words.on_the_side(r.text, "right"))
+
+
+def _the_free_arm(negations: list) -> str | None:
+    """The side of the one arm the words do not hold ("but not with your right hand": left), or None."""
+    held = {g.part for g in negations} & {"left_arm", "right_arm"}
+    return ({"left_arm": "right", "right_arm": "left"}[held.pop()]) if len(held) == 1 else None
 
 
 def _at_once(text: str, sub: list[Reading]) -> Reading:

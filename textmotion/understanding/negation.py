@@ -81,8 +81,9 @@ class Negation:
 
 
 def _part_of(what: str) -> str | None:
-    """The body part a forbidden movement names ("moving your arms" -> arms), or None."""
-    m = re.match(rf"^(?:{_MOVE}\s+)?{_PART}\s*$", what.strip(), re.I) or re.match(
+    """The body part a forbidden movement names ("moving your arms" -> arms, "with your right
+    hand" -> right_arm), or None."""
+    m = re.match(rf"^(?:{_MOVE}\s+|(?:with|using)\s+)?{_PART}\s*$", what.strip(), re.I) or re.match(
         rf"^{_MOVE}\s+{_PART}", what.strip(), re.I
     )
     return PARTS[m.group("part").lower()] if m else None

@@ -193,8 +193,11 @@ _ONLY_LIMB = re.compile(
 )
 
 
-# a segment that says only which way ("walk forward, then backward"): the travel before it, back
-_ONLY_WAY = re.compile(r"^(?:backwards?|back|forwards?|ahead)(?: again)?$", re.I)
+# a segment that says only which way ("walk forward, then backward"), how many steps with it
+# ("... and then backward two steps"): the travel before it, back
+_ONLY_WAY = re.compile(
+    r"^(?:(?:\w+|a) steps? )?(?:backwards?|back|forwards?|ahead)(?: (?:\w+|a) steps?)?(?: again)?$", re.I
+)
 # ... or only how fast ("walk slowly and then speed up"): the action before it, at that pace
 _ONLY_PACE = {
     "fast": re.compile(
