@@ -1043,3 +1043,13 @@ def test_a_way_and_a_number_of_steps_said_alone_keep_the_travel_before_it():
     # "backward two steps" was a walk at 51%, 'two steps' not understood
     readings = textmotion.interpret("walk forward four steps and then backward two steps")
     assert [(r.kind, r.count, r.direction) for r in readings] == [("step", 4, "forward"), ("step", 2, "backward")]
+
+
+def test_the_landing_of_a_jump_is_the_jump_and_turning_to_walk_back_is_refused_across_the_and():
+    # 'lands' was named as not understood; "turns to the right and walks back" was a waist turn
+    # while walking backwards
+    for text in ("the person jumps in the air and lands", "a person hops and comes back down"):
+        r = one(text)
+        assert (r.kind, r.ignored, r.written) == ("jump", [], text)
+    first, back = textmotion.interpret("a person walks forward, turns to the right and walks back")
+    assert first.kind == "walk" and back.refused and back.reason == "turning_travel"

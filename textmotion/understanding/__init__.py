@@ -474,9 +474,14 @@ class Interpreter:
         and ``read``; ``whole`` read whole) becomes: its segments and their readings, or one segment
         of two actions at the same time, with no reading yet (``read`` gives it its tracks)."""
         from ..kinds import needed_joints
-        from .segments import BENT, HOLD_POSE, RETURN, forbids_only
+        from .beyond import RULES
+        from .segments import AIRBORNE, BENT, HOLD_POSE, LANDING, RETURN, forbids_only
 
         (first, second), (a, b) = halves, read
+        if whole.refused and whole.reason in {rule.replace(" ", "_") for rule, _ in RULES}:
+            return [segment], [whole]  # a phrase this body cannot do, across the "and" ("turn and walk back")
+        if LANDING.match(second.strip()) and AIRBORNE.search(first):  # "jump and land": the jump
+            return [said[0]], [replace(a, said=whole.written)]
         if (
             forbids_only(first)
             or forbids_only(second)

@@ -24,7 +24,9 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
             rf"\b{_TRAVEL}(?: \w+)?? (?:(?:around )?in (?:a )?circles?|in a loop|in loops|in a zig-?zag|in a square|"
             r"in a figure (?:of )?eight|around (?:the room|a corner|in a circle))"
             r"|\b(?:u-?turn|zig-?zag\w*|turn(?:ing)? (?:all the way |yourself )?around|about[- ]face|"
-            r"walk(?:ing)? in a circle|turn(?:ing)? while walking|walk and turn)\b",
+            r"walk(?:ing)? in a circle|turn(?:ing)? while walking|walk and turn|"
+            # turning to go back the way it came: "turns to the right and walks back"
+            r"turn\w*(?: (?:to the |to your )?(?:left|right))? (?:and|then|and then) (?:walk|go|head|come)\w* back)\b",
             re.I,
         ),
     ),

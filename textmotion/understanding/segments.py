@@ -48,6 +48,13 @@ MODIFIER = re.compile(
 # even after "then"; "sit down, then stand up" and "sit down, then rise" stay two
 RETURN = re.compile(r"^(?:rises?|stands?(?! up\b)|comes? (?:back )?up|straightens? up|gets? back up)\b", re.I)
 BENT = re.compile(r"\b(?:squat|crouch|sink|lower your body|bend|dip|duck)\w*\b", re.I)
+# ... and the landing of a jump ("jump in the air and land"), which is the jump's own end
+LANDING = re.compile(
+    r"^(?:lands?|landing|comes? (?:back )?down|touch(?:es)? down)"
+    r"(?: (?:on (?:both|your|the) feet|on the (?:floor|ground)|softly|gently|safely|again))*\s*$",
+    re.I,
+)
+AIRBORNE = re.compile(r"\b(?:jump|hop|leap|bound)\w*\b", re.I)
 # the pose held at the end of the action before it ("raise your arms and hold them there"): no
 # second action ("hold them" alone reads as a hug)
 HOLD_POSE = re.compile(
