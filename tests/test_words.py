@@ -24,6 +24,9 @@ from textmotion import words
         ("raise two arms", None),
         ("jump 20 times", 20),
         ("clap a dozen times", 12),
+        ("nod half a dozen times", 6),  # was 12
+        ("do 2 sets of 3 squats", 6),  # was 3, 'sets' not understood
+        ("three sets of five jumps", 15),
         ("do one hundred jumps", 100),
         ("put your right foot one step in front of the other 5 times", 5),
         ("take one step back four times", 4),

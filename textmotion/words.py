@@ -43,7 +43,8 @@ NUMBERS = {
     "hundred": 100,
     "dozen": 12,
 }
-_PHRASES = {"a couple of": 2, "a pair of": 2, "a single": 1, "a dozen": 12, "a hundred": 100, "one hundred": 100}
+_PHRASES = {"a couple of": 2, "a pair of": 2, "a single": 1, "a dozen": 12, "half a dozen": 6}
+_PHRASES |= {"a hundred": 100, "one hundred": 100}
 # Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
 COUNT_NOUNS = (
     "squats?|jumps?|hops?|nods?|claps?|waves?|kicks?|punch(?:es)?|jabs?|bows?|stomps?|steps?|strides?|"
@@ -63,7 +64,8 @@ COUNT_MODIFIERS = (
     "nice|good|strong|powerful|proper|jumping|left|right|side|front|forward"
 )
 _NUMBER_NOUN = re.compile(
-    r"\b(a couple of|a pair of|a single|a dozen|(?:a|one) hundred|one|two|three|four|five|six|seven|eight|nine|ten|"
+    r"\b(a couple of|a pair of|a single|half a dozen|a dozen|(?:a|one) hundred|one|two|three|four|five|six|seven|"
+    r"eight|nine|ten|"
     r"eleven|twelve|fifteen|twenty|thirty|fifty|[1-9]\d*)\s+(?:more\s+)?(?:(?:"
     + COUNT_MODIFIERS
     + r")\s+){0,2}(?:"
@@ -113,6 +115,9 @@ def count_phrase(text: str) -> str | None:
 
 
 _REPETITIONS = re.compile(r"\b(?:times?|reps?|repetitions?)$", re.I)
+# sets of repetitions, as a gym counts them: "do 2 sets of 3 squats" is six
+_NUMBER = r"(\d+|one|two|three|four|five|six|seven|eight|nine|ten)"
+_SETS = re.compile(rf"\b{_NUMBER} sets? of {_NUMBER}\b", re.I)
 # a count written as people write reps: "jump 3x", "clap x3"
 _TIMES_X = re.compile(r"\b(?:([1-9]\d?) ?x|x ?([1-9]\d?))\b", re.I)
 
@@ -124,6 +129,8 @@ def _counted(text: str) -> tuple[str, int] | None:
             return m.group(0), n
     if m := _TIMES_X.search(text):
         return m.group(0), int(m.group(1) or m.group(2))
+    if m := _SETS.search(text):
+        return m.group(0), NUMBERS[m.group(1).lower()] * NUMBERS[m.group(2).lower()]
     found = list(_NUMBER_NOUN.finditer(text))
     if not found:  # "a few times", "several", "some" fix no number
         return None
@@ -460,6 +467,7 @@ def vocabulary() -> frozenset[str]:
             _UP,
             _DOWN,
             _NUMBER_NOUN,
+            _SETS,
             re.compile(_UNITS),  # not the rest of a length: "for" is also a misheard "four" ("jump for times")
             re.compile("|".join(f"{u}|{u}s" for u in _DISTANCE_UNITS)),  # a distance's units, not the rest of it
             *TEMPO.values(),
