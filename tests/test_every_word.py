@@ -1053,3 +1053,13 @@ def test_the_landing_of_a_jump_is_the_jump_and_turning_to_walk_back_is_refused_a
         assert (r.kind, r.ignored, r.written) == ("jump", [], text)
     first, back = textmotion.interpret("a person walks forward, turns to the right and walks back")
     assert first.kind == "walk" and back.refused and back.reason == "turning_travel"
+
+
+@pytest.mark.parametrize(
+    ("text", "kinds"),
+    [("while walking, wave", ["walk", "wave"]), ("as you march, clap your hands", ["clap", "march"])],
+)
+def test_what_goes_on_meanwhile_said_first_is_done_at_the_same_time(text, kinds):
+    # "while walking, wave" was a walk, then a wave; "as you march" went to the model as "a you march"
+    (r,) = textmotion.interpret(text)
+    assert sorted(t.kind for t in r.tracks) == kinds

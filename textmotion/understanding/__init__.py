@@ -478,7 +478,8 @@ class Interpreter:
         from .segments import AIRBORNE, BENT, HOLD_POSE, LANDING, RETURN, forbids_only
 
         (first, second), (a, b) = halves, read
-        if whole.refused and whole.reason in {rule.replace(" ", "_") for rule, _ in RULES}:
+        across = whole.refused and whole.reason in {rule.replace(" ", "_") for rule, _ in RULES}
+        if across and not any(r.refused and r.reason == whole.reason for r in (a, b)):
             return [segment], [whole]  # a phrase this body cannot do, across the "and" ("turn and walk back")
         if LANDING.match(second.strip()) and AIRBORNE.search(first):  # "jump and land": the jump
             return [said[0]], [replace(a, said=whole.written)]

@@ -65,6 +65,9 @@ HOLD_POSE = re.compile(
 OTHER_WAY = re.compile(r"^(?:(?:to the |back to the )?(?:left|right)|the other way)(?: again)?$", re.I)
 CONNECTIVE = re.compile(r"^(?:and|and now|then|so|also|and also)$", re.I)  # dropped where a split leaves them alone
 LEADING_AND = re.compile(r"^(?:and|and also|and now)\s+", re.I)  # a list's last item: "walk, turn, and stop"
+# a clause of what goes on meanwhile said first ("while walking, wave", "as you march, clap"): it is
+# of the action after it, at the same time
+WHILE_FIRST = re.compile(r"^(?:while|whilst|as you|at the same time as)\b", re.I)
 
 
 class SegmentError(TextMotionError):
@@ -100,7 +103,8 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
     introduced joins the next piece, or the previous one at the end: "robot, wave hello" is one
     segment; a piece that qualifies the one before it (``MODIFIER``: "..., leading with your left
     foot") or only finishes it (``RETURN`` after a bend, ``OTHER_WAY``: "crouch low then come up",
-    "turn left then right") joins that one. ``is_action`` tells which pieces name an action."""
+    "turn left then right") joins that one, and what goes on meanwhile said first (``WHILE_FIRST``:
+    "while walking, wave") joins the action after it. ``is_action`` tells which pieces name an action."""
     pieces = _pieces(text)
     if not pieces:
         raise SegmentError("the prompt is empty")
@@ -110,8 +114,13 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
     for i, ok in zip(unsure, is_action([pieces[i][0] for i in unsure]), strict=False):
         flags[i] = ok
     out: list[str] = []
-    pending = ""
+    pending = meanwhile = ""
     for (part, sequenced), action in zip(pieces, flags, strict=False):
+        if WHILE_FIRST.match(part) and not meanwhile:
+            meanwhile = part
+            continue
+        if meanwhile and action:
+            part, meanwhile = f"{part} {meanwhile}", ""
         if out and not pending and not sequenced and (MODIFIER.match(part) or forbids_only(part)):
             out[-1] = f"{out[-1]}, {part}"
         elif out and not pending and (OTHER_WAY.match(part) or (RETURN.match(part) and BENT.search(out[-1]))):
@@ -121,6 +130,7 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
             pending = ""
         else:
             pending = f"{pending}, {part}" if pending else part
+    pending = ", ".join(p for p in (pending, meanwhile) if p)
     if pending:
         if out:
             out[-1] = f"{out[-1]}, {pending}"
