@@ -1063,3 +1063,29 @@ def test_what_goes_on_meanwhile_said_first_is_done_at_the_same_time(text, kinds)
     # "while walking, wave" was a walk, then a wave; "as you march" went to the model as "a you march"
     (r,) = textmotion.interpret(text)
     assert sorted(t.kind for t in r.tracks) == kinds
+
+
+def test_a_word_that_strengthens_a_size_or_tempo_is_read_with_it():
+    # 'really' was named as not understood beside the size it strengthens
+    for text, size, tempo in (("jump really high", "big", None), ("wave super fast", None, "fast")):
+        r = one(text)
+        assert (r.size, r.tempo, r.ignored) == (size, tempo, []), text
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "forbidden"),
+    [
+        ("instead of waving, nod", "nod", "instead of waving"),  # the wave was done, then the nod
+        ("nod instead of waving", "nod", "instead of waving"),  # 'instead' was not understood
+        ("run rather than walk", "run", "rather than walk"),
+        ("wave, but not too fast", "wave", "but not too fast"),  # "fast" was a run of its own
+    ],
+)
+def test_what_is_done_instead_of_another_is_done_and_the_other_not(text, kind, forbidden):
+    (r,) = textmotion.interpret(text)
+    assert (r.kind, r.tempo, r.ignored) == (kind, None, []) and any(forbidden in g for g in r.negated), r.negated
+
+
+def test_a_limb_said_after_now_takes_the_verb_before_it():
+    first, second = textmotion.interpret("wave with your right hand, now the left")
+    assert [(first.kind, first.side), (second.kind, second.side)] == [("wave", "right"), ("wave", "left")]

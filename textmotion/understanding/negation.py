@@ -1,5 +1,5 @@
 """What a prompt forbids: "do not wave", "no jumping", "X without moving your arms", "X but keep
-your head still".
+your head still", "X instead of Y".
 
 A forbidden action is not performed; a forbidden movement of a body part ("without moving your
 arms", "keep your head still", "don't move your legs") is a hold: those joints stay at rest while
@@ -40,7 +40,9 @@ _MOVE = r"(?:mov|us|swing|bend|lift|rais|turn|tilt|bob|flex|shak|wav|bring|put)\
 # rest is done ("bounce without leaving the floor 4 times gently")
 _END = (
     r"(?=\s*(?:[,;.!?]|\bjust\b|\bbut\b|\bonly\b|\binstead\b|\band\b|$|"
-    r"\b(?:\w+|a couple of) times\b|\b(?:once|twice|thrice|slowly|quickly|gently|rapidly|fast)\b))"
+    # ... but "not too fast" forbids the pace
+    r"\b(?:\w+|a couple of) times\b|(?<!\btoo )(?<!\bso )(?<!\bvery )\b(?:once|twice|thrice|slowly|quickly|gently|"
+    r"rapidly|fast)\b))"
 )
 PATTERNS = (
     # "but keep your head still", "keeping your legs straight"
@@ -51,8 +53,8 @@ PATTERNS = (
         r"straight(?! (?:out|up|ahead|forward|in front|above))|down|at your sides?|relaxed)\b",
         re.I,
     ),
-    # "without moving your arms", "without jumping"
-    re.compile(r"\bwithout\s+(?P<what>[^,;.!]+?)" + _END, re.I),
+    # "without moving your arms", "without jumping", "instead of waving", "rather than walk"
+    re.compile(r"\b(?:without|instead of|rather than)\s+(?P<what>[^,;.!]+?)" + _END, re.I),
     # "do not wave", "don't move your arms", "never jump", "not your head"
     re.compile(
         # ... but "never stop waving", "don't stop" ask to keep on: no negation

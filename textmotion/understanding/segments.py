@@ -229,6 +229,7 @@ _ONLY_PACE = {
 }
 
 
+_NOW = re.compile(r"^(?:and )?now\s+", re.I)
 _LIMB_NAMED = re.compile(r"\b(left|right) (arm|hand|leg|foot|knee|fist)\b", re.I)
 _SIDE_ALONE = re.compile(r"\b(left|right|other)(?: one)?( too| as well)?$", re.I)
 
@@ -244,7 +245,9 @@ def resolve_ellipsis(segments: list[str]) -> list[str]:
 
     out: list[str] = []
     for seg in segments:
-        alone = _ONLY_LIMB.match(seg) or _ONLY_WAY.match(seg.strip())
+        bare = _NOW.sub("", seg)  # "..., now the left"
+        alone = _ONLY_LIMB.match(bare) or _ONLY_WAY.match(bare.strip())
+        seg = bare if alone else seg
         pace = next((p for p, pattern in _ONLY_PACE.items() if pattern.match(seg.strip())), None)
         if out and (alone or pace) and (before := SUBJECT.sub("", out[-1]).split()):
             seg = f"{before[0]} {pace or seg}"

@@ -26,6 +26,8 @@ ADDING = ("too", "also", "as well")  # words that say an action is done once mor
 # words that only address the robot or soften the request ("could you kindly wave", "hey buddy, nod"):
 # read, so never named as not understood nor corrected
 POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot")
+# words that only strengthen the tempo or size said beside them ("jump really high", "wave super fast")
+INTENSIFIERS = ("really", "super", "extra", "extremely", "incredibly")
 # words that say when an action sets in, and add nothing to it ("starts jogging", "begins to wave")
 ASPECT = ("start", "starts", "started", "starting", "begin", "begins", "began", "beginning", "continue", "continues")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
@@ -251,7 +253,8 @@ def vocabulary() -> dict[str, int]:
         synth.SUFFIXES,
         [k.sizes for k in KINDS.values()],
     ]
-    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *ASPECT, SUBJECT.pattern]
+    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *INTENSIFIERS, *ASPECT]
+    said.append(SUBJECT.pattern)
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
     extra = " ".join([*said, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
