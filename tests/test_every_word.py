@@ -335,6 +335,9 @@ def test_ground_that_is_not_flat_is_refused_naming_it(text, phrase):
     (r,) = textmotion.interpret(text)
     assert r.refused and r.reason == "not_flat_ground" and repr(phrase) in r.why, (text, r.why)
     assert one("take three steps up to the line").kind == "step"
+    with pytest.raises(textmotion.UnknownActionError) as refused:  # the phrase named once
+        textmotion.generate("climb the stairs")
+    assert str(refused.value).count("climb the stairs") == 1, str(refused.value)
 
 
 def test_arms_held_up_as_the_body_goes_are_a_raise_at_the_same_time():
@@ -1089,3 +1092,18 @@ def test_what_is_done_instead_of_another_is_done_and_the_other_not(text, kind, f
 def test_a_limb_said_after_now_takes_the_verb_before_it():
     first, second = textmotion.interpret("wave with your right hand, now the left")
     assert [(first.kind, first.side), (second.kind, second.side)] == [("wave", "right"), ("wave", "left")]
+
+
+def test_a_pronoun_after_a_verb_that_takes_a_thing_is_the_thing_not_the_hand():
+    # "catches it" was "catch your right hand": a punch at 95%
+    throw, catch = textmotion.interpret("the person throws a ball with their right hand and then catches it")
+    assert throw.kind == "throw" and catch.refused and catch.text == "catch it"
+    assert textmotion.interpret("raise your left arm and lower it")[1].side == "left"  # an arm verb takes the arm
+
+
+def test_the_heads_other_way_said_alone_is_a_look_and_a_kick_backwards_says_it_is_not_done():
+    # "and then down" was a squat at 78%; "backwards" of a kick was dropped without a word
+    up, down = textmotion.interpret("a person looks up and then down")
+    assert [(r.kind, r.side) for r in (up, down)] == [("look", "up"), ("look", "down")]
+    assert one("a person kicks backwards").ignored == ["backwards"]
+    assert one("tilt your head backwards").ignored == []  # the head back looks up

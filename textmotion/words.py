@@ -390,6 +390,12 @@ def without_stays(text: str) -> str:
     return re.sub(r"\s+", " ", _STAYS.sub("", text)).strip(" ,") or text
 
 
+def backwards(text: str) -> str | None:
+    """The word that says backwards ("kick backwards": "backwards"), or None."""
+    m = re.search(_BACKWARDS, text, re.I)
+    return m.group(0) if m else None
+
+
 def travel_back(text: str) -> str | None:
     """The phrase that asks to travel backwards ("march backwards", "march in reverse"), or None."""
     m = _TRAVELLING_BACK.search(text)

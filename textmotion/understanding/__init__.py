@@ -391,6 +391,8 @@ class Interpreter:
         # asked of a kind the library does on two ("hop on one foot": a jump), and one limb of a
         # kind done with both or with no side ("clap with your right hand")
         unsaid = [] if k.travels else [words.travel_ahead(text)]
+        # "kick backwards", "lunge backwards": the library's legs kick and lunge forward
+        unsaid += [words.backwards(text)] if k.part == "legs" and not k.travels else []
         unsaid += [] if k.counts else [words.count_phrase(text)]
         unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
         # "clap with your right hand", "bow to the left"
@@ -407,7 +409,7 @@ class Interpreter:
         if singular and k.default_count[1] > 1:
             # the model learnt "punch" without a number as the library's one or two: the one is
             # said in the captions' words
-            text = f"{text} once"
+            text = f"{text.rstrip(' ?!.')} once"
         played_back = direction == "backward" and r.kind not in self.backward_kinds
         if played_back:  # the forward action is drawn and played backwards (``modifiers``)
             text = words.without_direction(text)
@@ -534,8 +536,9 @@ class Plan:
         for r in self.readings:
             if r.refused:
                 nearest = f"; nearest actions it knows: {', '.join(r.nearest)}" if r.nearest else ""
+                why = r.why.removeprefix(f"{r.shown!r}: ")  # a rule's reason names the phrase: once is enough
                 raise UnknownActionError(
-                    f"cannot do {r.shown!r}: {r.why}{nearest} (--force / allow_unknown=True generates anyway)",
+                    f"cannot do {r.shown!r}: {why}{nearest} (--force / allow_unknown=True generates anyway)",
                     r.nearest,
                     r.reason,
                 )

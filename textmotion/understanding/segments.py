@@ -230,6 +230,9 @@ _ONLY_PACE = {
 
 
 _NOW = re.compile(r"^(?:and )?now\s+", re.I)
+# the head's other way said alone after a look ("look up and then down")
+_ONLY_UP_DOWN = re.compile(r"^(?:up|down|upwards?|downwards?)(?: again)?$", re.I)
+_LOOKS = re.compile(r"^(?:look|glance|gaze|peer|stare|tilt)\w*$", re.I)
 _LIMB_NAMED = re.compile(r"\b(left|right) (arm|hand|leg|foot|knee|fist)\b", re.I)
 _SIDE_ALONE = re.compile(r"\b(left|right|other)(?: one)?( too| as well)?$", re.I)
 
@@ -246,10 +249,12 @@ def resolve_ellipsis(segments: list[str]) -> list[str]:
     out: list[str] = []
     for seg in segments:
         bare = _NOW.sub("", seg)  # "..., now the left"
-        alone = _ONLY_LIMB.match(bare) or _ONLY_WAY.match(bare.strip())
+        before = SUBJECT.sub("", out[-1]).split() if out else []
+        looked = bool(before) and bool(_LOOKS.match(before[0])) and bool(_ONLY_UP_DOWN.match(bare.strip()))
+        alone = _ONLY_LIMB.match(bare) or _ONLY_WAY.match(bare.strip()) or looked
         seg = bare if alone else seg
         pace = next((p for p, pattern in _ONLY_PACE.items() if pattern.match(seg.strip())), None)
-        if out and (alone or pace) and (before := SUBJECT.sub("", out[-1]).split()):
+        if out and (alone or pace) and before:
             seg = f"{before[0]} {pace or seg}"
             # "raise your right arm, then your left": the limb too ("raise your left" read as a
             # turn), and "the other" is the other side
@@ -263,7 +268,8 @@ def resolve_ellipsis(segments: list[str]) -> list[str]:
 
 def resolve_pronouns(segments: list[str]) -> list[str]:
     """'lower it' after 'raise your right arm, then step forward with the left foot' becomes
-    'lower your right arm': arm verbs take the last arm named, others the last limb."""
+    'lower your right arm': arm verbs take the last arm named, verbs that move a limb the last limb,
+    and any other keeps its pronoun ("catch it" is the ball's)."""
     # a caption's limb is "their left arm", its verbs "puts it down" ("a person raises their left
     # arm and then puts it down"): the limb is taken as "your ..." and the verb in any form
     from .wording import yours
@@ -274,6 +280,12 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
         re.I,
     )
     arm_verbs = re.compile(r"\b(lower|raise|lift|drop|put|wave|point|hold)(?:s|es|ed|ing)?\b", re.I)
+    # verbs that move the limb they take; any other takes a thing ("throw a ball, then catch it")
+    limb_verbs = re.compile(
+        r"\b(shake|swing|sway|wiggle|wag|flap|circle|pump|roll|move|bend|straighten|stretch|extend|bring|kick|stomp|tap|"
+        r"rotate|twist|flex)(?:s|es|ed|ing)?\b",
+        re.I,
+    )
     out, last, last_arm = [], None, None
     for seg in segments:
         found = list(limb.finditer(seg))
@@ -282,7 +294,7 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
             arms = [yours(m.group(1)) for m in found if (m.group(2) or "").lower() in ("arm", "hand") or m.group(3)]
             last_arm = arms[-1] if arms else last_arm
         elif re.search(r"\b(it|them)\b", seg, re.I):
-            ref = last_arm if arm_verbs.search(seg) and last_arm else last
+            ref = (last_arm or last) if arm_verbs.search(seg) else last if limb_verbs.search(seg) else None
             if ref:
                 seg = re.sub(r"\b(it|them)\b", ref, seg, count=1, flags=re.I)
         out.append(seg)

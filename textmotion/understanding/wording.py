@@ -25,7 +25,7 @@ from .. import words
 ADDING = ("too", "also", "as well")  # words that say an action is done once more ("then your right too")
 # words that only address the robot or soften the request ("could you kindly wave", "hey buddy, nod"):
 # read, so never named as not understood nor corrected
-POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot")
+POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot", "mind")  # "would you mind"
 # words that only strengthen the tempo or size said beside them ("jump really high", "wave super fast")
 INTENSIFIERS = ("really", "super", "extra", "extremely", "incredibly")
 # words that say when an action sets in, and add nothing to it ("starts jogging", "begins to wave")
