@@ -1107,3 +1107,10 @@ def test_the_heads_other_way_said_alone_is_a_look_and_a_kick_backwards_says_it_i
     assert [(r.kind, r.side) for r in (up, down)] == [("look", "up"), ("look", "down")]
     assert one("a person kicks backwards").ignored == ["backwards"]
     assert one("tilt your head backwards").ignored == []  # the head back looks up
+
+
+def test_both_arms_asked_of_a_kind_that_moves_no_arm_are_named_as_not_done():
+    # "with both hands" was dropped without a word
+    assert one("nod with both hands").ignored == ["with both hands"]
+    assert one("bow with both arms").ignored == ["with both arms"]
+    assert one("clap with both hands").ignored == [] and one("walk with both legs").ignored == []

@@ -407,11 +407,16 @@ def both(text: str) -> bool:
     return bool(_BOTH.search(text))
 
 
-_BOTH_ARMS = re.compile(
-    r"\b(?:with |using )?(?:both (?:of your )?|(?:your |the )?(?:left and right|right and left) )(?:hands|arms)\b"
-    r"|\bboth\b",
-    re.I,
+_ARMS_NAMED = re.compile(
+    r"\b(?:with |using )?(?:both (?:of your )?|(?:your |the )?(?:left and right|right and left) )(?:hands|arms)\b", re.I
 )
+_BOTH_ARMS = re.compile(rf"{_ARMS_NAMED.pattern}|\bboth\b", re.I)
+
+
+def both_arms(text: str) -> str | None:
+    """The words that name both arms ("with both hands", "using your left and right arms"), or None."""
+    m = _ARMS_NAMED.search(text)
+    return m.group(0) if m else None
 
 
 def one_arm(text: str) -> str:

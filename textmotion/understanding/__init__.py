@@ -391,6 +391,8 @@ class Interpreter:
         # asked of a kind the library does on two ("hop on one foot": a jump), and one limb of a
         # kind done with both or with no side ("clap with your right hand")
         unsaid = [] if k.travels else [words.travel_ahead(text)]
+        # "nod with both hands", "bow with both arms": arms a kind of the head or legs does not use
+        unsaid += [words.both_arms(text)] if not set(BODY_PARTS["arms"]) & set(moved_joints(r.kind, side)) else []
         # "kick backwards", "lunge backwards": the library's legs kick and lunge forward
         unsaid += [words.backwards(text)] if k.part == "legs" and not k.travels else []
         unsaid += [] if k.counts else [words.count_phrase(text)]
