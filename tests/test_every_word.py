@@ -1114,3 +1114,24 @@ def test_both_arms_asked_of_a_kind_that_moves_no_arm_are_named_as_not_done():
     assert one("nod with both hands").ignored == ["with both hands"]
     assert one("bow with both arms").ignored == ["with both arms"]
     assert one("clap with both hands").ignored == [] and one("walk with both legs").ignored == []
+
+
+def test_the_other_limb_said_with_a_count_after_and_takes_the_verb_before_it():
+    # the left hand's "once" was a punch; "your right foot twice" a step; the right arm was dropped
+    right, left = textmotion.interpret("wave your right hand twice and your left hand once")
+    assert [(r.kind, r.side, r.count) for r in (right, left)] == [("wave", "right", 2), ("wave", "left", 1)]
+    kicks = textmotion.interpret("kick with your left foot and then your right foot twice")
+    assert [(r.kind, r.side, r.count) for r in kicks] == [("kick", "left", 1), ("kick", "right", 2)]
+    assert (one("raise your right arm and your left arm").kind, one("raise your right arm and your left arm").side) == (
+        "raise",
+        "both",
+    )
+    slow, fast = textmotion.interpret("nod three times slowly then quickly twice")  # "quickly twice" was a box
+    assert [(r.kind, r.count, r.tempo) for r in (slow, fast)] == [("nod", 3, "slow"), ("nod", 2, "fast")]
+
+
+def test_a_length_said_with_in_or_within_is_the_actions_length():
+    # "in 5 seconds" was dropped without a word; "in a minute" says when, and is named
+    assert (one("clap 3 times in 5 seconds").count, one("clap 3 times in 5 seconds").seconds) == (3, 5.0)
+    assert one("nod within 2 seconds").seconds == 2.0 and one("wave in a minute").seconds is None
+    assert one("walk for 3 steps").count == 3

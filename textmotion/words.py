@@ -145,7 +145,9 @@ def _counted(text: str) -> tuple[str, int] | None:
 # a minute", "for a few seconds" (about three, as people mean it)
 _UNITS = r"seconds?|secs?|s|minutes?|mins?"
 _LENGTH = re.compile(
-    r"\s*\b(?:for|during|lasting) (?:about |around |roughly |some |another )?"
+    # "clap 3 times in 5 seconds"; not "in a minute", which says when
+    r"\s*\b(?:for|during|lasting|within|in(?! (?:a|an|half a|a few|a couple of)\b)) (?:about |around |roughly |some |"
+    r"another |under |less than )?"
     r"(?P<n>\d+(?:\.\d+)?|a few|a couple of|half a|an?|"
     + "|".join(w for w in NUMBERS if not w.isdigit())
     + rf")\s*(?P<unit>{_UNITS})\b",

@@ -70,6 +70,9 @@ _GOES_TO = re.compile(
 )
 
 
+_SIDE_LIMB = re.compile(r"\b(?:your|the|his|her|their) (?:left|right) (arm|hand)\b", re.I)
+
+
 def _and_halves(segment: str) -> list[str]:
     """``segment`` cut at each "and" that joins two clauses (``_AND``, ``_CARRIES_ON``, ``_PAIRED``)."""
     halves, start = [], 0
@@ -447,7 +450,7 @@ class Interpreter:
         segments it returns (the halves, or the whole), so that none is read again; a segment whose
         other half is no action has the action's (``_one_action``): "wave and wait" is the wave,
         "walk to the door and knock" the walk, with 'knock' named as not understood."""
-        from .segments import resolve_pronouns
+        from .segments import resolve_ellipsis, resolve_pronouns
         from .tracks import split_tracks
 
         pairs = {
@@ -456,7 +459,7 @@ class Interpreter:
             if len(split_tracks(s)) == 1 and len(halves := _and_halves(s)) == 2
         }
         # each half as read on its own: "raise your left arm and lower it" lowers the left arm
-        said = {i: resolve_pronouns(halves) for i, halves in pairs.items()}
+        said = {i: resolve_pronouns(resolve_ellipsis(halves)) for i, halves in pairs.items()}
         readings = iter(self._read([t for i, halves in said.items() for t in (*halves, segments[i])]))
         out: list[str] = []
         # the readings made here of the segments returned, so that no segment is read again
@@ -505,6 +508,11 @@ class Interpreter:
             return said, [a, b]  # the refused half is refused by name
         if gesture := _raised_for(a, b):
             return [gesture], [replace(self._read([gesture])[0], said=whole.written)]
+        if a.kind is not None and a.kind == b.kind and {a.side, b.side} == {"left", "right"}:
+            if "both" in KINDS[a.kind].sides and a.count == b.count:  # "raise your right arm and your left arm"
+                together = _SIDE_LIMB.sub(r"both \1s", said[0], count=1)
+                return [together], [replace(self._read([together])[0], said=whole.written)]
+            return said, [a, b]  # "wave your right hand twice and your left hand once": each in turn
         if one := _one_action(a, b, first, second, whole):
             return [segment], [one]
         if _GOES_TO.search(first) and a.kind in KINDS and KINDS[a.kind].travels and _an_action(b):

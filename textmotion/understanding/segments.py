@@ -201,13 +201,16 @@ def moved_joints(segment: str) -> set[str]:
 
 # a segment that names only the limb: "with the right leg ...", "your right", "his right hand"
 # a count said before the limb ("then twice with your left") belongs to the verb taken, as after it
-_TIMES = r"(?:once|twice|thrice|again|(?:one|two|three|four|five|\d+) times) "
+_COUNTED = r"(?:once|twice|thrice|again|(?:one|two|three|four|five|\d+) times)"
+_TIMES = rf"{_COUNTED} "
 _ONLY_LIMB = re.compile(
     rf"^(?:{_TIMES})?(?:with|using) (?:the|your|his|her|their) (?:left|right|other)\b"
     rf"|^(?:{_TIMES})?(?:the|your|his|her|their) (?:left|right|other)(?: (?:one|arm|hand|leg|foot|knee|fist))?"
-    r"(?: too| as well)?$",
+    rf"(?: too| as well)?(?: {_COUNTED})?$",
     re.I,
 )
+# how many times, said before or after the rest of a segment ("quickly twice")
+_WITH_COUNT = re.compile(rf"^(?:(?P<before>{_COUNTED}) )?(?P<rest>.*?)(?: (?P<after>{_COUNTED}))?$", re.I)
 
 
 # a segment that says only which way ("walk forward, then backward"), how many steps with it
@@ -253,9 +256,12 @@ def resolve_ellipsis(segments: list[str]) -> list[str]:
         looked = bool(before) and bool(_LOOKS.match(before[0])) and bool(_ONLY_UP_DOWN.match(bare.strip()))
         alone = _ONLY_LIMB.match(bare) or _ONLY_WAY.match(bare.strip()) or looked
         seg = bare if alone else seg
-        pace = next((p for p, pattern in _ONLY_PACE.items() if pattern.match(seg.strip())), None)
+        counted = _WITH_COUNT.match(seg.strip())
+        assert counted is not None  # every text matches it
+        pace = next((p for p, pattern in _ONLY_PACE.items() if pattern.match(counted.group("rest"))), None)
         if out and (alone or pace) and before:
-            seg = f"{before[0]} {pace or seg}"
+            times = counted.group("before") or counted.group("after")
+            seg = f"{before[0]} {seg}" if not pace else f"{before[0]} {pace}" + (f" {times}" if times else "")
             # "raise your right arm, then your left": the limb too ("raise your left" read as a
             # turn), and "the other" is the other side
             if (limb := _LIMB_NAMED.search(out[-1])) and (side := _SIDE_ALONE.search(seg)):

@@ -171,7 +171,7 @@ RENAMES = (
         r"take \2 \1",
     ),
     (
-        re.compile(rf"\b(?:walk|step)\w* ((?:{_STEPS}) steps?)\b", re.I),
+        re.compile(rf"\b(?:walk|step)\w* (?:for )?((?:{_STEPS}) steps?)\b", re.I),
         r"take \1",
     ),
     # a run of a few steps is a run, not a walk ("run a few steps" read as a walk at 97%)
