@@ -336,13 +336,18 @@ _ONE_LEG = re.compile(
 )
 
 
+def _found(pattern: re.Pattern[str], text: str) -> str | None:
+    """The words of ``text`` that ``pattern`` finds first, or None."""
+    m = pattern.search(text)
+    return m.group(0) if m else None
+
+
 _WITH_SIDE = re.compile(r"\b(?:with|using) (?:your|the|one) (?:left|right) (?:hand|arm|fist|foot|leg)\b", re.I)
 
 
 def with_side(text: str) -> str | None:
     """The words that name one limb to do it with ("clap with your right hand"), or None."""
-    m = _WITH_SIDE.search(text)
-    return m.group(0) if m else None
+    return _found(_WITH_SIDE, text)
 
 
 _SIDE_PHRASE = re.compile(rf"(?:\b(?:to|towards|on) (?:the|your) )?{_SIDE.pattern}", re.I)
@@ -358,14 +363,12 @@ def sides_named(text: str) -> set[str]:
 
 def side_phrase(text: str) -> str | None:
     """The words that name a side, left or right ("to the right", "left"), or None."""
-    m = _SIDE_PHRASE.search(text)
-    return m.group(0) if m else None
+    return _found(_SIDE_PHRASE, text)
 
 
 def one_leg(text: str) -> str | None:
     """The words that ask for it on one leg ("hop on one foot": "on one foot"), or None."""
-    m = _ONE_LEG.search(text)
-    return m.group(0) if m else None
+    return _found(_ONE_LEG, text)
 
 
 # the deepest pose kept once reached: "squat and hold it", "crouch down and stay there"; at the end of
@@ -394,14 +397,12 @@ def without_stays(text: str) -> str:
 
 def backwards(text: str) -> str | None:
     """The word that says backwards ("kick backwards": "backwards"), or None."""
-    m = re.search(_BACKWARDS, text, re.I)
-    return m.group(0) if m else None
+    return _found(re.compile(_BACKWARDS, re.I), text)
 
 
 def travel_back(text: str) -> str | None:
     """The phrase that asks to travel backwards ("march backwards", "march in reverse"), or None."""
-    m = _TRAVELLING_BACK.search(text)
-    return m.group(0) if m else None
+    return _found(_TRAVELLING_BACK, text)
 
 
 def both(text: str) -> bool:
@@ -417,8 +418,7 @@ _BOTH_ARMS = re.compile(rf"{_ARMS_NAMED.pattern}|\bboth\b", re.I)
 
 def both_arms(text: str) -> str | None:
     """The words that name both arms ("with both hands", "using your left and right arms"), or None."""
-    m = _ARMS_NAMED.search(text)
-    return m.group(0) if m else None
+    return _found(_ARMS_NAMED, text)
 
 
 def one_arm(text: str) -> str:
