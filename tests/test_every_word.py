@@ -1135,3 +1135,13 @@ def test_a_length_said_with_in_or_within_is_the_actions_length():
     assert (one("clap 3 times in 5 seconds").count, one("clap 3 times in 5 seconds").seconds) == (3, 5.0)
     assert one("nod within 2 seconds").seconds == 2.0 and one("wave in a minute").seconds is None
     assert one("walk for 3 steps").count == 3
+
+
+def test_a_manner_pair_is_no_second_action_and_a_refused_half_that_tells_how_is_the_action():
+    # "gently and slowly" split the caption, "slowly" a walk; "push off the floor" refused a jump caption
+    (r,) = textmotion.interpret("let's see you dance like at a wedding gently and slowly!")
+    assert r.kind == "dance" and r.tempo == "slow"
+    (jump,) = textmotion.interpret("ok, now push off the floor and jump gently and slowly 5 times")
+    assert (jump.kind, jump.count) == ("jump", 5)
+    (raised,) = textmotion.interpret("bring both arms overhead and keep it raised all the way up")
+    assert raised.kind == "raise"

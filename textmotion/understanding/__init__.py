@@ -57,6 +57,7 @@ _AND = re.compile(r"\s+\band\b\s+(?!then\b)", re.I)
 _CARRIES_ON = frozenset(("back", "in", "over", "again", "nice", "on", "forward", "forwards"))
 _PAIRED = _CARRIES_ON | frozenset(
     ("up", "down", "left", "right", "out", "off", "forth", "front", "side", "backward", "backwards", "slow", "easy")
+    + ("gently", "slowly", "quickly", "softly", "carefully", "smoothly", "steadily")  # "gently and slowly"
     + ("to", "fro", "hands", "knees")  # "to and fro", "on hands and knees": no clause ends at "to" or "hands"
 )
 # ... but travel forward ends its clause: "walk forward and sit down" is two actions, where "lean
@@ -504,7 +505,11 @@ class Interpreter:
         named = [
             r.refused and r.reason not in ("not_an_action", "hands") and r.confidence >= SECOND_ACTION for r in (a, b)
         ]
-        if any(named) and not all(r.refused for r in (a, b)):
+        # ... unless the whole is surely the other half's action, which the refused half tells how it
+        # is done ("push off the floor and jump": a jump caption)
+        other = b if named[0] else a
+        told = whole.kind is not None and whole.kind == other.kind and whole.confidence >= SECOND_ACTION
+        if any(named) and not all(r.refused for r in (a, b)) and not told:
             return said, [a, b]  # the refused half is refused by name
         if gesture := _raised_for(a, b):
             return [gesture], [replace(self._read([gesture])[0], said=whole.written)]

@@ -285,7 +285,7 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
         r"|(?:both|your|his|her|their) (arms|hands))\b",
         re.I,
     )
-    arm_verbs = re.compile(r"\b(lower|raise|lift|drop|put|wave|point|hold)(?:s|es|ed|ing)?\b", re.I)
+    arm_verbs = re.compile(r"\b(lower|raise|lift|drop|put|wave|point|hold|keep)(?:s|es|ed|ing)?\b", re.I)
     # verbs that move the limb they take; any other takes a thing ("throw a ball, then catch it")
     limb_verbs = re.compile(
         r"\b(shake|swing|sway|wiggle|wag|flap|circle|pump|roll|move|bend|straighten|stretch|extend|bring|kick|stomp|tap|"
