@@ -1145,3 +1145,4 @@ def test_a_manner_pair_is_no_second_action_and_a_refused_half_that_tells_how_is_
     assert (jump.kind, jump.count) == ("jump", 5)
     (raised,) = textmotion.interpret("bring both arms overhead and keep it raised all the way up")
     assert raised.kind == "raise"
+    assert textmotion.interpret("jump and do a cartwheel")[1].refused  # a jump's captions say no cartwheel

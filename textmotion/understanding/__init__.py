@@ -505,10 +505,11 @@ class Interpreter:
         named = [
             r.refused and r.reason not in ("not_an_action", "hands") and r.confidence >= SECOND_ACTION for r in (a, b)
         ]
-        # ... unless the whole is surely the other half's action, which the refused half tells how it
-        # is done ("push off the floor and jump": a jump caption)
-        other = b if named[0] else a
+        # ... unless the whole is surely the other half's action, whose captions say the refused half
+        # to tell how it is done ("push off the floor and jump": a jump caption)
+        (refused, other) = (a, b) if named[0] else (b, a)
         told = whole.kind is not None and whole.kind == other.kind and whole.confidence >= SECOND_ACTION
+        told = told and _in_captions(other.kind, refused.text)
         if any(named) and not all(r.refused for r in (a, b)) and not told:
             return said, [a, b]  # the refused half is refused by name
         if gesture := _raised_for(a, b):
@@ -585,6 +586,15 @@ def _on_one_arm(r: Reading) -> Reading:
     if r.kind is None or r.side is not None or KINDS[r.kind].part != "arm" or "right" not in KINDS[r.kind].sides:
         return r
     return replace(r, side="right", text=words.on_the_side(r.text, "right"))
+
+
+def _in_captions(kind: str | None, text: str) -> bool:
+    """Whether the captions of ``kind`` say the last three words of ``text`` ("... push off the
+    floor": a jump's "push off the floor and jump")."""
+    from ..synth.phrasings import TEMPLATES
+
+    core = " ".join(text.lower().strip(" .!?").split()[-3:])
+    return kind is not None and any(core in t for t in TEMPLATES.get(kind, ()))
 
 
 def _the_free_arm(negations: list) -> str | None:
