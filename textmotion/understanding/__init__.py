@@ -71,7 +71,7 @@ _GOES_TO = re.compile(
 )
 
 
-_SIDE_LIMB = re.compile(r"\b(?:your|the|his|her|their) (?:left|right) (arm|hand)\b", re.I)
+_SIDE_LIMB = re.compile(r"\b(?:your|the|his|her|their) (?:left|right) (arm|hand|leg|foot|fist)\b", re.I)
 
 
 def _and_halves(segment: str) -> list[str]:
@@ -460,7 +460,9 @@ class Interpreter:
             if len(split_tracks(s)) == 1 and len(halves := _and_halves(s)) == 2
         }
         # each half as read on its own: "raise your left arm and lower it" lowers the left arm
-        said = {i: resolve_pronouns(resolve_ellipsis(halves)) for i, halves in pairs.items()}
+        # and the limb said alone in the second ("... and your left hand once"); a way or a pace
+        # alone after "and" is of the action ("gently and slowly")
+        said = {i: resolve_pronouns(resolve_ellipsis(halves, limbs_only=True)) for i, halves in pairs.items()}
         readings = iter(self._read([t for i, halves in said.items() for t in (*halves, segments[i])]))
         out: list[str] = []
         # the readings made here of the segments returned, so that no segment is read again
@@ -514,7 +516,8 @@ class Interpreter:
             return said, [a, b]  # the refused half is refused by name
         if gesture := _raised_for(a, b):
             return [gesture], [replace(self._read([gesture])[0], said=whole.written)]
-        if a.kind is not None and a.kind == b.kind and {a.side, b.side} == {"left", "right"}:
+        limbs = all(_SIDE_LIMB.search(t) for t in said)  # each half names its arm or hand, not a way
+        if limbs and a.kind is not None and a.kind == b.kind and {a.side, b.side} == {"left", "right"}:
             if "both" in KINDS[a.kind].sides and a.count == b.count:  # "raise your right arm and your left arm"
                 together = _SIDE_LIMB.sub(r"both \1s", said[0], count=1)
                 return [together], [replace(self._read([together])[0], said=whole.written)]

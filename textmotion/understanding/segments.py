@@ -240,7 +240,7 @@ _LIMB_NAMED = re.compile(r"\b(left|right) (arm|hand|leg|foot|knee|fist)\b", re.I
 _SIDE_ALONE = re.compile(r"\b(left|right|other)(?: one)?( too| as well)?$", re.I)
 
 
-def resolve_ellipsis(segments: list[str]) -> list[str]:
+def resolve_ellipsis(segments: list[str], limbs_only: bool = False) -> list[str]:
     """'kick with the left leg, then with the right leg', 'wave your left hand, then your right': a
     segment that names only the limb, the way ('walk forward, then backward') or the pace ('then
     speed up'), takes the verb of the one before it ('kick with the right leg', 'wave your
@@ -254,11 +254,12 @@ def resolve_ellipsis(segments: list[str]) -> list[str]:
         bare = _NOW.sub("", seg)  # "..., now the left"
         before = SUBJECT.sub("", out[-1]).split() if out else []
         looked = bool(before) and bool(_LOOKS.match(before[0])) and bool(_ONLY_UP_DOWN.match(bare.strip()))
-        alone = _ONLY_LIMB.match(bare) or _ONLY_WAY.match(bare.strip()) or looked
+        alone = _ONLY_LIMB.match(bare) or (not limbs_only and (_ONLY_WAY.match(bare.strip()) or looked))
         seg = bare if alone else seg
         counted = _WITH_COUNT.match(seg.strip())
         assert counted is not None  # every text matches it
-        pace = next((p for p, pattern in _ONLY_PACE.items() if pattern.match(counted.group("rest"))), None)
+        paces = {} if limbs_only else _ONLY_PACE
+        pace = next((p for p, pattern in paces.items() if pattern.match(counted.group("rest"))), None)
         if out and (alone or pace) and before:
             times = counted.group("before") or counted.group("after")
             seg = f"{before[0]} {seg}" if not pace else f"{before[0]} {pace}" + (f" {times}" if times else "")
