@@ -18,7 +18,7 @@ import numpy as np
 from .. import words
 from ..errors import UnknownActionError
 from ..kinds import BOTH_WAYS, KINDS, ONE_FOOT, KindSpec, moved_joints
-from ..robot import JOINT_NAMES
+from ..robot import BODY_PARTS, JOINT_NAMES
 from ..timing import MAX_DURATION, MAX_SEGMENTS, MAX_TOTAL, MIN_DURATION
 from . import segments
 from .negatives import REASONS
@@ -334,7 +334,6 @@ class Interpreter:
         # one method: what is read first decides what comes after (the side decides the joints a
         # hold may not clash with, and the text the model reads), so they are read in one order
         from ..kinds import needed_joints, spec
-        from ..robot import BODY_PARTS
 
         assert r.kind is not None
         # a kind done both ways is its one-sided kind where the words name one side ("twist to the
@@ -390,21 +389,7 @@ class Interpreter:
         if clash:
             part = (clash[0].part or "").replace("_", " ")
             return _refused(r, HELD, f"{r.kind} needs the {part}, which {clash[0].phrase!r} holds still")
-        # "march forward": done on the spot, so the word is not in the motion, and said so; so is a
-        # count for a kind that is not counted ("walk three steps", "stand still twice"), one leg
-        # asked of a kind the library does on two ("hop on one foot": a jump), and one limb of a
-        # kind done with both or with no side ("clap with your right hand")
-        unsaid = [] if k.travels else [words.travel_ahead(text)]
-        # "nod with both hands", "bow with both arms": arms a kind of the head or legs does not use
-        unsaid += [words.both_arms(text)] if not set(BODY_PARTS["arms"]) & set(moved_joints(r.kind, side)) else []
-        # "kick backwards", "lunge backwards": the library's legs kick and lunge forward
-        unsaid += [words.backwards(text)] if k.part == "legs" and not k.travels else []
-        unsaid += [] if k.counts else [words.count_phrase(text)]
-        unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
-        # "clap with your right hand", "bow to the left"
-        one_side = words.side_phrase(text) if named == 1 else None  # "left and right": both ways
-        unsaid += [] if "left" in k.sides else [words.with_side(text) or one_side]
-        unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]  # "run 5 meters": on the spot
+        unsaid = _unsaid(k, text, side, named)
         text = words.without_return(r.text) if k.travels else r.text
         text = words.without_distance(text) if far else text
         stays = words.stays(text)
@@ -598,6 +583,26 @@ def _in_captions(kind: str | None, text: str) -> bool:
 
     core = " ".join(text.lower().strip(" .!?").split()[-3:])
     return kind is not None and any(core in t for t in TEMPLATES.get(kind, ()))
+
+
+def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | None]:
+    """The words ``text`` asks of kind ``k`` that its motion does not do, to be named: "march
+    forward" is done on the spot, so the word is not in the motion, and said so; so is a count for
+    a kind that is not counted ("walk three steps", "stand still twice"), one leg asked of a kind
+    the library does on two ("hop on one foot": a jump), one limb of a kind done with both or with
+    no side ("clap with your right hand", "bow to the left"; ``named``: how many sides the words
+    name), both arms of a kind that moves none ("nod with both hands"), the way back of a kick
+    ("kick backwards": the library's legs kick and lunge forward) and a distance of a kind that
+    keeps to the spot ("run 5 meters"). None where a rule finds nothing."""
+    unsaid = [] if k.travels else [words.travel_ahead(text)]
+    unsaid += [words.both_arms(text)] if not set(BODY_PARTS["arms"]) & set(moved_joints(k.name, side)) else []
+    unsaid += [words.backwards(text)] if k.part == "legs" and not k.travels else []
+    unsaid += [] if k.counts else [words.count_phrase(text)]
+    unsaid += [] if k.infeasible == ONE_FOOT else [words.one_leg(text)]
+    one_side = words.side_phrase(text) if named == 1 else None  # "left and right": both ways
+    unsaid += [] if "left" in k.sides else [words.with_side(text) or one_side]
+    unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]
+    return unsaid
 
 
 def _the_free_arm(negations: list) -> str | None:

@@ -413,14 +413,19 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         fixed = _LIMB_POSSESSIVE.sub("your", fixed)
         fixed = imperative(fixed, lambda w: verb_of(w) if w.lower().endswith("s") else None)
         return Wording(fixed, tuple(corrections))
-    rest = fixed.strip()[subject.end() :]
-    if how := subject.group("how").strip():
-        end = _CLAUSE_END.search(rest)
-        at = end.start() if end else len(rest)
-        rest = f"{rest[:at].rstrip()} {how} {rest[at:]}".strip()
-    rest = yours(rest)
+    rest = yours(_manner_after_verb(fixed.strip()[subject.end() :], subject.group("how").strip()))
     rest = _CLAUSE_START.sub(lambda m: m.group(1) + (verb_of(m.group(2)) or m.group(2)), rest)
     return Wording(rest, tuple(corrections), third_person=True)
+
+
+def _manner_after_verb(clause: str, how: str) -> str:
+    """``clause`` with the manner said before its verb (``how``: "slowly") after the verb's words,
+    where the imperative says it: "walks forward, then turns" -> "walks forward slowly, then turns"."""
+    if not how:
+        return clause
+    end = _CLAUSE_END.search(clause)
+    at = end.start() if end else len(clause)
+    return f"{clause[:at].rstrip()} {how} {clause[at:]}".strip()
 
 
 # the person's place after a preposition: "in front of them" is in front of the robot
