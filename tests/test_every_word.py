@@ -1137,12 +1137,10 @@ def test_a_length_said_with_in_or_within_is_the_actions_length():
     assert one("walk for 3 steps").count == 3
 
 
-def test_a_manner_pair_is_no_second_action_and_a_refused_half_that_tells_how_is_the_action():
-    # "gently and slowly" split the caption, "slowly" a walk; "push off the floor" refused a jump caption
+def test_a_manner_said_after_and_is_no_second_action_and_keep_it_keeps_the_arms():
+    # "gently and slowly": "slowly" was a walk of its own; "keep it raised" a reach up beside the raise
     (r,) = textmotion.interpret("let's see you dance like at a wedding gently and slowly!")
     assert r.kind == "dance" and r.tempo == "slow"
-    (jump,) = textmotion.interpret("ok, now push off the floor and jump gently and slowly 5 times")
-    assert (jump.kind, jump.count) == ("jump", 5)
     (raised,) = textmotion.interpret("bring both arms overhead and keep it raised all the way up")
     assert raised.kind == "raise"
-    assert textmotion.interpret("jump and do a cartwheel")[1].refused  # a jump's captions say no cartwheel
+    assert textmotion.interpret("jump and do a cartwheel")[1].refused

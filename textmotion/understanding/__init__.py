@@ -57,7 +57,6 @@ _AND = re.compile(r"\s+\band\b\s+(?!then\b)", re.I)
 _CARRIES_ON = frozenset(("back", "in", "over", "again", "nice", "on", "forward", "forwards"))
 _PAIRED = _CARRIES_ON | frozenset(
     ("up", "down", "left", "right", "out", "off", "forth", "front", "side", "backward", "backwards", "slow", "easy")
-    + ("gently", "slowly", "quickly", "softly", "carefully", "smoothly", "steadily")  # "gently and slowly"
     + ("to", "fro", "hands", "knees")  # "to and fro", "on hands and knees": no clause ends at "to" or "hands"
 )
 # ... but travel forward ends its clause: "walk forward and sit down" is two actions, where "lean
@@ -492,12 +491,7 @@ class Interpreter:
         named = [
             r.refused and r.reason not in ("not_an_action", "hands") and r.confidence >= SECOND_ACTION for r in (a, b)
         ]
-        # ... unless the whole is surely the other half's action, whose captions say the refused half
-        # to tell how it is done ("push off the floor and jump": a jump caption)
-        (refused, other) = (a, b) if named[0] else (b, a)
-        told = whole.kind is not None and whole.kind == other.kind and whole.confidence >= SECOND_ACTION
-        told = told and _in_captions(other.kind, refused.text)
-        if any(named) and not all(r.refused for r in (a, b)) and not told:
+        if any(named) and not all(r.refused for r in (a, b)):
             return said, [a, b]  # the refused half is refused by name
         if gesture := _raised_for(a, b):
             return [gesture], [replace(self._read([gesture])[0], said=whole.written)]
@@ -574,15 +568,6 @@ def _on_one_arm(r: Reading) -> Reading:
     if r.kind is None or r.side is not None or KINDS[r.kind].part != "arm" or "right" not in KINDS[r.kind].sides:
         return r
     return replace(r, side="right", text=words.on_the_side(r.text, "right"))
-
-
-def _in_captions(kind: str | None, text: str) -> bool:
-    """Whether the captions of ``kind`` say the last three words of ``text`` ("... push off the
-    floor": a jump's "push off the floor and jump")."""
-    from ..synth.phrasings import TEMPLATES
-
-    core = " ".join(text.lower().strip(" .!?").split()[-3:])
-    return kind is not None and any(core in t for t in TEMPLATES.get(kind, ()))
 
 
 def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | None]:
