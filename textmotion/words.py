@@ -75,6 +75,7 @@ _NUMBER_NOUN = re.compile(
 )
 
 # "right now", "right away", "all right" name no side: "lunge with your left leg right now" is a left lunge
+OTHER_SIDE = {"left": "right", "right": "left"}  # the side a limb is not on: "the other" of the one named
 _SIDE = re.compile(r"(?<!all )\b(left|right)\b(?!\s+(?:now|away|here|there|back|after|then|on)\b)", re.I)
 _BOTH = re.compile(
     r"\b(both|two|left and right|right and left) (arms|hands|legs|feet)\b|\bboth\b", re.I
@@ -193,14 +194,20 @@ def distance(text: str) -> tuple[str, float] | None:
     return m.group(0).strip(), float(amount) * _DISTANCE_UNITS[unit]
 
 
+def _without(pattern: re.Pattern[str], text: str) -> str:
+    """``text`` with what ``pattern`` finds taken out and its spaces tidied, or ``text`` itself where
+    nothing would be left."""
+    return re.sub(r"\s+", " ", pattern.sub("", text)).strip(" ,") or text
+
+
 def without_distance(text: str) -> str:
     """The words with the distance taken out (the captions the model learnt from say none)."""
-    return re.sub(r"\s+", " ", _DISTANCE.sub("", text)).strip(" ,") or text
+    return _without(_DISTANCE, text)
 
 
 def without_length(text: str) -> str:
     """The words with the length taken out (the captions the model learnt from say none)."""
-    return re.sub(r"\s+", " ", _LENGTH.sub("", text)).strip(" ,") or text
+    return _without(_LENGTH, text)
 
 
 def side(text: str, sides: tuple[str | None, ...]) -> str | None:
@@ -245,7 +252,7 @@ def support_side(text: str) -> tuple[str, bool] | None:
         return m.group(1).lower(), False
     if m := _LIFTS.search(text):
         lifted = (m.group(1) or m.group(2)).lower()
-        return {"left": "right", "right": "left"}[lifted], True
+        return OTHER_SIDE[lifted], True
     return None
 
 
@@ -392,12 +399,15 @@ def stays(text: str) -> str | None:
 
 def without_stays(text: str) -> str:
     """The words with the hold of the pose taken out (the captions the model learnt from say none)."""
-    return re.sub(r"\s+", " ", _STAYS.sub("", text)).strip(" ,") or text
+    return _without(_STAYS, text)
+
+
+_BACKWARDS_WORD = re.compile(_BACKWARDS, re.I)
 
 
 def backwards(text: str) -> str | None:
     """The word that says backwards ("kick backwards": "backwards"), or None."""
-    return _found(re.compile(_BACKWARDS, re.I), text)
+    return _found(_BACKWARDS_WORD, text)
 
 
 def travel_back(text: str) -> str | None:

@@ -304,13 +304,12 @@ class Interpreter:
     def _refuse(self, r: Reading, w: _Said, reason: str | None) -> Reading | None:
         """``r`` refused where its words ask what this body cannot do or name nothing it knows,
         with the reason naming the phrase; None where it is not refused."""
-        from .beyond import WHY
 
         def refused(key: str, why: str) -> Reading:  # a rule is sure; the classifier as sure as it is
             return _refused(r, key, why, r.confidence if key == reason else 1.0)
 
         if w.beyond is not None and reason in _GUESSED_OVER_A_RULE:
-            return refused(w.beyond.rule.replace(" ", "_"), f"{w.beyond.phrase!r}: {WHY[w.beyond.rule]}")
+            return refused(w.beyond.key, f"{w.beyond.phrase!r}: {w.beyond.why}")
         if w.negations and not w.rest and (reason is not None or r.kind != "idle"):
             phrases = ", ".join(repr(g.phrase) for g in w.negations)
             return refused(ONLY_FORBIDS, f"the words only say what not to do ({phrases}): nothing is asked to move")
@@ -468,11 +467,11 @@ class Interpreter:
         and ``read``; ``whole`` read whole) becomes: its segments and their readings, or one segment
         of two actions at the same time, with no reading yet (``read`` gives it its tracks)."""
         from ..kinds import needed_joints
-        from .beyond import RULES
+        from .beyond import KEYS
         from .segments import AIRBORNE, BENT, HOLD_POSE, LANDING, RETURN, forbids_only
 
         (first, second), (a, b) = halves, read
-        across = whole.refused and whole.reason in {rule.replace(" ", "_") for rule, _ in RULES}
+        across = whole.refused and whole.reason in KEYS
         if across and not any(r.refused and r.reason == whole.reason for r in (a, b)):
             return [segment], [whole]  # a phrase this body cannot do, across the "and" ("turn and walk back")
         if LANDING.match(second.strip()) and AIRBORNE.search(first):  # "jump and land": the jump
@@ -593,7 +592,7 @@ def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | 
 def _the_free_arm(negations: list) -> str | None:
     """The side of the one arm the words do not hold ("but not with your right hand": left), or None."""
     held = {g.part for g in negations} & {"left_arm", "right_arm"}
-    return ({"left_arm": "right", "right_arm": "left"}[held.pop()]) if len(held) == 1 else None
+    return words.OTHER_SIDE[held.pop().removesuffix("_arm")] if len(held) == 1 else None
 
 
 def _at_once(text: str, sub: list[Reading]) -> Reading:
@@ -727,7 +726,7 @@ def _stands_for(r: Reading, others: list[Reading]) -> bool:
     ``others`` done with the other leg (or a leg the words do not name)."""
     if r.kind != "balance":
         return False
-    other = {"left": "right", "right": "left"}.get(r.side or "")
+    other = words.OTHER_SIDE.get(r.side or "")
     return any(
         o is not r
         and o.kind in KINDS

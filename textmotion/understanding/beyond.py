@@ -99,6 +99,14 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         ),
     ),
 )
+
+
+def _key(rule: str) -> str:
+    """A rule's refusal reason key: "turning travel" -> "turning_travel"."""
+    return rule.replace(" ", "_")
+
+
+KEYS = frozenset(_key(rule) for rule, _ in RULES)  # the refusals' reason keys of every rule
 WHY = {
     "turning travel": "the legs only pitch: there is no hip yaw to turn while travelling",
     "sideways travel": "the hips only pitch: there is no hip roll or abduction to travel sideways",
@@ -123,6 +131,11 @@ class Beyond:
     @property
     def why(self) -> str:
         return WHY[self.rule]
+
+    @property
+    def key(self) -> str:
+        """The refusal's reason key (``KEYS``)."""
+        return _key(self.rule)
 
 
 def beyond(text: str) -> Beyond | None:

@@ -13,6 +13,7 @@ from collections.abc import Callable
 
 from ..errors import TextMotionError
 from ..robot import BODY_PARTS
+from ..words import OTHER_SIDE
 
 _WORDS = {  # words that make a segment move a body part
     "arms": r"\b(arms?|hands?|wave|waving|clap|applaud|punch|jab|point|reach|raise|lift|lower|box|salute|scratch|throw|"
@@ -267,7 +268,7 @@ def resolve_ellipsis(segments: list[str], limbs_only: bool = False) -> list[str]
             # turn), and "the other" is the other side
             if (limb := _LIMB_NAMED.search(out[-1])) and (side := _SIDE_ALONE.search(seg)):
                 said = side.group(1).lower()
-                said = {"left": "right", "right": "left"}[limb.group(1).lower()] if said == "other" else said
+                said = OTHER_SIDE[limb.group(1).lower()] if said == "other" else said
                 seg = f"{seg[: side.start()]}{said} {limb.group(2)}{side.group(2) or ''}"
         out.append(seg)
     return out

@@ -44,9 +44,11 @@ SUBJECT = re.compile(
     r"(?: (?:is|are|then|now|also|first))*(?P<how>(?: [a-z]+ly)*)\s+",
     re.I,
 )
-# where a clause ends, so that the manner said before a caption's verb ("a person slowly walks
-# forward") goes after the verb's words ("walk forward slowly"), as the imperative says it
-_CLAUSE_END = re.compile(r",|;|\b(?:and|then|while|before|after)\b", re.I)
+# what stands between a caption's clauses: where one ends, so that the manner said before its verb
+# ("a person slowly walks forward") goes after the verb's words ("walk forward slowly"), as the
+# imperative says it, and where the next opens with its verb
+_CLAUSE_BREAK = r",|;|\b(?:and|then|while|before|after)\b"
+_CLAUSE_END = re.compile(_CLAUSE_BREAK, re.I)
 _POSSESSIVE = {"his": "your", "her": "your", "their": "your", "its": "your"}
 _POSSESSIVE |= {"himself": "yourself", "herself": "yourself", "themselves": "yourself", "itself": "yourself"}
 _POSSESSIVE_WORD = re.compile(r"\b(" + "|".join(_POSSESSIVE) + r")\b", re.I)
@@ -55,7 +57,7 @@ _LIMB_POSSESSIVE = re.compile(
     r"\b(?:his|her|their)(?= (?:(?:left|right|other) )?(?:arms?|hands?|legs?|foot|feet|knees?|head|fists?|toes)\b)",
     re.I,
 )
-_CLAUSE_START = re.compile(r"(^|(?:,|;|\band\b|\bthen\b|\bwhile\b|\bbefore\b|\bafter\b)\s+)([a-z]+)", re.I)
+_CLAUSE_START = re.compile(rf"(^|(?:{_CLAUSE_BREAK})\s+)([a-z]+)", re.I)
 _WORD = re.compile(r"[A-Za-z]+")
 # a word with an apostrophe: its pieces ("don" of "don't") are no words a misspelling was meant as
 _APOSTROPHED = re.compile(r"[A-Za-z]+(?:'[A-Za-z]+)+")
@@ -253,8 +255,8 @@ def vocabulary() -> dict[str, int]:
         synth.SUFFIXES,
         [k.sizes for k in KINDS.values()],
     ]
-    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *INTENSIFIERS, *ASPECT]
-    said.append(SUBJECT.pattern)
+    said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *INTENSIFIERS]
+    said += [*ASPECT, SUBJECT.pattern]
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
     extra = " ".join([*said, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
