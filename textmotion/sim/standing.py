@@ -11,6 +11,7 @@ weight over one foot. ``standing_failures`` is what generation judges draws by.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -66,11 +67,15 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
 def margin(point: np.ndarray, polygon: np.ndarray) -> float:
     """How far ``point`` lies inside a convex polygon (vertices counter-clockwise), m: its distance
     to the nearest edge's line, negative outside (for a convex polygon the nearest edge from
-    inside is the nearest line)."""
-    a, b = polygon, np.roll(polygon, -1, axis=0)
-    edge, rel = b - a, point[None] - a
-    cross = edge[:, 0] * rel[:, 1] - edge[:, 1] * rel[:, 0]
-    return float((cross / np.maximum(np.hypot(edge[:, 0], edge[:, 1]), 1e-12)).min())
+    inside is the nearest line). In plain floats: the replay asks for two every sample, on at
+    most eight vertices, where numpy's per-call cost is most of the work."""
+    px, py = float(point[0]), float(point[1])
+    vertices = polygon.tolist()
+    nearest = math.inf
+    for (ax, ay), (bx, by) in zip(vertices, vertices[1:] + vertices[:1], strict=True):
+        ex, ey = bx - ax, by - ay
+        nearest = min(nearest, (ex * (py - ay) - ey * (px - ax)) / max(math.hypot(ex, ey), 1e-12))
+    return nearest
 
 
 def seat_for(st: Stance) -> tuple[float, float]:
@@ -106,55 +111,76 @@ class _Replayed:
 
 
 def _replay(motion: Motion, seat: tuple[float, float] | None, physics: Physics) -> _Replayed:
-    """The free-floating PD replay, sampled at about 50 Hz."""
+    """The free-floating PD replay, sampled at about 50 Hz. The loop only reads PyBullet (the
+    base, every link's centre of mass, the feet's frames, the floor contacts); the figures are
+    worked out from those reads afterwards, in arrays where they can be."""
     from . import pybullet
 
     pb = pybullet()
     every = max(1, physics.control_hz // 50)
-    rows = []
-    dynamics = None
+    steps: list[int] = []
+    bases: list[tuple[float, float, float]] = []  # pelvis height, its quaternion's x and y
+    coms: list[list] = []  # every link's centre of mass, the base's last
+    feet_frames: list[list] = []  # each foot's position and quaternion
+    contacts: list[list] = []  # (foot, normal force, x, y) of each floor contact of a foot
+    seated: list[bool] = []
     for k, (sim, _, _, _) in enumerate(pd_replay(motion, fixed=False, seat=seat, joints=False, physics=physics)):
         c = sim.client
-        if dynamics is None:  # masses and the base's inertial offset are constant: read them once
+        if not steps:  # masses and the base's inertial offset are constant: read them once
             links = [j for j in sim.links if j != -1]  # the base last, as the masses are
-            feet = {j for j in links if sim.links[j] in ("l_foot", "r_foot")}
+            feet = [j for j in links if sim.links[j] in ("l_foot", "r_foot")]
             dynamics = {j: pb.getDynamicsInfo(sim.body, j, physicsClientId=c) for j in [*links, -1]}
             masses = np.array([dynamics[j][0] for j in [*links, -1]])
+            j_of = {j: i for i, j in enumerate(links)}
         if k % every:
             continue
         pos, orn = pb.getBasePositionAndOrientation(sim.body, physicsClientId=c)
-        up_z = 1.0 - 2.0 * (orn[0] ** 2 + orn[1] ** 2)  # the pelvis's up axis, its world z
         # one read of every link and of every floor contact per sample, not one per link
         states = pb.getLinkStates(sim.body, links, physicsClientId=c)
         base = pb.multiplyTransforms(pos, orn, dynamics[-1][3], dynamics[-1][4])[0]
-        com = masses @ np.array([state[0] for state in states] + [base]) / masses.sum()
-        # support polygon: sole corners of the feet touching the ground
-        touching: dict[int, list] = {}
-        for cp in pb.getContactPoints(sim.body, sim.plane, physicsClientId=c):
-            if cp[3] in feet:
-                touching.setdefault(cp[3], []).append(cp)
-        support, force, moment = [], 0.0, np.zeros(2)
-        for j, points in touching.items():
-            state = states[links.index(j)]
-            turn = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-            support.append((np.asarray(state[4]) + SOLE_CORNERS @ turn.T)[:, :2])
-            for cp in points:
-                force += cp[9]
-                moment += cp[9] * np.asarray(cp[6][:2])
-        hull = convex_hull(np.concatenate(support)) if support else None
-        seated = seat is not None and bool(pb.getContactPoints(sim.body, sim.seat, physicsClientId=c))
-        rows.append(
-            (
-                k / physics.control_hz,
-                pos[2],
-                float(np.arccos(np.clip(up_z, -1, 1))),
-                margin(com[:2], hull) if hull is not None else -np.inf,
-                margin(moment / force, hull) if hull is not None and force > 0 else np.nan,
-                seated,
-            )
-        )
-    times, height, tilt, com_margin, cop_margin, on_seat = map(np.array, zip(*rows, strict=True))
-    return _Replayed(times, height, tilt, com_margin, cop_margin, on_seat.astype(bool))
+        steps.append(k)
+        bases.append((pos[2], orn[0], orn[1]))
+        coms.append([state[0] for state in states] + [base])
+        feet_frames.append([(*states[j_of[j]][4], *states[j_of[j]][5]) for j in feet])
+        floor = pb.getContactPoints(sim.body, sim.plane, physicsClientId=c)
+        contacts.append([(feet.index(cp[3]), cp[9], *cp[6][:2]) for cp in floor if cp[3] in feet])
+        seated.append(seat is not None and bool(pb.getContactPoints(sim.body, sim.seat, physicsClientId=c)))
+    height, qx, qy = np.array(bases).T
+    com = masses @ np.array(coms) / masses.sum()  # [S, 3]
+    frames = np.array(feet_frames)  # [S, feet, 7]: position, quaternion
+    corners = frames[..., None, :3] + np.einsum("sfij,cj->sfci", _rotation(frames[..., 3:]), SOLE_CORNERS)
+    com_margin, cop_margin = np.full(len(steps), -np.inf), np.full(len(steps), np.nan)
+    for i, touching in enumerate(contacts):
+        if not touching:
+            continue
+        foot, force, x, y = np.array(touching).T
+        hull = convex_hull(corners[i, np.unique(foot).astype(int), :, :2].reshape(-1, 2))
+        com_margin[i] = margin(com[i, :2], hull)
+        total = force.sum()
+        if total > 0:
+            cop_margin[i] = margin(np.array([force @ x, force @ y]) / total, hull)
+    up_z = 1.0 - 2.0 * (qx**2 + qy**2)  # the pelvis's up axis, its world z
+    return _Replayed(
+        np.array(steps) / physics.control_hz,
+        height,
+        np.arccos(np.clip(up_z, -1, 1)),
+        com_margin,
+        cop_margin,
+        np.array(seated, dtype=bool),
+    )
+
+
+def _rotation(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices [..., 3, 3] of unit quaternions [..., 4] (x, y, z, w: PyBullet's order)."""
+    x, y, z, w = np.moveaxis(q, -1, 0)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
 
 
 def check_standing(motion: Motion, st: Stance | None = None, physics: Physics = REPLAY) -> CheckResult:
