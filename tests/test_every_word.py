@@ -35,6 +35,8 @@ def one(text: str):
         ("nod 2 ties", "nod 2 times"),
         ("raise both rms", "raise both arms"),  # a limb after "both" or a possessive
         ("nod your haed", "nod your head"),  # two letters swapped: head, not hand
+        ("raise boht arms", "raise both arms"),  # ... before the first and last letters: was "boot", refused
+        ("wave 2 me", "wave to me"),  # a number typed for the word it sounds like: was a beckon
     ],
 )
 def test_misspellings_are_read_as_the_words_meant(typed, read_as):
@@ -713,8 +715,9 @@ def test_up_and_down_asks_for_several():
     assert one("jump up and down").count is None and one("jump").count == 1
 
 
-def test_one_leg_asked_of_a_kind_done_on_two_is_named_as_not_in_the_motion():
-    assert one("hop on one foot").ignored == ["on one foot"]  # a jump, on both feet
+def test_one_leg_asked_of_a_kind_done_on_two_is_refused_by_name():
+    hop = one("hop on one foot")  # a jump on both feet is not what was asked
+    assert hop.refused and "hop on one foot" in hop.why, hop
     assert one("stand on one leg").ignored == [] and one("stand on one leg").kind == "balance"
 
 
@@ -1144,3 +1147,93 @@ def test_a_manner_said_after_and_is_no_second_action_and_keep_it_keeps_the_arms(
     (raised,) = textmotion.interpret("bring both arms overhead and keep it raised all the way up")
     assert raised.kind == "raise"
     assert textmotion.interpret("jump and do a cartwheel")[1].refused
+
+
+def test_a_head_turned_to_a_side_is_refused_for_the_neck_not_read_as_going_there():
+    # "head to the left" was "walk to the left", refused for sideways travel
+    r = one("turn your head to the left")
+    assert r.refused and r.reason == "neck_yaw", r
+    assert one("head to the door").kind == "walk"
+
+
+@pytest.mark.parametrize(
+    ("text", "phrase"),
+    [
+        ("sit cross legged", "cross legged"),  # was a sit down, the legs' words dropped
+        ("sit down with your legs crossed", "legs crossed"),
+        ("walk on your heels", "on your heels"),  # was a tiptoe
+    ],
+)
+def test_crossed_legs_and_the_heels_are_refused_naming_the_phrase(text, phrase):
+    r = one(text)
+    assert r.refused and phrase in r.why, r
+
+
+def test_a_length_said_without_for_is_the_actions_length_and_a_rhythm_is_none():
+    assert one("pause 2 seconds").seconds == 2.0  # was the default length
+    assert textmotion.interpret("wait three seconds then wave")[0].seconds == 3.0
+    assert one("nod every two seconds").seconds is None and one("do a second wave").seconds is None
+
+
+def test_words_of_size_and_several_are_read():
+    assert one("wave your arms wildly").size == "big" and one("wave your arms wildly").ignored == []
+    assert one("jump lots of times").ignored == []
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "direction"),
+    [
+        ("go back", "walk", "backward"),  # was refused as turning around
+        ("curtsy", "bow", None),  # was corrected to "curls", a bicep curl
+        ("sit up straight", "stand_up", None),  # the posture, not the exercise on the floor
+        ("move one arm forward as the other goes back", "swing_arms", None),  # an arm's going back
+    ],
+)
+def test_words_read_as_the_action_they_ask_for(text, kind, direction):
+    r = one(text)
+    assert (r.kind, r.direction) == (kind, direction) and not r.corrections, r
+
+
+def test_the_exercises_done_lying_down_are_refused_for_the_floor():
+    r = one("do a sit up")  # was a sit down, at 99%
+    assert r.refused and r.reason == "on_the_floor" and "sit up" in r.why, r
+
+
+def test_halves_that_each_read_as_an_action_are_done_where_the_whole_reads_as_none():
+    # "lift your arms up and stretch" was refused for abduction, which neither half asks for
+    assert [r.kind for r in textmotion.interpret("lift your arms up and stretch")] == ["raise", "reach_up"]
+
+
+def test_stopping_an_action_forbids_it_and_never_stopping_keeps_it():
+    (r,) = textmotion.interpret("stop jumping and sit down")
+    assert r.kind == "sit_down" and any("stop jumping" in n for n in r.negated), r
+    assert one("never stop waving").kind == "wave"
+
+
+@pytest.mark.parametrize(
+    ("text", "part"),
+    [("squat, but keep your back straight", "waist"), ("punch but keep your feet planted", "legs")],
+)
+def test_a_body_part_kept_straight_or_planted_is_held(text, part):
+    (r,) = textmotion.interpret(text)  # the back was a twist of its own, 'planted' refused
+    assert set(BODY_PARTS[part]) <= set(r.holds), r
+
+
+def test_arms_crossed_as_the_legs_act_are_crossed_at_the_same_time():
+    (r,) = textmotion.interpret("squat with your arms crossed")  # was refused for the hips
+    assert [t.kind for t in r.tracks] == ["squat", "cross_arms"], r
+
+
+def test_a_hop_on_one_foot_is_refused_by_name_and_standing_on_one_foot_is_not():
+    r = one("someone hops on their left foot")  # was a step with the left foot
+    assert r.refused and "hop on your left foot" in r.why, r
+    assert one("hop on one foot and hold").kind == "balance"
+
+
+def test_what_was_done_with_one_limb_is_done_with_the_other_said_alone():
+    readings = textmotion.interpret("a person performs a kick with the left leg then the right leg")
+    assert [(r.kind, r.side) for r in readings] == [("kick", "left"), ("kick", "right")]  # was a balance
+
+
+def test_the_heads_other_way_said_with_a_count_is_a_look():
+    assert [r.kind for r in textmotion.interpret("look up then down twice")] == ["look", "look"]  # was a squat

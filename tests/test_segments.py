@@ -111,6 +111,18 @@ TABLE = [
     ("clap; and then bow", ["clap", "bow"]),
     ("bend your knees and squat", ["bend your knees and squat"]),
     ("walk and swing your arms", ["walk and swing your arms at the same time"]),  # legs and arms
+    # "after" and "before" say the order, whichever clause is said first (the wave was dropped)
+    ("bow after you wave", ["wave", "bow"]),
+    ("before jumping, squat", ["squat", "jumping"]),  # was a jump, then the squat
+    ("wave before you bow", ["wave", "bow"]),
+    ("a person bows after waving", ["waving", "a person bows"]),
+    # a list's last two items are its items too, one after the other (not at the same time)
+    ("wave, nod and bow", ["wave", "nod", "bow"]),
+    ("walk forward, turn and walk back", ["walk forward", "turn and walk back"]),  # refused across the "and"
+    # "once more", "do it again": the action before, again, as often as said
+    ("wave twice, then once more", ["wave twice", "wave once"]),
+    ("jump, then two more times", ["jump", "jump two times"]),
+    ("nod, then do it again", ["nod", "nod"]),
 ]
 
 

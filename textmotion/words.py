@@ -93,10 +93,12 @@ TEMPO = {
     "fast": re.compile(r"\b(quick|quickly|fast|rapidly|with speed|hurry|briskly)\b", re.I),
 }
 SIZE = {
-    "small": re.compile(r"\b(slightly|a little|a bit|small|gently|lightly|softly|tiny)\b", re.I),
+    "small": re.compile(
+        r"\b(slightly|a little|a bit|small|gently|lightly|softly|tiny|halfway|part of the way)\b", re.I
+    ),
     "big": re.compile(
         r"\b(big|deep|deeply|high|as far as you can|as high as you can|as low as you can|all the way|"
-        r"enthusiastically|loudly|hard|firmly|long strides|low)\b",
+        r"enthusiastically|loudly|hard|firmly|long strides|low|wildly|vigorously)\b",
         re.I,
     ),
 }
@@ -155,12 +157,20 @@ _LENGTH = re.compile(
     re.I,
 )
 _VAGUE = {"a few": 3.0, "a couple of": 2.0, "half a": 0.5, "a": 1.0, "an": 1.0}
+# ... or said with no "for" ("wait three seconds", "pause 2 seconds"): a number and the unit's
+# word, not a rhythm ("nod every two seconds", "two seconds apart") nor a second one ("a second wave")
+_BARE_LENGTH = re.compile(
+    r"\s*\b(?<!every )(?<!in )(?<!within )(?P<n>\d+(?:\.\d+)?|"
+    + "|".join(w for w in NUMBERS if not w.isdigit() and w not in ("a", "an", "one", "single"))
+    + r")\s*(?P<unit>seconds|secs|minutes|mins)\b(?! apart| later| after| before| each| between| of)",
+    re.I,
+)
 
 
 def length(text: str) -> tuple[str, float] | None:
     """(the words that ask how long, the seconds), or None: "march in place for 5 seconds" ->
     ("for 5 seconds", 5.0); "hold it for half a minute" -> ("for half a minute", 30.0)."""
-    m = _LENGTH.search(text)
+    m = _LENGTH.search(text) or _BARE_LENGTH.search(text)
     if m is None:
         return None
     n = m.group("n").lower()
@@ -207,7 +217,7 @@ def without_distance(text: str) -> str:
 
 def without_length(text: str) -> str:
     """The words with the length taken out (the captions the model learnt from say none)."""
-    return _without(_LENGTH, text)
+    return _without(_BARE_LENGTH, _without(_LENGTH, text))
 
 
 def side(text: str, sides: tuple[str | None, ...]) -> str | None:
@@ -308,7 +318,7 @@ DIRECTION = {
 # the plural that asks for several of a countable action without a number ("some squats", "a few
 # jumps", "keep nodding", "jump repeatedly")
 _SEVERAL = re.compile(
-    r"\b(?:some|a few|several|many|multiple|repeatedly|again and again|over and over|up and down|a bunch of|"
+    r"\b(?:some|a few|several|many|multiple|repeatedly|again and again|over and over|up and down|a bunch of|lots of|"
     r"keep \w+ing|a series of|a set of|in a row|times|reps|squats|jumps|hops|nods|claps|waves|kicks|punches|jabs|bows|"
     r"stomps|lunges|curls|taps|pushes|shoves|throws|pitches)\b",
     re.I,
@@ -421,7 +431,9 @@ def both(text: str) -> bool:
 
 
 _ARMS_NAMED = re.compile(
-    r"\b(?:with |using )?(?:both (?:of your )?|(?:your |the )?(?:left and right|right and left) )(?:hands|arms)\b", re.I
+    r"\b(?:with |using )?(?:both (?:of )?(?:your |the )?|(?:your |the )?(?:left and right|right and left) )"
+    r"(?:hands|arms)\b",
+    re.I,
 )
 _BOTH_ARMS = re.compile(rf"{_ARMS_NAMED.pattern}|\bboth\b", re.I)
 
@@ -491,6 +503,7 @@ def vocabulary() -> frozenset[str]:
             _DOWN,
             _NUMBER_NOUN,
             _SETS,
+            _SEVERAL,
             re.compile(_UNITS),  # not the rest of a length: "for" is also a misheard "four" ("jump for times")
             re.compile("|".join(f"{u}|{u}s" for u in _DISTANCE_UNITS)),  # a distance's units, not the rest of it
             *TEMPO.values(),

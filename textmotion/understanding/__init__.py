@@ -513,6 +513,10 @@ class Interpreter:
             if not shared:
                 return [f"{segment} at the same time"], []
             # a guess on the same joints may be the one action told in two ("hold up your hand and sway it")
+        if whole.refused and not across and all(r.kind in KINDS and not r.refused for r in (a, b)):
+            # read whole as what this body lacks, though each half reads as what it has ("lift your
+            # arms up and stretch" was refused for abduction): the halves, in turn
+            return said, [a, b]
         return [segment], [_naming_the_rest(whole, (a, b), (first, second))]
 
     def check(self, texts: list[str]) -> list[Reading]:

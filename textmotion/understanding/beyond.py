@@ -1,8 +1,8 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
 spins, leaning sideways or back, kneeling, crawling or lying on the floor, looking over a shoulder,
-and ground that is not flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle", "sideways", "spin",
-"kneel", "stairs"), so a rule names the very phrase in the refusal, where the classifier would
-only name a reason.
+crossed legs, hops on one foot, standing on the heels, and ground that is not flat (stairs, slopes, ladders). Their
+words are few and fixed ("in a circle", "sideways", "spin", "kneel", "stairs"), so a rule names
+the very phrase in the refusal, where the classifier would only name a reason.
 
 A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
 hips do not have; the library has no backward lean.
@@ -76,7 +76,11 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
             r"\b(?:(?<!front )(?<!australian )(?<!the )crawl\w*(?! stroke| through (?:the )?water)|kneel\w*|"
             r"on (?:your |his |her |their )?hands and knees|on all fours|"
             r"\b(?:get|gets|getting|go|goes|going|(?<!up and )down|drop|drops|fall|falls|stay|stays) on "
-            r"(?:one|both|your|his|her|their) knees?|(?:lie|lies|lying|lay|lays) (?:down|flat|on (?:the|your) \w+))\b",
+            r"(?:one|both|your|his|her|their) knees?|(?:lie|lies|lying|lay|lays) (?:down|flat|on (?:the|your) \w+)|"
+            # the exercises done lying or on the hands ("do a sit up" was a sit down)
+            # (the nouns: "press up onto your toes" and "sit up straight" are no exercise)
+            r"(?:push|press|sit)-ups?|(?:push|press|sit) ?ups|pushups?|situps?|(?<=\ba )(?:push|press|sit) up|"
+            r"crunch(?:es)?|planks?|burpees?)\b",
             re.I,
         ),
     ),
@@ -85,6 +89,37 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         "head turned",
         re.compile(
             r"\blook\w* (?:back )?(?:over|behind) (?:your|his|her|their|one|the) (?:left |right )?shoulders?\b", re.I
+        ),
+    ),
+    (
+        # the classifier takes a sitting or a crossing of the legs for the sitting or the arms'
+        "legs crossed",
+        re.compile(
+            r"\b(?:cross[- ]?legged|(?:legs|ankles) crossed|cross\w* (?:your |his |her |their |the |one )?"
+            r"(?:legs?|ankles?))\b",
+            re.I,
+        ),
+    ),
+    (
+        # ... a hop on one foot for a step with that foot, or a jump on both
+        "one-foot hop",
+        re.compile(
+            r"\b(?:hop|hops|hopping|hopped|jump|jumps|jumping|jumped)(?: \w+)?? on "
+            r"(?:one|a single|your left|your right|the left|the right|his left|his right|her left|her right|"
+            r"their left|their right|just one) (?:foot|leg)\b"
+            # ... not the lift of one foot to stand on the other ("hop on one foot and hold")
+            r"(?! and (?:hold|balance|stay|freeze))",
+            re.I,
+        ),
+    ),
+    (
+        # ... and standing on the heels for tiptoeing
+        "on the heels",
+        # (a bounce "on your heels" is the library's bounce)
+        re.compile(
+            r"\b(?:(?<!bounce )(?<!bounces )(?<!bouncing )on (?:your |his |her |their |the |its )?heels|"
+            r"heel[- ]walk\w*)\b",
+            re.I,
         ),
     ),
     (
@@ -114,6 +149,11 @@ WHY = {
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
     "head turned": REASONS["neck_yaw"],
+    "legs crossed": "the hips only pitch: there is no hip roll or yaw to cross the legs",
+    "one-foot hop": "none of the actions this body has learnt hops on one foot: the weight would have to move "
+    "sideways over that foot, and there is no hip roll",
+    "on the heels": "the soles are rigid and flat: on the heels the weight rests on their back edge, and none of the "
+    "actions this body has learnt stands there",
     "not flat ground": "the motions are made for a flat floor: there are no stairs, slopes or ladders to climb in "
     "this robot's world",
     "backward lean": "the hips extend only 0.5 rad behind upright and there is no backward lean among the actions "

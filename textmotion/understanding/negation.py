@@ -1,5 +1,5 @@
-"""What a prompt forbids: "do not wave", "no jumping", "X without moving your arms", "X but keep
-your head still", "X instead of Y".
+"""What a prompt forbids: "do not wave", "no jumping", "stop waving", "X without moving your
+arms", "X but keep your head still", "X instead of Y".
 
 A forbidden action is not performed; a forbidden movement of a body part ("without moving your
 arms", "keep your head still", "don't move your legs") is a hold: those joints stay at rest while
@@ -32,6 +32,8 @@ PARTS = {
     "torso": "waist",
     "hips": "waist",
     "upper body": "waist",
+    "back": "waist",
+    "shoulders": "arms",
 }
 _PART = r"(?:your |the |his |her |their )?(?P<part>" + "|".join(sorted(PARTS, key=len, reverse=True)) + r")\b"
 # verbs that, negated with a body part, forbid moving it ("without swinging your arms")
@@ -50,7 +52,8 @@ PATTERNS = (
         r"(?:\b(?:but|and|while)\s+)?\b(?:keep|keeping|hold|holding)\s+" + _PART + r"\s+"
         r"(?:perfectly |completely |totally )?(?:still|steady|at rest|in place|fixed|motionless|"
         # "hold your arms straight out in front" is no hold but an action: a point
-        r"straight(?! (?:out|up|ahead|forward|in front|above))|down|at your sides?|relaxed)\b",
+        r"straight(?! (?:out|up|ahead|forward|in front|above))|down|at your sides?|relaxed|planted|flat|"
+        r"on the (?:ground|floor))\b",
         re.I,
     ),
     # "without moving your arms", "without jumping", "instead of waving", "rather than walk"
@@ -62,6 +65,8 @@ PATTERNS = (
         r"(?!stop\w*\s+\w+ing\b)(?P<what>[^,;.!]+?)" + _END,
         re.I,
     ),
+    # "stop waving": the action not done ("never stop waving" keeps on)
+    re.compile(r"(?:^|(?<=[,;])|\b(?:but|and|then|now)\b)\s*stop\s+(?P<what>\w+ing\b[^,;.!]*?)" + _END, re.I),
     # "no jumping", "no arms"
     re.compile(r"\bno\s+(?P<what>\w+ing|arms|hands|legs|head)\b", re.I),
 )

@@ -69,6 +69,15 @@ LEADING_AND = re.compile(r"^(?:and|and also|and now)\s+", re.I)  # a list's last
 # a clause of what goes on meanwhile said first ("while walking, wave", "as you march, clap"): it is
 # of the action after it, at the same time
 WHILE_FIRST = re.compile(r"^(?:while|whilst|as you|at the same time as)\b", re.I)
+# "after" and "before" say which of two clauses comes first, whichever the words say first: "bow
+# after you wave", "after waving, bow", "before you bow, wave" and "wave before you bow" all wave
+# first ("bow after you wave" was a bow, the wave dropped; "before jumping, squat" jumped first)
+_SINCE = r"(?:right |just )?(?:after (?!that\b|this\b|which\b)(?:you(?:'ve| have)? )?|once you(?:'ve| have)? )"
+_UNTIL = r"(?:right |just )?before (?:you )?"
+_OPENS_AFTER = re.compile(rf"^{_SINCE}(?P<clause>.+)$", re.I)
+_OPENS_BEFORE = re.compile(rf"^{_UNTIL}(?P<clause>.+)$", re.I)
+_THEN_AFTER = re.compile(rf"^(?P<then>.+?) {_SINCE}(?P<first>.+)$", re.I)
+_FIRST_BEFORE = re.compile(rf"^(?P<first>.+?) {_UNTIL}(?P<then>.+)$", re.I)
 
 
 class SegmentError(TextMotionError):
@@ -87,7 +96,28 @@ def _pieces(text: str) -> list[tuple[str, bool]]:
             piece = LEADING_AND.sub("", piece)
             out.append((piece, sequenced))
         sequenced = False
-    return out
+    return _in_order(out)
+
+
+def _in_order(pieces: list[tuple[str, bool]]) -> list[tuple[str, bool]]:
+    """The pieces in the order "after" and "before" say: a piece that opens with "before" comes
+    after the next one, and a piece "B after A" ("A before B") is A, then B."""
+    out: list[tuple[str, bool]] = []
+    later: tuple[str, bool] | None = None  # a "before ..." piece, to come after the next one
+    for piece, sequenced in pieces:
+        if m := _OPENS_BEFORE.match(piece):
+            later = (m["clause"], True)
+            continue
+        if m := _OPENS_AFTER.match(piece):
+            out.append((m["clause"], sequenced))
+        elif (m := _THEN_AFTER.match(piece)) or (m := _FIRST_BEFORE.match(piece)):
+            out += [(m["first"], sequenced), (m["then"], True)]
+        else:
+            out.append((piece, sequenced))
+        if later:
+            out.append(later)
+            later = None
+    return out + ([later] if later else [])
 
 
 def split_prompt(text: str) -> list[str]:
@@ -126,6 +156,8 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
             out[-1] = f"{out[-1]}, {part}"
         elif out and not pending and (OTHER_WAY.match(part) or (RETURN.match(part) and BENT.search(out[-1]))):
             out[-1] = f"{out[-1]} then {part}"
+        elif action and out and not pending and not sequenced and (items := _list_end(part)):
+            out += items  # "wave, nod and bow": a list's items one after the other
         elif action:
             out.append(f"{pending}, {part}" if pending else part)
             pending = ""
@@ -140,9 +172,27 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
     return resolve_pronouns(resolve_ellipsis(each_side(there_and_back(out))))
 
 
+_LIST_END = re.compile(r"^(?P<a>[^,]+?) and (?P<b>[^,]+)$", re.I)
+
+
+def _list_end(piece: str) -> list[str]:
+    """The last two items of a list ("wave, nod and bow": "nod and bow") where ``piece`` is one:
+    two clauses that each open with a verb, and no phrase this body cannot do across the "and"
+    ("walk forward, turn and walk back"); otherwise none."""
+    from .beyond import beyond
+    from .wording import verb_of, verbs
+
+    m = _LIST_END.match(piece)
+    if m is None or beyond(piece):
+        return []
+    items = [m["a"], m["b"]]
+    opening = [item.split()[0].lower() for item in items]
+    return items if all(w in verbs() or verb_of(w) for w in opening) else []
+
+
 # "walk forward and backward", "run back and forth": travel one way, then the other
 _THERE_AND_BACK = re.compile(
-    r"^(?P<verb>.*?\b(?:walk|run|jog|step|stride|jump|hop|stroll)\w*)\s+"
+    r"^(?P<verb>.*?\b(?:walk|run|jog|step|stride|jump|hop|stroll|pac(?=e|ing))\w*)\s+"
     r"(?:forwards? and (?:then )?back(?:wards?)?|back and forth|forth and back)\b(?P<rest>.*)$",
     re.I,
 )
@@ -233,11 +283,24 @@ _ONLY_PACE = {
 }
 
 
+# a segment that only says "again" ("once more", "two more times", "do it again", "repeat that
+# twice"): the action before it once more, as often as it says ("once more" was a beckon)
+_MORE = r"(?P<times>once|twice|thrice|one more time|(?:\w+|a couple of|a few) (?:more )?times)"
+_AGAIN = re.compile(
+    rf"^(?=\w)(?:(?:do|repeat) (?:it|that|this|the same)|repeat|(?:the )?same)?\s*{_MORE}?"
+    r"(?:\s*(?:more|again|once more))?$",
+    re.I,
+)
 _NOW = re.compile(r"^(?:and )?now\s+", re.I)
 # the head's other way said alone after a look ("look up and then down")
-_ONLY_UP_DOWN = re.compile(r"^(?:up|down|upwards?|downwards?)(?: again)?$", re.I)
+_ONLY_UP_DOWN = re.compile(rf"^(?:up|down|upwards?|downwards?)(?: again| {_COUNTED})?$", re.I)
 _LOOKS = re.compile(r"^(?:look|glance|gaze|peer|stare|tilt)\w*$", re.I)
 _LIMB_NAMED = re.compile(r"\b(left|right) (arm|hand|leg|foot|knee|fist)\b", re.I)
+_DONE_WITH = re.compile(
+    r"\b(?P<using>with|using) (?:the|your|his|her|their) (?P<side>left|right) (?P<limb>arm|hand|leg|foot|knee|fist)\b",
+    re.I,
+)
+_SIDE_WORD = re.compile(r"\b(left|right|other)\b", re.I)
 _SIDE_ALONE = re.compile(r"\b(left|right|other)(?: one)?( too| as well)?$", re.I)
 
 
@@ -252,6 +315,9 @@ def resolve_ellipsis(segments: list[str], limbs_only: bool = False) -> list[str]
 
     out: list[str] = []
     for seg in segments:
+        if out and (again := _AGAIN.match(seg.strip())):
+            out.append(_once_more(out[-1], again["times"]))
+            continue
         bare = _NOW.sub("", seg)  # "..., now the left"
         before = SUBJECT.sub("", out[-1]).split() if out else []
         looked = bool(before) and bool(_LOOKS.match(before[0])) and bool(_ONLY_UP_DOWN.match(bare.strip()))
@@ -264,6 +330,16 @@ def resolve_ellipsis(segments: list[str], limbs_only: bool = False) -> list[str]
         if out and (alone or pace) and before:
             times = counted.group("before") or counted.group("after")
             seg = f"{before[0]} {seg}" if not pace else f"{before[0]} {pace}" + (f" {times}" if times else "")
+            if alone and (done_with := _DONE_WITH.search(out[-1])) and (side := _SIDE_WORD.search(bare)):
+                # "perform a kick with the left leg, then the right leg": what was done with the limb
+                # before, with this one ("perform the right leg" was a balance)
+                done = _WITH_COUNT.match(SUBJECT.sub("", out[-1][: done_with.start()]).strip())
+                assert done is not None  # every text matches it
+                said = side.group(1).lower()
+                said = OTHER_SIDE[done_with["side"].lower()] if said == "other" else said
+                named = _LIMB_NAMED.search(bare)
+                limb = named.group(2) if named else done_with["limb"]
+                seg = f"{done['rest']} {done_with['using']} the {said} {limb}" + (f" {times}" if times else "")
             # "raise your right arm, then your left": the limb too ("raise your left" read as a
             # turn), and "the other" is the other side
             if (limb := _LIMB_NAMED.search(out[-1])) and (side := _SIDE_ALONE.search(seg)):
@@ -272,6 +348,16 @@ def resolve_ellipsis(segments: list[str], limbs_only: bool = False) -> list[str]
                 seg = f"{seg[: side.start()]}{said} {limb.group(2)}{side.group(2) or ''}"
         out.append(seg)
     return out
+
+
+def _once_more(segment: str, times: str | None) -> str:
+    """``segment`` again: as often as ``times`` says ("two more times": two times), or as before."""
+    if times is None:
+        return segment
+    rest = _WITH_COUNT.match(segment.strip())
+    assert rest is not None  # every text matches it
+    times = re.sub(r"\bmore\b ?", "", times.lower()).replace("one time", "once")
+    return f"{rest.group('rest')} {times}"
 
 
 def resolve_pronouns(segments: list[str]) -> list[str]:

@@ -1,8 +1,9 @@
 """Actions at the same time ("walk while waving"): a segment's tracks and the joints each drives.
 
 ``split_tracks`` cuts a segment at "while", "whilst", "as you", "at the same time as" and
-"... and ... at the same time", and takes the arms held up as the body goes ("jump with your arms
-raised") as a raise of both at the same time; ``assign_joints`` gives every joint to one track: each track's
+"... and ... at the same time", and takes the arms held up or crossed as the legs act ("jump
+with your arms raised", "squat with your arms crossed") as a raise of both or a crossing of the
+arms at the same time; ``assign_joints`` gives every joint to one track: each track's
 kind needs some joints (a wave its arm, a walk its legs, a nod the neck) and may also move
 others (a walk swings the arms); needed joints go to their track, and two tracks needing the
 same joint is a ``TrackConflict``; the joints no track needs follow the first track that moves
@@ -27,14 +28,22 @@ _WHILE = re.compile(
 )
 _SAME_TIME = re.compile(r"\s*,?\s*\b(?:at the same time|simultaneously|together|all at once)\s*$", re.I)
 _AND = re.compile(r"\s+\band\b\s+", re.I)
-# arms held up as the body goes are an action of the arms at the same time ("walk with your arms
-# raised" was the walk alone, the arms dropped)
-_ARMS_UP = re.compile(
-    r",? with (?:your |the |both |his |her |their )?(?:arms|hands) (?:raised|up|held up|in the air|"
-    r"(?:above|over) (?:your|his|her|their) heads?)\b",
-    re.I,
+# arms held up or crossed as the legs act are an action of the arms at the same time ("walk with
+# your arms raised" was the walk alone, the arms dropped; "squat with your arms crossed" refused)
+_ARM_POSES = (
+    (
+        re.compile(
+            r",? with (?:your |the |both |his |her |their )?(?:arms|hands) (?:raised|up|held up|in the air|"
+            r"(?:above|over) (?:your|his|her|their) heads?)\b",
+            re.I,
+        ),
+        "raise both arms",
+    ),
+    (re.compile(r",? with (?:your |the |his |her |their )?arms (?:crossed|folded)\b", re.I), "cross your arms"),
 )
-_GOES = re.compile(rf"\b{words.verbs(words.ON_FOOT)}\b", re.I)
+_LEGS_ACT = re.compile(
+    rf"\b(?:{words.verbs(words.ON_FOOT)}|(?:squat|crouch|bounc|lunge|kick|balanc|tiptoe)\w*)\b", re.I
+)
 
 
 class TrackConflict(TextMotionError):
@@ -46,8 +55,9 @@ def split_tracks(segment: str) -> list[str]:
     parts = [p for p in _WHILE.split(segment) if p.strip()]
     if len(parts) == 1 and _SAME_TIME.search(segment):
         parts = [p for p in _AND.split(_SAME_TIME.sub("", segment)) if p.strip()]
-    if len(parts) == 1 and (up := _ARMS_UP.search(segment)) and _GOES.search(segment[: up.start()]):
-        parts = [segment[: up.start()] + segment[up.end() :], "raise both arms"]
+    for pose, action in _ARM_POSES:
+        if len(parts) == 1 and (held := pose.search(segment)) and _LEGS_ACT.search(segment[: held.start()]):
+            parts = [segment[: held.start()] + segment[held.end() :], action]
     # a gerund after "while" is read as the verb the caption templates use ("waving" -> wave)
     return [imperative(p.strip(" ,."), gerund_verb) for p in parts]
 

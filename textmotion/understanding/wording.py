@@ -34,6 +34,9 @@ SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": 
 SHORTHAND |= {"rite": "right"}  # a real word, so no misspelling, but a side before a limb
 # negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
 SHORTHAND |= {"dont": "don't", "doesnt": "doesn't", "didnt": "didn't", "wont": "won't", "cant": "can't"}
+# a number typed for the word it sounds like, before a person ("wave 2 me", "dance 4 us")
+_NUMBER_FOR = {"2": "to", "4": "for"}
+_NUMBER_WORD = re.compile(r"\b([24])(?= (?:me|us|you|him|her|them|everyone)\b)", re.I)
 NUMBER_WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
 # the words people use for the one doing it in a caption ("a person", "the man", "someone", "she")
 SUBJECT = re.compile(
@@ -120,6 +123,17 @@ RENAMES = (
         ),
         "raise your hand up high",
     ),
+    # a curtsy is the bow it ends in (it was corrected to "curls"); going back is travel backwards
+    # (refused as turning around), not going back to a place, nor a limb's ("as the other goes back")
+    (re.compile(r"\b(?:curtsy|curtsey|curtsies|curtseys|curtsied|curtsying)\b", re.I), "bow"),
+    (
+        re.compile(
+            r"(?:^|(?<=, )|(?<=and )|(?<=then )|(?<=please )|(?<=you )|(?<=now )|(?<=to ))"
+            r"(?:go|goes|going|move|moves|moving) back(?:wards?)?\b(?! (?:to|into|and|home)\b)",
+            re.I,
+        ),
+        "walk backwards",
+    ),
     # waving someone over asks them to come: a beckon, not a wave
     (re.compile(r"\bwave\w* (?:me|us|someone|somebody|them|him|her|people) over\b", re.I), "beckon"),
     # the neck does not turn, the waist does: looking around is turning it one way and the other
@@ -131,7 +145,11 @@ RENAMES = (
     (re.compile(r"\b(?:make|makes|making) (?:your|my|his|her|their|its) way\b", re.I), "walk"),
     (
         re.compile(
-            r"\b(?:go|goes|going|head|heads|heading)( over| up| back)? (to|towards?|across)\b(?! (?:sleep|bed)\b)", re.I
+            # "head" the verb, not the body part ("turn your head to the left" was a walk)
+            r"\b(?<!your )(?<!the )(?<!his )(?<!her )(?<!their )(?<!my )"
+            r"(?:go|goes|going|head|heads|heading)( over| up| back)? (to|towards?|across)\b"
+            r"(?! (?:sleep|bed)\b)",
+            re.I,
         ),
         r"walk\1 \2",
     ),
@@ -237,6 +255,7 @@ def vocabulary() -> dict[str, int]:
     from .. import synth
     from ..kinds import KINDS
     from ..synth.phrasings import BACKWARD_TEMPLATES, TEMPLATES
+    from .beyond import RULES
     from .negation import PATTERNS
     from .negatives import NEGATIVES
 
@@ -258,6 +277,8 @@ def vocabulary() -> dict[str, int]:
     said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *INTENSIFIERS]
     said += [*ASPECT, SUBJECT.pattern]
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
+    said += [p.pattern for p, _ in RENAMES]  # the words read as others ("curtsy": bow)
+    said += [p.pattern for _, p in RULES]  # the words of what this body cannot do ("pushups")
     extra = " ".join([*said, _strings(framing)])
     counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
     return dict(counts)
@@ -296,17 +317,18 @@ def _nearest(word: str) -> str | None:
     found = process.extract(word, vocab.keys(), scorer=OSA.distance, score_cutoff=limit, limit=None)
     if not found:
         return None
-    # among equally near words, the one that keeps the first and last letters ("twise": twice,
-    # not twist), then an action's verb ("kiks": kicks, not kids), then the length ("lfet": left,
-    # not let), then the same letters swapped, then the likelier spelling, then the commoner word
+    # among equally near words, the same letters swapped ("boht": both, not boot; "haed": head,
+    # not hand), then the one that keeps the first and last letters ("twise": twice, not twist),
+    # then an action's verb ("kiks": kicks, not kids), then the length ("lfet": left, not let),
+    # then the likelier spelling, then the commoner word
     return min(
         found,
         key=lambda f: (
             f[1],
+            sorted(f[0]) != sorted(word),
             (f[0][0] != word[0]) + (f[0][-1] != word[-1]),
             f[0] not in verbs() and verb_of(f[0]) is None,
             abs(len(f[0]) - len(word)),
-            sorted(f[0]) != sorted(word),  # two letters swapped ("haed": head, not hand)
             -fuzz.ratio(word, f[0]),
             -vocab[f[0]],
         ),
@@ -353,10 +375,13 @@ def verb_of(word: str) -> str | None:
 
 
 def _third_person_stems(word: str) -> list[str]:
-    """What ``word`` would be without a third-person ending: "dances" -> dance (also "danc")."""
+    """What ``word`` would be without a third-person or past ending: "dances" -> dance (also
+    "danc"), "clapped" -> clap."""
     stems = [word[:-3] + "y"] if word.endswith("ies") else []
     stems += [word[:-2]] if word.endswith("es") else []
-    return stems + ([word[:-1]] if word.endswith("s") else [])
+    stems += [word[:-1]] if word.endswith("s") else []
+    # ... or the past a caption may be told in ("waved", "jumped", "clapped")
+    return stems + ([word[:-1], word[:-2], word[:-3]] if word.endswith("ed") else [])
 
 
 def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
@@ -397,6 +422,13 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         return to
 
     fixed = _WORD.sub(fix, text)
+
+    def number_fix(m: re.Match) -> str:
+        word = _NUMBER_FOR[m.group(1)]
+        corrections.append(Correction(m.group(1), word))
+        return word
+
+    fixed = _NUMBER_WORD.sub(number_fix, fixed)
 
     def count_fix(m: re.Match) -> str:
         to = _count_word(m.group(1).lower())
