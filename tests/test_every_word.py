@@ -1237,3 +1237,19 @@ def test_what_was_done_with_one_limb_is_done_with_the_other_said_alone():
 
 def test_the_heads_other_way_said_with_a_count_is_a_look():
     assert [r.kind for r in textmotion.interpret("look up then down twice")] == ["look", "look"]  # was a squat
+
+
+def test_one_way_then_the_other_of_one_kind_is_done_in_turn():
+    readings = textmotion.interpret("take two steps forward and one step back")  # was two steps back
+    assert [(r.kind, r.count, r.direction) for r in readings] == [("step", 2, "forward"), ("step", 1, "backward")]
+
+
+def test_a_distance_names_no_kind_and_two_verbs_of_one_limb_share_it():
+    r = one("walk back 2 meters")  # was a toe touch, the distance not understood
+    assert (r.kind, r.direction, r.metres) == ("walk", "backward", 2.0), r
+    both = textmotion.interpret("raise and lower your right arm")  # "raise" alone was a rise onto the toes
+    assert [(r.kind, r.side) for r in both] == [("raise", "right"), ("lower", "right")]
+
+
+def test_half_speed_and_a_brisk_pace_are_tempi():
+    assert one("wave at half speed").tempo == "slow" and one("walk at a brisk pace").tempo == "fast"

@@ -89,8 +89,8 @@ _UP = re.compile(r"\b(sky|ceiling|chin|stars|overhead|above|raise|raises|lift|li
 _DOWN = re.compile(r"\b(feet|floor|ground|shoes|lower|lowers|bow|bows|drop|drops|hang|hangs|head forwards?)\b", re.I)
 
 TEMPO = {
-    "slow": re.compile(r"\b(slow|slowly|slow motion|gently and slowly|leisurely)\b", re.I),
-    "fast": re.compile(r"\b(quick|quickly|fast|rapidly|with speed|hurry|briskly)\b", re.I),
+    "slow": re.compile(r"\b(slow|slowly|slow motion|gently and slowly|leisurely|half[- ]speed)\b", re.I),
+    "fast": re.compile(r"\b(quick|quickly|fast|rapidly|with speed|hurry|briskly|brisk|double[- ]speed)\b", re.I),
 }
 SIZE = {
     "small": re.compile(

@@ -73,6 +73,28 @@ _GOES_TO = re.compile(
 _SIDE_LIMB = re.compile(r"\b(?:your|the|his|her|their) (?:left|right) (arm|hand|leg|foot|fist)\b", re.I)
 
 
+_OBJECT_OPENS = frozenset({"your", "the", "both", "his", "her", "their", "my", "a", "an", "it", "them", "this", "that"})
+
+
+def _sharing_the_object(halves: list[str]) -> list[str]:
+    """Two verbs of one object ("raise and lower your arms"): the first takes the second's object,
+    without its count ("raise your arms", "lower your arms three times"); "raise" alone read as
+    rising onto the toes, at the same time as the arms moved."""
+    from .wording import verb_of, verbs
+
+    first, second = halves
+    rest = second.split()
+    said = [w.lower() for w in (first.strip(), rest[0] if rest else "")]
+    if len(first.split()) != 1 or len(rest) < 2 or not all(w in verbs() or verb_of(w) for w in said):
+        return halves
+    if rest[1].lower() not in _OBJECT_OPENS:  # a particle is no object ("crouch and jump up")
+        return halves
+    thing = " ".join(rest[1:])
+    counted = words.count_phrase(thing)
+    thing = re.sub(r"\s+", " ", thing.replace(counted, "")).strip() if counted else thing
+    return [f"{first.strip()} {thing}", second]
+
+
 def _and_halves(segment: str) -> list[str]:
     """``segment`` cut at each "and" that joins two clauses (``_AND``, ``_CARRIES_ON``, ``_PAIRED``)."""
     halves, start = [], 0
@@ -285,7 +307,8 @@ class Interpreter:
         rest, negs = negations(w.text)
         if negs:  # "okay, don't do anything": what is left is only an address or politeness
             rest = ", ".join(p for p in re.split(r"\s*,\s*", rest) if p and not FILLER.match(p))
-        classified = wording.renamed(rest if negs and rest else w.text)
+        # a distance names no kind either ("walk back 2 meters" read as a toe touch with it)
+        classified = wording.renamed(words.without_distance(rest if negs and rest else w.text))
         vocab = wording.vocabulary()
         # whole words of three letters or more ("i'd" is no word to name) of what is left to do: a
         # forbidden phrase is accounted for whole, its "but" and "without" included; a form of a
@@ -445,7 +468,10 @@ class Interpreter:
         # each half as read on its own: "raise your left arm and lower it" lowers the left arm
         # and the limb said alone in the second ("... and your left hand once"); a way or a pace
         # alone after "and" is of the action ("gently and slowly")
-        said = {i: resolve_pronouns(resolve_ellipsis(halves, limbs_only=True)) for i, halves in pairs.items()}
+        said = {
+            i: resolve_pronouns(resolve_ellipsis(_sharing_the_object(halves), limbs_only=True))
+            for i, halves in pairs.items()
+        }
         readings = iter(self._read([t for i, halves in said.items() for t in (*halves, segments[i])]))
         out: list[str] = []
         # the readings made here of the segments returned, so that no segment is read again
@@ -500,6 +526,9 @@ class Interpreter:
                 together = _SIDE_LIMB.sub(r"both \1s", said[0], count=1)
                 return [together], [replace(self._read([together])[0], said=whole.written)]
             return said, [a, b]  # "wave your right hand twice and your left hand once": each in turn
+        if a.kind == b.kind and a.direction and b.direction and a.direction != b.direction:
+            # one way, then the other ("take two steps forward and one step back" was two steps back)
+            return said, [a, b]
         if one := _one_action(a, b, first, second, whole):
             return [segment], [one]
         if _GOES_TO.search(first) and a.kind in KINDS and KINDS[a.kind].travels and _an_action(b):
