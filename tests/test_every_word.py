@@ -1253,3 +1253,35 @@ def test_a_distance_names_no_kind_and_two_verbs_of_one_limb_share_it():
 
 def test_half_speed_and_a_brisk_pace_are_tempi():
     assert one("wave at half speed").tempo == "slow" and one("walk at a brisk pace").tempo == "fast"
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "count"),
+    [
+        ("jump jump jump", "jump", 3),  # a verb said again and again: was one jump
+        ("perform three consecutive jumps", "jump", 3),  # a word between the number and its noun
+        ("hello", "wave", None),  # a greeting said alone: was refused as no movement
+        ("the robot should wave its left hand", "wave", None),
+        ("execute a bow", "bow", 1),
+    ],
+)
+def test_a_request_said_as_people_type_it_is_read(text, kind, count):
+    r = one(text)
+    assert (r.kind, r.count, r.ignored) == (kind, count, []), r
+
+
+def test_a_speed_is_named_as_not_done_and_no_distance():
+    r = one("walk forward at 0.5 m/s")  # was a walk of 0.5 m
+    assert r.metres is None and r.ignored == ["at 0.5 m/s"], r
+
+
+@pytest.mark.parametrize(
+    ("typed", "meant"),
+    [
+        ("hop in plaace", "hop in place"),  # not "palace": a swap is read as a common word
+        ("do a sinle curl", "do a single curl"),  # not "sidle", a word only a refusal reads
+        ("turn your eys down", "turn your eyes down"),  # not "yes": a swap keeps the first letter
+    ],
+)
+def test_a_swap_is_read_as_a_common_word_of_the_same_first_letter(typed, meant):
+    assert read(typed).text == meant

@@ -61,7 +61,8 @@ _COUNT = [
 # "stand on one leg and squat" names no count.
 COUNT_MODIFIERS = (
     "big|small|little|quick|fast|slow|short|long|deep|high|low|hard|soft|gentle|light|loud|tiny|huge|full|"
-    "nice|good|strong|powerful|proper|jumping|left|right|side|front|forward"
+    "nice|good|strong|powerful|proper|jumping|left|right|side|front|forward|consecutive|successive|separate|rapid|"
+    "more"
 )
 _NUMBER_NOUN = re.compile(
     r"\b(a couple of|a pair of|a single|half a dozen|a dozen|(?:a|one) hundred|one|two|three|four|five|six|seven|"
@@ -185,9 +186,20 @@ _DISTANCE = re.compile(
     # "jump with two feet", "land on both feet": the body's feet
     r"\s*\b(?:for |about |around |roughly )?(?<!with )(?<!on )(?<!using )(?<!your )(?P<n>\d+(?:\.\d+)?|half an?|an?|"
     + "|".join(w for w in NUMBERS if not w.isdigit())
-    + r")\s*(?P<unit>m|cm|ft|feet|(?:centi)?met(?:er|re)s?|yards?)\b(?: (?:away|far))?",
+    + r")\s*(?P<unit>m|cm|ft|feet|(?:centi)?met(?:er|re)s?|yards?)\b(?!\s*(?:/|per\b))(?: (?:away|far))?",
     re.I,
 )
+# a speed ("at 0.5 m/s", "at 3 km/h"): the model has no speed but its tempo words, so it is named
+_SPEED = re.compile(
+    r"\b(?:at |with )?(?:a speed of |a pace of )?\d+(?:\.\d+)?\s*"
+    r"(?:m/s|km/h|kph|mph|(?:(?:kilo)?met(?:er|re)s?|miles|feet|ft) (?:per|an|a) (?:second|hour|minute))(?!\w)",
+    re.I,
+)
+
+
+def speed(text: str) -> str | None:
+    """The words that ask a speed ("at 0.5 m/s"), or None."""
+    return _found(_SPEED, text)
 
 
 def distance(text: str) -> tuple[str, float] | None:

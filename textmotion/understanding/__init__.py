@@ -309,12 +309,17 @@ class Interpreter:
             rest = ", ".join(p for p in re.split(r"\s*,\s*", rest) if p and not FILLER.match(p))
         # a distance names no kind either ("walk back 2 meters" read as a toe touch with it)
         classified = wording.renamed(words.without_distance(rest if negs and rest else w.text))
-        vocab = wording.vocabulary()
+        vocab = wording.read_words()
         # whole words of three letters or more ("i'd" is no word to name) of what is left to do: a
         # forbidden phrase is accounted for whole, its "but" and "without" included; a form of a
         # template verb is that verb ("jogging": jog)
         found = re.findall(r"(?<!')\b[a-z]{3,}\b(?!')", rest.lower())
         ignored = [_shown(t) for t in found if t not in vocab and wording.verb_of(t) is None]
+        # a manner nothing here reads is no action's word either ("wave your arms frantically" read
+        # as a hug): the kind is read without it, and it is named
+        manner = [t for t in ignored if t.endswith("ly")]
+        if manner:
+            classified = re.sub(rf"\s*\b(?:{'|'.join(map(re.escape, manner))})\b", "", classified, flags=re.I).strip()
         said_as = wording.renamed(rest or w.text)
         return _Said(text, w.text, rest, classified, said_as, w.corrections, negs, beyond(w.text), ignored, length)
 
@@ -610,7 +615,8 @@ def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | 
     no side ("clap with your right hand", "bow to the left"; ``named``: how many sides the words
     name), both arms of a kind that moves none ("nod with both hands"), the way back of a kick
     ("kick backwards": the library's legs kick and lunge forward) and a distance of a kind that
-    keeps to the spot ("run 5 meters"). None where a rule finds nothing."""
+    keeps to the spot ("run 5 meters"), and a speed, which the model has no word for but its tempo
+    ("walk at 0.5 m/s"). None where a rule finds nothing."""
     unsaid = [] if k.travels else [words.travel_ahead(text)]
     unsaid += [words.both_arms(text)] if not set(BODY_PARTS["arms"]) & set(moved_joints(k.name, side)) else []
     unsaid += [words.backwards(text)] if k.part == "legs" and not k.travels else []
@@ -619,7 +625,7 @@ def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | 
     one_side = words.side_phrase(text) if named == 1 else None  # "left and right": both ways
     unsaid += [] if "left" in k.sides else [words.with_side(text) or one_side]
     unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]
-    return unsaid
+    return [*unsaid, words.speed(text)]
 
 
 def _the_free_arm(negations: list) -> str | None:

@@ -28,12 +28,27 @@ ADDING = ("too", "also", "as well")  # words that say an action is done once mor
 POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot", "mind")  # "would you mind"
 # words that only strengthen the tempo or size said beside them ("jump really high", "wave super fast")
 INTENSIFIERS = ("really", "super", "extra", "extremely", "incredibly")
+# words that only ask for the action named after them ("execute a bow", "demonstrate a squat")
+REQUEST = ("execute", "executes", "demonstrate", "demonstrates", "exhibit", "exhibits", "carry", "out")
 # words that say when an action sets in, and add nothing to it ("starts jogging", "begins to wave")
 ASPECT = ("start", "starts", "started", "starting", "begin", "begins", "began", "beginning", "continue", "continues")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
 SHORTHAND |= {"rite": "right"}  # a real word, so no misspelling, but a side before a limb
 # negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
 SHORTHAND |= {"dont": "don't", "doesnt": "doesn't", "didnt": "didn't", "wont": "won't", "cant": "can't"}
+# a verb said again and again ("jump jump jump"): as many times as it is said
+_REPEATED = re.compile(r"\b([a-z]+)((?:[\s,!]+\1\b)+)", re.I)
+_TIMES_SAID = {2: "twice", 3: "three times", 4: "four times", 5: "five times"}
+
+
+def _as_times(m: re.Match) -> str:
+    said = 1 + len(re.findall(r"[a-z]+", m.group(2), re.I))
+    verb = m.group(1)
+    if verb.lower() not in verbs() or said not in _TIMES_SAID:
+        return m.group(0)
+    return f"{verb} {_TIMES_SAID[said]}"
+
+
 # a number typed for the word it sounds like, before a person ("wave 2 me", "dance 4 us")
 _NUMBER_FOR = {"2": "to", "4": "for"}
 _NUMBER_WORD = re.compile(r"\b([24])(?= (?:me|us|you|him|her|them|everyone)\b)", re.I)
@@ -44,7 +59,8 @@ SUBJECT = re.compile(
     r"character|dancer|athlete|robot|humanoid|people)|someone|somebody|he|she|they"
     # captions written tersely drop the article ("person walks forward", "man jumps twice")
     r"|(?:person|man|woman|guy|girl|boy|child|kid)(?= \w+s\b))"
-    r"(?: (?:is|are|then|now|also|first))*(?P<how>(?: [a-z]+ly)*)\s+",
+    r"(?: (?:is|are|then|now|also|first|should|will|must|shall|can|would|could|has to|needs to))*"
+    r"(?P<how>(?: [a-z]+ly)*)\s+",
     re.I,
 )
 # what stands between a caption's clauses: where one ends, so that the manner said before its verb
@@ -115,8 +131,18 @@ RENAMES = (
     # a greeting said is waved, a yes nodded and a no a shake of the head ("say goodbye" was refused
     # as no movement); a high five is a hand raised high (refused for fingers, which it does not need)
     (re.compile(r"\bsay(?:s|ing)? (hi|hello|hey|goodbye|good-bye|bye|bye-bye|farewell)\b", re.I), r"wave \1"),
+    # ... and so is a greeting said alone, as to a person ("hello", "bye bye": refused, or standing still)
+    (
+        re.compile(
+            r"^(?:hi|hello|hey there|hiya|howdy|greetings|good (?:morning|afternoon|evening)|bye|bye[- ]bye|"
+            r"goodbye|good[- ]bye|farewell|see you(?: later| soon)?|so long)(?: (?:robot|everyone|there|friend|buddy))?"
+            r"\s*[!.]*$",
+            re.I,
+        ),
+        r"wave \g<0>",
+    ),
     (re.compile(r"\bsay(?:s|ing)? yes\b", re.I), "nod yes"),
-    (re.compile(r"\bsay(?:s|ing)? no\b", re.I), "shake your head no"),
+    (re.compile(r"\bsay(?:s|ing)? no\b|^no[!.]*$", re.I), "shake your head no"),
     (
         re.compile(
             r"\b(?:(?:give|gives|giving|do|does) (?:me |us |someone |him |her |them )?an? )?high[- ]?fives?\b", re.I
@@ -255,7 +281,6 @@ def vocabulary() -> dict[str, int]:
     from .. import synth
     from ..kinds import KINDS
     from ..synth.phrasings import BACKWARD_TEMPLATES, TEMPLATES
-    from .beyond import RULES
     from .negation import PATTERNS
     from .negatives import NEGATIVES
 
@@ -275,13 +300,27 @@ def vocabulary() -> dict[str, int]:
         [k.sizes for k in KINDS.values()],
     ]
     said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *INTENSIFIERS]
-    said += [*ASPECT, SUBJECT.pattern]
+    said += [*ASPECT, *REQUEST, SUBJECT.pattern]
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
-    said += [p.pattern for p, _ in RENAMES]  # the words read as others ("curtsy": bow)
-    said += [p.pattern for _, p in RULES]  # the words of what this body cannot do ("pushups")
-    extra = " ".join([*said, _strings(framing)])
+    # the patterns' escapes are no letters of their words ("\\bso" is "so", not "bso")
+    extra = re.sub(r"\\[a-zA-Z]", " ", " ".join([*said, _strings(framing)]))
     counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
     return dict(counts)
+
+
+def _words_of(patterns: list[str]) -> set[str]:
+    """The lower-case words of regular expressions, their escapes left out ("\\bso" is "so")."""
+    return {w.lower() for w in _WORD.findall(re.sub(r"\\[a-zA-Z]", " ", " ".join(patterns)))}
+
+
+@lru_cache(maxsize=1)
+def read_words() -> frozenset[str]:
+    """The words the understanding reads: ``vocabulary`` and the rare words of the rules that read
+    words as others ("curtsy") or refuse them ("pushups", "sidle"). None of these is corrected,
+    but only the vocabulary's are what a misspelling is corrected to: "sinle" is single, not sidle."""
+    from .beyond import RULES
+
+    return frozenset(vocabulary()) | _words_of([p.pattern for p, _ in RENAMES] + [p.pattern for _, p in RULES])
 
 
 def _strings(value: object) -> str:
@@ -310,6 +349,9 @@ def verbs() -> frozenset[str]:
     return frozenset(w for w in firsts if not (w.endswith("ing") and firsts & {w[:-3], w[:-3] + "e", w[:-4]}))
 
 
+COMMON = 3  # uses in the templates that make a word common enough to be the one a swap was meant as
+
+
 def _nearest(word: str) -> str | None:
     """The vocabulary word ``word`` was most likely meant as, or None."""
     vocab = vocabulary()
@@ -317,15 +359,16 @@ def _nearest(word: str) -> str | None:
     found = process.extract(word, vocab.keys(), scorer=OSA.distance, score_cutoff=limit, limit=None)
     if not found:
         return None
-    # among equally near words, the same letters swapped ("boht": both, not boot; "haed": head,
-    # not hand), then the one that keeps the first and last letters ("twise": twice, not twist),
-    # then an action's verb ("kiks": kicks, not kids), then the length ("lfet": left, not let),
-    # then the likelier spelling, then the commoner word
+    # among equally near words, a common word of the same letters swapped after the first
+    # ("boht": both, not boot; "haed": head, not hand; not "plaace": palace), then the one that
+    # keeps the first and last letters ("twise": twice, not twist), then an action's verb ("kiks":
+    # kicks, not kids), then the length ("lfet": left, not let), then the likelier spelling, then
+    # the commoner word
     return min(
         found,
         key=lambda f: (
             f[1],
-            sorted(f[0]) != sorted(word),
+            not (sorted(f[0]) == sorted(word) and f[0][0] == word[0] and vocab[f[0]] >= COMMON),
             (f[0][0] != word[0]) + (f[0][-1] != word[-1]),
             f[0] not in verbs() and verb_of(f[0]) is None,
             abs(len(f[0]) - len(word)),
@@ -388,7 +431,7 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
     """``text`` as the understanding reads it. ``known_words`` are real words never corrected
     (the text encoder's whole-word vocabulary)."""
     corrections: list[Correction] = []
-    vocab = vocabulary()
+    vocab = read_words()
 
     def fix(m: re.Match) -> str:
         word = m.group(0)
@@ -429,6 +472,7 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         return word
 
     fixed = _NUMBER_WORD.sub(number_fix, fixed)
+    fixed = _REPEATED.sub(_as_times, fixed)
 
     def count_fix(m: re.Match) -> str:
         to = _count_word(m.group(1).lower())
