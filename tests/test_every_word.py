@@ -1285,3 +1285,21 @@ def test_a_speed_is_named_as_not_done_and_no_distance():
 )
 def test_a_swap_is_read_as_a_common_word_of_the_same_first_letter(typed, meant):
     assert read(typed).text == meant
+
+
+@pytest.mark.parametrize(
+    ("text", "kinds"),
+    [
+        ("start with a wave and end with a bow", ["wave", "bow"]),  # was at the same time
+        ("first clap, second wave, third bow", ["clap", "wave", "bow"]),  # 'third' was not understood
+        ("wave, and when you're done, bow", ["wave", "bow"]),
+    ],
+)
+def test_the_words_that_order_a_sequence_are_read(text, kinds):
+    readings = textmotion.interpret(text)
+    assert [r.kind for r in readings] == kinds and not any(r.ignored for r in readings), readings
+
+
+def test_an_end_left_open_is_named_and_the_action_done():
+    r = one("wave until I say stop")  # was standing still, the wave dropped
+    assert r.kind == "wave" and r.ignored == ["until I say stop"], r

@@ -197,6 +197,24 @@ _SPEED = re.compile(
 )
 
 
+# an end the words leave open ("until I say stop", "forever"): a motion has its length, so it is named
+_OPEN_ENDED = re.compile(
+    r"\buntil (?:i|you|we|someone) (?:say|tell you|ask you)(?: (?:to )?stop| so| otherwise)?\b|"
+    r"\b(?:forever|indefinitely|non-?stop|endlessly|continuously)\b",
+    re.I,
+)
+
+
+def open_ended(text: str) -> str | None:
+    """The words that leave a motion's end open ("until I say stop"), or None."""
+    return _found(_OPEN_ENDED, text)
+
+
+def without_open_end(text: str) -> str:
+    """The words with an open end taken out."""
+    return _without(_OPEN_ENDED, text)
+
+
 def speed(text: str) -> str | None:
     """The words that ask a speed ("at 0.5 m/s"), or None."""
     return _found(_SPEED, text)
@@ -516,6 +534,7 @@ def vocabulary() -> frozenset[str]:
             _NUMBER_NOUN,
             _SETS,
             _SEVERAL,
+            _OPEN_ENDED,
             re.compile(_UNITS),  # not the rest of a length: "for" is also a misheard "four" ("jump for times")
             re.compile("|".join(f"{u}|{u}s" for u in _DISTANCE_UNITS)),  # a distance's units, not the rest of it
             *TEMPO.values(),
@@ -523,6 +542,6 @@ def vocabulary() -> frozenset[str]:
             *DIRECTION.values(),
         )
     ]
-    return frozenset(
-        {w for s in sources for w in re.findall(r"\b[a-z]{3,}\b", s)} - {"ing"} | set(NUMBERS) - {"single"}
-    )
+    # a pattern's escapes are no letters of its words ("\\buntil" is "until")
+    plain = [re.sub(r"\\[a-zA-Z]", " ", s) for s in sources]
+    return frozenset({w for s in plain for w in re.findall(r"\b[a-z]{3,}\b", s)} - {"ing"} | set(NUMBERS) - {"single"})

@@ -25,13 +25,18 @@ _WORDS = {  # words that make a segment move a body part
 }
 _SPLIT = re.compile(
     r"\s*(,?\s*\band then\b|,?\s*\bthen\b|,?\s*\bafter that\b|,?\s*\bafterwards\b|,?\s*\bnext\b|"
-    r",?\s*\bfinally\b|,?\s*\bfollowed by\b|;|,)\s*",
+    r",?\s*\bfinally\b|,?\s*\bfollowed by\b|"
+    # "start with a wave and end with a bow", "first clap, second wave, third bow"
+    r",?\s*\band (?:then )?(?:end|finish)(?: off| up)? (?:with|by)\b|"
+    r",\s*(?:second(?:ly)?|third(?:ly)?|fourth(?:ly)?|lastly|last of all)\b,?|;|,)\s*",
     re.I,
 )
-_FIRST = re.compile(r"^\s*(?:first(?:ly)?|to start|start by)\s*,?\s*", re.I)
+_FIRST = re.compile(r"^\s*(?:first(?:ly)?|to start|start by|(?:start|begin)(?: off)? (?:with|by))\s*,?\s*", re.I)
+_LAST = re.compile(r"^(?:finish|end)(?: off| up)? (?:with|by)\s+", re.I)  # "..., then finish with a bow"
 FILLER = re.compile(
     r"^(?:robot|hey robot|hey|hey there|please|now|okay|ok|alright|all right|for me|thanks|thank you|go ahead|"
-    r"right now|again|come on|so|well|yes|yeah|sure|great|cool|good|nice)$",
+    r"right now|again|come on|so|well|yes|yeah|sure|great|cool|good|nice|"
+    r"(?:and )?(?:when|once) (?:you(?:'re| are) )?(?:done|finished)(?: with that)?)$",
     re.I,
 )
 FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says
@@ -93,7 +98,7 @@ def _pieces(text: str) -> list[tuple[str, bool]]:
             continue
         piece = chunk.strip(" .!")
         if piece and not CONNECTIVE.match(piece):
-            piece = LEADING_AND.sub("", piece)
+            piece = _LAST.sub("", LEADING_AND.sub("", piece))
             out.append((piece, sequenced))
         sequenced = False
     return _in_order(out)

@@ -283,6 +283,7 @@ def vocabulary() -> dict[str, int]:
     from ..synth.phrasings import BACKWARD_TEMPLATES, TEMPLATES
     from .negation import PATTERNS
     from .negatives import NEGATIVES
+    from .segments import FILLER
 
     counts: Counter[str] = Counter()
     for texts in [*TEMPLATES.values(), *BACKWARD_TEMPLATES.values(), *NEGATIVES.values()]:
@@ -300,7 +301,7 @@ def vocabulary() -> dict[str, int]:
         [k.sizes for k in KINDS.values()],
     ]
     said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *INTENSIFIERS]
-    said += [*ASPECT, *REQUEST, SUBJECT.pattern]
+    said += [*ASPECT, *REQUEST, SUBJECT.pattern, FILLER.pattern]  # "when you're done, bow"
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
     # the patterns' escapes are no letters of their words ("\\bso" is "so", not "bso")
     extra = re.sub(r"\\[a-zA-Z]", " ", " ".join([*said, _strings(framing)]))
