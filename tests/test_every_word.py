@@ -1303,3 +1303,10 @@ def test_the_words_that_order_a_sequence_are_read(text, kinds):
 def test_an_end_left_open_is_named_and_the_action_done():
     r = one("wave until I say stop")  # was standing still, the wave dropped
     assert r.kind == "wave" and r.ignored == ["until I say stop"], r
+
+
+def test_an_arm_out_to_the_side_is_refused_for_abduction_and_a_cheer_with_arms_up_raises_them():
+    r = one("a person holds their left arm out to the side")  # was a point
+    assert r.refused and r.reason == "arm_to_the_side" and "arm out to the side" in r.why, r
+    assert one("a person cheers with both arms up").kind == "raise"  # was a hug
+    assert one("a person mimics drinking water").ignored == []

@@ -1,8 +1,9 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
 spins, leaning sideways or back, kneeling, crawling or lying on the floor, looking over a shoulder,
-crossed legs, hops on one foot, standing on the heels, and ground that is not flat (stairs, slopes, ladders). Their
-words are few and fixed ("in a circle", "sideways", "spin", "kneel", "stairs"), so a rule names
-the very phrase in the refusal, where the classifier would only name a reason.
+an arm out to the side, crossed legs, hops on one foot, standing on the heels, and ground that is
+not flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle", "sideways",
+"spin", "kneel", "stairs"), so a rule names the very phrase in the refusal, where the classifier
+would only name a reason.
 
 A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
 hips do not have; the library has no backward lean.
@@ -92,6 +93,15 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         ),
     ),
     (
+        # an arm held or raised out to a side, which the classifier takes for a point
+        "arm to the side",
+        re.compile(
+            r"\b(?:arms?|hands?)(?: straight)? out (?:to|at) (?:the|your|each|either|both) sides?\b|"
+            r"\b(?:arms?|hands?) (?:straight )?(?:sideways|to the sides?)\b",
+            re.I,
+        ),
+    ),
+    (
         # the classifier takes a sitting or a crossing of the legs for the sitting or the arms'
         "legs crossed",
         re.compile(
@@ -149,6 +159,7 @@ WHY = {
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
     "head turned": REASONS["neck_yaw"],
+    "arm to the side": REASONS["shoulder_abduction"],
     "legs crossed": "the hips only pitch: there is no hip roll or yaw to cross the legs",
     "one-foot hop": "none of the actions this body has learnt hops on one foot: the weight would have to move "
     "sideways over that foot, and there is no hip roll",

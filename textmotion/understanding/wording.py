@@ -30,6 +30,7 @@ POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "b
 INTENSIFIERS = ("really", "super", "extra", "extremely", "incredibly")
 # words that only ask for the action named after them ("execute a bow", "demonstrate a squat")
 REQUEST = ("execute", "executes", "demonstrate", "demonstrates", "exhibit", "exhibits", "carry", "out")
+REQUEST += ("mimic", "mimics", "mimicking", "imitate", "imitates", "imitating", "simulate", "simulates")
 # words that say when an action sets in, and add nothing to it ("starts jogging", "begins to wave")
 ASPECT = ("start", "starts", "started", "starting", "begin", "begins", "began", "beginning", "continue", "continues")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
@@ -73,7 +74,8 @@ _POSSESSIVE |= {"himself": "yourself", "herself": "yourself", "themselves": "you
 _POSSESSIVE_WORD = re.compile(r"\b(" + "|".join(_POSSESSIVE) + r")\b", re.I)
 # a person's possessive before a limb: outside a caption "her" may be no possessive ("hug her")
 _LIMB_POSSESSIVE = re.compile(
-    r"\b(?:his|her|their)(?= (?:(?:left|right|other) )?(?:arms?|hands?|legs?|foot|feet|knees?|head|fists?|toes)\b)",
+    r"\b(?:his|her|their)(?= (?:(?:left|right|other) )?(?:arms?|hands?|legs?|foot|feet|knees?|head|fists?|toes)\b"
+    r"| (?:left|right)\b)",
     re.I,
 )
 _CLAUSE_START = re.compile(rf"(^|(?:{_CLAUSE_BREAK})\s+)([a-z]+)", re.I)
@@ -166,6 +168,11 @@ RENAMES = (
     (re.compile(r"\blook\w* around\b", re.I), "look left and right"),
     # a cheer alone is applause, as the captions' "cheer the players with a clap"
     (re.compile(rf"{_ASKED}cheer(?: (?:for me|for us|loudly|along))?$", re.I), "cheer with a clap"),
+    # ... and a cheer with the arms up is the arms raised (read as a hug)
+    (
+        re.compile(r"\bcheer\w* with (?:both |your |both your )?(?:arms|hands) (?:up|raised|in the air)\b", re.I),
+        "raise both arms up",
+    ),
     # travel said as going somewhere is a walk ("make your way across the room", "go over to the
     # table": read as a point, a row, or refused for hands); "go into a squat" is no travel
     (re.compile(r"\b(?:make|makes|making) (?:your|my|his|her|their|its) way\b", re.I), "walk"),
