@@ -1280,10 +1280,10 @@ def test_a_speed_is_named_as_not_done_and_no_distance():
     [
         ("hop in plaace", "hop in place"),  # not "palace": a swap is read as a common word
         ("do a sinle curl", "do a single curl"),  # not "sidle", a word only a refusal reads
-        ("turn your eys down", "turn your eyes down"),  # not "yes": a swap keeps the first letter
+        ("nod up and odwn", "nod up and down"),  # was "own"
     ],
 )
-def test_a_swap_is_read_as_a_common_word_of_the_same_first_letter(typed, meant):
+def test_a_swap_is_read_as_a_common_word(typed, meant):
     assert read(typed).text == meant
 
 

@@ -526,15 +526,8 @@ class Interpreter:
             return said, [a, b]  # the refused half is refused by name
         if gesture := _raised_for(a, b):
             return [gesture], [replace(self._read([gesture])[0], said=whole.written)]
-        limbs = all(_SIDE_LIMB.search(t) for t in said)  # each half names its arm or hand, not a way
-        if limbs and a.kind is not None and a.kind == b.kind and {a.side, b.side} == {"left", "right"}:
-            if "both" in KINDS[a.kind].sides and a.count == b.count:  # "raise your right arm and your left arm"
-                together = _SIDE_LIMB.sub(r"both \1s", said[0], count=1)
-                return [together], [replace(self._read([together])[0], said=whole.written)]
-            return said, [a, b]  # "wave your right hand twice and your left hand once": each in turn
-        if a.kind == b.kind and a.direction and b.direction and a.direction != b.direction:
-            # one way, then the other ("take two steps forward and one step back" was two steps back)
-            return said, [a, b]
+        if a.kind is not None and a.kind == b.kind and (twice := self._one_kind_twice(said, (a, b), whole)):
+            return twice
         if one := _one_action(a, b, first, second, whole):
             return [segment], [one]
         if _GOES_TO.search(first) and a.kind in KINDS and KINDS[a.kind].travels and _an_action(b):
@@ -553,6 +546,25 @@ class Interpreter:
             # arms up and stretch" was refused for abduction): the halves, in turn
             return said, [a, b]
         return [segment], [_naming_the_rest(whole, (a, b), (first, second))]
+
+    def _one_kind_twice(
+        self, said: list[str], read: tuple[Reading, Reading], whole: Reading
+    ) -> tuple[list[str], list[Reading]] | None:
+        """ "A and B" of one kind (``said``, ``read``), as segments and readings: both arms at once
+        ("raise your right arm and your left arm"), each side in turn ("wave your right hand twice
+        and your left hand once"), or one way, then the other ("take two steps forward and one step
+        back" was two steps back); None where it is one action told in two."""
+        a, b = read
+        assert a.kind is not None
+        limbs = all(_SIDE_LIMB.search(t) for t in said)  # each half names its arm or hand, not a way
+        if limbs and {a.side, b.side} == {"left", "right"}:
+            if "both" in KINDS[a.kind].sides and a.count == b.count:
+                together = _SIDE_LIMB.sub(r"both \1s", said[0], count=1)
+                return [together], [replace(self._read([together])[0], said=whole.written)]
+            return said, [a, b]
+        if a.direction and b.direction and a.direction != b.direction:
+            return said, [a, b]
+        return None
 
     def check(self, texts: list[str]) -> list[Reading]:
         """``read``, raising ``UnknownActionError`` for the first refused text."""

@@ -25,15 +25,18 @@ from .. import words
 ADDING = ("too", "also", "as well")  # words that say an action is done once more ("then your right too")
 # words that only address the robot or soften the request ("could you kindly wave", "hey buddy, nod"):
 # read, so never named as not understood nor corrected
-POLITE = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot", "mind")  # "would you mind"
+# ("would you mind", "could you possibly", "i'd love to see your best")
+POLITE: tuple[str, ...] = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot", "mind")
+POLITE += ("possibly", "perhaps", "maybe", "love", "best")
 # words that only strengthen the tempo or size said beside them ("jump really high", "wave super fast")
 INTENSIFIERS = ("really", "super", "extra", "extremely", "incredibly")
 # words that only ask for the action named after them ("execute a bow", "demonstrate a squat")
-REQUEST = ("execute", "executes", "demonstrate", "demonstrates", "exhibit", "exhibits", "carry", "out")
+REQUEST: tuple[str, ...] = ("execute", "executes", "demonstrate", "demonstrates", "exhibit", "exhibits", "carry", "out")
 REQUEST += ("mimic", "mimics", "mimicking", "imitate", "imitates", "imitating", "simulate", "simulates")
 # words that say when an action sets in, and add nothing to it ("starts jogging", "begins to wave")
 ASPECT = ("start", "starts", "started", "starting", "begin", "begins", "began", "beginning", "continue", "continues")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
+SHORTHAND |= {"gimme": "give me", "lemme": "let me", "wanna": "want to", "gonna": "going to"}
 SHORTHAND |= {"rite": "right"}  # a real word, so no misspelling, but a side before a limb
 # negations typed without their apostrophe: spelt "dont", "don" was the nearest word, and the jump was done
 SHORTHAND |= {"dont": "don't", "doesnt": "doesn't", "didnt": "didn't", "wont": "won't", "cant": "can't"}
@@ -365,10 +368,12 @@ def _nearest(word: str) -> str | None:
     vocab = vocabulary()
     limit = 1 if len(word) < 6 else 2
     found = process.extract(word, vocab.keys(), scorer=OSA.distance, score_cutoff=limit, limit=None)
+    # two edits away, only a word that keeps both ends ("scartch": scratch; "cardio" is no "cards")
+    found = [f for f in found if f[1] < 2 or (f[0][0], f[0][-1]) == (word[0], word[-1])]
     if not found:
         return None
-    # among equally near words, a common word of the same letters swapped after the first
-    # ("boht": both, not boot; "haed": head, not hand; not "plaace": palace), then the one that
+    # among equally near words, a common word of the same letters swapped ("boht": both, not
+    # boot; "haed": head, not hand; "odwn": down; not "plaace": palace), then the one that
     # keeps the first and last letters ("twise": twice, not twist), then an action's verb ("kiks":
     # kicks, not kids), then the length ("lfet": left, not let), then the likelier spelling, then
     # the commoner word
@@ -376,7 +381,7 @@ def _nearest(word: str) -> str | None:
         found,
         key=lambda f: (
             f[1],
-            not (sorted(f[0]) == sorted(word) and f[0][0] == word[0] and vocab[f[0]] >= COMMON),
+            not (sorted(f[0]) == sorted(word) and vocab[f[0]] >= COMMON),
             (f[0][0] != word[0]) + (f[0][-1] != word[-1]),
             f[0] not in verbs() and verb_of(f[0]) is None,
             abs(len(f[0]) - len(word)),
@@ -472,25 +477,7 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
         corrections.append(Correction(word, to))
         return to
 
-    fixed = _WORD.sub(fix, text)
-
-    def number_fix(m: re.Match) -> str:
-        word = _NUMBER_FOR[m.group(1)]
-        corrections.append(Correction(m.group(1), word))
-        return word
-
-    fixed = _NUMBER_WORD.sub(number_fix, fixed)
-    fixed = _REPEATED.sub(_as_times, fixed)
-
-    def count_fix(m: re.Match) -> str:
-        to = _count_word(m.group(1).lower())
-        if to is None:
-            return m.group(0)
-        corrections.append(Correction(m.group(1), to))
-        return f"{to} {m.group(2)}"
-
-    # only before "times": "a right kick" names a side, not eight kicks
-    fixed = re.sub(r"\b([a-z]+) (times)\b", count_fix, fixed, flags=re.I)
+    fixed = _numbers_read(_WORD.sub(fix, text), corrections)
     subject = SUBJECT.match(fixed.strip())
     if subject is None:
         # a later clause of a caption, its subject left in the first ("a person walks forward and
@@ -502,6 +489,28 @@ def read(text: str, known_words: frozenset[str] = frozenset()) -> Wording:
     rest = yours(_manner_after_verb(fixed.strip()[subject.end() :], subject.group("how").strip()))
     rest = _CLAUSE_START.sub(lambda m: m.group(1) + (verb_of(m.group(2)) or m.group(2)), rest)
     return Wording(rest, tuple(corrections), third_person=True)
+
+
+def _numbers_read(text: str, corrections: list[Correction]) -> str:
+    """``text`` with its numbers as the words they were meant as, each correction added to
+    ``corrections``: a digit for the word it sounds like ("wave 2 me"), a verb said again and again
+    as a count ("jump jump jump"), a number misheard before "times" ("tree times")."""
+
+    def number_fix(m: re.Match) -> str:
+        word = _NUMBER_FOR[m.group(1)]
+        corrections.append(Correction(m.group(1), word))
+        return word
+
+    def count_fix(m: re.Match) -> str:
+        to = _count_word(m.group(1).lower())
+        if to is None:
+            return m.group(0)
+        corrections.append(Correction(m.group(1), to))
+        return f"{to} {m.group(2)}"
+
+    text = _REPEATED.sub(_as_times, _NUMBER_WORD.sub(number_fix, text))
+    # only before "times": "a right kick" names a side, not eight kicks
+    return re.sub(r"\b([a-z]+) (times)\b", count_fix, text, flags=re.I)
 
 
 def _manner_after_verb(clause: str, how: str) -> str:
