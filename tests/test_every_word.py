@@ -1310,3 +1310,8 @@ def test_an_arm_out_to_the_side_is_refused_for_abduction_and_a_cheer_with_arms_u
     assert r.refused and r.reason == "arm_to_the_side" and "arm out to the side" in r.why, r
     assert one("a person cheers with both arms up").kind == "raise"  # was a hug
     assert one("a person mimics drinking water").ignored == []
+
+
+def test_hips_circled_are_refused_by_name():
+    r = one("hula hoop")  # was a throw at 51%
+    assert r.refused and "hula hoop" in r.why, r

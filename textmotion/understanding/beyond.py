@@ -1,9 +1,9 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
 spins, leaning sideways or back, kneeling, crawling or lying on the floor, looking over a shoulder,
-an arm out to the side, crossed legs, hops on one foot, standing on the heels, and ground that is
-not flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle", "sideways",
-"spin", "kneel", "stairs"), so a rule names the very phrase in the refusal, where the classifier
-would only name a reason.
+an arm out to the side, hips circled, crossed legs, hops on one foot, standing on the heels, and
+ground that is not flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle",
+"sideways", "spin", "kneel", "stairs"), so a rule names the very phrase in the refusal, where the
+classifier would only name a reason.
 
 A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
 hips do not have; the library has no backward lean.
@@ -102,6 +102,15 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         ),
     ),
     (
+        # ... and hips circled for a throw or a twist
+        "hips circled",
+        re.compile(
+            r"\bhula[- ]?hoop\w*|\bhip (?:circles?|rolls?|thrusts?)|\b(?:circle|roll|rotate|swivel|gyrate)\w* "
+            r"(?:your |his |her |their |the )?hips in (?:a )?circles?|\bgyrat\w*",
+            re.I,
+        ),
+    ),
+    (
         # the classifier takes a sitting or a crossing of the legs for the sitting or the arms'
         "legs crossed",
         re.compile(
@@ -160,6 +169,7 @@ WHY = {
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
     "head turned": REASONS["neck_yaw"],
     "arm to the side": REASONS["shoulder_abduction"],
+    "hips circled": "the hips only pitch and the waist only turns: there is no roll to circle the hips",
     "legs crossed": "the hips only pitch: there is no hip roll or yaw to cross the legs",
     "one-foot hop": "none of the actions this body has learnt hops on one foot: the weight would have to move "
     "sideways over that foot, and there is no hip roll",
