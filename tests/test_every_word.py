@@ -1315,3 +1315,24 @@ def test_an_arm_out_to_the_side_is_refused_for_abduction_and_a_cheer_with_arms_u
 def test_hips_circled_are_refused_by_name():
     r = one("hula hoop")  # was a throw at 51%
     assert r.refused and "hula hoop" in r.why, r
+
+
+@pytest.mark.parametrize(
+    ("text", "sides"),
+    [
+        ("stomp each foot twice", ["left", "right"]),  # was one stomp, no side
+        ("raise one arm then the other", ["right", "left"]),  # the other was a reach up
+    ],
+)
+def test_each_limb_and_one_then_the_other_are_done_in_turn(text, sides):
+    assert [r.side for r in textmotion.interpret(text)] == sides
+
+
+@pytest.mark.parametrize("text", ["no squats", "zero jumps"])
+def test_no_of_a_counted_action_forbids_it(text):
+    r = one(text)  # "no squats" was a squat
+    assert r.refused and r.negated, r
+
+
+def test_over_and_over_is_repetition_not_a_wave_over():
+    assert one("wave over and over").kind == "wave"  # was a beckon

@@ -349,6 +349,7 @@ DIRECTION = {
 # jumps", "keep nodding", "jump repeatedly")
 _SEVERAL = re.compile(
     r"\b(?:some|a few|several|many|multiple|repeatedly|again and again|over and over|up and down|a bunch of|lots of|"
+    r"continuously|constantly|non-?stop|"
     r"keep \w+ing|a series of|a set of|in a row|times|reps|squats|jumps|hops|nods|claps|waves|kicks|punches|jabs|bows|"
     r"stomps|lunges|curls|taps|pushes|shoves|throws|pitches)\b",
     re.I,

@@ -12,6 +12,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from ..words import COUNT_NOUNS
+
 # the words for a body part a hold keeps at rest, as ``robot.BODY_PARTS`` keys
 PARTS = {
     "left arm": "left_arm",
@@ -67,8 +69,8 @@ PATTERNS = (
     ),
     # "stop waving": the action not done ("never stop waving" keeps on)
     re.compile(r"(?:^|(?<=[,;])|\b(?:but|and|then|now)\b)\s*stop\s+(?P<what>\w+ing\b[^,;.!]*?)" + _END, re.I),
-    # "no jumping", "no arms"
-    re.compile(r"\bno\s+(?P<what>\w+ing|arms|hands|legs|head)\b", re.I),
+    # "no jumping", "no arms", "no squats", "zero jumps"
+    re.compile(rf"\b(?:no|zero)\s+(?:more\s+)?(?P<what>\w+ing|arms|hands|legs|head|(?:{COUNT_NOUNS}))\b", re.I),
 )
 _LEFTOVER = re.compile(
     r"^(?:[\s,;.!]|\b(?:just|only|but|instead|and|then|please|simply)\b)+|(?:[\s,;]|\b(?:and|but)\b)+$", re.I

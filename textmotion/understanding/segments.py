@@ -216,7 +216,8 @@ def there_and_back(segments: list[str]) -> list[str]:
 # "with each leg", and legs named both ways: one stands while the other acts ("kick with your left
 # and right legs"), where two arms act at once
 _EACH = re.compile(
-    r"\b(with|using|on) (?:each (leg|foot|arm|hand)\b|(?:your |the )?(?:left and right|right and left) (leg|foot)s?\b|"
+    r"\b(?:(with|using|on) )?(?:each (leg|foot|arm|hand)\b|"
+    r"(?:your |the )?(?:left and right|right and left) (leg|foot)s?\b|"
     r"(?:your |the )?(?:left and right|right and left) (feet)\b)",
     re.I,
 )
@@ -233,7 +234,8 @@ def each_side(segments: list[str]) -> list[str]:
             continue
         sides = ("right", "left") if re.search("right and left", m[0], re.I) else ("left", "right")
         limb = m[2] or m[3] or "foot"  # "with your left and right feet": a foot each
-        out += [f"{seg[: m.start()]}{m[1]} your {side} {limb}{seg[m.end() :]}" for side in sides]
+        using = f"{m[1]} " if m[1] else ""  # "stomp each foot twice": the foot is the verb's own
+        out += [f"{seg[: m.start()]}{using}your {side} {limb}{seg[m.end() :]}" for side in sides]
     return out
 
 
@@ -297,6 +299,8 @@ _AGAIN = re.compile(
     re.I,
 )
 _NOW = re.compile(r"^(?:and )?now\s+", re.I)
+_ONE_LIMB = re.compile(r"\b(?:one|a single) (arm|hand|leg|foot)\b", re.I)
+_THE_OTHER = re.compile(r"^(?:(?:with|using) )?the other(?: one| (?:arm|hand|leg|foot))?$", re.I)
 # the head's other way said alone after a look ("look up and then down")
 _ONLY_UP_DOWN = re.compile(rf"^(?:up|down|upwards?|downwards?)(?: again| {_COUNTED})?$", re.I)
 _LOOKS = re.compile(r"^(?:look|glance|gaze|peer|stare|tilt)\w*$", re.I)
@@ -323,6 +327,10 @@ def resolve_ellipsis(segments: list[str], limbs_only: bool = False) -> list[str]
         if out and (again := _AGAIN.match(seg.strip())):
             out.append(_once_more(out[-1], again["times"]))
             continue
+        if out and _THE_OTHER.match(seg.strip()) and (one := _ONE_LIMB.search(out[-1])):
+            # "raise one arm, then the other": the right, then the left ("the other" had no side)
+            out[-1] = f"{out[-1][: one.start()]}your right {one[1]}{out[-1][one.end() :]}"
+            seg = f"your left {one[1]}"
         bare = _NOW.sub("", seg)  # "..., now the left"
         before = SUBJECT.sub("", out[-1]).split() if out else []
         looked = bool(before) and bool(_LOOKS.match(before[0])) and bool(_ONLY_UP_DOWN.match(bare.strip()))

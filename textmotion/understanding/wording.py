@@ -154,6 +154,8 @@ RENAMES = (
         ),
         "raise your hand up high",
     ),
+    # repetition said as "over and over" (a "wave over" read as a beckon)
+    (re.compile(r"\b(?:over and over|again and again)(?: again)?\b", re.I), "repeatedly"),
     # a curtsy is the bow it ends in (it was corrected to "curls"); going back is travel backwards
     # (refused as turning around), not going back to a place, nor a limb's ("as the other goes back")
     (re.compile(r"\b(?:curtsy|curtsey|curtsies|curtseys|curtsied|curtsying)\b", re.I), "bow"),
