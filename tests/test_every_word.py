@@ -1336,3 +1336,17 @@ def test_no_of_a_counted_action_forbids_it(text):
 
 def test_over_and_over_is_repetition_not_a_wave_over():
     assert one("wave over and over").kind == "wave"  # was a beckon
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "side"),
+    [
+        ("arms out in front", "point", "both"),  # was refused for abduction
+        ("arms by your sides", "lower", "both"),  # ... and so was this
+        ("bring your chin to your chest", "look", "down"),  # was a look up
+        ("bend your head forward", "look", "down"),  # was refused for the neck's yaw
+    ],
+)
+def test_the_arms_and_the_head_said_by_where_they_go_are_read(text, kind, side):
+    r = one(text)
+    assert (r.kind, r.side) == (kind, side), r

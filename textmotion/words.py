@@ -85,7 +85,7 @@ _PLURAL = re.compile(r"\b(arms|hands)\b", re.I)  # "lower your arms", "hands up"
 # the head's way: the word "up" or "down" where one is said ("tilt your chin down"), else what it
 # goes to ("look at the sky") or how ("raise your head" is up, "lower" or "bow your head" down)
 _UP_WORD = re.compile(r"\b(up|upward|upwards)\b", re.I)
-_DOWN_WORD = re.compile(r"\b(down|downward|downwards)\b", re.I)
+_DOWN_WORD = re.compile(r"\b(down|downward|downwards|chin to (?:your |the )?chest)\b", re.I)
 _UP = re.compile(r"\b(sky|ceiling|chin|stars|overhead|above|raise|raises|lift|lifts|head back(?:wards?)?)\b", re.I)
 _DOWN = re.compile(r"\b(feet|floor|ground|shoes|lower|lowers|bow|bows|drop|drops|hang|hangs|head forwards?)\b", re.I)
 

@@ -125,7 +125,20 @@ RENAMES = (
         re.compile(r"\b(?:tilt|tip|throw|lean|put|move|drop)\w* (?:your |the )?head (?:back(?:wards?)?)\b", re.I),
         "look up",
     ),
-    (re.compile(r"\b(?:tilt|tip|lean|move|drop)\w* (?:your |the )?head forwards?\b", re.I), "look down"),
+    (re.compile(r"\b(?:tilt|tip|lean|move|drop|bend|bow|lower)\w* (?:your |the )?head forwards?\b", re.I), "look down"),
+    # the arms said with no verb: held out in front (a point), or down at the sides (both were
+    # refused for abduction)
+    (
+        re.compile(r"^(?:your |both |both your )?(?:arms|hands) (?:straight )?out (?:in front|forwards?)\b", re.I),
+        "reach out in front",
+    ),
+    (
+        re.compile(
+            r"^(?:put |bring |drop )?(?:your |both |both your )?(?:arms|hands) (?:down )?(?:by|at|to) your sides?\b",
+            re.I,
+        ),
+        "lower your arms",
+    ),
     # the head inclined is tilted; a look up or down "toward the sign" is the look, not a point at it
     # (read as a point)
     (re.compile(r"\bincline\w* (your |the )?head\b", re.I), r"tilt \1head"),
