@@ -1350,3 +1350,16 @@ def test_over_and_over_is_repetition_not_a_wave_over():
 def test_the_arms_and_the_head_said_by_where_they_go_are_read(text, kind, side):
     r = one(text)
     assert (r.kind, r.side) == (kind, side), r
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "side"),
+    [
+        ("raise the left", "raise", "left"),  # was a turn to the left
+        ("lower the right one", "lower", "right"),
+        ("wave with your other hand", "wave", "left"),  # the arm not done by default ("other" was dropped)
+    ],
+)
+def test_a_side_said_alone_after_an_arms_verb_is_that_arm(text, kind, side):
+    r = one(text)
+    assert (r.kind, r.side) == (kind, side), r

@@ -250,6 +250,9 @@ def without_length(text: str) -> str:
     return _without(_BARE_LENGTH, _without(_LENGTH, text))
 
 
+_OTHER_ARM = re.compile(r"\b(?:your|the) other (?:hand|arm|fist)\b", re.I)
+
+
 def side(text: str, sides: tuple[str | None, ...]) -> str | None:
     """The side the words name among ``sides`` (those of the action's kind), or None."""
     if "both" in sides and _BOTH.search(text):
@@ -257,6 +260,8 @@ def side(text: str, sides: tuple[str | None, ...]) -> str | None:
     found = _SIDE.findall(text)
     if found and found[-1].lower() in sides:
         return found[-1].lower()
+    if not found and "left" in sides and _OTHER_ARM.search(text):  # the arm not done by default: the left
+        return "left"
     if "both" in sides and not found and _PLURAL.search(text):
         return "both"
     if "up" in sides or "down" in sides:

@@ -124,8 +124,8 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         "one-foot hop",
         re.compile(
             r"\b(?:hop|hops|hopping|hopped|jump|jumps|jumping|jumped)(?: \w+)?? on "
-            r"(?:one|a single|your left|your right|the left|the right|his left|his right|her left|her right|"
-            r"their left|their right|just one) (?:foot|leg)\b"
+            r"(?:(?:one|a single|just one) (?:foot|leg)|"
+            r"(?:your |the |his |her |their )?(?:left|right)(?: foot| leg)?)\b"
             # ... not the lift of one foot to stand on the other ("hop on one foot and hold")
             r"(?! and (?:hold|balance|stay|freeze))",
             re.I,

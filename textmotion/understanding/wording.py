@@ -126,6 +126,15 @@ RENAMES = (
         "look up",
     ),
     (re.compile(r"\b(?:tilt|tip|lean|move|drop|bend|bow|lower)\w* (?:your |the )?head forwards?\b", re.I), "look down"),
+    # a side said alone after an arm's verb is that arm ("raise the left" read as a turn)
+    (
+        re.compile(
+            r"\b(raise|raises|lower|lowers|lift|lifts|drop|drops|wave|waves) (?:the|your) (left|right)(?: one)?\b"
+            r"(?! (?:arm|hand|leg|foot|knee|fist|side|shoulder))",
+            re.I,
+        ),
+        r"\1 your \2 arm",
+    ),
     # the arms said with no verb: held out in front (a point), or down at the sides (both were
     # refused for abduction)
     (
