@@ -1363,3 +1363,16 @@ def test_the_arms_and_the_head_said_by_where_they_go_are_read(text, kind, side):
 def test_a_side_said_alone_after_an_arms_verb_is_that_arm(text, kind, side):
     r = one(text)
     assert (r.kind, r.side) == (kind, side), r
+
+
+def test_the_end_of_a_sentence_and_an_ampersand_part_actions():
+    # "wave!!! nod??? bow..." was the nod alone, at 65%; "wave & nod" too
+    assert [r.kind for r in textmotion.interpret("wave!!! nod??? bow...")] == ["wave", "nod", "bow"]
+    assert [t.kind for t in one("wave & nod").tracks] == ["wave", "nod"]
+
+
+def test_no_repetitions_and_a_fraction_of_one_are_not_done():
+    zero = one("jump 0 times")  # was a jump, the count dropped
+    assert zero.refused and zero.negated, zero
+    half = one("jump 1.5 times")  # was five jumps
+    assert half.count != 5 and half.ignored == ["1.5 times"], half

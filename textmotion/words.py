@@ -65,8 +65,9 @@ COUNT_MODIFIERS = (
     "more"
 )
 _NUMBER_NOUN = re.compile(
-    r"\b(a couple of|a pair of|a single|half a dozen|a dozen|(?:a|one) hundred|one|two|three|four|five|six|seven|"
-    r"eight|nine|ten|"
+    # not the end of a fraction ("1.5 times" was five)
+    r"(?<![\d.])\b(a couple of|a pair of|a single|half a dozen|a dozen|(?:a|one) hundred|one|two|three|four|five|"
+    r"six|seven|eight|nine|ten|"
     r"eleven|twelve|fifteen|twenty|thirty|fifty|[1-9]\d*)\s+(?:more\s+)?(?:(?:"
     + COUNT_MODIFIERS
     + r")\s+){0,2}(?:"
@@ -213,6 +214,14 @@ def open_ended(text: str) -> str | None:
 def without_open_end(text: str) -> str:
     """The words with an open end taken out."""
     return _without(_OPEN_ENDED, text)
+
+
+_FRACTION_COUNT = re.compile(r"\b\d+\.\d+ (?:times|reps?|repetitions)\b", re.I)
+
+
+def fraction_count(text: str) -> str | None:
+    """A count that is no whole number ("jump 1.5 times"): named, as no repetition is half done."""
+    return _found(_FRACTION_COUNT, text)
 
 
 def speed(text: str) -> str | None:

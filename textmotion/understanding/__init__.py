@@ -629,8 +629,8 @@ def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | 
     name), both arms of a kind that moves none ("nod with both hands"), the way back of a kick
     ("kick backwards": the library's legs kick and lunge forward) and a distance of a kind that
     keeps to the spot ("run 5 meters"), a speed, which the model has no word for but its tempo
-    ("walk at 0.5 m/s"), and an end left open ("until I say stop"): a motion has its length. None
-    where a rule finds nothing."""
+    ("walk at 0.5 m/s"), an end left open ("until I say stop"): a motion has its length, and a
+    count that is no whole number ("jump 1.5 times"). None where a rule finds nothing."""
     unsaid = [] if k.travels else [words.travel_ahead(text)]
     unsaid += [words.both_arms(text)] if not set(BODY_PARTS["arms"]) & set(moved_joints(k.name, side)) else []
     unsaid += [words.backwards(text)] if k.part == "legs" and not k.travels else []
@@ -639,7 +639,7 @@ def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | 
     one_side = words.side_phrase(text) if named == 1 else None  # "left and right": both ways
     unsaid += [] if "left" in k.sides else [words.with_side(text) or one_side]
     unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]
-    return [*unsaid, words.speed(text), words.open_ended(text)]
+    return [*unsaid, words.speed(text), words.open_ended(text), words.fraction_count(text)]
 
 
 def _the_free_arm(negations: list) -> str | None:

@@ -69,6 +69,8 @@ PATTERNS = (
     ),
     # "stop waving": the action not done ("never stop waving" keeps on)
     re.compile(r"(?:^|(?<=[,;])|\b(?:but|and|then|now)\b)\s*stop\s+(?P<what>\w+ing\b[^,;.!]*?)" + _END, re.I),
+    # "jump 0 times": the action not done
+    re.compile(r"\b(?P<what>[a-z]+)(?: \w+)?? (?:0|zero|no) times\b", re.I),
     # "no jumping", "no arms", "no squats", "zero jumps"
     re.compile(rf"\b(?:no|zero)\s+(?:more\s+)?(?P<what>\w+ing|arms|hands|legs|head|(?:{COUNT_NOUNS}))\b", re.I),
 )

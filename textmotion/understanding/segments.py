@@ -28,7 +28,9 @@ _SPLIT = re.compile(
     r",?\s*\bfinally\b|,?\s*\bfollowed by\b|"
     # "start with a wave and end with a bow", "first clap, second wave, third bow"
     r",?\s*\band (?:then )?(?:end|finish)(?: off| up)? (?:with|by)\b|"
-    r",\s*(?:second(?:ly)?|third(?:ly)?|fourth(?:ly)?|lastly|last of all)\b,?|;|,)\s*",
+    r",\s*(?:second(?:ly)?|third(?:ly)?|fourth(?:ly)?|lastly|last of all)\b,?|;|,|"
+    # the end of a sentence ("wave! nod? bow.": the wave and the bow were dropped)
+    r"[.!?…]+(?=\s))\s*",
     re.I,
 )
 _FIRST = re.compile(r"^\s*(?:first(?:ly)?|to start|start by|(?:start|begin)(?: off)? (?:with|by))\s*,?\s*", re.I)
@@ -92,7 +94,9 @@ class SegmentError(TextMotionError):
 def _pieces(text: str) -> list[tuple[str, bool]]:
     """(piece, whether a sequencing word such as "then" introduced it) in order."""
     out, sequenced = [], False
-    for i, chunk in enumerate(_SPLIT.split(_FIRST.sub("", text or ""))):
+    # "&", "+" and a slash between words join as "and" does ("wave & nod" was the nod alone; not "m/s")
+    text = re.sub(r"\s+[&+]\s+|(?<=[a-z]{2})/(?=[a-z]{2})", " and ", text or "", flags=re.I)
+    for i, chunk in enumerate(_SPLIT.split(_FIRST.sub("", text))):
         if i % 2:  # a separator: words ("then") mark the next piece as a clause of its own
             sequenced = bool(re.search(r"[a-z]", chunk, re.I))
             continue
