@@ -1376,3 +1376,9 @@ def test_no_repetitions_and_a_fraction_of_one_are_not_done():
     assert zero.refused and zero.negated, zero
     half = one("jump 1.5 times")  # was five jumps
     assert half.count != 5 and half.ignored == ["1.5 times"], half
+
+
+@pytest.mark.parametrize("text", ["don't move your arms while you walk", "walk while not moving your arms"])
+def test_a_hold_said_with_while_holds_the_joints_of_the_action_said_with_it(text):
+    r = one(text)  # the first was refused as only forbidding, the second dropped the hold
+    assert r.kind == "walk" and set(BODY_PARTS["arms"]) <= set(r.holds), r

@@ -43,7 +43,7 @@ _MOVE = r"(?:mov|us|swing|bend|lift|rais|turn|tilt|bob|flex|shak|wav|bring|put)\
 # where a forbidden phrase ends: a clause boundary, or the words of how often or how fast the
 # rest is done ("bounce without leaving the floor 4 times gently")
 _END = (
-    r"(?=\s*(?:[,;.!?]|\bjust\b|\bbut\b|\bonly\b|\binstead\b|\band\b|$|"
+    r"(?=\s*(?:[,;.!?]|\bjust\b|\bbut\b|\bonly\b|\binstead\b|\band\b|\bwhile\b|\bas you\b|$|"
     # ... but "not too fast" forbids the pace
     r"\b(?:\w+|a couple of) times\b|(?<!\btoo )(?<!\bso )(?<!\bvery )\b(?:once|twice|thrice|slowly|quickly|gently|"
     r"rapidly|fast)\b))"
@@ -63,7 +63,7 @@ PATTERNS = (
     # "do not wave", "don't move your arms", "never jump", "not your head"
     re.compile(
         # ... but "never stop waving", "don't stop" ask to keep on: no negation
-        r"(?:^|(?<=[,;])|\b(?:but|and|then|please|just)\b)\s*(?:do not|don't|dont|never|no need to|not|avoid)\s+"
+        r"(?:^|(?<=[,;])|\b(?:but|and|then|please|just|while)\b)\s*(?:do not|don't|dont|never|no need to|not|avoid)\s+"
         r"(?!stop\w*\s+\w+ing\b)(?P<what>[^,;.!]+?)" + _END,
         re.I,
     ),
@@ -75,7 +75,9 @@ PATTERNS = (
     re.compile(rf"\b(?:no|zero)\s+(?:more\s+)?(?P<what>\w+ing|arms|hands|legs|head|(?:{COUNT_NOUNS}))\b", re.I),
 )
 _LEFTOVER = re.compile(
-    r"^(?:[\s,;.!]|\b(?:just|only|but|instead|and|then|please|simply)\b)+|(?:[\s,;]|\b(?:and|but)\b)+$", re.I
+    r"^(?:[\s,;.!]|\b(?:just|only|but|instead|and|then|please|simply|while(?: you(?: are)?)?|as you)\b)+"
+    r"|(?:[\s,;]|\b(?:and|but|while)\b)+$",
+    re.I,
 )
 
 

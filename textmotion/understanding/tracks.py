@@ -18,6 +18,7 @@ from .. import words
 from ..errors import TextMotionError
 from ..kinds import needed_joints, spec
 from ..robot import BODY_PARTS
+from .segments import forbids_only
 from .wording import gerund_verb, imperative
 
 # "as you" joins actions ("nod as you walk") but not in "as fast as you can"
@@ -53,6 +54,8 @@ class TrackConflict(TextMotionError):
 def split_tracks(segment: str) -> list[str]:
     """'walk while waving' -> ['walk', 'wave']; 'march and clap at the same time' -> ['march', 'clap']."""
     parts = [p for p in _WHILE.split(segment) if p.strip()]
+    if any(forbids_only(p) for p in parts):  # "don't move your arms while you walk": a hold of the walk
+        parts = [segment]
     if len(parts) == 1 and _SAME_TIME.search(segment):
         parts = [p for p in _AND.split(_SAME_TIME.sub("", segment)) if p.strip()]
     for pose, action in _ARM_POSES:
