@@ -1382,3 +1382,10 @@ def test_no_repetitions_and_a_fraction_of_one_are_not_done():
 def test_a_hold_said_with_while_holds_the_joints_of_the_action_said_with_it(text):
     r = one(text)  # the first was refused as only forbidding, the second dropped the hold
     assert r.kind == "walk" and set(BODY_PARTS["arms"]) <= set(r.holds), r
+
+
+def test_the_knees_straightened_after_a_bend_end_it_and_sitting_on_the_floor_is_refused():
+    (bend,) = textmotion.interpret("a person bends their knees and then straightens them")  # 'them' was a twist
+    assert bend.kind == "squat", bend
+    floor = one("a person sits on the floor")  # was refused as flips and handstands
+    assert floor.refused and "1.2 rad" in floor.why, floor

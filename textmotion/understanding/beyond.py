@@ -1,9 +1,9 @@
 """Phrases that ask for what this body lacks, found by rule: travel that turns or goes sideways,
-spins, leaning sideways or back, kneeling, crawling or lying on the floor, looking over a shoulder,
-an arm out to the side, hips circled, crossed legs, hops on one foot, standing on the heels, and
-ground that is not flat (stairs, slopes, ladders). Their words are few and fixed ("in a circle",
-"sideways", "spin", "kneel", "stairs"), so a rule names the very phrase in the refusal, where the
-classifier would only name a reason.
+spins, leaning sideways or back, kneeling, crawling, lying or sitting on the floor, looking over a
+shoulder, an arm out to the side, hips circled, crossed legs, hops on one foot, standing on the
+heels, and ground that is not flat (stairs, slopes, ladders). Their words are few and fixed ("in a
+circle", "sideways", "spin", "kneel", "stairs"), so a rule names the very phrase in the refusal,
+where the classifier would only name a reason.
 
 A forward lean is a bow (``wording.RENAMES``); a sideways lean needs a roll joint the waist and
 hips do not have; the library has no backward lean.
@@ -84,6 +84,11 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
             r"crunch(?:es)?|planks?|burpees?)\b",
             re.I,
         ),
+    ),
+    (
+        # sitting where there is no seat: the classifier names flips and handstands
+        "sitting on the floor",
+        re.compile(r"\bsit\w*(?: down)? on the (?:floor|ground)\b", re.I),
     ),
     (
         # the classifier takes the shoulder for a shrug
@@ -168,6 +173,7 @@ WHY = {
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
     "head turned": REASONS["neck_yaw"],
+    "sitting on the floor": "this body sits on a seat: the hips flex at most 1.2 rad, too little to sit on the floor",
     "arm to the side": REASONS["shoulder_abduction"],
     "hips circled": "the hips only pitch and the waist only turns: there is no roll to circle the hips",
     "legs crossed": "the hips only pitch: there is no hip roll or yaw to cross the legs",

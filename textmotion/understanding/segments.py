@@ -54,7 +54,11 @@ MODIFIER = re.compile(
 # a piece that only finishes the bend before it ("squat down low then rise", "crouch low then come
 # up") or takes its verb the other way ("turn left then right then left") is part of that action,
 # even after "then"; "sit down, then stand up" and "sit down, then rise" stay two
-RETURN = re.compile(r"^(?:rises?|stands?(?! up\b)|comes? (?:back )?up|straightens? up|gets? back up)\b", re.I)
+RETURN = re.compile(
+    r"^(?:rises?|stands?(?! up\b)|comes? (?:back )?up|straightens? up|gets? back up|"
+    r"straightens? (?:them|your (?:knees|legs)|(?:the|both) (?:knees|legs)))\b",
+    re.I,
+)
 BENT = re.compile(r"\b(?:squat|crouch|sink|lower your body|bend|dip|duck)\w*\b", re.I)
 # ... and the landing of a jump ("jump in the air and land"), which is the jump's own end
 LANDING = re.compile(
@@ -310,7 +314,8 @@ _ONLY_UP_DOWN = re.compile(rf"^(?:up|down|upwards?|downwards?)(?: again| {_COUNT
 _LOOKS = re.compile(r"^(?:look|glance|gaze|peer|stare|tilt)\w*$", re.I)
 _LIMB_NAMED = re.compile(r"\b(left|right) (arm|hand|leg|foot|knee|fist)\b", re.I)
 _DONE_WITH = re.compile(
-    r"\b(?P<using>with|using) (?:the|your|his|her|their) (?P<side>left|right) (?P<limb>arm|hand|leg|foot|knee|fist)\b",
+    r"\b(?P<using>with|using) (?:the|your|his|her|their) (?P<side>left|right)"
+    r"(?: (?P<limb>arm|hand|leg|foot|knee|fist))?\b",
     re.I,
 )
 _SIDE_WORD = re.compile(r"\b(left|right|other)\b", re.I)
@@ -355,8 +360,9 @@ def resolve_ellipsis(segments: list[str], limbs_only: bool = False) -> list[str]
                 said = side.group(1).lower()
                 said = OTHER_SIDE[done_with["side"].lower()] if said == "other" else said
                 named = _LIMB_NAMED.search(bare)
-                limb = named.group(2) if named else done_with["limb"]
-                seg = f"{done['rest']} {done_with['using']} the {said} {limb}" + (f" {times}" if times else "")
+                limb = named.group(2) if named else done_with["limb"]  # none: "punch with the left"
+                seg = f"{done['rest']} {done_with['using']} the {said}" + (f" {limb}" if limb else "")
+                seg += f" {times}" if times else ""
             # "raise your right arm, then your left": the limb too ("raise your left" read as a
             # turn), and "the other" is the other side
             if (limb := _LIMB_NAMED.search(out[-1])) and (side := _SIDE_ALONE.search(seg)):
