@@ -1389,3 +1389,19 @@ def test_the_knees_straightened_after_a_bend_end_it_and_sitting_on_the_floor_is_
     assert bend.kind == "squat", bend
     floor = one("a person sits on the floor")  # was refused as flips and handstands
     assert floor.refused and "1.2 rad" in floor.why, floor
+
+
+@pytest.mark.parametrize(
+    ("text", "kinds"),
+    [
+        ("could you please, if you don't mind, wave at me", ["wave"]),  # the politeness was refused
+        ("hey there robot, how about you do a little dance for me?", ["dance"]),  # the greeting was a wave
+        ("hello robot, nod twice", ["nod"]),
+    ],
+)
+def test_politeness_and_a_greeting_before_a_request_are_of_the_request(text, kinds):
+    assert [r.kind for r in textmotion.interpret(text)] == kinds
+
+
+def test_a_couple_without_of_is_two():
+    assert one("maybe nod a couple times").count == 2  # the count was dropped

@@ -43,7 +43,7 @@ NUMBERS = {
     "hundred": 100,
     "dozen": 12,
 }
-_PHRASES = {"a couple of": 2, "a pair of": 2, "a single": 1, "a dozen": 12, "half a dozen": 6}
+_PHRASES = {"a couple of": 2, "a couple": 2, "a pair of": 2, "a single": 1, "a dozen": 12, "half a dozen": 6}
 _PHRASES |= {"a hundred": 100, "one hundred": 100}
 # Nouns a count may go with ("three squats", "a couple of claps", "five jabs").
 COUNT_NOUNS = (
@@ -66,7 +66,7 @@ COUNT_MODIFIERS = (
 )
 _NUMBER_NOUN = re.compile(
     # not the end of a fraction ("1.5 times" was five)
-    r"(?<![\d.])\b(a couple of|a pair of|a single|half a dozen|a dozen|(?:a|one) hundred|one|two|three|four|five|"
+    r"(?<![\d.])\b(a couple(?: of)?|a pair of|a single|half a dozen|a dozen|(?:a|one) hundred|one|two|three|four|five|"
     r"six|seven|eight|nine|ten|"
     r"eleven|twelve|fifteen|twenty|thirty|fifty|[1-9]\d*)\s+(?:more\s+)?(?:(?:"
     + COUNT_MODIFIERS

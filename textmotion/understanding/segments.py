@@ -38,7 +38,13 @@ _LAST = re.compile(r"^(?:finish|end)(?: off| up)? (?:with|by)\s+", re.I)  # "...
 FILLER = re.compile(
     r"^(?:robot|hey robot|hey|hey there|please|now|okay|ok|alright|all right|for me|thanks|thank you|go ahead|"
     r"right now|again|come on|so|well|yes|yeah|sure|great|cool|good|nice|"
-    r"(?:and )?(?:when|once) (?:you(?:'re| are) )?(?:done|finished)(?: with that)?)$",
+    r"(?:and )?(?:when|once) (?:you(?:'re| are) )?(?:done|finished)(?: with that)?|"
+    # politeness and a greeting before the request ("if you don't mind, wave"; "hey there robot,
+    # dance": the greeting alone is a wave)
+    r"if you (?:don't|do not) mind|if you (?:can|could|would|please)|if possible|when(?:ever)? you(?:'re| are) ready|"
+    r"(?:could|can|would|will) you(?: please)?|(?:please )?(?:could|can|would|will) you|"
+    r"(?:hi|hello|hey|hiya|howdy|greetings|good (?:morning|afternoon|evening))(?: there)?"
+    r"(?: robot| buddy| friend| pal| everyone)?)$",
     re.I,
 )
 FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says

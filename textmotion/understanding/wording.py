@@ -27,7 +27,7 @@ ADDING = ("too", "also", "as well")  # words that say an action is done once mor
 # read, so never named as not understood nor corrected
 # ("would you mind", "could you possibly", "i'd love to see your best")
 POLITE: tuple[str, ...] = ("kindly", "buddy", "pal", "mate", "friend", "dude", "sir", "madam", "bot", "mind")
-POLITE += ("possibly", "perhaps", "maybe", "love", "best", "always")
+POLITE += ("possibly", "perhaps", "maybe", "love", "best", "always", "bro", "immediately", "instantly")
 # words that only strengthen the tempo or size said beside them ("jump really high", "wave super fast")
 INTENSIFIERS = ("really", "super", "extra", "extremely", "incredibly")
 # words that only ask for the action named after them ("execute a bow", "demonstrate a squat")
