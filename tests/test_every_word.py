@@ -1405,3 +1405,10 @@ def test_politeness_and_a_greeting_before_a_request_are_of_the_request(text, kin
 
 def test_a_couple_without_of_is_two():
     assert one("maybe nod a couple times").count == 2  # the count was dropped
+
+
+def test_an_angle_is_named_and_a_joint_named_as_the_robot_names_it_is_left_to_a_script():
+    r = one("raise the right arm by 30 degrees")  # the angle was dropped
+    assert (r.kind, r.side, r.ignored) == ("raise", "right", ["by 30 degrees"]), r
+    joint = one("move r_shoulder_pitch to -1.5")  # was a throw
+    assert joint.refused and "textmotion script" in joint.why, joint

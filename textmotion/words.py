@@ -216,6 +216,21 @@ def without_open_end(text: str) -> str:
     return _without(_OPEN_ENDED, text)
 
 
+# an angle ("to 90 degrees", "0.5 rad"): the model draws actions, not joint angles (an action
+# script sets those), so it is named
+_ANGLE = re.compile(r"(?:\b(?:to|by|at) )?-?\d+(?:\.\d+)?\s*(?:degrees?|deg|°|radians?|rad)(?!\w)", re.I)
+
+
+def angle(text: str) -> str | None:
+    """The words that ask an angle ("to 90 degrees"), or None."""
+    return _found(_ANGLE, text)
+
+
+def without_angle(text: str) -> str:
+    """The words with an angle taken out."""
+    return _without(_ANGLE, text)
+
+
 _FRACTION_COUNT = re.compile(r"\b\d+\.\d+ (?:times|reps?|repetitions)\b", re.I)
 
 
@@ -550,6 +565,7 @@ def vocabulary() -> frozenset[str]:
             _SETS,
             _SEVERAL,
             _OPEN_ENDED,
+            _ANGLE,
             re.compile(_UNITS),  # not the rest of a length: "for" is also a misheard "four" ("jump for times")
             re.compile("|".join(f"{u}|{u}s" for u in _DISTANCE_UNITS)),  # a distance's units, not the rest of it
             *TEMPO.values(),

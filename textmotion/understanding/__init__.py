@@ -308,8 +308,9 @@ class Interpreter:
         if negs:  # "okay, don't do anything": what is left is only an address or politeness
             rest = ", ".join(p for p in re.split(r"\s*,\s*", rest) if p and not FILLER.match(p))
         # a distance names no kind either ("walk back 2 meters" read as a toe touch with it)
-        # ... nor an end left open ("wave until I say stop" read as standing still)
-        classified = wording.renamed(words.without_open_end(words.without_distance(rest if negs and rest else w.text)))
+        # ... nor an end left open ("wave until I say stop" read as standing still), nor an angle
+        said = rest if negs and rest else w.text
+        classified = wording.renamed(words.without_angle(words.without_open_end(words.without_distance(said))))
         vocab = wording.read_words()
         # whole words of three letters or more ("i'd" is no word to name) of what is left to do: a
         # forbidden phrase is accounted for whole, its "but" and "without" included; a form of a
@@ -629,8 +630,9 @@ def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | 
     name), both arms of a kind that moves none ("nod with both hands"), the way back of a kick
     ("kick backwards": the library's legs kick and lunge forward) and a distance of a kind that
     keeps to the spot ("run 5 meters"), a speed, which the model has no word for but its tempo
-    ("walk at 0.5 m/s"), an end left open ("until I say stop"): a motion has its length, and a
-    count that is no whole number ("jump 1.5 times"). None where a rule finds nothing."""
+    ("walk at 0.5 m/s"), an end left open ("until I say stop"): a motion has its length, a
+    count that is no whole number ("jump 1.5 times") and an angle ("raise your arm by 30
+    degrees"), which an action script sets. None where a rule finds nothing."""
     unsaid = [] if k.travels else [words.travel_ahead(text)]
     unsaid += [words.both_arms(text)] if not set(BODY_PARTS["arms"]) & set(moved_joints(k.name, side)) else []
     unsaid += [words.backwards(text)] if k.part == "legs" and not k.travels else []
@@ -639,7 +641,7 @@ def _unsaid(k: KindSpec, text: str, side: str | None, named: int) -> list[str | 
     one_side = words.side_phrase(text) if named == 1 else None  # "left and right": both ways
     unsaid += [] if "left" in k.sides else [words.with_side(text) or one_side]
     unsaid += [] if k.pace else [(words.distance(text) or ("",))[0]]
-    return [*unsaid, words.speed(text), words.open_ended(text), words.fraction_count(text)]
+    return [*unsaid, words.speed(text), words.open_ended(text), words.fraction_count(text), words.angle(text)]
 
 
 def _the_free_arm(negations: list) -> str | None:

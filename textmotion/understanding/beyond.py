@@ -86,6 +86,12 @@ RULES: tuple[tuple[str, re.Pattern[str]], ...] = (
         ),
     ),
     (
+        # a joint named as the robot names it ("move r_shoulder_pitch to -1.5"): a joint's target is
+        # an action script's business, not a sentence's (it was read as a throw)
+        "joint target",
+        re.compile(r"\b(?:waist_yaw|[lr]_(?:hip|knee|ankle|shoulder|elbow)_(?:pitch|yaw)|neck_pitch)\b", re.I),
+    ),
+    (
         # sitting where there is no seat: the classifier names flips and handstands
         "sitting on the floor",
         re.compile(r"\bsit\w*(?: down)? on the (?:floor|ground)\b", re.I),
@@ -173,6 +179,7 @@ WHY = {
     "sideways lean": "the waist only turns and the hips only pitch: there is no roll to lean or bend sideways",
     "on the floor": "this body stands, steps and sits: kneeling, crawling and lying down are beyond it",
     "head turned": REASONS["neck_yaw"],
+    "joint target": "a joint is set to an angle by an action script (`textmotion script`), not by words",
     "sitting on the floor": "this body sits on a seat: the hips flex at most 1.2 rad, too little to sit on the floor",
     "arm to the side": REASONS["shoulder_abduction"],
     "hips circled": "the hips only pitch and the waist only turns: there is no roll to circle the hips",
