@@ -1412,3 +1412,9 @@ def test_an_angle_is_named_and_a_joint_named_as_the_robot_names_it_is_left_to_a_
     assert (r.kind, r.side, r.ignored) == ("raise", "right", ["by 30 degrees"]), r
     joint = one("move r_shoulder_pitch to -1.5")  # was a throw
     assert joint.refused and "textmotion script" in joint.why, joint
+
+
+@pytest.mark.parametrize("text", ["a person squats down and stands up three times", "squat down, then stand up 3 times"])
+def test_standing_up_as_often_as_a_bend_is_the_bends_count(text):
+    (r,) = textmotion.interpret(text)  # was one squat, the count dropped
+    assert (r.kind, r.count) == ("squat", 3), r

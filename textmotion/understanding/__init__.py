@@ -501,7 +501,7 @@ class Interpreter:
         of two actions at the same time, with no reading yet (``read`` gives it its tracks)."""
         from ..kinds import needed_joints
         from .beyond import KEYS
-        from .segments import AIRBORNE, BENT, HOLD_POSE, LANDING, RETURN, forbids_only
+        from .segments import AIRBORNE, BENT, HOLD_POSE, LANDING, ends_the_bend, forbids_only
 
         (first, second), (a, b) = halves, read
         across = whole.refused and whole.reason in KEYS
@@ -512,7 +512,7 @@ class Interpreter:
         if (
             forbids_only(first)
             or forbids_only(second)
-            or (RETURN.match(second) and BENT.search(first))
+            or (ends_the_bend(second) and BENT.search(first))
             or HOLD_POSE.match(words.without_length(second).strip())
         ):
             # a hold, the way back up from a bend ("squat down and stand back up"), or the pose

@@ -11,6 +11,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable
 
+from .. import words
 from ..errors import TextMotionError
 from ..robot import BODY_PARTS
 from ..words import OTHER_SIDE
@@ -65,6 +66,7 @@ RETURN = re.compile(
     r"straightens? (?:them|your (?:knees|legs)|(?:the|both) (?:knees|legs)))\b",
     re.I,
 )
+_STANDS_UP = re.compile(r"^stands? (?:back )?up\b", re.I)
 BENT = re.compile(r"\b(?:squat|crouch|sink|lower your body|bend|dip|duck)\w*\b", re.I)
 # ... and the landing of a jump ("jump in the air and land"), which is the jump's own end
 LANDING = re.compile(
@@ -116,6 +118,12 @@ def _pieces(text: str) -> list[tuple[str, bool]]:
             out.append((piece, sequenced))
         sequenced = False
     return _in_order(out)
+
+
+def ends_the_bend(piece: str) -> bool:
+    """Whether ``piece`` only finishes a bend (``RETURN``), or stands up as often as the bend is
+    to be done ("squat down, then stand up three times": three squats, the count was dropped)."""
+    return bool(RETURN.match(piece) or (_STANDS_UP.match(piece) and words.count(piece)))
 
 
 def _in_order(pieces: list[tuple[str, bool]]) -> list[tuple[str, bool]]:
@@ -173,7 +181,7 @@ def segments(text: str, is_action: Callable[[list[str]], list[bool]]) -> list[st
             part, meanwhile = f"{part} {meanwhile}", ""
         if out and not pending and not sequenced and (MODIFIER.match(part) or forbids_only(part)):
             out[-1] = f"{out[-1]}, {part}"
-        elif out and not pending and (OTHER_WAY.match(part) or (RETURN.match(part) and BENT.search(out[-1]))):
+        elif out and not pending and (OTHER_WAY.match(part) or (ends_the_bend(part) and BENT.search(out[-1]))):
             out[-1] = f"{out[-1]} then {part}"
         elif action and out and not pending and not sequenced and (items := _list_end(part)):
             out += items  # "wave, nod and bow": a list's items one after the other
