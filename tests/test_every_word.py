@@ -1414,7 +1414,14 @@ def test_an_angle_is_named_and_a_joint_named_as_the_robot_names_it_is_left_to_a_
     assert joint.refused and "textmotion script" in joint.why, joint
 
 
-@pytest.mark.parametrize("text", ["a person squats down and stands up three times", "squat down, then stand up 3 times"])
+@pytest.mark.parametrize(
+    "text", ["a person squats down and stands up three times", "squat down, then stand up 3 times"]
+)
 def test_standing_up_as_often_as_a_bend_is_the_bends_count(text):
     (r,) = textmotion.interpret(text)  # was one squat, the count dropped
     assert (r.kind, r.count) == ("squat", 3), r
+
+
+def test_a_way_said_alone_with_a_count_keeps_the_travel_before_it():
+    readings = textmotion.interpret("jump forward twice then backward twice")  # 'backward twice' was a twist
+    assert [(r.kind, r.count, r.direction) for r in readings] == [("jump", 2, "forward"), ("jump", 2, "backward")]

@@ -296,7 +296,8 @@ _WITH_COUNT = re.compile(rf"^(?:(?P<before>{_COUNTED}) )?(?P<rest>.*?)(?: (?P<af
 # a segment that says only which way ("walk forward, then backward"), how many steps with it
 # ("... and then backward two steps"): the travel before it, back
 _ONLY_WAY = re.compile(
-    r"^(?:(?:\w+|a) steps? )?(?:backwards?|back|forwards?|ahead)(?: (?:\w+|a) steps?)?(?: again)?$", re.I
+    rf"^(?:(?:\w+|a) steps? )?(?:backwards?|back|forwards?|ahead)(?: (?:\w+|a) steps?)?(?: again)?(?: {_COUNTED})?$",
+    re.I,
 )
 # ... or only how fast ("walk slowly and then speed up"): the action before it, at that pace
 _ONLY_PACE = {
