@@ -1425,3 +1425,10 @@ def test_standing_up_as_often_as_a_bend_is_the_bends_count(text):
 def test_a_way_said_alone_with_a_count_keeps_the_travel_before_it():
     readings = textmotion.interpret("jump forward twice then backward twice")  # 'backward twice' was a twist
     assert [(r.kind, r.count, r.direction) for r in readings] == [("jump", 2, "forward"), ("jump", 2, "backward")]
+
+
+@pytest.mark.parametrize(
+    ("text", "kind"), [("a person is cheering for their team", "clap"), ("a person peers into the distance", "look")]
+)
+def test_a_cheer_for_a_team_is_applause_and_peering_a_look(text, kind):
+    assert one(text).kind == kind  # refused as no movement; a beckon

@@ -195,7 +195,16 @@ RENAMES = (
     # the neck does not turn, the waist does: looking around is turning it one way and the other
     (re.compile(r"\blook\w* around\b", re.I), "look left and right"),
     # a cheer alone is applause, as the captions' "cheer the players with a clap"
-    (re.compile(rf"{_ASKED}cheer(?: (?:for me|for us|loudly|along))?$", re.I), "cheer with a clap"),
+    (
+        re.compile(
+            rf"{_ASKED}cheer(?:s|ing)?(?: (?:for me|for us|loudly|along|(?:for|on) (?:your|the|my|our|his|her|their) "
+            r"(?:team|side|players?|friends?)))?$",
+            re.I,
+        ),
+        "cheer with a clap",
+    ),
+    # peering is a look (read as a beckon)
+    (re.compile(r"\bpeer(?:s|ed|ing)?\b", re.I), "look"),
     # ... and a cheer with the arms up is the arms raised (read as a hug)
     (
         re.compile(r"\bcheer\w* with (?:both |your |both your )?(?:arms|hands) (?:up|raised|in the air)\b", re.I),
