@@ -1432,3 +1432,7 @@ def test_a_way_said_alone_with_a_count_keeps_the_travel_before_it():
 )
 def test_a_cheer_for_a_team_is_applause_and_peering_a_look(text, kind):
     assert one(text).kind == kind  # refused as no movement; a beckon
+
+
+def test_a_role_said_before_the_request_is_of_the_request():
+    assert [r.kind for r in textmotion.interpret("you are a soldier, salute")] == ["salute"]  # was refused

@@ -45,7 +45,9 @@ FILLER = re.compile(
     r"if you (?:don't|do not) mind|if you (?:can|could|would|please)|if possible|when(?:ever)? you(?:'re| are) ready|"
     r"(?:could|can|would|will) you(?: please)?|(?:please )?(?:could|can|would|will) you|"
     r"(?:hi|hello|hey|hiya|howdy|greetings|good (?:morning|afternoon|evening))(?: there)?"
-    r"(?: robot| buddy| friend| pal| everyone)?)$",
+    r"(?: robot| buddy| friend| pal| everyone)?|"
+    # a role said before the request ("you are a soldier, salute")
+    r"(?:you are|you're|imagine you(?:'re| are)|pretend you(?:'re| are)|pretend to be|be) (?:a|an|the) \w+)$",
     re.I,
 )
 FILLER_WORDS = 3  # a piece of more words than this is a clause, whatever it says

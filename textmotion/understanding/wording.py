@@ -33,6 +33,7 @@ INTENSIFIERS = ("really", "super", "extra", "extremely", "incredibly")
 # words that only ask for the action named after them ("execute a bow", "demonstrate a squat")
 REQUEST: tuple[str, ...] = ("execute", "executes", "demonstrate", "demonstrates", "exhibit", "exhibits", "carry", "out")
 REQUEST += ("mimic", "mimics", "mimicking", "imitate", "imitates", "imitating", "simulate", "simulates")
+REQUEST += ("imagine", "teach")
 # words that say when an action sets in, and add nothing to it ("starts jogging", "begins to wave")
 ASPECT = ("start", "starts", "started", "starting", "begin", "begins", "began", "beginning", "continue", "continues")
 SHORTHAND = {"ur": "your", "u": "you", "pls": "please", "plz": "please", "thx": "thanks", "r": "right", "l": "left"}
