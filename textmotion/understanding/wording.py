@@ -204,13 +204,13 @@ RENAMES = (
         ),
         "cheer with a clap",
     ),
-    # peering is a look (read as a beckon)
-    (re.compile(r"\bpeer(?:s|ed|ing)?\b", re.I), "look"),
     # ... and a cheer with the arms up is the arms raised (read as a hug)
     (
         re.compile(r"\bcheer\w* with (?:both |your |both your )?(?:arms|hands) (?:up|raised|in the air)\b", re.I),
         "raise both arms up",
     ),
+    # peering is a look (read as a beckon)
+    (re.compile(r"\bpeer(?:s|ed|ing)?\b", re.I), "look"),
     # travel said as going somewhere is a walk ("make your way across the room", "go over to the
     # table": read as a point, a row, or refused for hands); "go into a squat" is no travel
     (re.compile(r"\b(?:make|makes|making) (?:your|my|his|her|their|its) way\b", re.I), "walk"),
