@@ -413,6 +413,12 @@ _ONE_LEG = re.compile(
 )
 
 
+def unescaped(pattern: str) -> str:
+    """A regular expression's text with its escapes taken out, so that the words it reads can be
+    listed: "\\buntil" is "until", not "buntil", and "\\bso" is "so"."""
+    return re.sub(r"\\[a-zA-Z]", " ", pattern)
+
+
 def _found(pattern: re.Pattern[str], text: str) -> str | None:
     """The words of ``text`` that ``pattern`` finds first, or None."""
     m = pattern.search(text)
@@ -573,6 +579,5 @@ def vocabulary() -> frozenset[str]:
             *DIRECTION.values(),
         )
     ]
-    # a pattern's escapes are no letters of its words ("\\buntil" is "until")
-    plain = [re.sub(r"\\[a-zA-Z]", " ", s) for s in sources]
+    plain = [unescaped(s) for s in sources]
     return frozenset({w for s in plain for w in re.findall(r"\b[a-z]{3,}\b", s)} - {"ing"} | set(NUMBERS) - {"single"})

@@ -43,7 +43,7 @@ FILLER = re.compile(
     # politeness and a greeting before the request ("if you don't mind, wave"; "hey there robot,
     # dance": the greeting alone is a wave)
     r"if you (?:don't|do not) mind|if you (?:can|could|would|please)|if possible|when(?:ever)? you(?:'re| are) ready|"
-    r"(?:could|can|would|will) you(?: please)?|(?:please )?(?:could|can|would|will) you|"
+    r"(?:please )?(?:could|can|would|will) you|(?:could|can|would|will) you please|"
     r"(?:hi|hello|hey|hiya|howdy|greetings|good (?:morning|afternoon|evening))(?: there)?"
     r"(?: robot| buddy| friend| pal| everyone)?|"
     # a role said before the request ("you are a soldier, salute")

@@ -348,15 +348,14 @@ def vocabulary() -> dict[str, int]:
     said = [*KINDS, *NUMBER_WORDS, *words.vocabulary(), *_POSSESSIVE, *ADDING, *POLITE, *INTENSIFIERS]
     said += [*ASPECT, *REQUEST, SUBJECT.pattern, FILLER.pattern]  # "when you're done, bow"
     said += [p.pattern for p in PATTERNS]  # the words of negation: "never stop waving"
-    # the patterns' escapes are no letters of their words ("\\bso" is "so", not "bso")
-    extra = re.sub(r"\\[a-zA-Z]", " ", " ".join([*said, _strings(framing)]))
+    extra = words.unescaped(" ".join([*said, _strings(framing)]))
     counts.update(w.lower() for w in _WORD.findall(_APOSTROPHED.sub(" ", extra.replace("_", " "))))
     return dict(counts)
 
 
 def _words_of(patterns: list[str]) -> set[str]:
-    """The lower-case words of regular expressions, their escapes left out ("\\bso" is "so")."""
-    return {w.lower() for w in _WORD.findall(re.sub(r"\\[a-zA-Z]", " ", " ".join(patterns)))}
+    """The lower-case words of regular expressions (``words.unescaped``)."""
+    return {w.lower() for w in _WORD.findall(words.unescaped(" ".join(patterns)))}
 
 
 @lru_cache(maxsize=1)
