@@ -1436,3 +1436,9 @@ def test_a_cheer_for_a_team_is_applause_and_peering_a_look(text, kind):
 
 def test_a_role_said_before_the_request_is_of_the_request():
     assert [r.kind for r in textmotion.interpret("you are a soldier, salute")] == ["salute"]  # was refused
+
+
+def test_a_pronoun_takes_a_misspelt_limb_as_it_was_meant():
+    # "lower it" was a lunge: the misspelt limb before it was found nowhere
+    readings = textmotion.interpret("raise ur rigth arm and then lower it")
+    assert [(r.kind, r.side) for r in readings] == [("raise", "right"), ("lower", "right")]

@@ -406,7 +406,7 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
     and any other keeps its pronoun ("catch it" is the ball's)."""
     # a caption's limb is "their left arm", its verbs "puts it down" ("a person raises their left
     # arm and then puts it down"): the limb is taken as "your ..." and the verb in any form
-    from .wording import yours
+    from .wording import read, yours
 
     limb = re.compile(
         r"\b((?:your|the|his|her|their|its) (?:left|right) (arm|hand|leg|foot)"
@@ -422,7 +422,9 @@ def resolve_pronouns(segments: list[str]) -> list[str]:
     )
     out, last, last_arm = [], None, None
     for seg in segments:
-        found = list(limb.finditer(seg))
+        # the limb as the words meant it: "raise ur rigth arm and then lower it" lowers the right arm
+        # (the misspelt limb was found nowhere, and "lower it" was read as a lunge)
+        found = list(limb.finditer(read(seg).text))
         if found:
             last = yours(found[-1].group(1))
             arms = [yours(m.group(1)) for m in found if (m.group(2) or "").lower() in ("arm", "hand") or m.group(3)]
